@@ -1,0 +1,43 @@
+cmake_minimum_required(VERSION 3.22)
+project(armsim VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+option(ARMSIM_BUILD_TESTS "Build the GoogleTest suites and scenario regressions" ON)
+option(ARMSIM_BUILD_BENCH "Build the Google Benchmark programs" ON)
+option(ARMSIM_TRACKER_ONLY "Build only armsim::tracker (no MuJoCo needed)" OFF)
+
+include(GNUInstallDirs)
+include(cmake/ArmsimWarnings.cmake)
+
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+
+add_subdirectory(tracker)
+if(NOT ARMSIM_TRACKER_ONLY)
+  find_package(mujoco REQUIRED)
+  find_package(yaml-cpp REQUIRED)
+  find_package(nlohmann_json 3 REQUIRED)
+  find_package(CLI11 REQUIRED)
+  add_subdirectory(sim)
+  add_subdirectory(apps)
+endif()
+
+if(ARMSIM_BUILD_TESTS)
+  enable_testing()
+  find_package(GTest REQUIRED)
+  include(cmake/ArmsimTest.cmake)
+  add_subdirectory(tests)
+endif()
+if(ARMSIM_BUILD_BENCH AND NOT ARMSIM_TRACKER_ONLY)
+  find_package(benchmark REQUIRED)
+  add_subdirectory(bench)
+endif()
+
+include(cmake/ArmsimInstall.cmake)

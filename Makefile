@@ -1,0 +1,69 @@
+# armsim — convenience entry points around CMake/CTest. Quick start: `make demo`, `make test`.
+#
+# Variables you may override: BUILD_DIR, BUILD_TYPE, JOBS, OUT_DIR, DEMO_SCENARIO, CLANG_FORMAT.
+
+BUILD_DIR     ?= build
+BUILD_TYPE    ?= Release
+JOBS          ?= $(shell nproc 2>/dev/null || echo 2)
+OUT_DIR       ?= out
+DEMO_SCENARIO ?= scenarios/paper_square.yaml
+DEMO_OUT      ?= $(OUT_DIR)/demo
+CLANG_FORMAT  ?= clang-format
+
+ARMSIM        := $(BUILD_DIR)/bin/armsim
+ARMSIM_BENCH  := $(BUILD_DIR)/bin/armsim_bench
+# C++ sources under version control (plus new, not-ignored files), for format/format-check.
+FORMAT_FILES   = $(shell git ls-files --cached --others --exclude-standard -- '*.h' '*.cc' 2>/dev/null)
+
+.DEFAULT_GOAL := help
+MAKEFLAGS += --no-print-directory
+.PHONY: help deps configure build demo test bench format format-check clean
+
+help:
+	@echo "armsim make targets:"
+	@echo "  make demo          build, run $(DEMO_SCENARIO) into $(DEMO_OUT)/, list the results"
+	@echo "  make test          build, run every CTest test (unit tests + scenario regressions)"
+	@echo "  make bench         build, run the Google Benchmark programs"
+	@echo "  make build         install missing deps (if root), configure once, build ($(BUILD_TYPE))"
+	@echo "  make deps          check/install the Debian packages in tools/debian-packages.txt"
+	@echo "  make configure     cmake -S . -B $(BUILD_DIR) (only if not configured yet)"
+	@echo "  make format        clang-format -i all tracked *.h/*.cc"
+	@echo "  make format-check  clang-format --dry-run --Werror on the same files"
+	@echo "  make clean         remove $(BUILD_DIR)/ and $(OUT_DIR)/"
+
+deps:
+	@tools/install-deps.sh
+
+# Configure only once; afterwards CMake's own re-run logic picks up CMakeLists changes.
+configure: $(BUILD_DIR)/CMakeCache.txt
+
+$(BUILD_DIR)/CMakeCache.txt: | deps
+	cmake -S . -B $(BUILD_DIR) -DCMAKE_BUILD_TYPE=$(BUILD_TYPE)
+
+build: deps configure
+	cmake --build $(BUILD_DIR) -j$(JOBS)
+
+# The demo: run one scenario, then say where its results are. Further steps (rendering, plots)
+# go between the run and the report.
+demo: build
+	$(ARMSIM) run $(DEMO_SCENARIO) -o $(DEMO_OUT)
+	@echo ""
+	@echo "Demo results in $(abspath $(DEMO_OUT))/:"
+	@find $(DEMO_OUT) -type f | sort | sed 's|^|  |'
+
+test: build
+	ctest --test-dir $(BUILD_DIR) --output-on-failure -j$(JOBS) --timeout 600
+
+bench: build
+	$(ARMSIM_BENCH) --benchmark_min_time=1
+
+format:
+	@test -n "$(strip $(FORMAT_FILES))" || { echo "format: no *.h/*.cc files found"; exit 0; }
+	$(CLANG_FORMAT) -i $(FORMAT_FILES)
+
+format-check:
+	@test -n "$(strip $(FORMAT_FILES))" || { echo "format-check: no *.h/*.cc files found"; exit 0; }
+	$(CLANG_FORMAT) --dry-run --Werror $(FORMAT_FILES)
+
+clean:
+	rm -rf $(BUILD_DIR) $(OUT_DIR)

@@ -1,0 +1,128 @@
+// armsim: the command-line front end of the harness. Exit status: 0 success, 1 an expectation
+// missed, 2 bad input (scenario, option, file), 3 an output could not be written.
+#include <CLI/CLI.hpp>
+#include <cstdio>
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "regress.h"
+#include "sim/run.h"
+
+namespace {
+
+namespace fs = std::filesystem;
+using armsim::sim::ScenarioError;
+
+constexpr int kOk = 0, kExpectFailed = 1, kBadInput = 2, kOutputFailed = 3;
+
+int CmdRun(const std::string& file, std::string out_dir, std::optional<std::uint64_t> seed,
+           const std::vector<std::string>& overrides, bool quiet) {
+  const armsim::sim::Scenario sc = armsim::sim::LoadScenario(file, overrides);
+  if (out_dir.empty()) out_dir = (fs::path("out") / sc.name).string();
+  if (!quiet) std::fprintf(stderr, "armsim: running %s (%s) ...\n", sc.name.c_str(), file.c_str());
+  const armsim::sim::RunResult run = armsim::sim::RunScenario(sc, seed);
+  try {
+    armsim::sim::WriteRunOutputs(run, out_dir);
+  } catch (const std::runtime_error& e) {
+    std::fprintf(stderr, "armsim run: error: %s\n", e.what());
+    return kOutputFailed;
+  }
+  const auto& m = run.metrics;
+  std::printf("%s: %.1f s simulated in %.3f s; wrist RMSE %.3f cm, elbow %.3f cm; orientation "
+              "RMSE upper %.3f°, fore %.3f°\n",
+              sc.name.c_str(), m["timing"]["simulated_s"].get<double>(),
+              m["timing"]["wall_s"].get<double>(), m["position"]["wrist"]["rmse_3d_cm"].get<double>(),
+              m["position"]["elbow"]["rmse_3d_cm"].get<double>(),
+              m["orientation"]["upper"]["rmse_deg"].get<double>(),
+              m["orientation"]["fore"]["rmse_deg"].get<double>());
+  std::printf("results in %s/ (metrics.json, timeseries.csv, imu_upper.csv, imu_fore.csv)\n",
+              out_dir.c_str());
+  if (!run.failures.empty()) {
+    for (const auto& f : run.failures) std::printf("expectation missed: %s\n", f.c_str());
+    return kExpectFailed;
+  }
+  if (!sc.expect.empty()) std::printf("all %zu expectations met\n", sc.expect.size());
+  return kOk;
+}
+
+int CmdValidate(const std::vector<std::string>& files, const std::vector<std::string>& overrides) {
+  int status = kOk;
+  for (const auto& f : files) {
+    try {
+      const armsim::sim::Scenario sc = armsim::sim::LoadScenario(f, overrides);
+      armsim::sim::CheckScenarioRunnable(sc);
+      std::printf("%s: ok (%s, %zu expectations)\n", f.c_str(), sc.motion_kind.c_str(), sc.expect.size());
+    } catch (const ScenarioError& e) {
+      std::fprintf(stderr, "%s\n", e.what());
+      status = kBadInput;
+    }
+  }
+  return status;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"armsim — a MuJoCo test harness for IMU arm tracking.\n"
+               "Plays an arm through a scenario, makes the two IMUs' signals, runs the tracker on "
+               "them and scores it against the exact ground truth.",
+               "armsim"};
+  app.require_subcommand(1);
+  app.set_version_flag("--version", "armsim 0.1.0");
+
+  std::string file, out_dir;
+  std::optional<std::uint64_t> seed;
+  std::vector<std::string> overrides;
+  bool quiet = false;
+  CLI::App* run = app.add_subcommand("run", "Run one scenario and write its results folder");
+  run->add_option("scenario", file, "Scenario file (YAML)")->required();
+  run->add_option("-o,--out", out_dir, "Results folder (default: out/<scenario name>)");
+  run->add_option("--seed", seed, "Seed of the run's random generators (default: the scenario's)");
+  run->add_option("--set", overrides, "Override a scenario key: key.path=value (repeatable)");
+  run->add_flag("-q,--quiet", quiet, "Do not print progress");
+
+  std::vector<std::string> vfiles;
+  CLI::App* validate = app.add_subcommand("validate", "Check scenario files without running them");
+  validate->add_option("scenarios", vfiles, "Scenario files")->required();
+  validate->add_option("--set", overrides, "Override a scenario key: key.path=value (repeatable)");
+
+  armsim::apps::RegressOptions ropt;
+  CLI::App* regress = app.add_subcommand(
+      "regress", "Run every scenario, print a table, write JUnit XML; exit 1 if any expectation fails");
+  regress->add_option("inputs", ropt.inputs, "Scenario files or folders (default: scenarios/)");
+  regress->add_option("-j,--jobs", ropt.jobs, "Scenarios run in parallel")->check(CLI::Range(1, 256));
+  regress->add_option("--junit", ropt.junit_path, "Write a JUnit XML report here");
+  regress->add_option("-o,--out", ropt.out_dir, "Also write each run's results folder under here");
+  regress->add_option("--set", ropt.overrides, "Override a key in every scenario: key.path=value");
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForAllHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForVersion& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    std::fprintf(stderr, "armsim: error: %s (see armsim --help)\n", e.what());
+    return kBadInput;
+  }
+
+  try {
+    if (*run) return CmdRun(file, out_dir, seed, overrides, quiet);
+    if (*validate) return CmdValidate(vfiles, overrides);
+    if (*regress) {
+      if (ropt.inputs.empty()) ropt.inputs.push_back("scenarios");
+      return armsim::apps::Regress(ropt);
+    }
+  } catch (const ScenarioError& e) {
+    std::fprintf(stderr, "%s\n", e.what());
+    return kBadInput;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "armsim: error: %s\n", e.what());
+    return kBadInput;
+  }
+  return kBadInput;
+}

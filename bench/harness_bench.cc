@@ -1,0 +1,85 @@
+// Speed of the harness on scenarios/paper_square.yaml (issue: end-to-end harness).
+// Targets: the whole run ≤ 0.1 s on one core, and harness time ≤ 1.5 × the bare mj_inverse time
+// for the same number of steps. Run: build/bin/armsim_bench --benchmark_min_time=2
+#include <benchmark/benchmark.h>
+
+#include <string>
+
+#include "sim/arm_model.h"
+#include "sim/motion_builder.h"
+#include "sim/mujoco_model.h"
+#include "sim/playback.h"
+#include "sim/run.h"
+#include "sim/scenario.h"
+#include "sim/sensor_model.h"
+
+namespace {
+
+using namespace armsim;
+
+const sim::Scenario& Square() {
+  static const sim::Scenario sc =
+      sim::LoadScenario(std::string(ARMSIM_SOURCE_DIR) + "/scenarios/paper_square.yaml");
+  return sc;
+}
+
+// Everything `armsim run` does except writing files: model, IK, playback, sensors, tracker, score.
+void BM_PaperSquareRun(benchmark::State& state) {
+  for (auto _ : state) benchmark::DoNotOptimize(sim::RunScenario(Square()));
+  state.counters["simulated_s"] = sim::RunScenario(Square()).metrics["timing"]["simulated_s"].get<double>();
+}
+BENCHMARK(BM_PaperSquareRun)->Unit(benchmark::kMillisecond);
+
+// The floor: mj_inverse alone, as many steps as the run plays, on pre-computed joint states.
+void BM_MjInverseOnly(benchmark::State& state) {
+  const sim::Scenario& sc = Square();
+  sim::ModelPtr m = sim::LoadModel(sc.model);
+  const auto motion = sim::BuildMotion(m.get(), sc.motion);
+  const auto n = static_cast<std::size_t>(motion->duration_s() * sc.internal_rate_hz) + 1;
+  std::vector<double> q(n * 6), qd(n * 6), qdd(n * 6);
+  for (std::size_t i = 0; i < n; ++i)
+    motion->Evaluate(i / sc.internal_rate_hz, &q[6 * i], &qd[6 * i], &qdd[6 * i]);
+  sim::DataPtr d = sim::MakeData(m.get());
+  for (auto _ : state) {
+    for (std::size_t i = 0; i < n; ++i) {
+      for (int j = 0; j < 6; ++j) d->qpos[j] = q[6 * i + j], d->qvel[j] = qd[6 * i + j], d->qacc[j] = qdd[6 * i + j];
+      mj_inverse(m.get(), d.get());
+    }
+    benchmark::DoNotOptimize(d->sensordata[0]);
+  }
+  state.counters["steps"] = static_cast<double>(n);
+}
+BENCHMARK(BM_MjInverseOnly)->Unit(benchmark::kMillisecond);
+
+// The parts of a run, to see where the time goes.
+void BM_ModelLoad(benchmark::State& state) {
+  for (auto _ : state) benchmark::DoNotOptimize(sim::LoadModel(Square().model));
+}
+BENCHMARK(BM_ModelLoad)->Unit(benchmark::kMillisecond);
+
+void BM_WristPathIk(benchmark::State& state) {
+  sim::ModelPtr m = sim::LoadModel(Square().model);
+  for (auto _ : state) benchmark::DoNotOptimize(sim::BuildMotion(m.get(), Square().motion));
+}
+BENCHMARK(BM_WristPathIk)->Unit(benchmark::kMillisecond);
+
+void BM_Playback(benchmark::State& state) {
+  sim::ModelPtr m = sim::LoadModel(Square().model);
+  const auto motion = sim::BuildMotion(m.get(), Square().motion);
+  for (auto _ : state) benchmark::DoNotOptimize(sim::Play(m.get(), *motion, 1000.0, 25.0));
+}
+BENCHMARK(BM_Playback)->Unit(benchmark::kMillisecond);
+
+void BM_SensorMeasure(benchmark::State& state) {
+  sim::ModelPtr m = sim::LoadModel(Square().model);
+  const auto motion = sim::BuildMotion(m.get(), Square().motion);
+  const sim::PlaybackResult pb = sim::Play(m.get(), *motion, 1000.0, 25.0);
+  sim::IdealSensorModel ideal;
+  sim::Rng rng(1);
+  for (auto _ : state) benchmark::DoNotOptimize(ideal.Measure(pb.upper, 25.0, rng));
+}
+BENCHMARK(BM_SensorMeasure)->Unit(benchmark::kMillisecond);
+
+}  // namespace
+
+BENCHMARK_MAIN();

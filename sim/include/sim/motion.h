@@ -1,0 +1,69 @@
+#pragma once
+
+#include <Eigen/Core>
+#include <memory>
+#include <vector>
+
+/// Joint-space motions played back exactly: each motion gives q(t) and its analytic first and
+/// second derivatives, so the accelerations MuJoCo computes are those of the very trajectory the
+/// arm follows (kinematic playback; see docs/scenarios.md for the motion kinds).
+namespace armsim::sim {
+
+/// q, q̇, q̈ in the model's joint order (one hinge = one entry), rad, rad/s, rad/s².
+class Motion {
+ public:
+  virtual ~Motion() = default;
+  virtual int dof() const = 0;
+  virtual double duration_s() const = 0;
+  /// Fills q, qd, qdd (each of length dof()) at time t_s; t outside [0, duration] holds the end
+  /// pose at rest. Does not allocate.
+  virtual void Evaluate(double t_s, double* q, double* qd, double* qdd) const = 0;
+};
+
+/// A waypoint: the arm is at `q_rad` at time `t_s`, at rest.
+struct Waypoint {
+  double t_s = 0.0;
+  Eigen::VectorXd q_rad;
+};
+
+/// Rest-to-rest minimum-jerk segments between consecutive waypoints (Flash & Hogan 1985):
+/// q = q0 + (q1 − q0)·(10τ³ − 15τ⁴ + 6τ⁵), τ = (t − t0)/(t1 − t0). Two waypoints with equal q are a
+/// hold. Velocity and acceleration are zero at every waypoint, so segments join smoothly.
+class MinimumJerkMotion final : public Motion {
+ public:
+  /// Waypoints must be non-empty, of equal size and strictly increasing in time (from 0).
+  explicit MinimumJerkMotion(std::vector<Waypoint> waypoints);
+  int dof() const override;
+  double duration_s() const override;
+  void Evaluate(double t_s, double* q, double* qd, double* qdd) const override;
+
+ private:
+  std::vector<Waypoint> waypoints_;
+};
+
+/// A clamped cubic spline per joint through knots at uniform spacing (zero velocity at both ends),
+/// preceded and followed by holds. C² continuous inside; used for inverse-kinematics paths.
+class SplineMotion final : public Motion {
+ public:
+  /// knots: q at t = hold_start_s + i·knot_dt_s, i = 0 … n−1 (n ≥ 2).
+  SplineMotion(std::vector<Eigen::VectorXd> knots, double knot_dt_s, double hold_start_s,
+               double hold_end_s);
+  int dof() const override;
+  double duration_s() const override;
+  void Evaluate(double t_s, double* q, double* qd, double* qdd) const override;
+
+ private:
+  std::vector<Eigen::VectorXd> knots_;
+  std::vector<Eigen::VectorXd> second_;  // spline second derivatives at the knots
+  double dt_s_;
+  double hold_start_s_;
+  double hold_end_s_;
+};
+
+/// Minimum-jerk blend s(τ) = 10τ³ − 15τ⁴ + 6τ⁵ on [0, 1] and its derivatives with respect to τ.
+struct Blend {
+  double s, ds, dds;
+};
+Blend MinimumJerkBlend(double tau);
+
+}  // namespace armsim::sim

@@ -1,0 +1,37 @@
+#pragma once
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+#include <vector>
+
+#include "sim/motion.h"
+#include "sim/mujoco_model.h"
+#include "sim/sensor_model.h"
+
+/// Kinematic playback: at every internal step the motion's q, q̇, q̈ are written into mjData and
+/// mj_inverse computes the kinematics and the sensors (exact specific force, rate and field at the
+/// IMU sites). Ground truth is taken at the truth rate, in the tracker's world (NED, origin at the
+/// shoulder, sim/frames.h).
+namespace armsim::sim {
+
+struct TruthSample {
+  double t_s = 0.0;
+  Eigen::Quaterniond q_world_upper, q_world_fore;          ///< segment → NED
+  Eigen::Quaterniond q_world_imu_upper, q_world_imu_fore;  ///< sensor (site) → NED
+  Eigen::Vector3d elbow_m, wrist_m;                        ///< NED, relative to the shoulder
+  double flexion_rad = 0.0, carrying_rad = 0.0, pronation_rad = 0.0;  ///< joint values
+};
+
+struct PlaybackResult {
+  IdealImuSignal upper, fore;      ///< internal-rate exact signals
+  std::vector<TruthSample> truth;  ///< at t = k / truth_rate_hz
+  double simulated_s = 0.0;
+  std::size_t steps = 0;           ///< mj_inverse calls
+};
+
+/// Plays `motion` from t = 0 to its end at `internal_rate_hz` (an integer multiple of
+/// truth_rate_hz). `m` may have been edited (e.g. an IMU site moved) after loading.
+PlaybackResult Play(const mjModel* m, const Motion& motion, double internal_rate_hz,
+                    double truth_rate_hz);
+
+}  // namespace armsim::sim

@@ -1,0 +1,50 @@
+#pragma once
+
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "sim/playback.h"
+#include "sim/scenario.h"
+#include "sim/scoring.h"
+#include "tracker/arm_pipeline.h"
+
+/// One scenario run end to end: model → motion → playback → sensor models → tracker → score →
+/// expectations. The tracker sees only the measured IMU samples.
+namespace armsim::sim {
+
+struct RunResult {
+  Scenario scenario;
+  std::uint64_t seed = 0;
+  std::vector<tracker::ImuSample> upper, fore;  ///< measured, as written to imu_*.csv
+  std::vector<TruthSample> truth;
+  std::vector<tracker::ArmEstimate> estimate;
+  Json metrics;                                 ///< the whole metrics.json
+  std::vector<std::string> failures;            ///< missed expectations, one line each
+  std::size_t steps = 0;                        ///< internal steps played
+};
+
+/// Runs a loaded scenario. `seed` replaces the scenario's seed when given. Bad input that only
+/// shows when the motion is built (an unreachable wrist path) throws ScenarioError pointing at the
+/// motion block; a model that does not load throws ScenarioError naming the model file.
+RunResult RunScenario(const Scenario& scenario, std::optional<std::uint64_t> seed = std::nullopt);
+
+/// Builds everything a run needs without playing it (used by `armsim validate`). Throws like
+/// RunScenario.
+void CheckScenarioRunnable(const Scenario& scenario);
+
+/// Checks the scenario's `expect:` entries against metrics; one message per miss, e.g.
+/// "position.wrist.rmse_3d_cm = 0.42 > max 0.3 (scenarios/x.yaml:30:5)".
+std::vector<std::string> CheckExpectations(const std::vector<Expectation>& expect, const Json& metrics);
+
+/// Writes metrics.json, timeseries.csv, imu_upper.csv and imu_fore.csv into `dir` (created if
+/// missing), each atomically. Throws std::runtime_error naming the file on failure.
+void WriteRunOutputs(const RunResult& run, const std::string& dir);
+
+/// The IMU CSV header of `armsim track` and imu_*.csv.
+extern const char* const kImuCsvHeader;
+std::string ImuCsv(const std::vector<tracker::ImuSample>& samples);
+std::string TimeseriesCsv(const RunResult& run);
+
+}  // namespace armsim::sim

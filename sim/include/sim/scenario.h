@@ -1,0 +1,67 @@
+#pragma once
+
+#include <cstdint>
+#include <optional>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "sim/motion_spec.h"
+#include "tracker/arm_pipeline.h"
+
+/// A scenario file (YAML): the model, the motion, the two IMUs, the tracker and the expectations.
+/// Every key is documented in docs/scenarios.md; the keys are the C++ field names below.
+namespace armsim::sim {
+
+/// Bad input: what() is one line, "FILE:LINE:COLUMN: KEY: message" (or "--set KEY: message").
+class ScenarioError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+struct ImuConfig {
+  std::string site;                  ///< MuJoCo site of the IMU (fixed: imu_upper / imu_fore)
+  double rate_hz = 25.0;             ///< output data rate (the paper: 25 Hz)
+  std::optional<double> position_m;  ///< distance along the segment from its proximal joint
+  std::string sensor_model = "ideal";
+};
+
+struct TrackerConfig {
+  std::string variant = "tilt_compensated";  ///< paper | tilt_compensated (the heading, eq. 9)
+  tracker::ArmTrackerParams params;          ///< same filter parameters for both IMUs
+};
+
+/// A bound on one metric, checked after the run.
+struct Expectation {
+  std::string metric;         ///< dotted path into metrics.json
+  std::optional<double> min;  ///< metric ≥ min
+  std::optional<double> max;  ///< metric ≤ max
+  std::string where;          ///< "file:line:col" of the entry, for messages
+};
+
+struct Scenario {
+  std::string file;         ///< path as given
+  std::string name;         ///< defaults to the file's stem
+  std::string description;
+  std::string model;        ///< resolved path of the MJCF model
+  std::uint64_t seed = 1;
+  double internal_rate_hz = 1000.0;  ///< sim.internal_rate_hz (≥ 1000)
+  double warmup_s = 0.0;             ///< scoring.warmup_s: samples before this are not scored
+  std::string motion_kind;           ///< keyframes | elbow_cycles | wrist_path
+  MotionSpec motion;
+  std::string motion_where;          ///< location of the motion block, for motion errors
+  ImuConfig upper{"imu_upper", 25.0, std::nullopt, "ideal"};
+  ImuConfig fore{"imu_fore", 25.0, std::nullopt, "ideal"};
+  TrackerConfig tracker;
+  std::vector<Expectation> expect;
+};
+
+/// Reads and checks a scenario. `overrides` are "dotted.key=value" strings applied on top of the
+/// file before it is checked (value parsed as YAML). Throws ScenarioError.
+Scenario LoadScenario(const std::string& path, const std::vector<std::string>& overrides = {});
+
+/// The default model when a scenario names none: $ARMSIM_MODEL, else the one beside the sources
+/// or the installed one.
+std::string DefaultModelPath();
+
+}  // namespace armsim::sim

@@ -1,0 +1,109 @@
+#include "sim/motion.h"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+namespace armsim::sim {
+
+Blend MinimumJerkBlend(double tau) {
+  tau = std::clamp(tau, 0.0, 1.0);
+  const double t2 = tau * tau, t3 = t2 * tau;
+  return {t3 * (10.0 - 15.0 * tau + 6.0 * t2), 30.0 * t2 * (1.0 - 2.0 * tau + t2),
+          60.0 * tau * (1.0 - 3.0 * tau + 2.0 * t2)};
+}
+
+MinimumJerkMotion::MinimumJerkMotion(std::vector<Waypoint> waypoints)
+    : waypoints_(std::move(waypoints)) {
+  if (waypoints_.empty()) throw std::invalid_argument("motion needs at least one waypoint");
+  for (std::size_t i = 1; i < waypoints_.size(); ++i) {
+    if (waypoints_[i].q_rad.size() != waypoints_[0].q_rad.size())
+      throw std::invalid_argument("waypoints differ in size");
+    if (!(waypoints_[i].t_s > waypoints_[i - 1].t_s))
+      throw std::invalid_argument("waypoint times must increase");
+  }
+}
+
+int MinimumJerkMotion::dof() const { return static_cast<int>(waypoints_[0].q_rad.size()); }
+double MinimumJerkMotion::duration_s() const { return waypoints_.back().t_s; }
+
+void MinimumJerkMotion::Evaluate(double t_s, double* q, double* qd, double* qdd) const {
+  const int n = dof();
+  // the segment [i−1, i] that holds t (binary search: motions may have many waypoints)
+  auto it = std::upper_bound(waypoints_.begin(), waypoints_.end(), t_s,
+                             [](double t, const Waypoint& w) { return t < w.t_s; });
+  if (it == waypoints_.begin() || it == waypoints_.end()) {
+    const Waypoint& w = (it == waypoints_.begin()) ? waypoints_.front() : waypoints_.back();
+    for (int j = 0; j < n; ++j) q[j] = w.q_rad[j], qd[j] = 0.0, qdd[j] = 0.0;
+    return;
+  }
+  const Waypoint& a = *(it - 1);
+  const Waypoint& b = *it;
+  const double T = b.t_s - a.t_s;
+  const Blend bl = MinimumJerkBlend((t_s - a.t_s) / T);
+  for (int j = 0; j < n; ++j) {
+    const double dq = b.q_rad[j] - a.q_rad[j];
+    q[j] = a.q_rad[j] + dq * bl.s;
+    qd[j] = dq * bl.ds / T;
+    qdd[j] = dq * bl.dds / (T * T);
+  }
+}
+
+SplineMotion::SplineMotion(std::vector<Eigen::VectorXd> knots, double knot_dt_s,
+                           double hold_start_s, double hold_end_s)
+    : knots_(std::move(knots)), dt_s_(knot_dt_s), hold_start_s_(hold_start_s),
+      hold_end_s_(hold_end_s) {
+  const std::size_t n = knots_.size();
+  if (n < 2) throw std::invalid_argument("spline needs at least two knots");
+  if (!(knot_dt_s > 0.0)) throw std::invalid_argument("knot spacing must be > 0");
+  const Eigen::Index dof = knots_[0].size();
+  // clamped spline (zero end slopes), uniform spacing h: tridiagonal system for the second
+  // derivatives M_i, solved by the Thomas algorithm for all joints at once.
+  const double h = dt_s_;
+  std::vector<Eigen::VectorXd> rhs(n, Eigen::VectorXd::Zero(dof));
+  std::vector<double> diag(n, 4.0 * h), upper(n, h);
+  diag[0] = diag[n - 1] = 2.0 * h;
+  rhs[0] = 6.0 * ((knots_[1] - knots_[0]) / h);
+  rhs[n - 1] = -6.0 * ((knots_[n - 1] - knots_[n - 2]) / h);
+  for (std::size_t i = 1; i + 1 < n; ++i)
+    rhs[i] = 6.0 * ((knots_[i + 1] - knots_[i]) / h - (knots_[i] - knots_[i - 1]) / h);
+  // forward sweep (sub-diagonal = h everywhere)
+  for (std::size_t i = 1; i < n; ++i) {
+    const double w = h / diag[i - 1];
+    diag[i] -= w * upper[i - 1];
+    rhs[i] -= w * rhs[i - 1];
+  }
+  second_.assign(n, Eigen::VectorXd::Zero(dof));
+  second_[n - 1] = rhs[n - 1] / diag[n - 1];
+  for (std::size_t i = n - 1; i-- > 0;) second_[i] = (rhs[i] - upper[i] * second_[i + 1]) / diag[i];
+}
+
+int SplineMotion::dof() const { return static_cast<int>(knots_[0].size()); }
+
+double SplineMotion::duration_s() const {
+  return hold_start_s_ + dt_s_ * static_cast<double>(knots_.size() - 1) + hold_end_s_;
+}
+
+void SplineMotion::Evaluate(double t_s, double* q, double* qd, double* qdd) const {
+  const int n = dof();
+  const double u = (t_s - hold_start_s_) / dt_s_;
+  const double last = static_cast<double>(knots_.size() - 1);
+  if (u <= 0.0 || u >= last) {
+    const Eigen::VectorXd& k = (u <= 0.0) ? knots_.front() : knots_.back();
+    for (int j = 0; j < n; ++j) q[j] = k[j], qd[j] = 0.0, qdd[j] = 0.0;
+    return;
+  }
+  const auto i = static_cast<std::size_t>(std::floor(u));
+  const double h = dt_s_;
+  const double b = (u - static_cast<double>(i));  // fraction into [i, i+1]
+  const double a = 1.0 - b;
+  for (int j = 0; j < n; ++j) {
+    const double y0 = knots_[i][j], y1 = knots_[i + 1][j];
+    const double m0 = second_[i][j], m1 = second_[i + 1][j];
+    q[j] = a * y0 + b * y1 + ((a * a * a - a) * m0 + (b * b * b - b) * m1) * h * h / 6.0;
+    qd[j] = (y1 - y0) / h + ((1.0 - 3.0 * a * a) * m0 + (3.0 * b * b - 1.0) * m1) * h / 6.0;
+    qdd[j] = a * m0 + b * m1;
+  }
+}
+
+}  // namespace armsim::sim

@@ -1,0 +1,189 @@
+#include "sim/run.h"
+
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+
+#include "sim/arm_model.h"
+#include "sim/atomic_file.h"
+#include "sim/motion_builder.h"
+#include "sim/mujoco_model.h"
+#include "sim/sensor_model.h"
+#include "tracker/rotation.h"
+
+namespace armsim::sim {
+namespace fs = std::filesystem;
+namespace {
+
+struct Prepared {
+  ModelPtr model;
+  std::unique_ptr<Motion> motion;
+};
+
+Prepared Prepare(const Scenario& sc) {
+  Prepared p;
+  try {
+    p.model = LoadModel(sc.model);
+    const ArmModel arm(p.model.get());
+    // an IMU moved along its segment (e.g. the paper's mid-forearm placement, Fig. 8)
+    if (sc.upper.position_m) p.model->site_pos[3 * arm.site_imu_upper] = *sc.upper.position_m;
+    if (sc.fore.position_m) p.model->site_pos[3 * arm.site_imu_fore] = *sc.fore.position_m;
+  } catch (const std::runtime_error& e) {
+    throw ScenarioError(sc.file + ": model: " + e.what());
+  }
+  try {
+    p.motion = BuildMotion(p.model.get(), sc.motion);
+  } catch (const std::exception& e) {
+    throw ScenarioError(sc.motion_where + ": motion: " + e.what());
+  }
+  return p;
+}
+
+}  // namespace
+
+void CheckScenarioRunnable(const Scenario& scenario) { Prepare(scenario); }
+
+RunResult RunScenario(const Scenario& sc, std::optional<std::uint64_t> seed) {
+  const auto t0 = std::chrono::steady_clock::now();
+  RunResult run;
+  run.scenario = sc;
+  run.seed = seed.value_or(sc.seed);
+  Prepared p = Prepare(sc);
+
+  PlaybackResult pb = Play(p.model.get(), *p.motion, sc.internal_rate_hz, sc.upper.rate_hz);
+  run.steps = pb.steps;
+  // one generator per sensor, derived from the run seed: adding a sensor error to one IMU does
+  // not change the other's draws
+  Rng rng_upper(DeriveSeed(run.seed, 0)), rng_fore(DeriveSeed(run.seed, 1));
+  run.upper = MakeSensorModel(sc.upper.sensor_model)->Measure(pb.upper, sc.upper.rate_hz, rng_upper);
+  run.fore = MakeSensorModel(sc.fore.sensor_model)->Measure(pb.fore, sc.fore.rate_hz, rng_fore);
+  run.truth = std::move(pb.truth);
+
+  run.estimate = tracker::TrackArm(run.upper, run.fore, sc.tracker.params);
+
+  const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  Json& m = run.metrics;
+  m["scenario"] = sc.name;
+  m["scenario_file"] = sc.file;
+  m["seed"] = run.seed;
+  m["tracker"] = Json{{"variant", sc.tracker.variant},
+                      {"integration", sc.tracker.params.upper.integration ==
+                                              tracker::GyroIntegration::kFirstOrder
+                                          ? "first_order"
+                                          : "trapezoidal"}};
+  m["imu"] = Json{{"upper", {{"rate_hz", sc.upper.rate_hz}, {"sensor_model", sc.upper.sensor_model}}},
+                  {"fore", {{"rate_hz", sc.fore.rate_hz}, {"sensor_model", sc.fore.sensor_model}}}};
+  Json score = Score(run.truth, run.estimate, sc.warmup_s);
+  for (auto it = score.begin(); it != score.end(); ++it) m[it.key()] = *it;
+  m["timing"] = Json{{"wall_s", wall_s},
+                     {"simulated_s", pb.simulated_s},
+                     {"realtime_factor", wall_s > 0.0 ? pb.simulated_s / wall_s : 0.0},
+                     {"internal_rate_hz", sc.internal_rate_hz},
+                     {"internal_steps", pb.steps}};
+  run.failures = CheckExpectations(sc.expect, m);
+  m["expect"] = Json{{"passed", run.failures.empty()}, {"failures", run.failures}};
+  return run;
+}
+
+std::vector<std::string> CheckExpectations(const std::vector<Expectation>& expect, const Json& metrics) {
+  std::vector<std::string> out;
+  for (const Expectation& e : expect) {
+    const Json* v = FindMetric(metrics, e.metric);
+    if (v == nullptr) {
+      out.push_back(e.metric + ": missing from metrics (" + e.where + ")");
+      continue;
+    }
+    const double x = v->get<double>();
+    char buf[512];
+    if (e.max && !(x <= *e.max)) {
+      std::snprintf(buf, sizeof buf, "%s = %.6g > max %.6g (%s)", e.metric.c_str(), x, *e.max, e.where.c_str());
+      out.emplace_back(buf);
+    }
+    if (e.min && !(x >= *e.min)) {
+      std::snprintf(buf, sizeof buf, "%s = %.6g < min %.6g (%s)", e.metric.c_str(), x, *e.min, e.where.c_str());
+      out.emplace_back(buf);
+    }
+  }
+  return out;
+}
+
+const char* const kImuCsvHeader =
+    "t_s,gyr_x_radps,gyr_y_radps,gyr_z_radps,acc_x_mps2,acc_y_mps2,acc_z_mps2,mag_x_uT,mag_y_uT,"
+    "mag_z_uT";
+
+namespace {
+void Append(std::string& s, double v) {
+  s += FormatDouble(v);
+}
+void AppendVec(std::string& s, const Eigen::Vector3d& v) {
+  for (int i = 0; i < 3; ++i) s += ',', Append(s, v[i]);
+}
+void AppendQuat(std::string& s, const Eigen::Quaterniond& q) {
+  double wxyz[4];
+  tracker::QuatToWxyz(q, wxyz);
+  for (double c : wxyz) s += ',', Append(s, c);
+}
+}  // namespace
+
+std::string ImuCsv(const std::vector<tracker::ImuSample>& samples) {
+  std::string s = kImuCsvHeader;
+  s += '\n';
+  s.reserve(samples.size() * 200);
+  for (const auto& x : samples) {
+    Append(s, x.t_s);
+    AppendVec(s, x.gyr_radps);
+    AppendVec(s, x.acc_mps2);
+    AppendVec(s, x.mag_uT);
+    s += '\n';
+  }
+  return s;
+}
+
+std::string TimeseriesCsv(const RunResult& run) {
+  std::string s = "t_s";
+  for (const char* who : {"true", "est"}) {
+    for (const char* seg : {"upper", "fore"})
+      for (const char* c : {"w", "x", "y", "z"}) s += std::string(",") + who + "_q_world_" + seg + "_" + c;
+    for (const char* joint : {"elbow", "wrist"})
+      for (const char* c : {"x", "y", "z"}) s += std::string(",") + who + "_" + joint + "_" + c + "_m";
+    for (const char* a : {"flexion", "carrying", "pronation"}) s += std::string(",") + who + "_" + a + "_deg";
+  }
+  s += ",err_upper_deg,err_fore_deg,err_elbow_cm,err_wrist_cm\n";
+  s.reserve(run.truth.size() * 700);
+  using tracker::kDegPerRad;
+  for (std::size_t i = 0; i < run.truth.size(); ++i) {
+    const TruthSample& t = run.truth[i];
+    const tracker::ArmEstimate& e = run.estimate[i];
+    Append(s, t.t_s);
+    AppendQuat(s, t.q_world_imu_upper);
+    AppendQuat(s, t.q_world_imu_fore);
+    AppendVec(s, t.elbow_m);
+    AppendVec(s, t.wrist_m);
+    for (double a : {t.flexion_rad, t.carrying_rad, t.pronation_rad}) s += ',', Append(s, a * kDegPerRad);
+    AppendQuat(s, e.q_world_upper);
+    AppendQuat(s, e.q_world_fore);
+    AppendVec(s, e.pose.elbow_m);
+    AppendVec(s, e.pose.wrist_m);
+    for (double a : {e.angles.flexion_rad, e.angles.carrying_rad, e.angles.pronation_rad})
+      s += ',', Append(s, a * kDegPerRad);
+    s += ',', Append(s, tracker::ErrorBetween(e.q_world_upper, t.q_world_imu_upper).total_rad * kDegPerRad);
+    s += ',', Append(s, tracker::ErrorBetween(e.q_world_fore, t.q_world_imu_fore).total_rad * kDegPerRad);
+    s += ',', Append(s, 100.0 * (e.pose.elbow_m - t.elbow_m).norm());
+    s += ',', Append(s, 100.0 * (e.pose.wrist_m - t.wrist_m).norm());
+    s += '\n';
+  }
+  return s;
+}
+
+void WriteRunOutputs(const RunResult& run, const std::string& dir) {
+  std::error_code ec;
+  fs::create_directories(dir, ec);
+  if (ec) throw std::runtime_error(dir + ": cannot create output folder: " + ec.message());
+  // metrics last: its presence marks a complete run folder
+  WriteFileAtomic((fs::path(dir) / "imu_upper.csv").string(), ImuCsv(run.upper));
+  WriteFileAtomic((fs::path(dir) / "imu_fore.csv").string(), ImuCsv(run.fore));
+  WriteFileAtomic((fs::path(dir) / "timeseries.csv").string(), TimeseriesCsv(run));
+  WriteFileAtomic((fs::path(dir) / "metrics.json").string(), run.metrics.dump(2) + "\n");
+}
+
+}  // namespace armsim::sim

@@ -1,0 +1,460 @@
+#include "sim/scenario.h"
+
+#include <yaml-cpp/yaml.h>
+
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <set>
+#include <sstream>
+
+#include "sim/arm_model.h"
+#include "sim/scoring.h"
+#include "sim/sensor_model.h"
+
+#ifndef ARMSIM_SOURCE_DIR
+#define ARMSIM_SOURCE_DIR ""
+#endif
+#ifndef ARMSIM_INSTALL_DATADIR
+#define ARMSIM_INSTALL_DATADIR ""
+#endif
+
+namespace armsim::sim {
+namespace fs = std::filesystem;
+namespace {
+
+/// Where the errors of one scenario file point: file:line:col, or the --set that put the value.
+class Context {
+ public:
+  explicit Context(std::string file) : file_(std::move(file)) {}
+  std::set<std::string> overridden;
+
+  [[noreturn]] void Fail(const YAML::Node& at, const std::string& key, const std::string& msg) const {
+    const std::string where = Where(at, key);
+    if (where == "--set " + key) throw ScenarioError(where + ": " + msg);
+    throw ScenarioError(where + ": " + key + ": " + msg);
+  }
+  std::string Where(const YAML::Node& at, const std::string& key) const {
+    for (std::string k = key;; ) {  // a value that came from --set (or lies under one)
+      if (overridden.count(k)) return "--set " + k;
+      const auto dot = k.rfind('.');
+      if (dot == std::string::npos) break;
+      k.resize(dot);
+    }
+    const YAML::Mark mk = at.Mark();
+    if (mk.is_null()) return file_;
+    return file_ + ":" + std::to_string(mk.line + 1) + ":" + std::to_string(mk.column + 1);
+  }
+  const std::string& file() const { return file_; }
+
+ private:
+  std::string file_;
+};
+
+std::string Join(const std::string& prefix, const std::string& key) {
+  return prefix.empty() ? key : prefix + "." + key;
+}
+
+/// Reads one YAML mapping: typed getters that name the key on error, and a check that every key
+/// in the file was understood.
+class MapReader {
+ public:
+  MapReader(const Context& ctx, const YAML::Node& node, std::string path)
+      : ctx_(ctx), node_(node), path_(std::move(path)) {
+    if (!node.IsMap()) ctx_.Fail(node, path_.empty() ? "(top level)" : path_, "expected a mapping of keys");
+  }
+  ~MapReader() noexcept(false) {
+    if (std::uncaught_exceptions() == 0) Finish();
+  }
+
+  /// Read-only lookup: operator[] on a non-const node would insert the key.
+  YAML::Node At(const char* key) const {
+    const YAML::Node& c = node_;
+    return c[key];
+  }
+  bool Has(const char* key) {
+    used_.insert(key);
+    return static_cast<bool>(At(key));
+  }
+  YAML::Node Node(const char* key) {
+    used_.insert(key);
+    return At(key);
+  }
+  std::string Key(const char* key) const { return Join(path_, key); }
+  const Context& ctx() const { return ctx_; }
+
+  void Get(const char* key, double& out) {
+    if (Has(key)) out = Number(At(key), Key(key));
+  }
+  void Get(const char* key, int& out) {
+    if (!Has(key)) return;
+    const double v = Number(At(key), Key(key));
+    if (v != std::floor(v) || std::abs(v) > 1e9) ctx_.Fail(At(key), Key(key), "expected an integer");
+    out = static_cast<int>(v);
+  }
+  void Get(const char* key, bool& out) {
+    if (!Has(key)) return;
+    const YAML::Node n = At(key);
+    if (!n.IsScalar()) ctx_.Fail(n, Key(key), "expected true or false");
+    const std::string s = n.Scalar();
+    if (s == "true") out = true;
+    else if (s == "false") out = false;
+    else ctx_.Fail(n, Key(key), "expected true or false, got '" + s + "'");
+  }
+  void Get(const char* key, std::string& out) {
+    if (!Has(key)) return;
+    const YAML::Node n = At(key);
+    if (!n.IsScalar()) ctx_.Fail(n, Key(key), "expected a string");
+    out = n.Scalar();
+  }
+  void Get(const char* key, Eigen::Vector3d& out) {
+    if (!Has(key)) return;
+    const YAML::Node n = At(key);
+    if (!n.IsSequence() || n.size() != 3) ctx_.Fail(n, Key(key), "expected a list of 3 numbers");
+    for (int i = 0; i < 3; ++i) out[i] = Number(n[i], Key(key) + "[" + std::to_string(i) + "]");
+  }
+  void Get(const char* key, JointAnglesDeg& out) {
+    if (!Has(key)) return;
+    const YAML::Node n = At(key);
+    if (!n.IsMap()) ctx_.Fail(n, Key(key), "expected a mapping joint_name: degrees");
+    for (auto it = n.begin(); it != n.end(); ++it) {
+      const std::string name = it->first.Scalar();
+      if (ArmModel::JointIndex(name) < 0) {
+        std::string known;
+        for (const char* j : kArmJointNames) known += std::string(known.empty() ? "" : ", ") + j;
+        ctx_.Fail(it->first, Key(key) + "." + name, "unknown joint (known: " + known + ")");
+      }
+      out[name] = Number(it->second, Key(key) + "." + name);
+    }
+  }
+
+  double Number(const YAML::Node& n, const std::string& key) const {
+    if (!n.IsScalar()) ctx_.Fail(n, key, "expected a number");
+    const std::string& s = n.Scalar();
+    char* end = nullptr;
+    const double v = std::strtod(s.c_str(), &end);
+    static const std::set<std::string> kYamlNonFinite = {".nan", ".NaN", ".NAN", ".inf", ".Inf", ".INF",
+                                                         "-.inf", "-.Inf", "-.INF", "+.inf"};
+    if (kYamlNonFinite.count(s)) ctx_.Fail(n, key, "must be finite, got '" + s + "'");
+    if (s.empty() || end == s.c_str() || *end != '\0') ctx_.Fail(n, key, "expected a number, got '" + s + "'");
+    if (!std::isfinite(v)) ctx_.Fail(n, key, "must be finite, got '" + s + "'");
+    return v;
+  }
+
+  /// Range checks with the key's location.
+  void Check(bool ok, const char* key, const std::string& msg) const {
+    if (!ok) ctx_.Fail(At(key) ? At(key) : node_, Key(key), msg);
+  }
+
+  void Finish() {
+    if (finished_) return;
+    finished_ = true;
+    std::set<std::string> seen;
+    for (auto it = node_.begin(); it != node_.end(); ++it) {
+      const std::string k = it->first.Scalar();
+      if (!seen.insert(k).second) ctx_.Fail(it->first, Join(path_, k), "duplicate key");
+      if (!used_.count(k)) ctx_.Fail(it->first, Join(path_, k), "unknown key");
+    }
+  }
+
+ private:
+  const Context& ctx_;
+  YAML::Node node_;
+  std::string path_;
+  std::set<std::string> used_;
+  bool finished_ = false;
+};
+
+std::string Num(double v) {
+  std::ostringstream os;
+  os << v;
+  return os.str();
+}
+
+void ReadKeyframes(MapReader& r, KeyframesMotionSpec& spec) {
+  if (!r.Has("keyframes")) r.Check(false, "keyframes", "required for kind keyframes");
+  const YAML::Node list = r.Node("keyframes");
+  if (!list.IsSequence() || list.size() == 0)
+    r.ctx().Fail(list, r.Key("keyframes"), "expected a non-empty list of keyframes");
+  for (std::size_t i = 0; i < list.size(); ++i) {
+    MapReader k(r.ctx(), list[i], r.Key("keyframes") + "[" + std::to_string(i) + "]");
+    KeyframeSpec kf;
+    k.Get("joints_deg", kf.joints_deg);
+    k.Get("move_s", kf.move_s);
+    k.Get("hold_s", kf.hold_s);
+    k.Check(kf.move_s > 0.0 || i == 0, "move_s", "must be > 0 (got " + Num(kf.move_s) + ")");
+    k.Check(kf.hold_s >= 0.0, "hold_s", "must be ≥ 0 (got " + Num(kf.hold_s) + ")");
+    spec.keyframes.push_back(kf);
+  }
+}
+
+void ReadElbowCycles(MapReader& r, ElbowCyclesMotionSpec& s) {
+  r.Get("posture_deg", s.posture_deg);
+  r.Get("flexion_min_deg", s.flexion_min_deg);
+  r.Get("flexion_max_deg", s.flexion_max_deg);
+  r.Get("count", s.count);
+  r.Get("period_s", s.period_s);
+  r.Get("hold_start_s", s.hold_start_s);
+  r.Get("hold_end_s", s.hold_end_s);
+  r.Check(s.posture_deg.count("elbow_flexion") == 0, "posture_deg",
+          "elbow_flexion is set by flexion_min_deg/flexion_max_deg, not the posture");
+  r.Check(s.flexion_max_deg > s.flexion_min_deg, "flexion_max_deg", "must exceed flexion_min_deg");
+  r.Check(s.count >= 1, "count", "must be ≥ 1");
+  r.Check(s.period_s > 0.0, "period_s", "must be > 0");
+  r.Check(s.hold_start_s >= 0.0, "hold_start_s", "must be ≥ 0");
+  r.Check(s.hold_end_s >= 0.0, "hold_end_s", "must be ≥ 0");
+}
+
+void ReadWristPath(MapReader& r, WristPathMotionSpec& s) {
+  r.Get("path", s.path);
+  r.Get("side_m", s.side_m);
+  r.Get("center_m", s.center_m);
+  r.Get("corner_radius_m", s.corner_radius_m);
+  r.Get("clockwise", s.clockwise);
+  r.Get("lap_time_s", s.lap_time_s);
+  r.Get("laps", s.laps);
+  r.Get("ramp_s", s.ramp_s);
+  r.Get("hold_start_s", s.hold_start_s);
+  r.Get("hold_end_s", s.hold_end_s);
+  r.Get("swivel_deg", s.swivel_deg);
+  r.Get("pronation_deg", s.pronation_deg);
+  r.Get("carrying_deg", s.carrying_deg);
+  r.Get("ik_rate_hz", s.ik_rate_hz);
+  r.Check(s.path == "square", "path", "unknown path '" + s.path + "' (known: square)");
+  r.Check(s.side_m > 0.0 && s.side_m <= 1.0, "side_m", "must be in (0, 1] m");
+  r.Check(s.corner_radius_m >= 0.0 && s.corner_radius_m < 0.5 * s.side_m, "corner_radius_m",
+          "must be in [0, side_m/2)");
+  r.Check(s.lap_time_s > 0.0, "lap_time_s", "must be > 0");
+  r.Check(s.laps >= 1, "laps", "must be ≥ 1");
+  r.Check(s.ramp_s >= 0.0 && s.ramp_s <= s.laps * s.lap_time_s, "ramp_s",
+          "must be in [0, laps·lap_time_s]");
+  r.Check(s.hold_start_s >= 0.0, "hold_start_s", "must be ≥ 0");
+  r.Check(s.hold_end_s >= 0.0, "hold_end_s", "must be ≥ 0");
+  r.Check(std::abs(s.swivel_deg) <= 90.0, "swivel_deg", "must be within ±90°");
+  r.Check(s.ik_rate_hz >= 10.0 && s.ik_rate_hz <= 10000.0, "ik_rate_hz", "must be in [10, 10000] Hz");
+}
+
+void ReadImu(MapReader& r, ImuConfig& imu) {
+  r.Get("rate_hz", imu.rate_hz);
+  if (r.Has("position_m")) {
+    double p = 0.0;
+    r.Get("position_m", p);
+    imu.position_m = p;
+    r.Check(p > 0.0 && p <= 0.30, "position_m", "must be in (0, 0.30] m along the segment");
+  }
+  r.Get("sensor_model", imu.sensor_model);
+  r.Check(imu.rate_hz > 0.0 && imu.rate_hz <= 1000.0, "rate_hz", "must be in (0, 1000] Hz");
+  if (!MakeSensorModel(imu.sensor_model)) {
+    std::string known;
+    for (const auto& n : SensorModelNames()) known += (known.empty() ? "" : ", ") + n;
+    r.Check(false, "sensor_model", "unknown sensor model '" + imu.sensor_model + "' (known: " + known + ")");
+  }
+}
+
+void ReadTracker(MapReader& r, TrackerConfig& t) {
+  tracker::EulerKfParams kf;
+  std::string integration = "trapezoidal";
+  r.Get("variant", t.variant);
+  r.Get("integration", integration);
+  r.Get("gyro_noise_radps", kf.gyro_noise_radps);
+  r.Get("tilt_noise_rad", kf.tilt_noise_rad);
+  r.Get("heading_noise_rad", kf.heading_noise_rad);
+  r.Get("acc_gate_mps2", kf.acc_gate_mps2);
+  r.Get("gimbal_guard_rad", kf.gimbal_guard_rad);
+  r.Get("max_gap_s", kf.max_gap_s);
+  r.Get("gravity_mps2", kf.gravity_mps2);
+  r.Get("upper_length_m", t.params.geometry.upper_length_m);
+  r.Get("fore_length_m", t.params.geometry.fore_length_m);
+  if (t.variant == "paper") kf.heading = tracker::HeadingMode::kPaper;
+  else if (t.variant == "tilt_compensated") kf.heading = tracker::HeadingMode::kTiltCompensated;
+  else r.Check(false, "variant", "unknown variant '" + t.variant + "' (known: paper, tilt_compensated)");
+  if (integration == "first_order") kf.integration = tracker::GyroIntegration::kFirstOrder;
+  else if (integration == "trapezoidal") kf.integration = tracker::GyroIntegration::kTrapezoidal;
+  else r.Check(false, "integration", "unknown integration '" + integration + "' (known: first_order, trapezoidal)");
+  t.params.upper = kf;
+  t.params.fore = kf;
+  try {
+    kf.Validate();
+    t.params.geometry.Validate();
+  } catch (const std::invalid_argument& e) {
+    // the message starts with the field name, which is the key
+    std::string msg = e.what();
+    const std::string field = msg.substr(0, msg.find(' '));
+    r.Check(false, field.c_str(), msg.substr(msg.find(' ') + 1));
+  }
+}
+
+void ReadExpect(const Context& ctx, const YAML::Node& list, std::vector<Expectation>& out) {
+  if (!list.IsSequence()) ctx.Fail(list, "expect", "expected a list of {metric, min, max}");
+  for (std::size_t i = 0; i < list.size(); ++i) {
+    const std::string key = "expect[" + std::to_string(i) + "]";
+    MapReader r(ctx, list[i], key);
+    Expectation e;
+    e.where = ctx.Where(list[i], key);
+    r.Get("metric", e.metric);
+    if (r.Has("min")) {
+      double v = 0.0;
+      r.Get("min", v);
+      e.min = v;
+    }
+    if (r.Has("max")) {
+      double v = 0.0;
+      r.Get("max", v);
+      e.max = v;
+    }
+    r.Finish();  // a misspelt "max" should say so, not "needs min or max"
+    if (!r.Has("metric")) r.Check(false, "metric", "required");
+    r.Check(IsKnownMetric(e.metric), "metric", "unknown metric '" + e.metric + "' (see docs/metrics.md)");
+    if (!e.min && !e.max) r.Check(false, "max", "an expectation needs min or max");
+    out.push_back(e);
+  }
+}
+
+/// --set a.b.c=value: replaces (or adds) the node at that path.
+void ApplyOverride(YAML::Node root, const std::string& text, Context& ctx) {
+  const auto eq = text.find('=');
+  if (eq == std::string::npos || eq == 0)
+    throw ScenarioError("--set " + text + ": expected key.path=value");
+  const std::string path = text.substr(0, eq);
+  YAML::Node value;
+  try {
+    value = YAML::Load(text.substr(eq + 1));
+  } catch (const YAML::Exception& e) {
+    throw ScenarioError("--set " + path + ": bad value: " + e.msg);
+  }
+  std::vector<std::string> parts;
+  std::stringstream ss(path);
+  for (std::string p; std::getline(ss, p, '.');) {
+    if (p.empty()) throw ScenarioError("--set " + path + ": empty key in path");
+    parts.push_back(p);
+  }
+  std::vector<YAML::Node> chain{root};
+  for (std::size_t i = 0; i + 1 < parts.size(); ++i) {
+    YAML::Node next = chain.back()[parts[i]];
+    if (next && !next.IsMap())
+      throw ScenarioError("--set " + path + ": '" + parts[i] + "' is not a mapping");
+    if (!next) {
+      chain.back()[parts[i]] = YAML::Node(YAML::NodeType::Map);
+      next = chain.back()[parts[i]];
+    }
+    chain.push_back(next);
+  }
+  chain.back()[parts.back()] = value;
+  ctx.overridden.insert(path);
+}
+
+}  // namespace
+
+std::string DefaultModelPath() {
+  if (const char* env = std::getenv("ARMSIM_MODEL"); env && *env) return env;
+  const fs::path src = fs::path(ARMSIM_SOURCE_DIR) / "models" / "arm.xml";
+  if (!std::string(ARMSIM_SOURCE_DIR).empty() && fs::exists(src)) return src.string();
+  return (fs::path(ARMSIM_INSTALL_DATADIR) / "armsim" / "models" / "arm.xml").string();
+}
+
+Scenario LoadScenario(const std::string& path, const std::vector<std::string>& overrides) {
+  Context ctx(path);
+  YAML::Node root;
+  {
+    std::ifstream in(path);
+    if (!in) throw ScenarioError(path + ": cannot open scenario file");
+    std::stringstream buf;
+    buf << in.rdbuf();
+    if (buf.str().find_first_not_of(" \t\r\n") == std::string::npos)
+      throw ScenarioError(path + ": scenario file is empty");
+    try {
+      root = YAML::Load(buf.str());
+    } catch (const YAML::ParserException& e) {
+      throw ScenarioError(path + ":" + std::to_string(e.mark.line + 1) + ":" +
+                          std::to_string(e.mark.column + 1) + ": YAML syntax error: " + e.msg);
+    }
+  }
+  if (!root.IsMap()) ctx.Fail(root, "(top level)", "a scenario is a mapping of keys");
+  for (const auto& o : overrides) ApplyOverride(root, o, ctx);
+
+  Scenario sc;
+  sc.file = path;
+  sc.name = fs::path(path).stem().string();
+  MapReader top(ctx, root, "");
+  top.Get("name", sc.name);
+  top.Get("description", sc.description);
+  if (top.Has("seed")) {
+    const YAML::Node n = top.Node("seed");
+    const double v = top.Number(n, "seed");
+    if (v < 0 || v != std::floor(v) || v > 9.007199254740992e15) ctx.Fail(n, "seed", "expected a non-negative integer");
+    sc.seed = static_cast<std::uint64_t>(v);
+  }
+  sc.model = DefaultModelPath();
+  if (top.Has("model")) {
+    std::string m;
+    top.Get("model", m);
+    const fs::path p(m);
+    // relative to the scenario file, so a scenario folder can be moved as a whole
+    sc.model = p.is_absolute() ? p.string() : (fs::path(path).parent_path() / p).lexically_normal().string();
+    if (!fs::is_regular_file(sc.model)) ctx.Fail(top.Node("model"), "model", "model file not found: " + sc.model);
+  }
+  if (top.Has("sim")) {
+    MapReader r(ctx, top.Node("sim"), "sim");
+    r.Get("internal_rate_hz", sc.internal_rate_hz);
+    r.Check(sc.internal_rate_hz >= 1000.0 && sc.internal_rate_hz <= 100000.0, "internal_rate_hz",
+            "must be in [1000, 100000] Hz");
+  }
+  if (top.Has("scoring")) {
+    MapReader r(ctx, top.Node("scoring"), "scoring");
+    r.Get("warmup_s", sc.warmup_s);
+    r.Check(sc.warmup_s >= 0.0, "warmup_s", "must be ≥ 0");
+  }
+  if (!top.Has("motion")) ctx.Fail(root, "motion", "required (kind: keyframes | elbow_cycles | wrist_path)");
+  {
+    const YAML::Node mn = top.Node("motion");
+    sc.motion_where = ctx.Where(mn, "motion");
+    MapReader r(ctx, mn, "motion");
+    r.Get("kind", sc.motion_kind);
+    if (sc.motion_kind == "keyframes") {
+      KeyframesMotionSpec s;
+      ReadKeyframes(r, s);
+      sc.motion = s;
+    } else if (sc.motion_kind == "elbow_cycles") {
+      ElbowCyclesMotionSpec s;
+      ReadElbowCycles(r, s);
+      sc.motion = s;
+    } else if (sc.motion_kind == "wrist_path") {
+      WristPathMotionSpec s;
+      ReadWristPath(r, s);
+      sc.motion = s;
+    } else {
+      r.Check(false, "kind", "unknown motion kind '" + sc.motion_kind +
+                                 "' (known: keyframes, elbow_cycles, wrist_path)");
+    }
+  }
+  if (top.Has("imu")) {
+    MapReader r(ctx, top.Node("imu"), "imu");
+    if (r.Has("upper")) {
+      MapReader u(ctx, r.Node("upper"), "imu.upper");
+      ReadImu(u, sc.upper);
+    }
+    if (r.Has("fore")) {
+      MapReader f(ctx, r.Node("fore"), "imu.fore");
+      ReadImu(f, sc.fore);
+    }
+  }
+  for (const ImuConfig* imu : {&sc.upper, &sc.fore}) {
+    const double ratio = sc.internal_rate_hz / imu->rate_hz;
+    if (std::abs(ratio - std::round(ratio)) > 1e-9 * ratio) {
+      const std::string key = std::string("imu.") + (imu == &sc.upper ? "upper" : "fore") + ".rate_hz";
+      const YAML::Node& croot = root;
+      ctx.Fail(croot["imu"] ? croot["imu"] : croot, key,
+               "must divide sim.internal_rate_hz (" + Num(sc.internal_rate_hz) + ") exactly");
+    }
+  }
+  if (top.Has("tracker")) {
+    MapReader r(ctx, top.Node("tracker"), "tracker");
+    ReadTracker(r, sc.tracker);
+  }
+  if (top.Has("expect")) ReadExpect(ctx, top.Node("expect"), sc.expect);
+  top.Finish();
+  return sc;
+}
+
+}  // namespace armsim::sim

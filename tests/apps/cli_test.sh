@@ -1,0 +1,107 @@
+#!/usr/bin/env bash
+# Command-line behaviour of `armsim`: --help everywhere, exit status 0/1/2, one-line errors that
+# name file:line:column and key, byte-identical metrics for the same seed, regress + JUnit.
+# Usage: cli_test.sh ARMSIM SOURCE_DIR
+set -uo pipefail
+armsim=$1
+src=$(cd "$2" && pwd)
+tmp=$(mktemp -d)
+trap 'rm -rf "$tmp"' EXIT
+fails=0
+passes=0
+check() {  # check NAME CONDITION-COMMAND...
+  local name=$1
+  shift
+  if "$@"; then
+    passes=$((passes + 1))
+  else
+    echo "FAIL: $name"
+    fails=$((fails + 1))
+  fi
+}
+# run CMD... → sets $rc, $out (stdout), $err (stderr)
+run() {
+  "$@" >"$tmp/out" 2>"$tmp/err"
+  rc=$?
+  out=$(cat "$tmp/out")
+  err=$(cat "$tmp/err")
+}
+
+# --help on every command
+for sub in "" run validate regress; do
+  run "$armsim" $sub --help
+  check "help $sub exits 0" test "$rc" -eq 0
+  check "help $sub prints usage" grep -q -i "usage" "$tmp/out"
+done
+
+# bad options: exit 2, one line on stderr
+run "$armsim" run
+check "missing scenario exits 2" test "$rc" -eq 2
+check "missing scenario: one line" test "$(wc -l <"$tmp/err")" -eq 1
+run "$armsim" frobnicate
+check "unknown command exits 2" test "$rc" -eq 2
+run "$armsim" run "$src/scenarios/paper_elbow_flexion.yaml" --seed notanumber
+check "bad --seed exits 2" test "$rc" -eq 2
+
+# bad scenario: exit 2, file:line:col: key
+printf 'name: bad\nmotion:\n  kind: elbow_cycles\n  cuont: 3\n' >"$tmp/bad.yaml"
+run "$armsim" run "$tmp/bad.yaml" -o "$tmp/badrun"
+check "bad scenario exits 2" test "$rc" -eq 2
+check "bad scenario names file:line:col and key" grep -q "bad.yaml:4:3: motion.cuont: unknown key" "$tmp/err"
+check "bad scenario: one line" test "$(wc -l <"$tmp/err")" -eq 1
+check "bad scenario writes nothing" test ! -e "$tmp/badrun"
+run "$armsim" validate "$tmp/bad.yaml"
+check "validate bad exits 2" test "$rc" -eq 2
+run "$armsim" validate "$src/scenarios/paper_square.yaml" --set motion.center_m='[0.7,0,-0.25]'
+check "validate finds an unreachable path" test "$rc" -eq 2
+check "unreachable path message" grep -q "out of reach" "$tmp/err"
+run "$armsim" validate "$src"/scenarios/*.yaml
+check "validate shipped scenarios exits 0" test "$rc" -eq 0
+
+# a missed expectation: exit 1, with value and bound, and the outputs still written
+run "$armsim" run "$src/scenarios/paper_elbow_flexion.yaml" -o "$tmp/miss" -q \
+  --set 'expect=[{metric: position.wrist.rmse_3d_cm, max: 0.000001}]'
+check "missed expectation exits 1" test "$rc" -eq 1
+check "missed expectation printed" grep -q "expectation missed: position.wrist.rmse_3d_cm = .* > max 1e-06" "$tmp/out"
+check "metrics.json says failed" grep -q '"passed": false' "$tmp/miss/metrics.json"
+
+# a run: the four files, the IMU header, determinism apart from timing
+run "$armsim" run "$src/scenarios/paper_elbow_flexion.yaml" -o "$tmp/a" -q --seed 5
+check "run exits 0" test "$rc" -eq 0
+for f in metrics.json timeseries.csv imu_upper.csv imu_fore.csv; do
+  check "run wrote $f" test -s "$tmp/a/$f"
+done
+check "IMU CSV header" test "$(head -n1 "$tmp/a/imu_fore.csv")" = \
+  "t_s,gyr_x_radps,gyr_y_radps,gyr_z_radps,acc_x_mps2,acc_y_mps2,acc_z_mps2,mag_x_uT,mag_y_uT,mag_z_uT"
+check "no temporary files left" test -z "$(ls "$tmp/a" | grep tmp)"
+"$armsim" run "$src/scenarios/paper_elbow_flexion.yaml" -o "$tmp/b" -q --seed 5 >/dev/null 2>&1
+strip() { grep -v -E '"(wall_s|realtime_factor)"' "$1"; }
+check "metrics byte-identical apart from timing" cmp -s <(strip "$tmp/a/metrics.json") <(strip "$tmp/b/metrics.json")
+check "timeseries byte-identical" cmp -s "$tmp/a/timeseries.csv" "$tmp/b/timeseries.csv"
+check "seed recorded" grep -q '"seed": 5' "$tmp/a/metrics.json"
+
+# output folder that cannot be written: exit 3, clear message
+touch "$tmp/file"
+run "$armsim" run "$src/scenarios/paper_elbow_flexion.yaml" -o "$tmp/file/sub" -q
+check "unwritable output exits 3" test "$rc" -eq 3
+check "unwritable output message names the folder" grep -q "$tmp/file/sub" "$tmp/err"
+
+# regress: table, JUnit, exit 1 when one scenario misses
+mkdir -p "$tmp/suite"
+cp "$src/scenarios/paper_elbow_flexion.yaml" "$tmp/suite/ok.yaml"
+sed -i "s|model: ../models/arm.xml|model: $src/models/arm.xml|" "$tmp/suite/ok.yaml"
+run "$armsim" regress "$tmp/suite" -j 2 --junit "$tmp/report.xml"
+check "regress all pass exits 0" test "$rc" -eq 0
+check "regress table lists the scenario" grep -q "paper_elbow_flexion .*pass" "$tmp/out"
+check "JUnit written" grep -q '<testcase classname="armsim.scenarios" name="paper_elbow_flexion"' "$tmp/report.xml"
+sed -e 's/max: 0.3}/max: 0.00001}/' -e 's/^name: .*/name: tight/' "$tmp/suite/ok.yaml" >"$tmp/suite/tight.yaml"
+run "$armsim" regress "$tmp/suite" -j 2 --junit "$tmp/report.xml"
+check "regress with a miss exits 1" test "$rc" -eq 1
+check "JUnit has the failure" grep -q '<failure message="position.wrist.rmse_3d_cm' "$tmp/report.xml"
+check "JUnit counts" grep -q 'tests="2" failures="1" errors="0"' "$tmp/report.xml"
+cp "$tmp/bad.yaml" "$tmp/suite/zbad.yaml"
+run "$armsim" regress "$tmp/suite"
+check "regress with bad input exits 2" test "$rc" -eq 2
+
+echo "$passes passed, $fails failed"
+test "$fails" -eq 0

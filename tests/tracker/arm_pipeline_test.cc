@@ -1,0 +1,170 @@
+#include "tracker/arm_pipeline.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "tracker/rotation.h"
+
+namespace armsim::tracker {
+namespace {
+
+constexpr double kGravity_mps2 = 9.80665;
+constexpr double kFieldNorth_uT = 27.6;
+constexpr double kFieldDown_uT = 44.1;
+constexpr double kDt_s = 0.04;  // 25 Hz, the paper's rate
+
+constexpr double kAngleTol_rad = 1e-10;   // ideal signals through filter and slerp
+constexpr double kPositionTol_m = 1e-10;  // the same, times 0.3 m lever arms
+
+ImuSample IdealSample(const Eigen::Quaterniond& q_world_sensor, double t_s,
+                      const Eigen::Vector3d& gyr_radps = Eigen::Vector3d::Zero()) {
+  const Eigen::Quaterniond q_sensor_world = q_world_sensor.normalized().conjugate();
+  ImuSample s;
+  s.t_s = t_s;
+  s.gyr_radps = gyr_radps;
+  s.acc_mps2 = q_sensor_world * Eigen::Vector3d(0.0, 0.0, -kGravity_mps2);
+  s.mag_uT = q_sensor_world * Eigen::Vector3d(kFieldNorth_uT, 0.0, kFieldDown_uT);
+  return s;
+}
+
+std::vector<ImuSample> StaticStream(const Eigen::Quaterniond& q, int n, double t0_s = 0.0) {
+  std::vector<ImuSample> stream;
+  for (int k = 0; k < n; ++k) stream.push_back(IdealSample(q, t0_s + k * kDt_s));
+  return stream;
+}
+
+::testing::AssertionResult VectorNear(const Eigen::Vector3d& actual,
+                                      const Eigen::Vector3d& expected, double tol) {
+  if ((actual - expected).cwiseAbs().maxCoeff() <= tol) return ::testing::AssertionSuccess();
+  return ::testing::AssertionFailure()
+         << "(" << actual.transpose() << ") vs (" << expected.transpose() << "), tol " << tol;
+}
+
+TEST(TrackArmTest, StaticStreamsGiveThePose) {
+  const Eigen::Quaterniond q_world_upper = QuatFromEuler({0.2, -0.5, 2.0});
+  ElbowAngles elbow;
+  elbow.flexion_rad = 70.0 * kRadPerDeg;
+  elbow.carrying_rad = 5.0 * kRadPerDeg;
+  elbow.pronation_rad = -30.0 * kRadPerDeg;
+  const Eigen::Quaterniond q_world_fore = q_world_upper * QuatUpperFore(elbow);
+  const ArmTrackerParams params;
+
+  const std::vector<ArmEstimate> out =
+      TrackArm(StaticStream(q_world_upper, 50), StaticStream(q_world_fore, 50), params);
+  ASSERT_EQ(out.size(), 50u);
+  const ArmPose truth = ForwardKinematics(q_world_upper, q_world_fore, params.geometry);
+  for (const ArmEstimate& e : out) {
+    EXPECT_LE(e.q_world_upper.angularDistance(q_world_upper), kAngleTol_rad);
+    EXPECT_LE(e.q_world_fore.angularDistance(q_world_fore), kAngleTol_rad);
+    EXPECT_TRUE(VectorNear(e.pose.elbow_m, truth.elbow_m, kPositionTol_m));
+    EXPECT_TRUE(VectorNear(e.pose.wrist_m, truth.wrist_m, kPositionTol_m));
+    EXPECT_NEAR(e.angles.flexion_rad, elbow.flexion_rad, kAngleTol_rad);
+    EXPECT_NEAR(e.angles.carrying_rad, elbow.carrying_rad, kAngleTol_rad);
+    EXPECT_NEAR(e.angles.pronation_rad, elbow.pronation_rad, kAngleTol_rad);
+  }
+  EXPECT_EQ(out.front().t_s, 0.0);
+  EXPECT_EQ(out.back().t_s, 49 * kDt_s);
+}
+
+TEST(TrackArmTest, EqualTimestampsPairExactly) {
+  const Eigen::Vector3d w_radps(0.3, -0.6, 1.0);
+  const Eigen::Quaterniond q0 = QuatFromEuler({0.1, 0.3, -1.0});
+  std::vector<ImuSample> fore;
+  for (int k = 0; k < 40; ++k) {
+    const double t_s = k * kDt_s;
+    fore.push_back(IdealSample(q0 * QuatFromRotationVector(w_radps * t_s), t_s, w_radps));
+  }
+  const ArmTrackerParams params;
+  const std::vector<ArmEstimate> out =
+      TrackArm(StaticStream(Eigen::Quaterniond::Identity(), 40), fore, params);
+  EulerKf reference(params.fore);
+  ASSERT_EQ(out.size(), fore.size());
+  for (std::size_t k = 0; k < fore.size(); ++k) {
+    reference.Update(fore[k]);
+    EXPECT_EQ(out[k].q_world_fore.coeffs(), reference.q_world_sensor().coeffs()) << k;
+  }
+}
+
+TEST(TrackArmTest, SlerpPairsOffsetTimestamps) {
+  // forearm turning at a constant body rate, sampled half a period after the upper arm: slerp
+  // between two points of q0·exp(ω·t) is exact, so the paired forearm is the truth at t_upper.
+  const Eigen::Vector3d w_radps(0.2, 0.7, -0.9);
+  const Eigen::Quaterniond q0 = QuatFromEuler({-0.3, 0.2, 0.8});
+  auto fore_truth = [&](double t_s) { return q0 * QuatFromRotationVector(w_radps * t_s); };
+  constexpr double kOffset_s = 0.5 * kDt_s;
+  std::vector<ImuSample> fore;
+  for (int k = 0; k < 50; ++k) {
+    const double t_s = kOffset_s + k * kDt_s;
+    fore.push_back(IdealSample(fore_truth(t_s), t_s, w_radps));
+  }
+  // upper samples from before the first to after the last forearm sample
+  const std::vector<ImuSample> upper = StaticStream(QuatFromEuler({0.0, 0.4, 0.0}), 52);
+  const std::vector<ArmEstimate> out = TrackArm(upper, fore, ArmTrackerParams{});
+  ASSERT_EQ(out.size(), upper.size());
+  // before the first forearm output: held at the first
+  EXPECT_LE(out[0].q_world_fore.angularDistance(fore_truth(kOffset_s)), kAngleTol_rad);
+  for (std::size_t k = 1; k < 50; ++k) {
+    EXPECT_LE(out[k].q_world_fore.angularDistance(fore_truth(out[k].t_s)), kAngleTol_rad) << k;
+  }
+  // after the last: held at the last
+  const double t_last_s = kOffset_s + 49 * kDt_s;
+  EXPECT_LE(out[50].q_world_fore.angularDistance(fore_truth(t_last_s)), kAngleTol_rad);
+  EXPECT_LE(out[51].q_world_fore.angularDistance(fore_truth(t_last_s)), kAngleTol_rad);
+}
+
+TEST(TrackArmTest, RejectedUpperSampleRepeatsLastEstimate) {
+  const Eigen::Quaterniond q = QuatFromEuler({0.1, 0.2, 0.3});
+  std::vector<ImuSample> upper = StaticStream(q, 5);
+  upper[3].acc_mps2.x() = std::numeric_limits<double>::quiet_NaN();
+  const std::vector<ArmEstimate> out = TrackArm(upper, StaticStream(q, 5), ArmTrackerParams{});
+  ASSERT_EQ(out.size(), 5u);
+  EXPECT_EQ(out[3].t_s, upper[3].t_s);
+  EXPECT_EQ(out[3].q_world_upper.coeffs(), out[2].q_world_upper.coeffs());
+  EXPECT_TRUE(out[3].pose.wrist_m.allFinite());
+}
+
+TEST(TrackArmTest, EmptyStreams) {
+  const std::vector<ImuSample> stream = StaticStream(Eigen::Quaterniond::Identity(), 3);
+  EXPECT_THROW(TrackArm(stream, {}, ArmTrackerParams{}), std::invalid_argument);
+  // a forearm stream with no usable sample is as good as empty
+  std::vector<ImuSample> all_nan = stream;
+  for (ImuSample& s : all_nan) s.t_s = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_THROW(TrackArm(stream, all_nan, ArmTrackerParams{}), std::invalid_argument);
+  // no upper samples: nothing to estimate
+  EXPECT_TRUE(TrackArm({}, stream, ArmTrackerParams{}).empty());
+}
+
+TEST(ArmTrackerParamsTest, ValidatePrefixesTheField) {
+  const std::vector<ImuSample> stream = StaticStream(Eigen::Quaterniond::Identity(), 3);
+  auto message = [](const ArmTrackerParams& params) -> std::string {
+    try {
+      params.Validate();
+    } catch (const std::invalid_argument& error) {
+      return error.what();
+    }
+    return "";
+  };
+  EXPECT_EQ(message(ArmTrackerParams{}), "");
+
+  ArmTrackerParams params;
+  params.upper.tilt_noise_rad = -1.0;
+  EXPECT_EQ(message(params), "upper.tilt_noise_rad must be > 0 (got -1)");
+  EXPECT_THROW(TrackArm(stream, stream, params), std::invalid_argument);
+
+  params = ArmTrackerParams{};
+  params.fore.max_gap_s = 0.0;
+  EXPECT_EQ(message(params).rfind("fore.max_gap_s", 0), 0u) << message(params);
+
+  params = ArmTrackerParams{};
+  params.geometry.fore_length_m = -0.3;
+  EXPECT_EQ(message(params).rfind("geometry.fore_length_m", 0), 0u) << message(params);
+  EXPECT_THROW(TrackArm(stream, stream, params), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace armsim::tracker
