@@ -33,7 +33,8 @@ done
 
 missing=()
 for pkg in "${packages[@]}"; do
-  if ! dpkg-query -W -f='${Status}' "${pkg}" 2>/dev/null | grep -q 'install ok installed'; then
+  # grep without -q reads all its input, so pipefail never sees a SIGPIPE'd dpkg-query.
+  if ! dpkg-query -W -f='${Status}' "${pkg}" 2>/dev/null | grep 'install ok installed' >/dev/null; then
     missing+=("${pkg}")
   fi
 done

@@ -75,6 +75,7 @@ PlaybackResult Play(const mjModel* m, const Motion& motion, double internal_rate
     ts.flexion_rad = q[kElbowFlexion];
     ts.carrying_rad = q[kElbowCarrying];
     ts.pronation_rad = q[kForearmPronation];
+    for (int j = 0; j < kArmDof; ++j) ts.q_rad[j] = q[j];
     out.truth.push_back(ts);
   }
   return out;

@@ -148,7 +148,9 @@ std::string TimeseriesCsv(const RunResult& run) {
       for (const char* c : {"x", "y", "z"}) s += std::string(",") + who + "_" + joint + "_" + c + "_m";
     for (const char* a : {"flexion", "carrying", "pronation"}) s += std::string(",") + who + "_" + a + "_deg";
   }
-  s += ",err_upper_deg,err_fore_deg,err_elbow_cm,err_wrist_cm\n";
+  s += ",err_upper_deg,err_fore_deg,err_elbow_cm,err_wrist_cm";
+  for (const char* joint : kArmJointNames) s += std::string(",true_") + joint + "_deg";
+  s += '\n';
   s.reserve(run.truth.size() * 700);
   using tracker::kDegPerRad;
   for (std::size_t i = 0; i < run.truth.size(); ++i) {
@@ -170,6 +172,7 @@ std::string TimeseriesCsv(const RunResult& run) {
     s += ',', Append(s, tracker::ErrorBetween(e.q_world_fore, t.q_world_imu_fore).total_rad * kDegPerRad);
     s += ',', Append(s, 100.0 * (e.pose.elbow_m - t.elbow_m).norm());
     s += ',', Append(s, 100.0 * (e.pose.wrist_m - t.wrist_m).norm());
+    for (double q : t.q_rad) s += ',', Append(s, q * kDegPerRad);
     s += '\n';
   }
   return s;

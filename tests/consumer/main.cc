@@ -29,8 +29,8 @@ int main() {
     return 1;
   }
 
-  const tk::ArmPose pose = tk::ForwardKinematics(
-      Eigen::Quaterniond::Identity(), Eigen::Quaterniond::Identity(), tk::ArmGeometry{});
+  const tk::ArmPose pose = tk::ForwardKinematics(Eigen::Quaterniond::Identity(),
+                                                 Eigen::Quaterniond::Identity(), tk::ArmGeometry{});
   const Eigen::Vector3d expected(0.6, 0.0, 0.0);
   const double error_m = (pose.wrist_m - expected).norm();
   if (!(error_m <= 1e-9)) {

@@ -2,8 +2,10 @@
 
 #include <Eigen/Core>
 #include <Eigen/Geometry>
+#include <array>
 #include <vector>
 
+#include "sim/arm_model.h"
 #include "sim/motion.h"
 #include "sim/mujoco_model.h"
 #include "sim/sensor_model.h"
@@ -20,6 +22,7 @@ struct TruthSample {
   Eigen::Quaterniond q_world_imu_upper, q_world_imu_fore;  ///< sensor (site) → NED
   Eigen::Vector3d elbow_m, wrist_m;                        ///< NED, relative to the shoulder
   double flexion_rad = 0.0, carrying_rad = 0.0, pronation_rad = 0.0;  ///< joint values
+  std::array<double, kArmDof> q_rad{};  ///< every joint, ArmJoint order (replays the pose exactly)
 };
 
 struct PlaybackResult {
