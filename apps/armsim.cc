@@ -30,13 +30,14 @@ int CmdRun(const std::string& file, std::string out_dir, std::optional<std::uint
     return kOutputFailed;
   }
   const auto& m = run.metrics;
-  std::printf("%s: %.1f s simulated in %.3f s; wrist RMSE %.3f cm, elbow %.3f cm; orientation "
-              "RMSE upper %.3f°, fore %.3f°\n",
-              sc.name.c_str(), m["timing"]["simulated_s"].get<double>(),
-              m["timing"]["wall_s"].get<double>(), m["position"]["wrist"]["rmse_3d_cm"].get<double>(),
-              m["position"]["elbow"]["rmse_3d_cm"].get<double>(),
-              m["orientation"]["upper"]["rmse_deg"].get<double>(),
-              m["orientation"]["fore"]["rmse_deg"].get<double>());
+  std::printf(
+      "%s: %.1f s simulated in %.3f s; wrist RMSE %.3f cm, elbow %.3f cm; orientation "
+      "RMSE upper %.3f°, fore %.3f°\n",
+      sc.name.c_str(), m["timing"]["simulated_s"].get<double>(),
+      m["timing"]["wall_s"].get<double>(), m["position"]["wrist"]["rmse_3d_cm"].get<double>(),
+      m["position"]["elbow"]["rmse_3d_cm"].get<double>(),
+      m["orientation"]["upper"]["rmse_deg"].get<double>(),
+      m["orientation"]["fore"]["rmse_deg"].get<double>());
   std::printf("results in %s/ (metrics.json, timeseries.csv, imu_upper.csv, imu_fore.csv)\n",
               out_dir.c_str());
   if (!run.failures.empty()) {
@@ -53,7 +54,8 @@ int CmdValidate(const std::vector<std::string>& files, const std::vector<std::st
     try {
       const armsim::sim::Scenario sc = armsim::sim::LoadScenario(f, overrides);
       armsim::sim::CheckScenarioRunnable(sc);
-      std::printf("%s: ok (%s, %zu expectations)\n", f.c_str(), sc.motion_kind.c_str(), sc.expect.size());
+      std::printf("%s: ok (%s, %zu expectations)\n", f.c_str(), sc.motion_kind.c_str(),
+                  sc.expect.size());
     } catch (const ScenarioError& e) {
       std::fprintf(stderr, "%s\n", e.what());
       status = kBadInput;
@@ -65,10 +67,11 @@ int CmdValidate(const std::vector<std::string>& files, const std::vector<std::st
 }  // namespace
 
 int main(int argc, char** argv) {
-  CLI::App app{"armsim — a MuJoCo test harness for IMU arm tracking.\n"
-               "Plays an arm through a scenario, makes the two IMUs' signals, runs the tracker on "
-               "them and scores it against the exact ground truth.",
-               "armsim"};
+  CLI::App app{
+      "armsim — a MuJoCo test harness for IMU arm tracking.\n"
+      "Plays an arm through a scenario, makes the two IMUs' signals, runs the tracker on "
+      "them and scores it against the exact ground truth.",
+      "armsim"};
   app.require_subcommand(1);
   app.set_version_flag("--version", "armsim 0.1.0");
 
@@ -90,9 +93,11 @@ int main(int argc, char** argv) {
 
   armsim::apps::RegressOptions ropt;
   CLI::App* regress = app.add_subcommand(
-      "regress", "Run every scenario, print a table, write JUnit XML; exit 1 if any expectation fails");
+      "regress",
+      "Run every scenario, print a table, write JUnit XML; exit 1 if any expectation fails");
   regress->add_option("inputs", ropt.inputs, "Scenario files or folders (default: scenarios/)");
-  regress->add_option("-j,--jobs", ropt.jobs, "Scenarios run in parallel")->check(CLI::Range(1, 256));
+  regress->add_option("-j,--jobs", ropt.jobs, "Scenarios run in parallel")
+      ->check(CLI::Range(1, 256));
   regress->add_option("--junit", ropt.junit_path, "Write a JUnit XML report here");
   regress->add_option("-o,--out", ropt.out_dir, "Also write each run's results folder under here");
   regress->add_option("--set", ropt.overrides, "Override a key in every scenario: key.path=value");

@@ -17,7 +17,7 @@ namespace {
 
 struct Outcome {
   std::string file, name;
-  bool error = false;          // could not run (bad input)
+  bool error = false;  // could not run (bad input)
   std::string error_message;
   std::vector<std::string> failures;
   double wrist_cm = 0, elbow_cm = 0, upper_deg = 0, fore_deg = 0, wall_s = 0;
@@ -27,11 +27,20 @@ std::string XmlEscape(const std::string& s) {
   std::string o;
   for (char c : s) {
     switch (c) {
-      case '&': o += "&amp;"; break;
-      case '<': o += "&lt;"; break;
-      case '>': o += "&gt;"; break;
-      case '"': o += "&quot;"; break;
-      default: o += c;
+      case '&':
+        o += "&amp;";
+        break;
+      case '<':
+        o += "&lt;";
+        break;
+      case '>':
+        o += "&gt;";
+        break;
+      case '"':
+        o += "&quot;";
+        break;
+      default:
+        o += c;
     }
   }
   return o;
@@ -43,7 +52,8 @@ std::vector<std::string> CollectScenarios(const std::vector<std::string>& inputs
     if (fs::is_directory(in)) {
       std::vector<std::string> here;
       for (const auto& e : fs::directory_iterator(in))
-        if (e.is_regular_file() && e.path().extension() == ".yaml") here.push_back(e.path().string());
+        if (e.is_regular_file() && e.path().extension() == ".yaml")
+          here.push_back(e.path().string());
       std::sort(here.begin(), here.end());
       files.insert(files.end(), here.begin(), here.end());
     } else {
@@ -83,7 +93,8 @@ std::string JUnit(const std::vector<Outcome>& outs, double total_s) {
   char buf[256];
   std::snprintf(buf, sizeof buf,
                 "<testsuites tests=\"%zu\" failures=\"%d\" errors=\"%d\" time=\"%.3f\">\n"
-                "  <testsuite name=\"armsim.regress\" tests=\"%zu\" failures=\"%d\" errors=\"%d\" time=\"%.3f\">\n",
+                "  <testsuite name=\"armsim.regress\" tests=\"%zu\" failures=\"%d\" errors=\"%d\" "
+                "time=\"%.3f\">\n",
                 outs.size(), failures, errors, total_s, outs.size(), failures, errors, total_s);
   x += buf;
   for (const auto& o : outs) {
@@ -131,7 +142,8 @@ int Regress(const RegressOptions& opt) {
   std::vector<std::thread> pool;
   for (int j = 0; j < jobs; ++j) pool.emplace_back(worker);
   for (auto& t : pool) t.join();
-  const double total_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  const double total_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 
   std::printf("%-40s %10s %10s %9s %9s %8s  %s\n", "scenario", "wrist_cm", "elbow_cm", "upper_deg",
               "fore_deg", "wall_s", "result");
@@ -144,8 +156,9 @@ int Regress(const RegressOptions& opt) {
       continue;
     }
     failed += !o.failures.empty();
-    std::printf("%-40s %10.4f %10.4f %9.4f %9.4f %8.3f  %s\n", o.name.c_str(), o.wrist_cm, o.elbow_cm,
-                o.upper_deg, o.fore_deg, o.wall_s, o.failures.empty() ? "pass" : "FAIL");
+    std::printf("%-40s %10.4f %10.4f %9.4f %9.4f %8.3f  %s\n", o.name.c_str(), o.wrist_cm,
+                o.elbow_cm, o.upper_deg, o.fore_deg, o.wall_s,
+                o.failures.empty() ? "pass" : "FAIL");
     for (const auto& f : o.failures) std::printf("    %s\n", f.c_str());
   }
   std::printf("%zu scenarios: %zu passed, %d failed, %d errors (%.2f s)\n", outs.size(),

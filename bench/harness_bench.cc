@@ -26,7 +26,8 @@ const sim::Scenario& Square() {
 // Everything `armsim run` does except writing files: model, IK, playback, sensors, tracker, score.
 void BM_PaperSquareRun(benchmark::State& state) {
   for (auto _ : state) benchmark::DoNotOptimize(sim::RunScenario(Square()));
-  state.counters["simulated_s"] = sim::RunScenario(Square()).metrics["timing"]["simulated_s"].get<double>();
+  state.counters["simulated_s"] =
+      sim::RunScenario(Square()).metrics["timing"]["simulated_s"].get<double>();
 }
 BENCHMARK(BM_PaperSquareRun)->Unit(benchmark::kMillisecond);
 
@@ -42,7 +43,8 @@ void BM_MjInverseOnly(benchmark::State& state) {
   sim::DataPtr d = sim::MakeData(m.get());
   for (auto _ : state) {
     for (std::size_t i = 0; i < n; ++i) {
-      for (int j = 0; j < 6; ++j) d->qpos[j] = q[6 * i + j], d->qvel[j] = qd[6 * i + j], d->qacc[j] = qdd[6 * i + j];
+      for (int j = 0; j < 6; ++j)
+        d->qpos[j] = q[6 * i + j], d->qvel[j] = qd[6 * i + j], d->qacc[j] = qdd[6 * i + j];
       mj_inverse(m.get(), d.get());
     }
     benchmark::DoNotOptimize(d->sensordata[0]);

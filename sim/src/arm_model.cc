@@ -7,9 +7,9 @@
 
 namespace armsim::sim {
 
-const std::array<const char*, kArmDof> kArmJointNames = {
-    "shoulder_flexion", "shoulder_abduction", "shoulder_rotation",
-    "elbow_flexion",    "elbow_carrying",     "forearm_pronation"};
+const std::array<const char*, kArmDof> kArmJointNames = {"shoulder_flexion",  "shoulder_abduction",
+                                                         "shoulder_rotation", "elbow_flexion",
+                                                         "elbow_carrying",    "forearm_pronation"};
 
 int ArmModel::JointIndex(const std::string& name) {
   for (int j = 0; j < kArmDof; ++j)

@@ -51,7 +51,9 @@ void MinimumJerkMotion::Evaluate(double t_s, double* q, double* qd, double* qdd)
 
 SplineMotion::SplineMotion(std::vector<Eigen::VectorXd> knots, double knot_dt_s,
                            double hold_start_s, double hold_end_s)
-    : knots_(std::move(knots)), dt_s_(knot_dt_s), hold_start_s_(hold_start_s),
+    : knots_(std::move(knots)),
+      dt_s_(knot_dt_s),
+      hold_start_s_(hold_start_s),
       hold_end_s_(hold_end_s) {
   const std::size_t n = knots_.size();
   if (n < 2) throw std::invalid_argument("spline needs at least two knots");

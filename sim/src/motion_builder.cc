@@ -64,8 +64,10 @@ std::unique_ptr<Motion> Build(const mjModel* m, const ElbowCyclesMotionSpec& spe
   Eigen::VectorXd lo = ModelRestPose(m, arm);
   ApplyJoints(m, arm, spec.posture_deg, lo, "elbow_cycles.posture_deg");
   Eigen::VectorXd hi = lo;
-  ApplyJoints(m, arm, {{"elbow_flexion", spec.flexion_min_deg}}, lo, "elbow_cycles.flexion_min_deg");
-  ApplyJoints(m, arm, {{"elbow_flexion", spec.flexion_max_deg}}, hi, "elbow_cycles.flexion_max_deg");
+  ApplyJoints(m, arm, {{"elbow_flexion", spec.flexion_min_deg}}, lo,
+              "elbow_cycles.flexion_min_deg");
+  ApplyJoints(m, arm, {{"elbow_flexion", spec.flexion_max_deg}}, hi,
+              "elbow_cycles.flexion_max_deg");
   std::vector<Waypoint> wps;
   double t = 0.0;
   wps.push_back({t, lo});
@@ -97,7 +99,8 @@ std::unique_ptr<Motion> Build(const mjModel* m, const WristPathMotionSpec& spec)
                           spec.carrying_deg * kRad, spec.pronation_deg * kRad};
     if (auto err = ik.Solve(target, q)) {
       throw MotionError(Fmt("wrist_path unreachable at t = %.2f s (path %.3f m along): ",
-                            spec.hold_start_s + t, s) + *err);
+                            spec.hold_start_s + t, s) +
+                        *err);
     }
     knots.push_back(q);
   }

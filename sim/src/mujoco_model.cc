@@ -13,11 +13,16 @@ void IgnoreWarning(const char*) {}
 
 const char* ObjName(mjtObj type) {
   switch (type) {
-    case mjOBJ_BODY: return "body";
-    case mjOBJ_JOINT: return "joint";
-    case mjOBJ_SITE: return "site";
-    case mjOBJ_SENSOR: return "sensor";
-    default: return "object";
+    case mjOBJ_BODY:
+      return "body";
+    case mjOBJ_JOINT:
+      return "joint";
+    case mjOBJ_SITE:
+      return "site";
+    case mjOBJ_SENSOR:
+      return "sensor";
+    default:
+      return "object";
   }
 }
 
@@ -50,7 +55,8 @@ DataPtr MakeData(const mjModel* m) {
 
 int RequireId(const mjModel* m, mjtObj type, const std::string& name) {
   int id = mj_name2id(m, type, name.c_str());
-  if (id < 0) throw std::runtime_error(std::string("model has no ") + ObjName(type) + " '" + name + "'");
+  if (id < 0)
+    throw std::runtime_error(std::string("model has no ") + ObjName(type) + " '" + name + "'");
   return id;
 }
 

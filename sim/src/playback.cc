@@ -32,7 +32,8 @@ PlaybackResult Play(const mjModel* m, const Motion& motion, double internal_rate
   DataPtr data = MakeData(m);
   mjData* d = data.get();
   PlaybackResult out;
-  const auto n = static_cast<std::size_t>(std::floor(motion.duration_s() * internal_rate_hz + 1e-9)) + 1;
+  const auto n =
+      static_cast<std::size_t>(std::floor(motion.duration_s() * internal_rate_hz + 1e-9)) + 1;
   out.steps = n;
   out.simulated_s = static_cast<double>(n - 1) / internal_rate_hz;
   for (IdealImuSignal* s : {&out.upper, &out.fore}) {

@@ -55,24 +55,27 @@ RunResult RunScenario(const Scenario& sc, std::optional<std::uint64_t> seed) {
   // one generator per sensor, derived from the run seed: adding a sensor error to one IMU does
   // not change the other's draws
   Rng rng_upper(DeriveSeed(run.seed, 0)), rng_fore(DeriveSeed(run.seed, 1));
-  run.upper = MakeSensorModel(sc.upper.sensor_model)->Measure(pb.upper, sc.upper.rate_hz, rng_upper);
+  run.upper =
+      MakeSensorModel(sc.upper.sensor_model)->Measure(pb.upper, sc.upper.rate_hz, rng_upper);
   run.fore = MakeSensorModel(sc.fore.sensor_model)->Measure(pb.fore, sc.fore.rate_hz, rng_fore);
   run.truth = std::move(pb.truth);
 
   run.estimate = tracker::TrackArm(run.upper, run.fore, sc.tracker.params);
 
-  const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  const double wall_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   Json& m = run.metrics;
   m["scenario"] = sc.name;
   m["scenario_file"] = sc.file;
   m["seed"] = run.seed;
-  m["tracker"] = Json{{"variant", sc.tracker.variant},
-                      {"integration", sc.tracker.params.upper.integration ==
-                                              tracker::GyroIntegration::kFirstOrder
-                                          ? "first_order"
-                                          : "trapezoidal"}};
-  m["imu"] = Json{{"upper", {{"rate_hz", sc.upper.rate_hz}, {"sensor_model", sc.upper.sensor_model}}},
-                  {"fore", {{"rate_hz", sc.fore.rate_hz}, {"sensor_model", sc.fore.sensor_model}}}};
+  m["tracker"] = Json{
+      {"variant", sc.tracker.variant},
+      {"integration", sc.tracker.params.upper.integration == tracker::GyroIntegration::kFirstOrder
+                          ? "first_order"
+                          : "trapezoidal"}};
+  m["imu"] =
+      Json{{"upper", {{"rate_hz", sc.upper.rate_hz}, {"sensor_model", sc.upper.sensor_model}}},
+           {"fore", {{"rate_hz", sc.fore.rate_hz}, {"sensor_model", sc.fore.sensor_model}}}};
   Json score = Score(run.truth, run.estimate, sc.warmup_s);
   for (auto it = score.begin(); it != score.end(); ++it) m[it.key()] = *it;
   m["timing"] = Json{{"wall_s", wall_s},
@@ -85,7 +88,8 @@ RunResult RunScenario(const Scenario& sc, std::optional<std::uint64_t> seed) {
   return run;
 }
 
-std::vector<std::string> CheckExpectations(const std::vector<Expectation>& expect, const Json& metrics) {
+std::vector<std::string> CheckExpectations(const std::vector<Expectation>& expect,
+                                           const Json& metrics) {
   std::vector<std::string> out;
   for (const Expectation& e : expect) {
     const Json* v = FindMetric(metrics, e.metric);
@@ -96,11 +100,13 @@ std::vector<std::string> CheckExpectations(const std::vector<Expectation>& expec
     const double x = v->get<double>();
     char buf[512];
     if (e.max && !(x <= *e.max)) {
-      std::snprintf(buf, sizeof buf, "%s = %.6g > max %.6g (%s)", e.metric.c_str(), x, *e.max, e.where.c_str());
+      std::snprintf(buf, sizeof buf, "%s = %.6g > max %.6g (%s)", e.metric.c_str(), x, *e.max,
+                    e.where.c_str());
       out.emplace_back(buf);
     }
     if (e.min && !(x >= *e.min)) {
-      std::snprintf(buf, sizeof buf, "%s = %.6g < min %.6g (%s)", e.metric.c_str(), x, *e.min, e.where.c_str());
+      std::snprintf(buf, sizeof buf, "%s = %.6g < min %.6g (%s)", e.metric.c_str(), x, *e.min,
+                    e.where.c_str());
       out.emplace_back(buf);
     }
   }
@@ -112,9 +118,7 @@ const char* const kImuCsvHeader =
     "mag_z_uT";
 
 namespace {
-void Append(std::string& s, double v) {
-  s += FormatDouble(v);
-}
+void Append(std::string& s, double v) { s += FormatDouble(v); }
 void AppendVec(std::string& s, const Eigen::Vector3d& v) {
   for (int i = 0; i < 3; ++i) s += ',', Append(s, v[i]);
 }
@@ -143,10 +147,13 @@ std::string TimeseriesCsv(const RunResult& run) {
   std::string s = "t_s";
   for (const char* who : {"true", "est"}) {
     for (const char* seg : {"upper", "fore"})
-      for (const char* c : {"w", "x", "y", "z"}) s += std::string(",") + who + "_q_world_" + seg + "_" + c;
+      for (const char* c : {"w", "x", "y", "z"})
+        s += std::string(",") + who + "_q_world_" + seg + "_" + c;
     for (const char* joint : {"elbow", "wrist"})
-      for (const char* c : {"x", "y", "z"}) s += std::string(",") + who + "_" + joint + "_" + c + "_m";
-    for (const char* a : {"flexion", "carrying", "pronation"}) s += std::string(",") + who + "_" + a + "_deg";
+      for (const char* c : {"x", "y", "z"})
+        s += std::string(",") + who + "_" + joint + "_" + c + "_m";
+    for (const char* a : {"flexion", "carrying", "pronation"})
+      s += std::string(",") + who + "_" + a + "_deg";
   }
   s += ",err_upper_deg,err_fore_deg,err_elbow_cm,err_wrist_cm";
   for (const char* joint : kArmJointNames) s += std::string(",true_") + joint + "_deg";
@@ -161,15 +168,18 @@ std::string TimeseriesCsv(const RunResult& run) {
     AppendQuat(s, t.q_world_imu_fore);
     AppendVec(s, t.elbow_m);
     AppendVec(s, t.wrist_m);
-    for (double a : {t.flexion_rad, t.carrying_rad, t.pronation_rad}) s += ',', Append(s, a * kDegPerRad);
+    for (double a : {t.flexion_rad, t.carrying_rad, t.pronation_rad})
+      s += ',', Append(s, a * kDegPerRad);
     AppendQuat(s, e.q_world_upper);
     AppendQuat(s, e.q_world_fore);
     AppendVec(s, e.pose.elbow_m);
     AppendVec(s, e.pose.wrist_m);
     for (double a : {e.angles.flexion_rad, e.angles.carrying_rad, e.angles.pronation_rad})
       s += ',', Append(s, a * kDegPerRad);
-    s += ',', Append(s, tracker::ErrorBetween(e.q_world_upper, t.q_world_imu_upper).total_rad * kDegPerRad);
-    s += ',', Append(s, tracker::ErrorBetween(e.q_world_fore, t.q_world_imu_fore).total_rad * kDegPerRad);
+    s += ',', Append(s, tracker::ErrorBetween(e.q_world_upper, t.q_world_imu_upper).total_rad *
+                            kDegPerRad);
+    s += ',',
+        Append(s, tracker::ErrorBetween(e.q_world_fore, t.q_world_imu_fore).total_rad * kDegPerRad);
     s += ',', Append(s, 100.0 * (e.pose.elbow_m - t.elbow_m).norm());
     s += ',', Append(s, 100.0 * (e.pose.wrist_m - t.wrist_m).norm());
     for (double q : t.q_rad) s += ',', Append(s, q * kDegPerRad);

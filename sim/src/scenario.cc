@@ -30,13 +30,14 @@ class Context {
   explicit Context(std::string file) : file_(std::move(file)) {}
   std::set<std::string> overridden;
 
-  [[noreturn]] void Fail(const YAML::Node& at, const std::string& key, const std::string& msg) const {
+  [[noreturn]] void Fail(const YAML::Node& at, const std::string& key,
+                         const std::string& msg) const {
     const std::string where = Where(at, key);
     if (where == "--set " + key) throw ScenarioError(where + ": " + msg);
     throw ScenarioError(where + ": " + key + ": " + msg);
   }
   std::string Where(const YAML::Node& at, const std::string& key) const {
-    for (std::string k = key;; ) {  // a value that came from --set (or lies under one)
+    for (std::string k = key;;) {  // a value that came from --set (or lies under one)
       if (overridden.count(k)) return "--set " + k;
       const auto dot = k.rfind('.');
       if (dot == std::string::npos) break;
@@ -62,7 +63,8 @@ class MapReader {
  public:
   MapReader(const Context& ctx, const YAML::Node& node, std::string path)
       : ctx_(ctx), node_(node), path_(std::move(path)) {
-    if (!node.IsMap()) ctx_.Fail(node, path_.empty() ? "(top level)" : path_, "expected a mapping of keys");
+    if (!node.IsMap())
+      ctx_.Fail(node, path_.empty() ? "(top level)" : path_, "expected a mapping of keys");
   }
   ~MapReader() noexcept(false) {
     if (std::uncaught_exceptions() == 0) Finish();
@@ -90,7 +92,8 @@ class MapReader {
   void Get(const char* key, int& out) {
     if (!Has(key)) return;
     const double v = Number(At(key), Key(key));
-    if (v != std::floor(v) || std::abs(v) > 1e9) ctx_.Fail(At(key), Key(key), "expected an integer");
+    if (v != std::floor(v) || std::abs(v) > 1e9)
+      ctx_.Fail(At(key), Key(key), "expected an integer");
     out = static_cast<int>(v);
   }
   void Get(const char* key, bool& out) {
@@ -98,9 +101,12 @@ class MapReader {
     const YAML::Node n = At(key);
     if (!n.IsScalar()) ctx_.Fail(n, Key(key), "expected true or false");
     const std::string s = n.Scalar();
-    if (s == "true") out = true;
-    else if (s == "false") out = false;
-    else ctx_.Fail(n, Key(key), "expected true or false, got '" + s + "'");
+    if (s == "true")
+      out = true;
+    else if (s == "false")
+      out = false;
+    else
+      ctx_.Fail(n, Key(key), "expected true or false, got '" + s + "'");
   }
   void Get(const char* key, std::string& out) {
     if (!Has(key)) return;
@@ -134,10 +140,11 @@ class MapReader {
     const std::string& s = n.Scalar();
     char* end = nullptr;
     const double v = std::strtod(s.c_str(), &end);
-    static const std::set<std::string> kYamlNonFinite = {".nan", ".NaN", ".NAN", ".inf", ".Inf", ".INF",
-                                                         "-.inf", "-.Inf", "-.INF", "+.inf"};
+    static const std::set<std::string> kYamlNonFinite = {
+        ".nan", ".NaN", ".NAN", ".inf", ".Inf", ".INF", "-.inf", "-.Inf", "-.INF", "+.inf"};
     if (kYamlNonFinite.count(s)) ctx_.Fail(n, key, "must be finite, got '" + s + "'");
-    if (s.empty() || end == s.c_str() || *end != '\0') ctx_.Fail(n, key, "expected a number, got '" + s + "'");
+    if (s.empty() || end == s.c_str() || *end != '\0')
+      ctx_.Fail(n, key, "expected a number, got '" + s + "'");
     if (!std::isfinite(v)) ctx_.Fail(n, key, "must be finite, got '" + s + "'");
     return v;
   }
@@ -232,7 +239,8 @@ void ReadWristPath(MapReader& r, WristPathMotionSpec& s) {
   r.Check(s.hold_start_s >= 0.0, "hold_start_s", "must be ≥ 0");
   r.Check(s.hold_end_s >= 0.0, "hold_end_s", "must be ≥ 0");
   r.Check(std::abs(s.swivel_deg) <= 90.0, "swivel_deg", "must be within ±90°");
-  r.Check(s.ik_rate_hz >= 10.0 && s.ik_rate_hz <= 10000.0, "ik_rate_hz", "must be in [10, 10000] Hz");
+  r.Check(s.ik_rate_hz >= 10.0 && s.ik_rate_hz <= 10000.0, "ik_rate_hz",
+          "must be in [10, 10000] Hz");
 }
 
 void ReadImu(MapReader& r, ImuConfig& imu) {
@@ -248,7 +256,8 @@ void ReadImu(MapReader& r, ImuConfig& imu) {
   if (!MakeSensorModel(imu.sensor_model)) {
     std::string known;
     for (const auto& n : SensorModelNames()) known += (known.empty() ? "" : ", ") + n;
-    r.Check(false, "sensor_model", "unknown sensor model '" + imu.sensor_model + "' (known: " + known + ")");
+    r.Check(false, "sensor_model",
+            "unknown sensor model '" + imu.sensor_model + "' (known: " + known + ")");
   }
 }
 
@@ -266,12 +275,20 @@ void ReadTracker(MapReader& r, TrackerConfig& t) {
   r.Get("gravity_mps2", kf.gravity_mps2);
   r.Get("upper_length_m", t.params.geometry.upper_length_m);
   r.Get("fore_length_m", t.params.geometry.fore_length_m);
-  if (t.variant == "paper") kf.heading = tracker::HeadingMode::kPaper;
-  else if (t.variant == "tilt_compensated") kf.heading = tracker::HeadingMode::kTiltCompensated;
-  else r.Check(false, "variant", "unknown variant '" + t.variant + "' (known: paper, tilt_compensated)");
-  if (integration == "first_order") kf.integration = tracker::GyroIntegration::kFirstOrder;
-  else if (integration == "trapezoidal") kf.integration = tracker::GyroIntegration::kTrapezoidal;
-  else r.Check(false, "integration", "unknown integration '" + integration + "' (known: first_order, trapezoidal)");
+  if (t.variant == "paper")
+    kf.heading = tracker::HeadingMode::kPaper;
+  else if (t.variant == "tilt_compensated")
+    kf.heading = tracker::HeadingMode::kTiltCompensated;
+  else
+    r.Check(false, "variant",
+            "unknown variant '" + t.variant + "' (known: paper, tilt_compensated)");
+  if (integration == "first_order")
+    kf.integration = tracker::GyroIntegration::kFirstOrder;
+  else if (integration == "trapezoidal")
+    kf.integration = tracker::GyroIntegration::kTrapezoidal;
+  else
+    r.Check(false, "integration",
+            "unknown integration '" + integration + "' (known: first_order, trapezoidal)");
   t.params.upper = kf;
   t.params.fore = kf;
   try {
@@ -305,7 +322,8 @@ void ReadExpect(const Context& ctx, const YAML::Node& list, std::vector<Expectat
     }
     r.Finish();  // a misspelt "max" should say so, not "needs min or max"
     if (!r.Has("metric")) r.Check(false, "metric", "required");
-    r.Check(IsKnownMetric(e.metric), "metric", "unknown metric '" + e.metric + "' (see docs/metrics.md)");
+    r.Check(IsKnownMetric(e.metric), "metric",
+            "unknown metric '" + e.metric + "' (see docs/metrics.md)");
     if (!e.min && !e.max) r.Check(false, "max", "an expectation needs min or max");
     out.push_back(e);
   }
@@ -382,7 +400,8 @@ Scenario LoadScenario(const std::string& path, const std::vector<std::string>& o
   if (top.Has("seed")) {
     const YAML::Node n = top.Node("seed");
     const double v = top.Number(n, "seed");
-    if (v < 0 || v != std::floor(v) || v > 9.007199254740992e15) ctx.Fail(n, "seed", "expected a non-negative integer");
+    if (v < 0 || v != std::floor(v) || v > 9.007199254740992e15)
+      ctx.Fail(n, "seed", "expected a non-negative integer");
     sc.seed = static_cast<std::uint64_t>(v);
   }
   sc.model = DefaultModelPath();
@@ -391,8 +410,10 @@ Scenario LoadScenario(const std::string& path, const std::vector<std::string>& o
     top.Get("model", m);
     const fs::path p(m);
     // relative to the scenario file, so a scenario folder can be moved as a whole
-    sc.model = p.is_absolute() ? p.string() : (fs::path(path).parent_path() / p).lexically_normal().string();
-    if (!fs::is_regular_file(sc.model)) ctx.Fail(top.Node("model"), "model", "model file not found: " + sc.model);
+    sc.model = p.is_absolute() ? p.string()
+                               : (fs::path(path).parent_path() / p).lexically_normal().string();
+    if (!fs::is_regular_file(sc.model))
+      ctx.Fail(top.Node("model"), "model", "model file not found: " + sc.model);
   }
   if (top.Has("sim")) {
     MapReader r(ctx, top.Node("sim"), "sim");
@@ -405,7 +426,8 @@ Scenario LoadScenario(const std::string& path, const std::vector<std::string>& o
     r.Get("warmup_s", sc.warmup_s);
     r.Check(sc.warmup_s >= 0.0, "warmup_s", "must be ≥ 0");
   }
-  if (!top.Has("motion")) ctx.Fail(root, "motion", "required (kind: keyframes | elbow_cycles | wrist_path)");
+  if (!top.Has("motion"))
+    ctx.Fail(root, "motion", "required (kind: keyframes | elbow_cycles | wrist_path)");
   {
     const YAML::Node mn = top.Node("motion");
     sc.motion_where = ctx.Where(mn, "motion");
@@ -424,8 +446,9 @@ Scenario LoadScenario(const std::string& path, const std::vector<std::string>& o
       ReadWristPath(r, s);
       sc.motion = s;
     } else {
-      r.Check(false, "kind", "unknown motion kind '" + sc.motion_kind +
-                                 "' (known: keyframes, elbow_cycles, wrist_path)");
+      r.Check(false, "kind",
+              "unknown motion kind '" + sc.motion_kind +
+                  "' (known: keyframes, elbow_cycles, wrist_path)");
     }
   }
   if (top.Has("imu")) {
@@ -442,7 +465,8 @@ Scenario LoadScenario(const std::string& path, const std::vector<std::string>& o
   for (const ImuConfig* imu : {&sc.upper, &sc.fore}) {
     const double ratio = sc.internal_rate_hz / imu->rate_hz;
     if (std::abs(ratio - std::round(ratio)) > 1e-9 * ratio) {
-      const std::string key = std::string("imu.") + (imu == &sc.upper ? "upper" : "fore") + ".rate_hz";
+      const std::string key =
+          std::string("imu.") + (imu == &sc.upper ? "upper" : "fore") + ".rate_hz";
       const YAML::Node& croot = root;
       ctx.Fail(croot["imu"] ? croot["imu"] : croot, key,
                "must divide sim.internal_rate_hz (" + Num(sc.internal_rate_hz) + ") exactly");

@@ -36,7 +36,8 @@ Json PositionBlock(const std::vector<Eigen::Vector3d>& err_m, const std::vector<
     std::vector<double> e(err_m.size());
     for (std::size_t i = 0; i < err_m.size(); ++i) e[i] = 100.0 * err_m[i][a];
     const AxisStats st = AxisStatsOf(e);
-    block[axes[a]] = Json{{"mean_abs_cm", st.mean_abs_cm}, {"std_cm", st.std_cm}, {"rms_cm", st.rms_cm}};
+    block[axes[a]] =
+        Json{{"mean_abs_cm", st.mean_abs_cm}, {"std_cm", st.std_cm}, {"rms_cm", st.rms_cm}};
   }
   double sum = 0.0, mx = 0.0;
   for (const auto& e : err_m) {
@@ -53,7 +54,8 @@ Json PositionBlock(const std::vector<Eigen::Vector3d>& err_m, const std::vector<
     st += t_s[i], se += e, stt += t_s[i] * t_s[i], ste += t_s[i] * e;
   }
   const double den = n * stt - st * st;
-  block["drift_cm_per_min"] = (err_m.size() > 1 && den > 0.0) ? 60.0 * (n * ste - st * se) / den : 0.0;
+  block["drift_cm_per_min"] =
+      (err_m.size() > 1 && den > 0.0) ? 60.0 * (n * ste - st * se) / den : 0.0;
   return block;
 }
 
@@ -90,13 +92,13 @@ Json Score(const std::vector<TruthSample>& truth, const std::vector<tracker::Arm
   for (std::size_t i = 0; i < truth.size(); ++i) {
     const TruthSample& tr = truth[i];
     const tracker::ArmEstimate& es = est[i];
-    if (std::abs(tr.t_s - es.t_s) > 1e-9) throw std::invalid_argument("truth and estimate times differ");
+    if (std::abs(tr.t_s - es.t_s) > 1e-9)
+      throw std::invalid_argument("truth and estimate times differ");
     if (tr.t_s < warmup_s) continue;
     t_s.push_back(tr.t_s);
     // the tracker estimates the sensor orientation; sensor = segment until mounting is estimated
-    for (auto [series, q_est, q_true] :
-         {std::tuple{&upper, es.q_world_upper, tr.q_world_imu_upper},
-          std::tuple{&fore, es.q_world_fore, tr.q_world_imu_fore}}) {
+    for (auto [series, q_est, q_true] : {std::tuple{&upper, es.q_world_upper, tr.q_world_imu_upper},
+                                         std::tuple{&fore, es.q_world_fore, tr.q_world_imu_fore}}) {
       const tracker::OrientationError oe = tracker::ErrorBetween(q_est, q_true);
       series->total.push_back(oe.total_rad);
       series->heading.push_back(oe.heading_rad);
@@ -110,7 +112,8 @@ Json Score(const std::vector<TruthSample>& truth, const std::vector<tracker::Arm
   }
   Json j;
   j["orientation"] = Json{{"upper", OrientationBlock(upper)}, {"fore", OrientationBlock(fore)}};
-  j["position"] = Json{{"elbow", PositionBlock(elbow_err, t_s)}, {"wrist", PositionBlock(wrist_err, t_s)}};
+  j["position"] =
+      Json{{"elbow", PositionBlock(elbow_err, t_s)}, {"wrist", PositionBlock(wrist_err, t_s)}};
   j["angles"] = Json{{"flexion_rmse_deg", Rmse(flex) * kDegPerRad},
                      {"pronation_rmse_deg", Rmse(pron) * kDegPerRad},
                      {"carrying_rmse_deg", Rmse(carry) * kDegPerRad}};
@@ -122,8 +125,10 @@ namespace {
 void Flatten(const Json& j, const std::string& prefix, std::vector<std::string>& out) {
   for (auto it = j.begin(); it != j.end(); ++it) {
     const std::string key = prefix.empty() ? it.key() : prefix + "." + it.key();
-    if (it->is_object()) Flatten(*it, key, out);
-    else if (it->is_number()) out.push_back(key);
+    if (it->is_object())
+      Flatten(*it, key, out);
+    else if (it->is_number())
+      out.push_back(key);
   }
 }
 }  // namespace

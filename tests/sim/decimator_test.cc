@@ -16,8 +16,10 @@ TEST(Decimator, PassbandAndStopband) {
     const Decimator d(1000.0, f_out);
     EXPECT_EQ(d.factor(), static_cast<int>(1000.0 / f_out));
     EXPECT_NEAR(d.GainAt(0.0), 1.0, 1e-12);
-    for (double f = 0.0; f <= 0.2 * f_out; f += 0.01 * f_out) EXPECT_NEAR(d.GainAt(f), 1.0, kPassbandTol) << f;
-    for (double f = 0.6 * f_out; f <= 500.0; f += 0.05 * f_out) EXPECT_LT(d.GainAt(f), kStopbandGain) << f;
+    for (double f = 0.0; f <= 0.2 * f_out; f += 0.01 * f_out)
+      EXPECT_NEAR(d.GainAt(f), 1.0, kPassbandTol) << f;
+    for (double f = 0.6 * f_out; f <= 500.0; f += 0.05 * f_out)
+      EXPECT_LT(d.GainAt(f), kStopbandGain) << f;
   }
 }
 
@@ -29,7 +31,7 @@ TEST(Decimator, NoDelayOnASlowSine) {
     x[i] = Eigen::Vector3d(std::sin(2 * kPi * 0.7 * t), 1.0, std::cos(2 * kPi * 1.3 * t));
   }
   ASSERT_EQ(d.OutputCount(x.size()), 125u);  // 0 … 4.96 s at 25 Hz
-  for (std::size_t k = 20; k < 105; ++k) {  // away from the ends, where samples are repeated
+  for (std::size_t k = 20; k < 105; ++k) {   // away from the ends, where samples are repeated
     const double t = k / 25.0;
     const Eigen::Vector3d y = d.At(x, k);
     EXPECT_NEAR(y.x(), std::sin(2 * kPi * 0.7 * t), kPassbandTol);

@@ -19,7 +19,8 @@ TEST(SquarePath, LengthAndCorners) {
   s.center_m = Eigen::Vector3d(0.3, 0.0, -0.2);
   EXPECT_NEAR(SquarePathLength(s), 4 * (0.25 - 0.04) + 2 * kPi * 0.02, kGeomTol_m);
   // start: middle of the near side (−x), then along −y (counter-clockwise seen from above)
-  EXPECT_TRUE(SquarePathPoint(s, 0.0).isApprox(Eigen::Vector3d(0.3 - 0.125, 0.0, -0.2), kGeomTol_m));
+  EXPECT_TRUE(
+      SquarePathPoint(s, 0.0).isApprox(Eigen::Vector3d(0.3 - 0.125, 0.0, -0.2), kGeomTol_m));
   EXPECT_NEAR(SquarePathPoint(s, 0.05).y(), -0.05, kGeomTol_m);
   // the loop closes, and one lap later it is the same point
   const double len = SquarePathLength(s);
@@ -28,7 +29,8 @@ TEST(SquarePath, LengthAndCorners) {
   // every point lies on the square's outline (within the rounded corners)
   for (double d = 0.0; d < len; d += 0.001) {
     const Eigen::Vector3d p = SquarePathPoint(s, d) - s.center_m;
-    EXPECT_NEAR(std::max(std::abs(p.x()), std::abs(p.y())), 0.125, 0.02 * (1 - std::sqrt(0.5)) + 1e-9);
+    EXPECT_NEAR(std::max(std::abs(p.x()), std::abs(p.y())), 0.125,
+                0.02 * (1 - std::sqrt(0.5)) + 1e-9);
     EXPECT_NEAR(p.z(), 0.0, kGeomTol_m);
   }
   // consecutive points are as far apart as the arc length between them: constant speed
@@ -45,7 +47,7 @@ TEST(SquarePath, SpeedProfile) {
   s.ramp_s = 1.0;
   const double len = SquarePathLength(s), v = len / 10.0;
   EXPECT_DOUBLE_EQ(SquarePathDistance(s, 0.0), 0.0);
-  EXPECT_NEAR(SquarePathDistance(s, 1.0), 0.5 * v, 1e-12);   // half the ramp time's distance
+  EXPECT_NEAR(SquarePathDistance(s, 1.0), 0.5 * v, 1e-12);  // half the ramp time's distance
   EXPECT_NEAR(SquarePathDistance(s, 21.0), 2.0 * len, 1e-12);
   // constant speed between the ramps: exactly one lap per lap_time_s
   EXPECT_NEAR(SquarePathDistance(s, 13.0) - SquarePathDistance(s, 3.0), len, 1e-12);
@@ -55,7 +57,8 @@ TEST(BuildMotion, WristPathFollowsTheSquare) {
   ModelPtr m = testing::ArmModelForTest();
   WristPathMotionSpec s;  // the paper's square with defaults
   const auto motion = BuildMotion(m.get(), s);
-  EXPECT_NEAR(motion->duration_s(), s.hold_start_s + s.laps * s.lap_time_s + s.ramp_s + s.hold_end_s, 1e-9);
+  EXPECT_NEAR(motion->duration_s(),
+              s.hold_start_s + s.laps * s.lap_time_s + s.ramp_s + s.hold_end_s, 1e-9);
   DataPtr d = MakeData(m.get());
   const ArmModel arm(m.get());
   double q[kArmDof], qd[kArmDof], qdd[kArmDof];
@@ -65,7 +68,8 @@ TEST(BuildMotion, WristPathFollowsTheSquare) {
     for (int j = 0; j < kArmDof; ++j) d->qpos[arm.qpos_adr[j]] = q[j];
     mj_kinematics(m.get(), d.get());
     Eigen::Vector3d w;
-    for (int k = 0; k < 3; ++k) w[k] = d->site_xpos[3 * arm.site_wrist + k] - d->site_xpos[3 * arm.site_shoulder + k];
+    for (int k = 0; k < 3; ++k)
+      w[k] = d->site_xpos[3 * arm.site_wrist + k] - d->site_xpos[3 * arm.site_shoulder + k];
     const Eigen::Vector3d target = SquarePathPoint(s, SquarePathDistance(s, t - s.hold_start_s));
     worst = std::max(worst, (w - target).norm());
   }

@@ -67,7 +67,8 @@ TEST(Playback, ForearmSignalsMatchClosedForm) {
   }
   EXPECT_LT(worst_acc, kSignalTol);
   EXPECT_LT(worst_gyr, kSignalTol);
-  EXPECT_LT(worst_mag, 1e-6);  // the model's field is given to 0.01 µT; compared to the same numbers
+  EXPECT_LT(worst_mag,
+            1e-6);  // the model's field is given to 0.01 µT; compared to the same numbers
   // the upper arm is still: it reads +1 g up (= −Y_upper, Y points down) and no rotation
   EXPECT_LT((pb.upper.acc_mps2[1234] - Eigen::Vector3d(0, -kG, 0)).norm(), kSignalTol);
   EXPECT_LT(pb.upper.gyr_radps[1234].norm(), kSignalTol);

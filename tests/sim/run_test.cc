@@ -35,7 +35,8 @@ TEST(RunScenario, PaperSquareIdealIsAlmostExact) {
 
 TEST(RunScenario, PaperHeadingIsMeasurablyWorse) {
   // eq. (9) without tilt compensation on a pitched arm: a finding, reported in docs/results.md
-  const Scenario sc = LoadScenario(testing::SourcePath("scenarios/paper_square.yaml"), {"tracker.variant=paper"});
+  const Scenario sc =
+      LoadScenario(testing::SourcePath("scenarios/paper_square.yaml"), {"tracker.variant=paper"});
   const RunResult run = RunScenario(sc);
   EXPECT_GT(run.metrics["orientation"]["fore"]["heading_rmse_deg"].get<double>(), 10.0);
   EXPECT_FALSE(run.failures.empty());
@@ -57,7 +58,8 @@ TEST(RunScenario, UnreachablePathPointsAtTheMotion) {
     FAIL();
   } catch (const ScenarioError& e) {
     const std::string msg = e.what();
-    EXPECT_NE(msg.find("paper_square.yaml:11:3: motion: wrist_path unreachable"), std::string::npos) << msg;
+    EXPECT_NE(msg.find("paper_square.yaml:11:3: motion: wrist_path unreachable"), std::string::npos)
+        << msg;
     EXPECT_NE(msg.find("out of reach"), std::string::npos) << msg;
   }
 }

@@ -60,7 +60,8 @@ TEST(Scenarios, PaperSquareValues) {
 }
 
 TEST_F(ScenarioFile, DefaultsAndOverrides) {
-  const Scenario sc = LoadScenario(Write(kMinimal), {"tracker.variant=paper", "imu.fore.rate_hz=50", "seed=7"});
+  const Scenario sc =
+      LoadScenario(Write(kMinimal), {"tracker.variant=paper", "imu.fore.rate_hz=50", "seed=7"});
   EXPECT_EQ(sc.seed, 7u);
   EXPECT_DOUBLE_EQ(sc.fore.rate_hz, 50.0);
   EXPECT_DOUBLE_EQ(sc.upper.rate_hz, 25.0);
@@ -74,51 +75,74 @@ TEST_F(ScenarioFile, UnknownKeyNamesFileLineColumnAndKey) {
 }
 
 TEST_F(ScenarioFile, WrongTypesAndRanges) {
-  EXPECT_NE(ErrorOf(std::string(kMinimal) + "  period_s: fast\n").find(":4:13: motion.period_s: expected a number, got 'fast'"),
+  EXPECT_NE(ErrorOf(std::string(kMinimal) + "  period_s: fast\n")
+                .find(":4:13: motion.period_s: expected a number, got 'fast'"),
             std::string::npos);
-  EXPECT_NE(ErrorOf(std::string(kMinimal) + "  period_s: .nan\n").find("motion.period_s: must be finite"), std::string::npos);
-  EXPECT_NE(ErrorOf(std::string(kMinimal) + "  count: 0\n").find("motion.count: must be ≥ 1"), std::string::npos);
-  EXPECT_NE(ErrorOf(std::string(kMinimal) + "  count: 1.5\n").find("motion.count: expected an integer"), std::string::npos);
-  EXPECT_NE(ErrorOf(std::string(kMinimal) + "imu: {fore: {rate_hz: 30}}\n").find("imu.fore.rate_hz: must divide"),
+  EXPECT_NE(
+      ErrorOf(std::string(kMinimal) + "  period_s: .nan\n").find("motion.period_s: must be finite"),
+      std::string::npos);
+  EXPECT_NE(ErrorOf(std::string(kMinimal) + "  count: 0\n").find("motion.count: must be ≥ 1"),
             std::string::npos);
-  EXPECT_NE(ErrorOf(std::string(kMinimal) + "tracker: {tilt_noise_rad: -1}\n").find("tracker.tilt_noise_rad: must be > 0"),
+  EXPECT_NE(
+      ErrorOf(std::string(kMinimal) + "  count: 1.5\n").find("motion.count: expected an integer"),
+      std::string::npos);
+  EXPECT_NE(ErrorOf(std::string(kMinimal) + "imu: {fore: {rate_hz: 30}}\n")
+                .find("imu.fore.rate_hz: must divide"),
             std::string::npos);
-  EXPECT_NE(ErrorOf(std::string(kMinimal) + "tracker: {variant: magic}\n").find("tracker.variant: unknown variant 'magic'"),
+  EXPECT_NE(ErrorOf(std::string(kMinimal) + "tracker: {tilt_noise_rad: -1}\n")
+                .find("tracker.tilt_noise_rad: must be > 0"),
             std::string::npos);
-  EXPECT_NE(ErrorOf(std::string(kMinimal) + "imu: {upper: {sensor_model: adxl999}}\n").find("imu.upper.sensor_model: unknown sensor model"),
+  EXPECT_NE(ErrorOf(std::string(kMinimal) + "tracker: {variant: magic}\n")
+                .find("tracker.variant: unknown variant 'magic'"),
+            std::string::npos);
+  EXPECT_NE(ErrorOf(std::string(kMinimal) + "imu: {upper: {sensor_model: adxl999}}\n")
+                .find("imu.upper.sensor_model: unknown sensor model"),
             std::string::npos);
 }
 
 TEST_F(ScenarioFile, StructuralErrors) {
-  EXPECT_NE(ErrorOf(std::string(kMinimal) + "  count: 2\n  count: 3\n").find(":5:3: motion.count: duplicate key"),
+  EXPECT_NE(ErrorOf(std::string(kMinimal) + "  count: 2\n  count: 3\n")
+                .find(":5:3: motion.count: duplicate key"),
             std::string::npos);
   EXPECT_NE(ErrorOf("").find("empty"), std::string::npos);
   EXPECT_NE(ErrorOf("name: [unclosed\n").find("YAML syntax error"), std::string::npos);
   EXPECT_NE(ErrorOf("- 1\n- 2\n").find("(top level)"), std::string::npos);
   EXPECT_NE(ErrorOf("name: x\n").find("motion: required"), std::string::npos);
-  EXPECT_NE(ErrorOf("motion: {kind: teleport}\n").find("motion.kind: unknown motion kind 'teleport'"), std::string::npos);
-  EXPECT_NE(ErrorOf(std::string(kMinimal) + "model: nowhere.xml\n").find("model: model file not found"), std::string::npos);
-  EXPECT_NE(ErrorOf(std::string(kMinimal) + "  posture_deg: {wrist_flexion: 3}\n").find("motion.posture_deg.wrist_flexion: unknown joint"),
+  EXPECT_NE(
+      ErrorOf("motion: {kind: teleport}\n").find("motion.kind: unknown motion kind 'teleport'"),
+      std::string::npos);
+  EXPECT_NE(
+      ErrorOf(std::string(kMinimal) + "model: nowhere.xml\n").find("model: model file not found"),
+      std::string::npos);
+  EXPECT_NE(ErrorOf(std::string(kMinimal) + "  posture_deg: {wrist_flexion: 3}\n")
+                .find("motion.posture_deg.wrist_flexion: unknown joint"),
             std::string::npos);
 }
 
 TEST_F(ScenarioFile, ExpectationsAreChecked) {
   const std::string base = std::string(kMinimal) + "expect:\n";
-  EXPECT_NE(ErrorOf(base + "  - {metric: position.wrist.rmse_3d, max: 1}\n").find("expect[0].metric: unknown metric"),
+  EXPECT_NE(ErrorOf(base + "  - {metric: position.wrist.rmse_3d, max: 1}\n")
+                .find("expect[0].metric: unknown metric"),
             std::string::npos);
-  EXPECT_NE(ErrorOf(base + "  - {metric: position.wrist.rmse_3d_cm}\n").find("needs min or max"), std::string::npos);
-  EXPECT_NE(ErrorOf(base + "  - {metric: position.wrist.rmse_3d_cm, mx: 1}\n").find("expect[0].mx: unknown key"),
+  EXPECT_NE(ErrorOf(base + "  - {metric: position.wrist.rmse_3d_cm}\n").find("needs min or max"),
             std::string::npos);
-  const Scenario sc = LoadScenario(Write(base + "  - {metric: position.wrist.rmse_3d_cm, max: 1}\n"));
+  EXPECT_NE(ErrorOf(base + "  - {metric: position.wrist.rmse_3d_cm, mx: 1}\n")
+                .find("expect[0].mx: unknown key"),
+            std::string::npos);
+  const Scenario sc =
+      LoadScenario(Write(base + "  - {metric: position.wrist.rmse_3d_cm, max: 1}\n"));
   ASSERT_EQ(sc.expect.size(), 1u);
   EXPECT_EQ(*sc.expect[0].max, 1.0);
   EXPECT_NE(sc.expect[0].where.find(":5:5"), std::string::npos) << sc.expect[0].where;
 }
 
 TEST_F(ScenarioFile, OverrideErrorsPointAtTheOverride) {
-  EXPECT_NE(ErrorOf(kMinimal, {"motion.count=zero"}).find("--set motion.count: expected a number"), std::string::npos);
-  EXPECT_NE(ErrorOf(kMinimal, {"motion.colour=red"}).find("--set motion.colour: unknown key"), std::string::npos);
-  EXPECT_NE(ErrorOf(kMinimal, {"novalue"}).find("--set novalue: expected key.path=value"), std::string::npos);
+  EXPECT_NE(ErrorOf(kMinimal, {"motion.count=zero"}).find("--set motion.count: expected a number"),
+            std::string::npos);
+  EXPECT_NE(ErrorOf(kMinimal, {"motion.colour=red"}).find("--set motion.colour: unknown key"),
+            std::string::npos);
+  EXPECT_NE(ErrorOf(kMinimal, {"novalue"}).find("--set novalue: expected key.path=value"),
+            std::string::npos);
   EXPECT_NE(ErrorOf(kMinimal, {"name.x=1"}).find("'name' is not a mapping"), std::string::npos);
 }
 
@@ -127,7 +151,8 @@ TEST(Scenarios, MissingFile) {
     LoadScenario("/nonexistent/scenario.yaml");
     FAIL();
   } catch (const ScenarioError& e) {
-    EXPECT_NE(std::string(e.what()).find("/nonexistent/scenario.yaml: cannot open"), std::string::npos);
+    EXPECT_NE(std::string(e.what()).find("/nonexistent/scenario.yaml: cannot open"),
+              std::string::npos);
   }
 }
 

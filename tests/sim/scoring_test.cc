@@ -37,7 +37,8 @@ TEST(Score, KnownOffsets) {
   for (int i = 0; i < 50; ++i) {
     est[i].t_s = truth[i].t_s;
     // upper 2° heading error (about the vertical), fore exact; wrist 1 cm off in y
-    est[i].q_world_upper = Eigen::Quaterniond(Eigen::AngleAxisd(2.0 * M_PI / 180, Eigen::Vector3d::UnitZ()));
+    est[i].q_world_upper =
+        Eigen::Quaterniond(Eigen::AngleAxisd(2.0 * M_PI / 180, Eigen::Vector3d::UnitZ()));
     est[i].q_world_fore = Eigen::Quaterniond::Identity();
     est[i].pose.elbow_m = truth[i].elbow_m;
     est[i].pose.wrist_m = truth[i].wrist_m + Eigen::Vector3d(0, 0.01, 0);

@@ -18,10 +18,10 @@
 namespace armsim::sim {
 
 struct IkTarget {
-  Eigen::Vector3d wrist_mj;     ///< wrist position relative to the shoulder, MuJoCo world, m
-  double swivel_rad = 0.0;      ///< elbow swivel (see above)
-  double carrying_rad = 0.0;    ///< fixed elbow_carrying
-  double pronation_rad = 0.0;   ///< fixed forearm_pronation
+  Eigen::Vector3d wrist_mj;    ///< wrist position relative to the shoulder, MuJoCo world, m
+  double swivel_rad = 0.0;     ///< elbow swivel (see above)
+  double carrying_rad = 0.0;   ///< fixed elbow_carrying
+  double pronation_rad = 0.0;  ///< fixed forearm_pronation
 };
 
 class ArmIk {

@@ -7,7 +7,8 @@
 ///
 /// MuJoCo world (models/arm.xml): x forward (the way the person faces, geographic south), y left
 /// (east), z up. Tracker world (the paper's G frame): north-east-down with the person facing south,
-/// so north = −x_mj, east = +y_mj, down = −z_mj: a 180° rotation about y, R_ned_mj = diag(−1, 1, −1).
+/// so north = −x_mj, east = +y_mj, down = −z_mj: a 180° rotation about y, R_ned_mj = diag(−1, 1,
+/// −1).
 namespace armsim::sim {
 
 /// q_ned_mj: maps MuJoCo-world vectors into NED.

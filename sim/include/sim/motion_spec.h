@@ -31,8 +31,8 @@ struct ElbowCyclesMotionSpec {
   JointAnglesDeg posture_deg{{"shoulder_flexion", 30.0}};  ///< the still joints
   double flexion_min_deg = 0.0;
   double flexion_max_deg = 90.0;
-  int count = 4;            ///< full cycles (min → max → min)
-  double period_s = 4.0;    ///< one cycle
+  int count = 4;          ///< full cycles (min → max → min)
+  double period_s = 4.0;  ///< one cycle
   double hold_start_s = 1.0;
   double hold_end_s = 1.0;
 };
@@ -48,13 +48,13 @@ struct WristPathMotionSpec {
   bool clockwise = false;         ///< seen from above; start: middle of the side nearest the body
   double lap_time_s = 10.0;
   int laps = 2;
-  double ramp_s = 1.0;            ///< speed ramps up from rest over this time, and down at the end
+  double ramp_s = 1.0;  ///< speed ramps up from rest over this time, and down at the end
   double hold_start_s = 1.0;
   double hold_end_s = 1.0;
-  double swivel_deg = 20.0;       ///< elbow swivel from its lowest point, + outward
-  double pronation_deg = 0.0;     ///< forearm_pronation held during the path (0 = palm down)
-  double carrying_deg = 0.0;      ///< elbow_carrying held during the path
-  double ik_rate_hz = 100.0;      ///< inverse-kinematics knots per second (spline in between)
+  double swivel_deg = 20.0;    ///< elbow swivel from its lowest point, + outward
+  double pronation_deg = 0.0;  ///< forearm_pronation held during the path (0 = palm down)
+  double carrying_deg = 0.0;   ///< elbow_carrying held during the path
+  double ik_rate_hz = 100.0;   ///< inverse-kinematics knots per second (spline in between)
 };
 
 using MotionSpec = std::variant<KeyframesMotionSpec, ElbowCyclesMotionSpec, WristPathMotionSpec>;

@@ -29,7 +29,7 @@ struct PlaybackResult {
   IdealImuSignal upper, fore;      ///< internal-rate exact signals
   std::vector<TruthSample> truth;  ///< at t = k / truth_rate_hz
   double simulated_s = 0.0;
-  std::size_t steps = 0;           ///< mj_inverse calls
+  std::size_t steps = 0;  ///< mj_inverse calls
 };
 
 /// Plays `motion` from t = 0 to its end at `internal_rate_hz` (an integer multiple of

@@ -20,9 +20,9 @@ struct RunResult {
   std::vector<tracker::ImuSample> upper, fore;  ///< measured, as written to imu_*.csv
   std::vector<TruthSample> truth;
   std::vector<tracker::ArmEstimate> estimate;
-  Json metrics;                                 ///< the whole metrics.json
-  std::vector<std::string> failures;            ///< missed expectations, one line each
-  std::size_t steps = 0;                        ///< internal steps played
+  Json metrics;                       ///< the whole metrics.json
+  std::vector<std::string> failures;  ///< missed expectations, one line each
+  std::size_t steps = 0;              ///< internal steps played
 };
 
 /// Runs a loaded scenario. `seed` replaces the scenario's seed when given. Bad input that only
@@ -36,7 +36,8 @@ void CheckScenarioRunnable(const Scenario& scenario);
 
 /// Checks the scenario's `expect:` entries against metrics; one message per miss, e.g.
 /// "position.wrist.rmse_3d_cm = 0.42 > max 0.3 (scenarios/x.yaml:30:5)".
-std::vector<std::string> CheckExpectations(const std::vector<Expectation>& expect, const Json& metrics);
+std::vector<std::string> CheckExpectations(const std::vector<Expectation>& expect,
+                                           const Json& metrics);
 
 /// Writes metrics.json, timeseries.csv, imu_upper.csv and imu_fore.csv into `dir` (created if
 /// missing), each atomically. Throws std::runtime_error naming the file on failure.

@@ -40,16 +40,16 @@ struct Expectation {
 };
 
 struct Scenario {
-  std::string file;         ///< path as given
-  std::string name;         ///< defaults to the file's stem
+  std::string file;  ///< path as given
+  std::string name;  ///< defaults to the file's stem
   std::string description;
-  std::string model;        ///< resolved path of the MJCF model
+  std::string model;  ///< resolved path of the MJCF model
   std::uint64_t seed = 1;
   double internal_rate_hz = 1000.0;  ///< sim.internal_rate_hz (≥ 1000)
   double warmup_s = 0.0;             ///< scoring.warmup_s: samples before this are not scored
   std::string motion_kind;           ///< keyframes | elbow_cycles | wrist_path
   MotionSpec motion;
-  std::string motion_where;          ///< location of the motion block, for motion errors
+  std::string motion_where;  ///< location of the motion block, for motion errors
   ImuConfig upper{"imu_upper", 25.0, std::nullopt, "ideal"};
   ImuConfig fore{"imu_fore", 25.0, std::nullopt, "ideal"};
   TrackerConfig tracker;

@@ -14,7 +14,8 @@ struct ArmTrackerParams {
   EulerKfParams upper;   ///< filter of the upper-arm IMU
   EulerKfParams fore;    ///< filter of the forearm IMU
   ArmGeometry geometry;  ///< segment lengths
-  void Validate() const; ///< throws std::invalid_argument naming the field ("upper.tilt_noise_rad")
+  void Validate()
+      const;  ///< throws std::invalid_argument naming the field ("upper.tilt_noise_rad")
 };
 
 /// One output sample, at an upper-arm sample time.
@@ -22,8 +23,8 @@ struct ArmEstimate {
   double t_s = 0.0;
   Eigen::Quaterniond q_world_upper = Eigen::Quaterniond::Identity();
   Eigen::Quaterniond q_world_fore = Eigen::Quaterniond::Identity();
-  ArmPose pose;          ///< elbow and wrist, world frame, relative to the shoulder
-  ElbowAngles angles;    ///< from q_upper_fore
+  ArmPose pose;        ///< elbow and wrist, world frame, relative to the shoulder
+  ElbowAngles angles;  ///< from q_upper_fore
 };
 
 /// Runs both filters over their streams (each sorted by time) and returns one estimate per

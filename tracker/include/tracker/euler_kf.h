@@ -30,20 +30,21 @@ enum class HeadingMode {
 
 /// How the gyro rate is turned into a rotation between two samples.
 enum class GyroIntegration {
-  kFirstOrder,   ///< paper eq. (12): R ← R + R·S(ω_k)·Δt with the newest sample, not orthonormalised.
+  kFirstOrder,  ///< paper eq. (12): R ← R + R·S(ω_k)·Δt with the newest sample, not
+                ///< orthonormalised.
   kTrapezoidal,  ///< exact rotation by the mean of the two bracketing samples, (ω_{k−1} + ω_k)/2.
 };
 
 struct EulerKfParams {
   HeadingMode heading = HeadingMode::kTiltCompensated;  ///< default: tilt-compensated heading
   GyroIntegration integration = GyroIntegration::kTrapezoidal;  ///< default: trapezoidal
-  double gravity_mps2 = 9.80665;     ///< local gravity used for the acceleration gate, m/s²
-  double gyro_noise_radps = 0.005;   ///< process noise: σ of the rate error, rad/s; Q = (σ·Δt)²
-  double tilt_noise_rad = 0.10;      ///< measurement σ of accelerometer roll/pitch, rad
-  double heading_noise_rad = 0.10;   ///< measurement σ of magnetometer heading, rad
-  double acc_gate_mps2 = 1.0;        ///< skip tilt update if | |a| − g | exceeds this; ≤ 0: never
+  double gravity_mps2 = 9.80665;    ///< local gravity used for the acceleration gate, m/s²
+  double gyro_noise_radps = 0.005;  ///< process noise: σ of the rate error, rad/s; Q = (σ·Δt)²
+  double tilt_noise_rad = 0.10;     ///< measurement σ of accelerometer roll/pitch, rad
+  double heading_noise_rad = 0.10;  ///< measurement σ of magnetometer heading, rad
+  double acc_gate_mps2 = 1.0;  ///< skip tilt update if | |a| − g | exceeds this; ≤ 0: never
   double gimbal_guard_rad = 80.0 * kRadPerDeg;  ///< above this |pitch| roll/heading are not updated
-  double max_gap_s = 1.0;            ///< a larger time step re-initialises from acc/mag
+  double max_gap_s = 1.0;                       ///< a larger time step re-initialises from acc/mag
   /// Throws std::invalid_argument naming the offending field.
   void Validate() const;
 };
@@ -51,14 +52,14 @@ struct EulerKfParams {
 /// Everything the filter remembers; readable and restorable (set_state).
 struct EulerKfState {
   bool initialised = false;
-  double t_s = 0.0;                                         ///< time of the last accepted sample
-  EulerZyx angles;                                          ///< current estimate
-  Eigen::Matrix3d P = Eigen::Matrix3d::Identity();          ///< covariance, rad²
-  Eigen::Vector3d last_gyr_radps = Eigen::Vector3d::Zero(); ///< for trapezoidal integration
-  std::uint64_t samples = 0;          ///< samples accepted
-  std::uint64_t tilt_updates = 0;     ///< accelerometer updates applied
-  std::uint64_t heading_updates = 0;  ///< magnetometer updates applied
-  std::uint64_t rejected = 0;         ///< samples ignored: non-finite values or time going back
+  double t_s = 0.0;                                          ///< time of the last accepted sample
+  EulerZyx angles;                                           ///< current estimate
+  Eigen::Matrix3d P = Eigen::Matrix3d::Identity();           ///< covariance, rad²
+  Eigen::Vector3d last_gyr_radps = Eigen::Vector3d::Zero();  ///< for trapezoidal integration
+  std::uint64_t samples = 0;                                 ///< samples accepted
+  std::uint64_t tilt_updates = 0;                            ///< accelerometer updates applied
+  std::uint64_t heading_updates = 0;                         ///< magnetometer updates applied
+  std::uint64_t rejected = 0;  ///< samples ignored: non-finite values or time going back
 };
 
 /// Roll and pitch from a specific-force reading (eqs. 7–8, quadrant-correct):

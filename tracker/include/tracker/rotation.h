@@ -7,7 +7,8 @@
 ///
 /// Conventions (see docs/frames.md):
 /// - `q_a_b` maps vectors from frame b into frame a: v_a = q_a_b * v_b.
-/// - Files and MuJoCo store quaternions scalar first (w, x, y, z); Eigen's coeffs() is (x, y, z, w).
+/// - Files and MuJoCo store quaternions scalar first (w, x, y, z); Eigen's coeffs() is (x, y, z,
+/// w).
 ///   Convert only through QuatFromWxyz / QuatToWxyz.
 /// - Euler angles are the paper's Z-Y-X sequence (eq. 10): R = Rz(yaw) · Ry(pitch) · Rx(roll),
 ///   world frame north-east-down, so yaw is the heading about the down axis.
