@@ -14,8 +14,8 @@ motion:
   hold_start_s: 1.0
   hold_end_s: 1.0
 imu:
-  upper: {rate_hz: 25, sensor_model: ideal}
-  fore: {rate_hz: 25, sensor_model: ideal, position_m: 0.15}
+  upper: {rate_hz: 25}
+  fore: {rate_hz: 25, position_m: 0.15}
 tracker:
   variant: tilt_compensated
 expect:

@@ -21,8 +21,8 @@ motion:
   swivel_deg: 20
   pronation_deg: 0
 imu:
-  upper: {rate_hz: 25, sensor_model: ideal}
-  fore: {rate_hz: 25, sensor_model: ideal}
+  upper: {rate_hz: 25}
+  fore: {rate_hz: 25}
 tracker:
   variant: tilt_compensated
 expect:

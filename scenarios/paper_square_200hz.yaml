@@ -20,8 +20,8 @@ motion:
   swivel_deg: 20
   pronation_deg: 0
 imu:
-  upper: {rate_hz: 200, sensor_model: ideal}
-  fore: {rate_hz: 200, sensor_model: ideal}
+  upper: {rate_hz: 200}
+  fore: {rate_hz: 200}
 tracker:
   variant: tilt_compensated
 expect:

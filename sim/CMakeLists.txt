@@ -11,6 +11,7 @@ add_library(armsim_sim
   src/run.cc
   src/scenario.cc
   src/scoring.cc
+  src/sensor_errors.cc
   src/sensor_model.cc)
 add_library(armsim::sim ALIAS armsim_sim)
 target_include_directories(armsim_sim PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)

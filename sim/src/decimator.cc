@@ -34,8 +34,20 @@ std::size_t Decimator::OutputCount(std::size_t n_in) const {
 }
 
 Eigen::Vector3d Decimator::At(const std::vector<Eigen::Vector3d>& x, std::size_t k) const {
+  return AtInput(x, static_cast<long>(k) * factor_);
+}
+
+Eigen::Vector3d Decimator::AtTime(const std::vector<Eigen::Vector3d>& x, double t_s) const {
+  const double u = t_s * input_rate_hz_;
+  const double f = std::floor(u);
+  const long c = static_cast<long>(f);
+  const double w = u - f;
+  if (w < 1e-12) return AtInput(x, c);
+  return (1.0 - w) * AtInput(x, c) + w * AtInput(x, c + 1);
+}
+
+Eigen::Vector3d Decimator::AtInput(const std::vector<Eigen::Vector3d>& x, long c) const {
   const long n = static_cast<long>(x.size());
-  const long c = static_cast<long>(k) * factor_;
   Eigen::Vector3d acc = Eigen::Vector3d::Zero();
   if (c - half_ >= 0 && c + half_ < n) {  // interior: no clamping in the hot loop
     const Eigen::Vector3d* p = x.data() + (c - half_);

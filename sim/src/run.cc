@@ -8,6 +8,7 @@
 #include "sim/atomic_file.h"
 #include "sim/motion_builder.h"
 #include "sim/mujoco_model.h"
+#include "sim/sensor_errors.h"
 #include "sim/sensor_model.h"
 #include "tracker/rotation.h"
 
@@ -28,6 +29,28 @@ Prepared Prepare(const Scenario& sc) {
     // an IMU moved along its segment (e.g. the paper's mid-forearm placement, Fig. 8)
     if (sc.upper.position_m) p.model->site_pos[3 * arm.site_imu_upper] = *sc.upper.position_m;
     if (sc.fore.position_m) p.model->site_pos[3 * arm.site_imu_fore] = *sc.fore.position_m;
+    // the sensor's mounting rotation on its segment: q_segment_sensor = q_site · Rx·Ry·Rz
+    for (auto [imu, site] : {std::pair{&sc.upper, arm.site_imu_upper}, std::pair{&sc.fore, arm.site_imu_fore}}) {
+      const Eigen::Vector3d& r = imu->mounting_rad;
+      if (r.isZero(0.0)) continue;
+      const Eigen::Quaterniond q_mount = Eigen::AngleAxisd(r.x(), Eigen::Vector3d::UnitX()) *
+                                         Eigen::AngleAxisd(r.y(), Eigen::Vector3d::UnitY()) *
+                                         Eigen::AngleAxisd(r.z(), Eigen::Vector3d::UnitZ());
+      mjtNum* qs = p.model->site_quat + 4 * site;
+      const Eigen::Quaterniond q = (tracker::QuatFromWxyz(qs) * q_mount).normalized();
+      tracker::QuatToWxyz(q, qs);
+    }
+    // the sensor's mounting rotation on its segment: q_segment_sensor = q_site · Rx·Ry·Rz
+    for (auto [imu, site] : {std::pair{&sc.upper, arm.site_imu_upper}, std::pair{&sc.fore, arm.site_imu_fore}}) {
+      const Eigen::Vector3d& r = imu->mounting_rad;
+      if (r.isZero(0.0)) continue;
+      const Eigen::Quaterniond q_mount = Eigen::AngleAxisd(r.x(), Eigen::Vector3d::UnitX()) *
+                                         Eigen::AngleAxisd(r.y(), Eigen::Vector3d::UnitY()) *
+                                         Eigen::AngleAxisd(r.z(), Eigen::Vector3d::UnitZ());
+      mjtNum* qs = p.model->site_quat + 4 * site;
+      const Eigen::Quaterniond q = (tracker::QuatFromWxyz(qs) * q_mount).normalized();
+      tracker::QuatToWxyz(q, qs);
+    }
   } catch (const std::runtime_error& e) {
     throw ScenarioError(sc.file + ": model: " + e.what());
   }
@@ -55,12 +78,23 @@ RunResult RunScenario(const Scenario& sc, std::optional<std::uint64_t> seed) {
   // one generator per sensor, derived from the run seed: adding a sensor error to one IMU does
   // not change the other's draws
   Rng rng_upper(DeriveSeed(run.seed, 0)), rng_fore(DeriveSeed(run.seed, 1));
-  run.upper =
-      MakeSensorModel(sc.upper.sensor_model)->Measure(pb.upper, sc.upper.rate_hz, rng_upper);
-  run.fore = MakeSensorModel(sc.fore.sensor_model)->Measure(pb.fore, sc.fore.rate_hz, rng_fore);
-  run.truth = std::move(pb.truth);
+  auto make = [&](const ImuConfig& imu, std::uint64_t unit) -> std::unique_ptr<SensorModel> {
+    if (imu.IsIdeal()) return std::make_unique<IdealSensorModel>();
+    // the unit's tolerances come from their own stream, apart from its noise
+    return std::make_unique<ErrorSensorModel>(imu.errors, DeriveSeed(run.seed, 100 + unit));
+  };
+  run.upper = make(sc.upper, 0)->Measure(pb.upper, sc.upper.rate_hz, rng_upper);
+  run.fore = make(sc.fore, 1)->Measure(pb.fore, sc.fore.rate_hz, rng_fore);
 
   run.estimate = tracker::TrackArm(run.upper, run.fore, sc.tracker.params);
+  // pair each estimate (at an upper-arm timestamp) with the truth at that time: a dropped sample
+  // has no estimate, and a unit's clock error shows as the error it causes
+  run.truth.reserve(run.estimate.size());
+  for (const auto& e : run.estimate) {
+    const auto i = static_cast<std::size_t>(std::llround(e.t_s * sc.upper.rate_hz));
+    if (i >= pb.truth.size()) throw std::runtime_error("estimate time outside the recording");
+    run.truth.push_back(pb.truth[i]);
+  }
 
   const double wall_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -73,9 +107,12 @@ RunResult RunScenario(const Scenario& sc, std::optional<std::uint64_t> seed) {
       {"integration", sc.tracker.params.upper.integration == tracker::GyroIntegration::kFirstOrder
                           ? "first_order"
                           : "trapezoidal"}};
-  m["imu"] =
-      Json{{"upper", {{"rate_hz", sc.upper.rate_hz}, {"sensor_model", sc.upper.sensor_model}}},
-           {"fore", {{"rate_hz", sc.fore.rate_hz}, {"sensor_model", sc.fore.sensor_model}}}};
+  m["imu"] = Json{{"upper",
+                   {{"rate_hz", sc.upper.rate_hz}, {"sensors", sc.upper.Description()},
+                    {"samples", run.upper.size()}}},
+                  {"fore",
+                   {{"rate_hz", sc.fore.rate_hz}, {"sensors", sc.fore.Description()},
+                    {"samples", run.fore.size()}}}};
   Json score = Score(run.truth, run.estimate, sc.warmup_s);
   for (auto it = score.begin(); it != score.end(); ++it) m[it.key()] = *it;
   m["timing"] = Json{{"wall_s", wall_s},

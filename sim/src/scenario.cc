@@ -11,7 +11,6 @@
 
 #include "sim/arm_model.h"
 #include "sim/scoring.h"
-#include "sim/sensor_model.h"
 
 #ifndef ARMSIM_SOURCE_DIR
 #define ARMSIM_SOURCE_DIR ""
@@ -243,6 +242,149 @@ void ReadWristPath(MapReader& r, WristPathMotionSpec& s) {
           "must be in [10, 10000] Hz");
 }
 
+constexpr double kRadPerDeg = 3.14159265358979323846 / 180.0;
+
+enum class TriadKind { kAccelerometer, kGyroscope, kMagnetometer };
+const char* KindName(TriadKind k) {
+  switch (k) {
+    case TriadKind::kAccelerometer: return "accelerometer";
+    case TriadKind::kGyroscope: return "gyroscope";
+    default: return "magnetometer";
+  }
+}
+
+/// A per-axis value: a list of 3 numbers, or one number for all three axes.
+void GetAxes(MapReader& r, const char* key, Eigen::Vector3d& out) {
+  if (!r.Has(key)) return;
+  const YAML::Node n = r.At(key);
+  if (n.IsScalar()) {
+    out.setConstant(r.Number(n, r.Key(key)));
+    return;
+  }
+  r.Get(key, out);
+}
+
+void GetMatrix(MapReader& r, const char* key, Eigen::Matrix3d& out) {
+  if (!r.Has(key)) return;
+  const YAML::Node n = r.At(key);
+  if (!n.IsSequence() || n.size() != 3) r.ctx().Fail(n, r.Key(key), "expected 3 rows of 3 numbers");
+  for (int i = 0; i < 3; ++i) {
+    if (!n[i].IsSequence() || n[i].size() != 3) r.ctx().Fail(n[i], r.Key(key), "expected 3 rows of 3 numbers");
+    for (int j = 0; j < 3; ++j) out(i, j) = r.Number(n[i][j], r.Key(key) + "[" + std::to_string(i) + "][" + std::to_string(j) + "]");
+  }
+}
+
+void ReadTriadKeys(MapReader& r, TriadErrors& e, TriadKind kind);
+
+/// Loads presets/<name>.yaml into e (a preset is a triad block plus `kind:`).
+void LoadPreset(const Context& ctx, const YAML::Node& at, const std::string& key, const std::string& name,
+                TriadKind kind, TriadErrors& e) {
+  if (name == "ideal") {
+    e = TriadErrors{};
+    return;
+  }
+  const fs::path file = fs::path(PresetDir()) / (name + ".yaml");
+  if (name.find('/') != std::string::npos || !fs::is_regular_file(file)) {
+    std::string known = "ideal";
+    if (fs::is_directory(PresetDir()))
+      for (const auto& f : fs::directory_iterator(PresetDir()))
+        if (f.path().extension() == ".yaml") known += ", " + f.path().stem().string();
+    ctx.Fail(at, key, "unknown preset '" + name + "' (known: " + known + ")");
+  }
+  const Context pctx(file.string());
+  YAML::Node root;
+  try {
+    root = YAML::LoadFile(file.string());
+  } catch (const YAML::Exception& ex) {
+    throw ScenarioError(file.string() + ": " + ex.what());
+  }
+  MapReader pr(pctx, root, "");
+  std::string pkind;
+  pr.Get("kind", pkind);
+  if (pkind != KindName(kind))
+    ctx.Fail(at, key, "preset '" + name + "' is a " + (pkind.empty() ? "part of no kind" : pkind) + ", not a " + KindName(kind));
+  e = TriadErrors{};
+  ReadTriadKeys(pr, e, kind);
+}
+
+void ReadTriadKeys(MapReader& r, TriadErrors& e, TriadKind kind) {
+  GetAxes(r, "scale", e.scale);
+  if (r.Has("misalignment_deg")) {
+    const YAML::Node n = r.At("misalignment_deg");
+    if (!n.IsSequence() || n.size() != 6)
+      r.ctx().Fail(n, r.Key("misalignment_deg"), "expected 6 angles [t_xy, t_xz, t_yx, t_yz, t_zx, t_zy]");
+    for (int i = 0; i < 6; ++i) e.misalignment_rad[i] = r.Number(n[i], r.Key("misalignment_deg")) * kRadPerDeg;
+  }
+  if (r.Has("K")) {
+    Eigen::Matrix3d K;
+    GetMatrix(r, "K", K);
+    e.K = K;
+  }
+  GetAxes(r, "bias", e.bias);
+  GetAxes(r, "noise_density", e.noise_density);
+  GetAxes(r, "bias_instability", e.bias_instability);
+  r.Get("bias_correlation_time_s", e.bias_correlation_time_s);
+  GetAxes(r, "random_walk", e.random_walk);
+  r.Get("resolution", e.resolution);
+  r.Get("range", e.range);
+  if (r.Has("overflow_value")) {
+    r.Get("overflow_value", e.overflow_value);
+    e.overflow_value_set = true;
+  }
+  GetAxes(r, "bias_tolerance", e.bias_tolerance);
+  GetAxes(r, "scale_tolerance", e.scale_tolerance);
+  if (r.Has("misalignment_tolerance_deg")) {
+    r.Get("misalignment_tolerance_deg", e.misalignment_tolerance_rad);
+    e.misalignment_tolerance_rad *= kRadPerDeg;
+  }
+  if (kind == TriadKind::kGyroscope) GetMatrix(r, "g_sensitivity", e.g_sensitivity);
+  if (kind == TriadKind::kMagnetometer) {
+    GetAxes(r, "hard_iron", e.hard_iron);
+    GetMatrix(r, "soft_iron", e.soft_iron);
+    if (r.Has("disturbances")) {
+      const YAML::Node list = r.At("disturbances");
+      if (!list.IsSequence()) r.ctx().Fail(list, r.Key("disturbances"), "expected a list of {start_s, end_s, ramp_s, field}");
+      for (std::size_t i = 0; i < list.size(); ++i) {
+        MapReader d(r.ctx(), list[i], r.Key("disturbances") + "[" + std::to_string(i) + "]");
+        TriadErrors::Disturbance dist;
+        d.Get("start_s", dist.start_s);
+        d.Get("end_s", dist.end_s);
+        d.Get("ramp_s", dist.ramp_s);
+        d.Get("field", dist.field);
+        e.disturbances.push_back(dist);
+      }
+    }
+  }
+  try {
+    e.Validate();
+  } catch (const std::invalid_argument& ex) {
+    const std::string msg = ex.what();
+    const std::string field = msg.substr(0, msg.find(' '));
+    r.Check(false, field.c_str(), msg.substr(msg.find(' ') + 1));
+  }
+}
+
+/// `accel: adxl345` or `accel: {preset: adxl345, bias: [...], ...}`.
+void ReadTriad(MapReader& parent, const char* key, TriadKind kind, TriadErrors& e, std::string& preset) {
+  if (!parent.Has(key)) return;
+  const YAML::Node n = parent.At(key);
+  const Context& ctx = parent.ctx();
+  if (n.IsScalar()) {
+    preset = n.Scalar();
+    LoadPreset(ctx, n, parent.Key(key), preset, kind, e);
+    return;
+  }
+  MapReader r(ctx, n, parent.Key(key));
+  preset = "ideal";
+  if (r.Has("preset")) {
+    r.Get("preset", preset);
+    LoadPreset(ctx, r.At("preset"), r.Key("preset"), preset, kind, e);
+  }
+  ReadTriadKeys(r, e, kind);
+  const std::size_t own_keys = n.size() - (r.Has("preset") ? 1 : 0);
+  if (own_keys > 0) preset += "*";  // a preset (or ideal) with scenario values on top
+}
+
 void ReadImu(MapReader& r, ImuConfig& imu) {
   r.Get("rate_hz", imu.rate_hz);
   if (r.Has("position_m")) {
@@ -251,13 +393,29 @@ void ReadImu(MapReader& r, ImuConfig& imu) {
     imu.position_m = p;
     r.Check(p > 0.0 && p <= 0.30, "position_m", "must be in (0, 0.30] m along the segment");
   }
-  r.Get("sensor_model", imu.sensor_model);
+  if (r.Has("mounting_deg")) {
+    r.Get("mounting_deg", imu.mounting_rad);
+    r.Check((imu.mounting_rad.array().abs() <= 180.0).all(), "mounting_deg", "must be within ±180°");
+    imu.mounting_rad *= kRadPerDeg;
+  }
   r.Check(imu.rate_hz > 0.0 && imu.rate_hz <= 1000.0, "rate_hz", "must be in (0, 1000] Hz");
-  if (!MakeSensorModel(imu.sensor_model)) {
-    std::string known;
-    for (const auto& n : SensorModelNames()) known += (known.empty() ? "" : ", ") + n;
-    r.Check(false, "sensor_model",
-            "unknown sensor model '" + imu.sensor_model + "' (known: " + known + ")");
+  ReadTriad(r, "accel", TriadKind::kAccelerometer, imu.errors.acc, imu.accel_preset);
+  ReadTriad(r, "gyro", TriadKind::kGyroscope, imu.errors.gyr, imu.gyro_preset);
+  ReadTriad(r, "mag", TriadKind::kMagnetometer, imu.errors.mag, imu.mag_preset);
+  if (r.Has("timing")) {
+    MapReader t(r.ctx(), r.At("timing"), r.Key("timing"));
+    TimingErrors& tm = imu.errors.timing;
+    t.Get("clock_offset_s", tm.clock_offset_s);
+    t.Get("clock_drift_ppm", tm.clock_drift_ppm);
+    t.Get("jitter_s", tm.jitter_s);
+    t.Get("drop_probability", tm.drop_probability);
+    try {
+      tm.Validate();
+    } catch (const std::invalid_argument& ex) {
+      const std::string msg = ex.what();
+      const std::string field = msg.substr(0, msg.find(' '));
+      t.Check(false, field.c_str(), msg.substr(msg.find(' ') + 1));
+    }
   }
 }
 
@@ -363,6 +521,20 @@ void ApplyOverride(YAML::Node root, const std::string& text, Context& ctx) {
 }
 
 }  // namespace
+
+std::string ImuConfig::Description() const {
+  if (IsIdeal()) return "ideal";
+  std::string d = accel_preset + "+" + gyro_preset + "+" + mag_preset;
+  if (!errors.timing.IsIdeal()) d += "+timing";
+  return d;
+}
+
+std::string PresetDir() {
+  if (const char* env = std::getenv("ARMSIM_PRESETS"); env && *env) return env;
+  const fs::path src = fs::path(ARMSIM_SOURCE_DIR) / "sim" / "presets";
+  if (!std::string(ARMSIM_SOURCE_DIR).empty() && fs::exists(src)) return src.string();
+  return (fs::path(ARMSIM_INSTALL_DATADIR) / "armsim" / "presets").string();
+}
 
 std::string DefaultModelPath() {
   if (const char* env = std::getenv("ARMSIM_MODEL"); env && *env) return env;

@@ -21,10 +21,13 @@ class Decimator {
   std::size_t OutputCount(std::size_t n_in) const;
   /// Filtered value at output index k (input index k·factor).
   Eigen::Vector3d At(const std::vector<Eigen::Vector3d>& x, std::size_t k) const;
+  /// Filtered value at an arbitrary time t_s (input index t·rate, linear between input samples).
+  Eigen::Vector3d AtTime(const std::vector<Eigen::Vector3d>& x, double t_s) const;
   /// Gain of the filter at frequency f_hz (for tests and docs).
   double GainAt(double f_hz) const;
 
  private:
+  Eigen::Vector3d AtInput(const std::vector<Eigen::Vector3d>& x, long c) const;
   double input_rate_hz_;
   int factor_;
   int half_;  // taps span −half_ … +half_

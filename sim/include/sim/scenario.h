@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "sim/motion_spec.h"
+#include "sim/sensor_errors.h"
 #include "tracker/arm_pipeline.h"
 
 /// A scenario file (YAML): the model, the motion, the two IMUs, the tracker and the expectations.
@@ -23,7 +24,20 @@ struct ImuConfig {
   std::string site;                  ///< MuJoCo site of the IMU (fixed: imu_upper / imu_fore)
   double rate_hz = 25.0;             ///< output data rate (the paper: 25 Hz)
   std::optional<double> position_m;  ///< distance along the segment from its proximal joint
-  std::string sensor_model = "ideal";
+  Eigen::Vector3d mounting_rad = Eigen::Vector3d::Zero();  ///< mounting_deg: sensor rotation on
+                                     ///< the segment, about its x, y, z (R = Rx·Ry·Rz)
+  ImuErrors errors;                  ///< accel / gyro / mag / timing blocks
+  std::string accel_preset = "ideal", gyro_preset = "ideal", mag_preset = "ideal";
+  bool IsIdeal() const {
+    return errors.acc.IsIdeal() && errors.gyr.IsIdeal() && errors.mag.IsIdeal() && errors.timing.IsIdeal();
+  }
+  /// "ideal" or e.g. "adxl345+l3g4200d+hmc5883l" (with "*" when a preset was modified)
+  std::string Description() const;
+  static ImuConfig Named(const char* site) {
+    ImuConfig c;
+    c.site = site;
+    return c;
+  }
 };
 
 struct TrackerConfig {
@@ -50,8 +64,8 @@ struct Scenario {
   std::string motion_kind;           ///< keyframes | elbow_cycles | wrist_path
   MotionSpec motion;
   std::string motion_where;  ///< location of the motion block, for motion errors
-  ImuConfig upper{"imu_upper", 25.0, std::nullopt, "ideal"};
-  ImuConfig fore{"imu_fore", 25.0, std::nullopt, "ideal"};
+  ImuConfig upper = ImuConfig::Named("imu_upper");
+  ImuConfig fore = ImuConfig::Named("imu_fore");
   TrackerConfig tracker;
   std::vector<Expectation> expect;
 };
@@ -59,6 +73,10 @@ struct Scenario {
 /// Reads and checks a scenario. `overrides` are "dotted.key=value" strings applied on top of the
 /// file before it is checked (value parsed as YAML). Throws ScenarioError.
 Scenario LoadScenario(const std::string& path, const std::vector<std::string>& overrides = {});
+
+/// Folder of the sensor presets (presets/<name>.yaml): $ARMSIM_PRESETS, else beside the
+/// sources, else the installed one.
+std::string PresetDir();
 
 /// The default model when a scenario names none: $ARMSIM_MODEL, else the one beside the sources
 /// or the installed one.

@@ -1,0 +1,190 @@
+#include "render/scene.h"
+
+#include <algorithm>
+#include <cmath>
+#include <string>
+
+#include "render/world.h"
+
+namespace armsim::render {
+namespace {
+
+Eigen::Matrix3d MatFromMjQuat(const mjtNum* q_wxyz) {
+  return Eigen::Quaterniond(q_wxyz[0], q_wxyz[1], q_wxyz[2], q_wxyz[3]).normalized()
+      .toRotationMatrix();
+}
+
+int RequireName(const mjModel* m, mjtObj type, const char* name) {
+  return sim::RequireId(m, type, name);
+}
+
+}  // namespace
+
+ArmScene::ArmScene(const mjModel* m, const RunData& run, std::vector<Eigen::Vector3d> target_mj,
+                   SceneStyle style)
+    : m_(m),
+      run_(run),
+      d_(sim::MakeData(m)),
+      style_(std::move(style)),
+      target_mj_(std::move(target_mj)) {
+  mjv_defaultOption(&opt_);
+  for (int g = 0; g < mjNGROUP; ++g) opt_.sitegroup[g] = 0;  // site markers would clutter
+
+  for (const std::string& name : run.joint_names) {
+    const int id = mj_name2id(m, mjOBJ_JOINT, name.c_str());
+    if (id < 0) {
+      throw RunFolderError(run.dir + "/timeseries.csv: column true_" + name +
+                           "_deg names a joint the model does not have");
+    }
+    qpos_adr_.push_back(m->jnt_qposadr[id]);
+  }
+  const int body_upper = RequireName(m, mjOBJ_BODY, "upper_arm");
+  body_fore_ = RequireName(m, mjOBJ_BODY, "forearm");
+  site_wrist_ = RequireName(m, mjOBJ_SITE, "wrist");
+  const int site_shoulder = RequireName(m, mjOBJ_SITE, "shoulder");
+  const int site_upper = RequireName(m, mjOBJ_SITE, "imu_upper");
+  const int site_fore = RequireName(m, mjOBJ_SITE, "imu_fore");
+  R_body_site_upper_ = MatFromMjQuat(m->site_quat + 4 * site_upper);
+  R_body_site_fore_ = MatFromMjQuat(m->site_quat + 4 * site_fore);
+
+  mj_kinematics(m, d_.get());
+  shoulder_mj_ = Eigen::Vector3d(d_->site_xpos + 3 * site_shoulder);
+
+  // the ghost is the arm's own geoms, in their body frames, slightly inflated
+  const double inflate = style_.ghost_inflate_m;
+  for (int g = 0; g < m->ngeom; ++g) {
+    const int b = m->geom_bodyid[g];
+    if (b != body_upper && b != body_fore_) continue;
+    GhostPart p;
+    p.body_is_fore = b == body_fore_;
+    p.type = m->geom_type[g];
+    p.pos_body = Eigen::Vector3d(m->geom_pos + 3 * g);
+    p.R_body_geom = MatFromMjQuat(m->geom_quat + 4 * g);
+    p.size = Eigen::Vector3d(m->geom_size + 3 * g);
+    if (p.type == mjGEOM_CAPSULE || p.type == mjGEOM_CYLINDER) {
+      p.size[0] += inflate;  // radius; the half-length stays, the caps grow with the radius
+    } else {
+      p.size.array() += inflate;
+    }
+    ghost_parts_.push_back(p);
+  }
+  ghost_wrist_mj_.assign(run.estimates.size(), shoulder_mj_);
+  ghost_elbow_mj_.assign(run.estimates.size(), shoulder_mj_);
+}
+
+Eigen::Vector3d ArmScene::true_wrist_mj() const {
+  return Eigen::Vector3d(d_->site_xpos + 3 * site_wrist_);
+}
+
+Eigen::Vector3d ArmScene::true_elbow_mj() const {
+  return Eigen::Vector3d(d_->xpos + 3 * body_fore_);
+}
+
+mjvGeom* ArmScene::Add(mjvScene* scn, int type, const Eigen::Vector3d& size,
+                       const Eigen::Vector3d& pos, const Eigen::Matrix3d& R, const Rgba& rgba) {
+  if (scn->ngeom >= scn->maxgeom) return nullptr;  // full: drop decorations, never the model
+  mjvGeom* g = scn->geoms + scn->ngeom++;
+  mjtNum size_mj[3] = {size[0], size[1], size[2]};
+  mjtNum pos_mj[3] = {pos[0], pos[1], pos[2]};
+  mjtNum mat_mj[9];
+  for (int r = 0; r < 3; ++r)
+    for (int c = 0; c < 3; ++c) mat_mj[3 * r + c] = R(r, c);  // row-major
+  mjv_initGeom(g, type, size_mj, pos_mj, mat_mj, rgba.data());
+  g->category = mjCAT_DECOR;  // decor casts no shadow
+  g->objtype = mjOBJ_UNKNOWN;
+  g->objid = -1;
+  g->segid = -1;
+  return g;
+}
+
+void ArmScene::AddLine(mjvScene* scn, const Eigen::Vector3d& a, const Eigen::Vector3d& b,
+                       const Rgba& rgba) {
+  if ((b - a).squaredNorm() < 1e-14) return;
+  mjvGeom* g = Add(scn, mjGEOM_LINE, Eigen::Vector3d::Zero(), a, Eigen::Matrix3d::Identity(), rgba);
+  if (g == nullptr) return;
+  mjv_makeConnector(g, mjGEOM_LINE, style_.line_width_px, a[0], a[1], a[2], b[0], b[1], b[2]);
+}
+
+void ArmScene::AddTrail(mjvScene* scn, const std::vector<ArmState>& track, bool wrist,
+                        const ArmState& now, const SamplePoint& p, double t_s, const Rgba& rgba) {
+  const auto point = [&](const ArmState& s) {
+    return MjPointFromNed(shoulder_mj_, wrist ? s.wrist_m : s.elbow_m);
+  };
+  // samples newer than t − trail_s, newest first; thinned to max_trail_segments
+  std::size_t first = p.index;
+  while (first > 0 && run_.t_s[first - 1] > t_s - style_.trail_s) --first;
+  const std::size_t n = p.index - first + 1;
+  const std::size_t stride =
+      std::max<std::size_t>(1, (n + style_.max_trail_segments - 1) / style_.max_trail_segments);
+  Eigen::Vector3d newer = point(now);
+  double newer_t = t_s;
+  for (std::size_t k = 0;; k += stride) {
+    if (k >= n) k = n - 1;
+    const std::size_t i = p.index - k;
+    const Eigen::Vector3d older = point(track[i]);
+    const double age = t_s - 0.5 * (newer_t + run_.t_s[i]);
+    const double fade = std::clamp(1.0 - age / style_.trail_s, 0.0, 1.0);
+    Rgba c = rgba;
+    c[3] = static_cast<float>(rgba[3] * fade * fade);  // quadratic: the newest part stays bold
+    if (c[3] > 0.02f) AddLine(scn, older, newer, c);
+    newer = older;
+    newer_t = run_.t_s[i];
+    if (k == n - 1) break;
+  }
+}
+
+void ArmScene::Build(double t_s, mjvCamera* cam, mjvScene* scn) {
+  const SamplePoint p = LocateTime(run_.t_s, t_s);
+  const std::vector<double> q = JointsAt(run_, p);
+  for (std::size_t j = 0; j < q.size(); ++j) d_->qpos[qpos_adr_[j]] = q[j];
+  mj_kinematics(m_, d_.get());
+  mjv_updateScene(m_, d_.get(), &opt_, nullptr, cam, mjCAT_ALL, scn);
+  model_geoms_ = scn->ngeom;
+
+  // backdrop: a big sphere seen from inside (the renderer draws back faces, see Renderer)
+  if (mjvGeom* g = Add(scn, mjGEOM_SPHERE, Eigen::Vector3d::Constant(9.0), shoulder_mj_,
+                       Eigen::Matrix3d::Identity(), style_.backdrop_rgba)) {
+    g->emission = 0.6f;
+    g->specular = 0.0f;
+  }
+
+  // target path, closed
+  for (std::size_t i = 0; i + 1 < target_mj_.size(); ++i)
+    AddLine(scn, target_mj_[i], target_mj_[i + 1], style_.target_rgba);
+  if (target_mj_.size() > 2) AddLine(scn, target_mj_.back(), target_mj_.front(), style_.target_rgba);
+
+  const ArmState truth_now = StateAt(run_.truth, p);
+  AddTrail(scn, run_.truth, false, truth_now, p, t_s, style_.true_elbow_trail_rgba);
+  AddTrail(scn, run_.truth, true, truth_now, p, t_s, style_.true_wrist_trail_rgba);
+
+  for (std::size_t k = 0; k < run_.estimates.size(); ++k) {
+    const EstimateTrack& est = run_.estimates[k];
+    const ArmState now = StateAt(est.state, p);
+    const Rgba ghost = style_.ghost_rgba[k % style_.ghost_rgba.size()];
+    Rgba trail = ghost;
+    trail[3] = 1.0f;
+    AddTrail(scn, est.state, false, now, p, t_s, trail);
+    AddTrail(scn, est.state, true, now, p, t_s, trail);
+
+    // body frames from the estimated sensor frames: R_mj_body = R_mj_sensor · R_body_sensorᵀ
+    const Eigen::Matrix3d R_mj_upper =
+        MjFromNed(now.q_world_upper).toRotationMatrix() * R_body_site_upper_.transpose();
+    const Eigen::Matrix3d R_mj_fore =
+        MjFromNed(now.q_world_fore).toRotationMatrix() * R_body_site_fore_.transpose();
+    const Eigen::Vector3d elbow_mj = MjPointFromNed(shoulder_mj_, now.elbow_m);
+    ghost_elbow_mj_[k] = elbow_mj;
+    ghost_wrist_mj_[k] = MjPointFromNed(shoulder_mj_, now.wrist_m);
+    for (const GhostPart& part : ghost_parts_) {
+      const Eigen::Vector3d& origin = part.body_is_fore ? elbow_mj : shoulder_mj_;
+      const Eigen::Matrix3d& R = part.body_is_fore ? R_mj_fore : R_mj_upper;
+      if (mjvGeom* g = Add(scn, part.type, part.size, origin + R * part.pos_body,
+                           R * part.R_body_geom, ghost)) {
+        g->emission = 0.25f;
+        g->specular = 0.4f;
+        g->shininess = 0.5f;
+      }
+    }
+  }
+}
+
+}  // namespace armsim::render

@@ -1,0 +1,10 @@
+# Analog Devices ADXL345 3-axis accelerometer (the paper's part), ±2 g range, full resolution.
+# Source: ADXL345 data sheet Rev. G (Analog Devices, 2013), Table 1 "Specifications" unless noted.
+kind: accelerometer
+range: 19.6133                 # ±2 g (the power-on default g range)
+resolution: 0.038246           # 3.9 mg/LSB full resolution (typ.; 3.5–4.3 mg/LSB)
+noise_density: [0.0028439, 0.0028439, 0.0042169]  # 290 µg/√Hz X/Y, 430 µg/√Hz Z (typ.)
+bias_tolerance: [1.4710, 1.4710, 2.4517]          # 0 g offset ±150 mg X/Y, ±250 mg Z (max) †
+scale_tolerance: [0.10, 0.10, 0.10]               # sensitivity 230–282 LSB/g around 256: ±10 %
+misalignment_tolerance_deg: 0.573                 # cross-axis sensitivity ±1 % ≈ ±0.57°
+# not specified by the data sheet (left 0): bias instability, random walk

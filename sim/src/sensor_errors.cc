@@ -1,0 +1,217 @@
+#include "sim/sensor_errors.h"
+
+#include <Eigen/LU>
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+#include <stdexcept>
+
+#include "sim/decimator.h"
+#include "sim/motion.h"
+
+namespace armsim::sim {
+namespace {
+
+constexpr double kHalfPi = 1.5707963267948966;
+
+void RequireNonNegative(const char* field, const Eigen::Vector3d& v) {
+  if (!v.allFinite() || (v.array() < 0.0).any()) {
+    std::ostringstream os;
+    os << field << " must be finite and ≥ 0 (got " << v.transpose() << ")";
+    throw std::invalid_argument(os.str());
+  }
+}
+void RequireNonNegative(const char* field, double v) {
+  if (!std::isfinite(v) || v < 0.0)
+    throw std::invalid_argument(std::string(field) + " must be finite and ≥ 0 (got " + std::to_string(v) + ")");
+}
+
+/// Per-axis stochastic state of one triad: Gauss–Markov bias and random walk.
+struct NoiseState {
+  Eigen::Vector3d gm = Eigen::Vector3d::Zero();
+  Eigen::Vector3d rw = Eigen::Vector3d::Zero();
+};
+
+class TriadPath {
+ public:
+  TriadPath(const TriadErrors& e, double rate_hz, Rng& rng) : e_(e), K_(e.Matrix()) {
+    const double dt = 1.0 / rate_hz;
+    white_sigma_ = e.noise_density * std::sqrt(rate_hz);  // IEEE 952: σ_d = N·√f_s
+    gm_sigma_ = e.bias_instability.unaryExpr([](double b) { return GaussMarkovSigmaForBiasInstability(b); });
+    gm_phi_ = std::exp(-dt / e.bias_correlation_time_s);
+    gm_drive_ = gm_sigma_ * std::sqrt(1.0 - gm_phi_ * gm_phi_);
+    rw_step_ = e.random_walk * std::sqrt(dt);
+    stochastic_ = (white_sigma_.array() > 0).any() || (gm_sigma_.array() > 0).any() ||
+                  (rw_step_.array() > 0).any();
+    // the Gauss–Markov bias starts in its stationary distribution: no warm-up transient
+    for (int i = 0; i < 3; ++i) state_.gm[i] = gm_sigma_[i] * normal_(rng);
+  }
+
+  /// x: the true (band-limited) quantity at the sampling instant; extra: already in sensor units.
+  Eigen::Vector3d Measure(const Eigen::Vector3d& x, const Eigen::Vector3d& extra, Rng& rng) {
+    Eigen::Vector3d m = K_ * x + e_.bias + extra;
+    if (stochastic_) {
+      for (int i = 0; i < 3; ++i) {
+        const double w = white_sigma_[i] > 0 ? white_sigma_[i] * normal_(rng) : 0.0;
+        m[i] += w + state_.gm[i] + state_.rw[i];
+        if (gm_sigma_[i] > 0) state_.gm[i] = gm_phi_ * state_.gm[i] + gm_drive_[i] * normal_(rng);
+        if (rw_step_[i] > 0) state_.rw[i] += rw_step_[i] * normal_(rng);
+      }
+    }
+    for (int i = 0; i < 3; ++i) {
+      if (e_.range > 0.0 && std::abs(m[i]) > e_.range) {
+        m[i] = e_.overflow_value_set ? e_.overflow_value : std::copysign(e_.range, m[i]);
+        continue;  // an overflow code is not re-quantised
+      }
+      if (e_.resolution > 0.0) m[i] = std::round(m[i] / e_.resolution) * e_.resolution;
+    }
+    return m;
+  }
+
+ private:
+  const TriadErrors& e_;
+  Eigen::Matrix3d K_;
+  Eigen::Vector3d white_sigma_, gm_sigma_, gm_drive_, rw_step_;
+  double gm_phi_ = 0.0;
+  bool stochastic_ = false;
+  NoiseState state_;
+  std::normal_distribution<double> normal_{0.0, 1.0};
+};
+
+double DisturbanceWeight(const TriadErrors::Disturbance& d, double t) {
+  if (t <= d.start_s || t >= d.end_s) return 0.0;
+  if (d.ramp_s <= 0.0) return 1.0;
+  const double up = (t - d.start_s) / d.ramp_s, down = (d.end_s - t) / d.ramp_s;
+  return MinimumJerkBlend(std::min({up, down, 1.0})).s;
+}
+
+void DrawTolerances(TriadErrors& e, Rng& rng) {
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  for (int i = 0; i < 3; ++i) {
+    e.bias[i] += e.bias_tolerance[i] * u(rng);
+    e.scale[i] += e.scale_tolerance[i] * u(rng);
+  }
+  for (double& t : e.misalignment_rad) t += e.misalignment_tolerance_rad * u(rng);
+}
+
+}  // namespace
+
+double GaussMarkovSigmaForBiasInstability(double b) {
+  // Closed form AVAR of a first-order Gauss–Markov process of variance σ² and correlation time T:
+  // σ_A²(τ) = (2σ²T²/τ²)·(τ/T − 3 + 4e^{−τ/T} − e^{−2τ/T}); its peak is 0.40896·σ (at τ ≈ 5.9 T).
+  // Matching that peak to the IEEE 952 floor 0.664·B gives σ = 0.664 / 0.40896 · B.
+  constexpr double kFloorPerB = 0.664;
+  constexpr double kPeakPerSigma = 0.40896;
+  return b * kFloorPerB / kPeakPerSigma;
+}
+
+Eigen::Matrix3d TriadErrors::Matrix() const {
+  if (K) return *K;
+  const auto& t = misalignment_rad;  // t_xy, t_xz, t_yx, t_yz, t_zx, t_zy
+  Eigen::Matrix3d T;
+  T << 1.0, -t[0], t[1], t[2], 1.0, -t[3], -t[4], t[5], 1.0;  // eq. (2)
+  return (Eigen::Vector3d::Ones() + scale).asDiagonal() * T;
+}
+
+bool TriadErrors::IsIdeal() const {
+  return !K && scale.isZero(0.0) && bias.isZero(0.0) && noise_density.isZero(0.0) &&
+         bias_instability.isZero(0.0) && random_walk.isZero(0.0) && resolution == 0.0 &&
+         range == 0.0 && bias_tolerance.isZero(0.0) && scale_tolerance.isZero(0.0) &&
+         misalignment_tolerance_rad == 0.0 && g_sensitivity.isZero(0.0) && hard_iron.isZero(0.0) &&
+         soft_iron.isIdentity(0.0) && disturbances.empty() &&
+         std::all_of(misalignment_rad.begin(), misalignment_rad.end(), [](double a) { return a == 0.0; });
+}
+
+void TriadErrors::Validate() const {
+  if (!scale.allFinite() || (scale.array() <= -1.0).any()) throw std::invalid_argument("scale must be finite and > −1");
+  for (double a : misalignment_rad)
+    if (!std::isfinite(a) || std::abs(a) >= kHalfPi) throw std::invalid_argument("misalignment_deg must be within ±90°");
+  if (K && (!K->allFinite() || std::abs(K->determinant()) < 1e-9)) throw std::invalid_argument("K must be finite and invertible");
+  if (!bias.allFinite()) throw std::invalid_argument("bias must be finite");
+  RequireNonNegative("noise_density", noise_density);
+  RequireNonNegative("bias_instability", bias_instability);
+  RequireNonNegative("random_walk", random_walk);
+  if (!(bias_correlation_time_s > 0.0) || !std::isfinite(bias_correlation_time_s))
+    throw std::invalid_argument("bias_correlation_time_s must be > 0");
+  RequireNonNegative("resolution", resolution);
+  RequireNonNegative("range", range);
+  RequireNonNegative("bias_tolerance", bias_tolerance);
+  RequireNonNegative("scale_tolerance", scale_tolerance);
+  RequireNonNegative("misalignment_tolerance_deg", misalignment_tolerance_rad);
+  if (misalignment_tolerance_rad >= kHalfPi) throw std::invalid_argument("misalignment_tolerance_deg must be < 90°");
+  if (!std::isfinite(overflow_value)) throw std::invalid_argument("overflow_value must be finite");
+  if (!g_sensitivity.allFinite()) throw std::invalid_argument("g_sensitivity must be finite");
+  if (!hard_iron.allFinite()) throw std::invalid_argument("hard_iron must be finite");
+  if (!soft_iron.allFinite() || std::abs(soft_iron.determinant()) < 1e-9)
+    throw std::invalid_argument("soft_iron must be finite and invertible");
+  for (const auto& d : disturbances) {
+    if (!(d.end_s > d.start_s) || d.ramp_s < 0.0 || 2.0 * d.ramp_s > d.end_s - d.start_s || !d.field.allFinite())
+      throw std::invalid_argument("disturbances: need end_s > start_s, 0 ≤ 2·ramp_s ≤ end_s − start_s, finite field");
+  }
+}
+
+bool TimingErrors::IsIdeal() const {
+  return clock_offset_s == 0.0 && clock_drift_ppm == 0.0 && jitter_s == 0.0 && drop_probability == 0.0;
+}
+
+void TimingErrors::Validate() const {
+  if (!std::isfinite(clock_offset_s) || std::abs(clock_offset_s) > 10.0)
+    throw std::invalid_argument("clock_offset_s must be within ±10 s");
+  if (!std::isfinite(clock_drift_ppm) || std::abs(clock_drift_ppm) > 1e5)
+    throw std::invalid_argument("clock_drift_ppm must be within ±100000");
+  RequireNonNegative("jitter_s", jitter_s);
+  if (jitter_s > 0.1) throw std::invalid_argument("jitter_s must be ≤ 0.1 s");
+  if (!(drop_probability >= 0.0 && drop_probability < 1.0))
+    throw std::invalid_argument("drop_probability must be in [0, 1)");
+}
+
+ErrorSensorModel::ErrorSensorModel(ImuErrors errors, std::uint64_t unit_seed) : unit_(std::move(errors)) {
+  // one draw per unit, from its own stream: two ADXL345s in a scenario differ, and the draw does
+  // not change when the noise settings do
+  Rng rng(unit_seed);
+  DrawTolerances(unit_.acc, rng);
+  DrawTolerances(unit_.gyr, rng);
+  DrawTolerances(unit_.mag, rng);
+}
+
+std::vector<tracker::ImuSample> ErrorSensorModel::Measure(const IdealImuSignal& ideal,
+                                                          double output_rate_hz, Rng& rng) const {
+  const Decimator dec(ideal.rate_hz, output_rate_hz);
+  const std::size_t n = dec.OutputCount(ideal.size());
+  const double duration_s = static_cast<double>(ideal.size() - 1) / ideal.rate_hz;
+  const TimingErrors& tm = unit_.timing;
+  const bool timing_ideal = tm.IsIdeal();
+  TriadPath acc(unit_.acc, output_rate_hz, rng), gyr(unit_.gyr, output_rate_hz, rng),
+      mag(unit_.mag, output_rate_hz, rng);
+  std::normal_distribution<double> normal(0.0, 1.0);
+  std::uniform_real_distribution<double> uniform(0.0, 1.0);
+  std::vector<tracker::ImuSample> out;
+  out.reserve(n);
+  for (std::size_t k = 0; k < n; ++k) {
+    tracker::ImuSample s;
+    s.t_s = static_cast<double>(k) / output_rate_hz;  // the unit's own clock tick
+    Eigen::Vector3d a, w, b;
+    double t = s.t_s;  // true time of the sampling instant
+    if (timing_ideal) {
+      a = dec.At(ideal.acc_mps2, k), w = dec.At(ideal.gyr_radps, k), b = dec.At(ideal.mag_uT, k);
+    } else {
+      // the tick happens at true time t with (1 + drift)·t + offset = tick; jitter moves it
+      t = (s.t_s - tm.clock_offset_s) / (1.0 + 1e-6 * tm.clock_drift_ppm);
+      if (tm.jitter_s > 0.0) t += tm.jitter_s * normal(rng);
+      t = std::clamp(t, 0.0, duration_s);
+      a = dec.AtTime(ideal.acc_mps2, t), w = dec.AtTime(ideal.gyr_radps, t), b = dec.AtTime(ideal.mag_uT, t);
+    }
+    Eigen::Vector3d disturbance = Eigen::Vector3d::Zero();
+    for (const auto& d : unit_.mag.disturbances) disturbance += DisturbanceWeight(d, t) * d.field;
+    s.acc_mps2 = acc.Measure(a, Eigen::Vector3d::Zero(), rng);
+    s.gyr_radps = gyr.Measure(w, unit_.gyr.g_sensitivity * a, rng);
+    // soft iron acts on the field first, then the sensor's own K: m = K·(S·B) + h + b
+    s.mag_uT = mag.Measure(unit_.mag.soft_iron * b, unit_.mag.hard_iron + disturbance, rng);
+    // a dropped sample is still measured (the noise processes run on), just never delivered
+    if (tm.drop_probability > 0.0 && uniform(rng) < tm.drop_probability) continue;
+    out.push_back(s);
+  }
+  return out;
+}
+
+}  // namespace armsim::sim

@@ -1,0 +1,183 @@
+#include "sim/sensor_errors.h"
+
+#include "sim/motion.h"
+
+#include <gtest/gtest.h>
+
+#include <Eigen/Dense>
+#include <cmath>
+
+namespace armsim::sim {
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+
+// a static (or slowly turning) unit at 1 kHz, `seconds` long
+IdealImuSignal Signal(double seconds, const Eigen::Vector3d& acc, const Eigen::Vector3d& gyr,
+                      const Eigen::Vector3d& mag) {
+  IdealImuSignal s;
+  s.rate_hz = 1000.0;
+  const auto n = static_cast<std::size_t>(seconds * 1000.0) + 1;
+  s.acc_mps2.assign(n, acc);
+  s.gyr_radps.assign(n, gyr);
+  s.mag_uT.assign(n, mag);
+  return s;
+}
+
+std::vector<tracker::ImuSample> Measure(const ImuErrors& e, const IdealImuSignal& s, double rate,
+                                        std::uint64_t seed = 1) {
+  Rng rng(seed);
+  return ErrorSensorModel(e, 1000 + seed).Measure(s, rate, rng);
+}
+
+// white noise: σ at the output rate is N·√f_s (IEEE 952), per axis; 2·10⁴ samples give the
+// sample σ to ±1.5 % (3σ), so 5 % is decisive
+TEST(SensorErrors, WhiteNoiseSigmaMatchesDensity) {
+  ImuErrors e;
+  e.gyr.noise_density = Eigen::Vector3d(5e-4, 1e-3, 2e-3);
+  const double rate = 100.0;
+  const auto out = Measure(e, Signal(200.0, Eigen::Vector3d(0, 0, -9.8), Eigen::Vector3d::Zero(),
+                                     Eigen::Vector3d(20, 0, 40)), rate);
+  ASSERT_EQ(out.size(), 20001u);
+  for (int a = 0; a < 3; ++a) {
+    double sum = 0, sq = 0;
+    for (const auto& s : out) sum += s.gyr_radps[a], sq += s.gyr_radps[a] * s.gyr_radps[a];
+    const double n = static_cast<double>(out.size());
+    const double sigma = std::sqrt(sq / n - (sum / n) * (sum / n));
+    EXPECT_NEAR(sigma / (e.gyr.noise_density[a] * std::sqrt(rate)), 1.0, 0.05) << "axis " << a;
+  }
+}
+
+TEST(SensorErrors, SameSeedIdenticalOtherSeedUncorrelated) {
+  ImuErrors e;
+  e.acc.noise_density.setConstant(3e-3);
+  e.acc.bias_instability.setConstant(1e-3);
+  e.acc.random_walk.setConstant(1e-4);
+  const IdealImuSignal s = Signal(100.0, Eigen::Vector3d(0, 0, -9.8), Eigen::Vector3d::Zero(), Eigen::Vector3d(20, 0, 40));
+  const auto a = Measure(e, s, 100.0, 7), b = Measure(e, s, 100.0, 7), c = Measure(e, s, 100.0, 8);
+  ASSERT_EQ(a.size(), b.size());
+  for (std::size_t i = 0; i < a.size(); ++i) ASSERT_EQ(a[i].acc_mps2, b[i].acc_mps2);  // bit-identical
+  // white parts of two seeds: first differences remove the slow bias terms
+  double sab = 0, saa = 0, sbb = 0;
+  for (std::size_t i = 1; i < a.size(); ++i) {
+    const double x = a[i].acc_mps2.x() - a[i - 1].acc_mps2.x(), y = c[i].acc_mps2.x() - c[i - 1].acc_mps2.x();
+    sab += x * y, saa += x * x, sbb += y * y;
+  }
+  EXPECT_LT(std::abs(sab / std::sqrt(saa * sbb)), 4.0 / std::sqrt(static_cast<double>(a.size())));
+}
+
+TEST(SensorErrors, QuantisationAndSaturationAreExact) {
+  ImuErrors e;
+  e.acc.resolution = 0.04;
+  e.acc.range = 19.6;
+  e.mag.resolution = 0.1;
+  e.mag.range = 130.0;
+  e.mag.overflow_value_set = true;
+  e.mag.overflow_value = -375.78;
+  const auto out = Measure(e, Signal(1.0, Eigen::Vector3d(0.123, 25.0, -9.81), Eigen::Vector3d::Zero(),
+                                     Eigen::Vector3d(27.56, 200.0, -44.1)), 25.0);
+  for (const auto& s : out) {
+    EXPECT_DOUBLE_EQ(s.acc_mps2.x(), std::round(0.123 / 0.04) * 0.04);
+    EXPECT_DOUBLE_EQ(s.acc_mps2.y(), 19.6);  // clamped at full scale
+    EXPECT_DOUBLE_EQ(s.acc_mps2.z(), std::round(-9.81 / 0.04) * 0.04);
+    EXPECT_DOUBLE_EQ(s.mag_uT.y(), -375.78);  // HMC5883L-style overflow code
+    EXPECT_DOUBLE_EQ(s.mag_uT.x(), std::round(27.56 / 0.1) * 0.1);
+  }
+}
+
+// a least-squares fit over known inputs recovers K and b exactly (no noise)
+TEST(SensorErrors, LeastSquaresRecoversKAndBias) {
+  ImuErrors e;
+  e.acc.scale = Eigen::Vector3d(0.03, -0.02, 0.05);
+  e.acc.misalignment_rad = {0.01, -0.02, 0.015, 0.005, -0.01, 0.02};
+  e.acc.bias = Eigen::Vector3d(0.2, -0.3, 0.5);
+  Eigen::MatrixXd A(12, 4), Y(12, 3);
+  int row = 0;
+  for (const Eigen::Vector3d& x : {Eigen::Vector3d(9.8, 0, 0), Eigen::Vector3d(0, 9.8, 0), Eigen::Vector3d(0, 0, 9.8),
+                                   Eigen::Vector3d(-9.8, 0, 0), Eigen::Vector3d(0, -9.8, 0), Eigen::Vector3d(0, 0, -9.8),
+                                   Eigen::Vector3d(5, 5, 5), Eigen::Vector3d(-3, 7, 1), Eigen::Vector3d(2, -6, 4),
+                                   Eigen::Vector3d(1, 1, -8), Eigen::Vector3d(-4, -4, 2), Eigen::Vector3d(6, 0, -7)}) {
+    const auto out = Measure(e, Signal(0.5, x, Eigen::Vector3d::Zero(), Eigen::Vector3d(20, 0, 40)), 25.0);
+    A.row(row) << x.transpose(), 1.0;
+    Y.row(row) = out[5].acc_mps2.transpose();
+    ++row;
+  }
+  const Eigen::MatrixXd P = A.colPivHouseholderQr().solve(Y);  // rows: Kᵀ then bᵀ
+  EXPECT_TRUE(P.topRows(3).transpose().isApprox(e.acc.Matrix(), 1e-12));
+  EXPECT_TRUE(P.row(3).transpose().isApprox(e.acc.bias, 1e-12));
+  // the paper's factorised form: K = diag(1 + s)·T (eq. 2)
+  Eigen::Matrix3d T;
+  T << 1, -0.01, -0.02, 0.015, 1, -0.005, 0.01, 0.02, 1;
+  EXPECT_TRUE(e.acc.Matrix().isApprox(Eigen::Vector3d(1.03, 0.98, 1.05).asDiagonal() * T, 1e-15));
+}
+
+TEST(SensorErrors, EachUnitDrawsItsOwnTolerances) {
+  ImuErrors e;
+  e.acc.bias_tolerance = Eigen::Vector3d(1.5, 1.5, 2.5);
+  e.acc.scale_tolerance.setConstant(0.1);
+  const ErrorSensorModel u1(e, 11), u2(e, 12), u1b(e, 11);
+  EXPECT_NE(u1.unit().acc.bias, u2.unit().acc.bias);
+  EXPECT_EQ(u1.unit().acc.bias, u1b.unit().acc.bias);
+  EXPECT_TRUE((u1.unit().acc.bias.array().abs() <= e.acc.bias_tolerance.array()).all());
+  EXPECT_TRUE((u2.unit().acc.scale.array().abs() <= 0.1).all());
+}
+
+TEST(SensorErrors, GyroGSensitivityHardSoftIronAndDisturbance) {
+  ImuErrors e;
+  e.gyr.g_sensitivity = Eigen::Matrix3d::Identity() * 1e-3;
+  e.mag.hard_iron = Eigen::Vector3d(5, -3, 2);
+  e.mag.soft_iron << 1.1, 0.05, 0, 0.05, 0.9, 0, 0, 0, 1.0;
+  e.mag.disturbances.push_back({2.0, 6.0, 1.0, Eigen::Vector3d(0, 30, 0)});
+  const Eigen::Vector3d acc(0, 0, -9.8), field(27.56, 0, 44.1);
+  const auto out = Measure(e, Signal(8.0, acc, Eigen::Vector3d::Zero(), field), 25.0);
+  EXPECT_TRUE(out[10].gyr_radps.isApprox(1e-3 * acc, 1e-12));
+  const Eigen::Vector3d base = e.mag.soft_iron * field + e.mag.hard_iron;
+  EXPECT_TRUE(out[25].mag_uT.isApprox(base, 1e-12));                                // t = 1 s
+  EXPECT_TRUE(out[100].mag_uT.isApprox(base + Eigen::Vector3d(0, 30, 0), 1e-12));   // t = 4 s
+  EXPECT_NEAR(out[63].mag_uT.y() - base.y(), 30.0 * MinimumJerkBlend(0.52).s, 1e-9);  // ramp, 2.52 s
+  EXPECT_TRUE(out[175].mag_uT.isApprox(base, 1e-12));                               // t = 7 s
+}
+
+TEST(SensorErrors, ClockOffsetDriftJitterAndDrops) {
+  // a gyro axis ramping with time exposes when each sample was really taken
+  IdealImuSignal s = Signal(20.0, Eigen::Vector3d(0, 0, -9.8), Eigen::Vector3d::Zero(), Eigen::Vector3d(20, 0, 40));
+  for (std::size_t i = 0; i < s.size(); ++i) s.gyr_radps[i].x() = 0.01 * (i / 1000.0);
+  ImuErrors e;
+  e.timing.clock_offset_s = 0.2;
+  e.timing.clock_drift_ppm = 1000.0;
+  const auto out = Measure(e, s, 25.0);
+  // tick 250 (10 s on the unit's clock) was taken at true (10 − 0.2)/1.001 s
+  EXPECT_NEAR(out[250].gyr_radps.x(), 0.01 * (9.8 / 1.001), 1e-9);
+  EXPECT_DOUBLE_EQ(out[250].t_s, 10.0);
+  ImuErrors d;
+  d.timing.drop_probability = 0.1;
+  const auto dropped = Measure(d, s, 25.0);
+  EXPECT_NEAR(static_cast<double>(dropped.size()), 0.9 * 501, 3 * std::sqrt(501 * 0.09));
+  for (std::size_t i = 1; i < dropped.size(); ++i) EXPECT_GT(dropped[i].t_s, dropped[i - 1].t_s);
+  ImuErrors j;
+  j.timing.jitter_s = 0.002;
+  const auto jit = Measure(j, s, 25.0);
+  double sq = 0;
+  for (std::size_t i = 25; i + 25 < jit.size(); ++i) {
+    const double dt = (jit[i].gyr_radps.x() - 0.01 * jit[i].t_s) / 0.01;
+    sq += dt * dt;
+  }
+  EXPECT_NEAR(std::sqrt(sq / (jit.size() - 50)), 0.002, 0.0003);
+}
+
+TEST(SensorErrors, ValidateNamesTheField) {
+  TriadErrors t;
+  t.noise_density = Eigen::Vector3d(-1, 0, 0);
+  EXPECT_THROW(t.Validate(), std::invalid_argument);
+  TriadErrors m;
+  m.misalignment_rad[2] = kPi / 2;
+  try {
+    m.Validate();
+    FAIL();
+  } catch (const std::invalid_argument& ex) {
+    EXPECT_EQ(std::string(ex.what()).rfind("misalignment_deg", 0), 0u);
+  }
+}
+
+}  // namespace
+}  // namespace armsim::sim
