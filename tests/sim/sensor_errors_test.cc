@@ -1,11 +1,13 @@
 #include "sim/sensor_errors.h"
 
 #include "sim/motion.h"
+#include "sim/scenario.h"
 
 #include <gtest/gtest.h>
 
 #include <Eigen/Dense>
 #include <cmath>
+#include <cstdio>
 
 namespace armsim::sim {
 namespace {
@@ -177,6 +179,41 @@ TEST(SensorErrors, ValidateNamesTheField) {
   } catch (const std::invalid_argument& ex) {
     EXPECT_EQ(std::string(ex.what()).rfind("misalignment_deg", 0), 0u);
   }
+}
+
+}  // namespace
+}  // namespace armsim::sim
+
+namespace armsim::sim {
+namespace {
+
+// presets/paper_raw_accel.yaml over a static sphere of poses: Table 1's raw figures (1.056 g,
+// 0.094 g) within 5 %; each pose averaged over 2 s as the paper's static intervals are
+constexpr double kG = 9.80665;
+TEST(SensorPresets, PaperRawAccelReproducesTable1) {
+  const std::string path = ::testing::TempDir() + "/raw_accel.yaml";
+  {
+    std::FILE* f = std::fopen(path.c_str(), "w");
+    std::fputs("motion: {kind: elbow_cycles}\nimu: {fore: {accel: paper_raw_accel}}\n", f);
+    std::fclose(f);
+  }
+  const Scenario sc = LoadScenario(path);
+  std::vector<double> mags;
+  const int kPoses = 200;
+  for (int i = 0; i < kPoses; ++i) {
+    const double z = 1 - 2 * (i + 0.5) / kPoses, r = std::sqrt(1 - z * z), ph = i * 2.399963229728653;
+    const Eigen::Vector3d up(r * std::cos(ph), r * std::sin(ph), z);
+    const auto out = Measure(sc.fore.errors, Signal(2.0, kG * up, Eigen::Vector3d::Zero(), Eigen::Vector3d(20, 0, 40)), 25.0, i + 1);
+    Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+    for (const auto& s : out) mean += s.acc_mps2;
+    mags.push_back((mean / out.size()).norm() / kG);
+  }
+  double m = 0, q = 0;
+  for (double v : mags) m += v, q += v * v;
+  m /= kPoses;
+  const double sd = std::sqrt(q / kPoses - m * m);
+  EXPECT_NEAR(m / 1.056, 1.0, 0.05) << "mean " << m;
+  EXPECT_NEAR(sd / 0.094, 1.0, 0.05) << "std " << sd;
 }
 
 }  // namespace
