@@ -31,6 +31,21 @@ void BM_PaperSquareRun(benchmark::State& state) {
 }
 BENCHMARK(BM_PaperSquareRun)->Unit(benchmark::kMillisecond);
 
+// The same run with the paper's parts on both IMUs (every error model active): the cost of the
+// sensor error models is the difference to BM_PaperSquareRun.
+void BM_PaperSquarePartsRun(benchmark::State& state) {
+  std::vector<std::string> sets;
+  for (const char* imu : {"upper", "fore"})
+    for (const char* part : {"accel=adxl345", "gyro=l3g4200d", "mag=hmc5883l"})
+      sets.push_back(std::string("imu.") + imu + "." + part);
+  sets.push_back("imu.fore.timing.jitter_s=0.001");
+  sets.push_back("imu.fore.timing.drop_probability=0.01");
+  const sim::Scenario sc =
+      sim::LoadScenario(std::string(ARMSIM_SOURCE_DIR) + "/scenarios/paper_square.yaml", sets);
+  for (auto _ : state) benchmark::DoNotOptimize(sim::RunScenario(sc));
+}
+BENCHMARK(BM_PaperSquarePartsRun)->Unit(benchmark::kMillisecond);
+
 // The floor: mj_inverse alone, as many steps as the run plays, on pre-computed joint states.
 void BM_MjInverseOnly(benchmark::State& state) {
   const sim::Scenario& sc = Square();

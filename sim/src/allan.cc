@@ -14,8 +14,8 @@ namespace {
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
 // fit rules (documented in allan.h)
-constexpr double kMinClusters = 10.0;           // n/m below this: too few independent averages
-constexpr double kSlopeHalfWindow_dec = 0.25;   // local slope from ±¼ decade of neighbours
+constexpr double kMinClusters = 10.0;          // n/m below this: too few independent averages
+constexpr double kSlopeHalfWindow_dec = 0.25;  // local slope from ±¼ decade of neighbours
 constexpr double kWhiteSlopeLo = -0.7, kWhiteSlopeHi = -0.3;
 constexpr double kWalkSlopeLo = 0.3, kWalkSlopeHi = 0.7;
 constexpr std::size_t kWhiteFallbackPoints = 3;  // no −½ region: fit the shortest τ
@@ -152,12 +152,12 @@ AllanFit FitAllan(const AllanCurve& curve) {
     if (curve.n_samples == 0 || p.w >= kMinClusters) pts.push_back(p);
   if (pts.size() < 3 && pts.size() < all.size()) {
     pts = all;
-    Append(fit.message, "short record: τ with fewer than 10 clusters used too");
+    Append(fit.message, "short record: tau with fewer than 10 clusters used too");
   }
   if (pts.empty()) {
     fit.white_density = fit.bias_instability = fit.bias_instability_tau_s = kNaN;
     fit.random_walk = 0.0;
-    fit.message = "no usable τ (empty curve or all σ = 0): nothing fitted";
+    fit.message = "no usable tau (empty curve or all sigma = 0): nothing fitted";
     return fit;
   }
   const std::size_t np = pts.size();
@@ -177,7 +177,8 @@ AllanFit FitAllan(const AllanCurve& curve) {
   }
   auto in = [&](std::size_t i, double lo, double hi) { return slope[i] >= lo && slope[i] <= hi; };
 
-  // fixed-slope line through [begin, end): log10 of its value at τ_ref, σ = c·(τ/τ_ref)^slope.
+  // fixed-slope line σ = c·(τ/τ_ref)^slope through [begin, end), offset fitted in log space;
+  // returns c, the line's value at τ_ref.
   // `other(τ)` is the variance of the other line, removed first so that the region's edge, where
   // the other term still adds, does not bias the offset; points it would cut below a quarter of
   // their variance are left out (all kept if that leaves none).
@@ -235,6 +236,7 @@ AllanFit FitAllan(const AllanCurve& curve) {
   fit.random_walk = walk_found ? k_coef : 0.0;
   fit.random_walk_points = walk_found ? k_len : 0;
 
+  fit.white_density_is_bound = !white_found;
   if (!white_found) {
     Append(fit.message, Fmt("no -1/2 slope region: N from the %.0f shortest tau (%g s..%g s), an "
                             "upper bound",
@@ -250,13 +252,14 @@ AllanFit FitAllan(const AllanCurve& curve) {
     if (pts[i].adev < pts[i_min].adev) i_min = i;
   fit.bias_instability = pts[i_min].adev / kBiasInstabilityFactor;
   fit.bias_instability_tau_s = pts[i_min].tau;
+  fit.bias_instability_is_bound = np > 1 && (i_min == 0 || i_min + 1 == np);
   if (i_min + 1 == np && np > 1) {
     Append(fit.message, Fmt("sigma still falling at the longest usable tau (%g s): B is an upper "
                             "bound",
                             pts[i_min].tau));
   } else if (i_min == 0 && np > 1) {
-    Append(fit.message, Fmt("sigma rises from the shortest tau (%g s): B is an upper bound",
-                            pts[i_min].tau));
+    Append(fit.message,
+           Fmt("sigma rises from the shortest tau (%g s): B is an upper bound", pts[i_min].tau));
   } else {
     Append(fit.message, Fmt("B from the minimum at tau = %g s", pts[i_min].tau));
   }

@@ -2,9 +2,13 @@
 
 #include <algorithm>
 #include <cmath>
+#include <random>
 #include <stdexcept>
 
 namespace armsim::sim {
+namespace {
+constexpr double kPi = 3.14159265358979323846;
+}  // namespace
 
 Blend MinimumJerkBlend(double tau) {
   tau = std::clamp(tau, 0.0, 1.0);
@@ -105,6 +109,36 @@ void SplineMotion::Evaluate(double t_s, double* q, double* qd, double* qdd) cons
     q[j] = a * y0 + b * y1 + ((a * a * a - a) * m0 + (b * b * b - b) * m1) * h * h / 6.0;
     qd[j] = (y1 - y0) / h + ((1.0 - 3.0 * a * a) * m0 + (3.0 * b * b - 1.0) * m1) * h / 6.0;
     qdd[j] = a * m0 + b * m1;
+  }
+}
+
+LaxityMotion::LaxityMotion(std::unique_ptr<Motion> inner, int joint, double rms_rad,
+                           double band_lo_hz, double band_hi_hz, int components,
+                           std::uint64_t seed)
+    : inner_(std::move(inner)), joint_(joint) {
+  std::mt19937_64 rng(seed);
+  std::uniform_real_distribution<double> phase(0.0, 2.0 * kPi);
+  // equal amplitudes A with N·A²/2 = rms²
+  const double a = rms_rad * std::sqrt(2.0 / components);
+  for (int i = 0; i < components; ++i) {
+    const double f = (components == 1) ? band_lo_hz
+                                       : band_lo_hz + (band_hi_hz - band_lo_hz) * i / (components - 1);
+    amp_.push_back(a);
+    omega_.push_back(2.0 * kPi * f);
+    phase_.push_back(phase(rng));
+  }
+}
+
+void LaxityMotion::Evaluate(double t_s, double* q, double* qd, double* qdd) const {
+  inner_->Evaluate(t_s, q, qd, qdd);
+  const double t = std::clamp(t_s, 0.0, duration_s());
+  for (std::size_t i = 0; i < amp_.size(); ++i) {
+    const double arg = omega_[i] * t + phase_[i];
+    q[joint_] += amp_[i] * std::sin(arg);
+    if (t_s >= 0.0 && t_s <= duration_s()) {
+      qd[joint_] += amp_[i] * omega_[i] * std::cos(arg);
+      qdd[joint_] -= amp_[i] * omega_[i] * omega_[i] * std::sin(arg);
+    }
   }
 }
 

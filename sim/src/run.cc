@@ -56,6 +56,13 @@ Prepared Prepare(const Scenario& sc) {
   }
   try {
     p.motion = BuildMotion(p.model.get(), sc.motion);
+    if (sc.arm.laxity_rms_deg > 0.0) {
+      // the carrying hinge wanders a few degrees: eq. (16) then holds only approximately
+      p.motion = std::make_unique<LaxityMotion>(
+          std::move(p.motion), kElbowCarrying, sc.arm.laxity_rms_deg * tracker::kRadPerDeg,
+          sc.arm.laxity_band_hz[0], sc.arm.laxity_band_hz[1], sc.arm.laxity_components,
+          DeriveSeed(sc.seed, 200));
+    }
   } catch (const std::exception& e) {
     throw ScenarioError(sc.motion_where + ": motion: " + e.what());
   }

@@ -644,6 +644,21 @@ Scenario LoadScenario(const std::string& path, const std::vector<std::string>& o
                "must divide sim.internal_rate_hz (" + Num(sc.internal_rate_hz) + ") exactly");
     }
   }
+  if (top.Has("arm")) {
+    MapReader r(ctx, top.Node("arm"), "arm");
+    ArmConfig& a = sc.arm;
+    r.Get("laxity_rms_deg", a.laxity_rms_deg);
+    if (r.Has("laxity_band_hz")) {
+      const YAML::Node n = r.At("laxity_band_hz");
+      if (!n.IsSequence() || n.size() != 2) ctx.Fail(n, "arm.laxity_band_hz", "expected [low, high] in Hz");
+      a.laxity_band_hz = {r.Number(n[0], "arm.laxity_band_hz"), r.Number(n[1], "arm.laxity_band_hz")};
+    }
+    r.Get("laxity_components", a.laxity_components);
+    r.Check(a.laxity_rms_deg >= 0.0 && a.laxity_rms_deg <= 5.0, "laxity_rms_deg", "must be in [0, 5]°");
+    r.Check(a.laxity_band_hz[0] > 0.0 && a.laxity_band_hz[1] >= a.laxity_band_hz[0] && a.laxity_band_hz[1] <= 20.0,
+            "laxity_band_hz", "must satisfy 0 < low ≤ high ≤ 20 Hz");
+    r.Check(a.laxity_components >= 1 && a.laxity_components <= 100, "laxity_components", "must be in [1, 100]");
+  }
   if (top.Has("tracker")) {
     MapReader r(ctx, top.Node("tracker"), "tracker");
     ReadTracker(r, sc.tracker);

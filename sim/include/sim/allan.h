@@ -18,12 +18,14 @@ namespace armsim::sim {
 inline constexpr double kBiasInstabilityFactor = 0.6642824702679601;
 
 /// Peak of the Allan deviation of a first-order Gauss–Markov bias of standard deviation σ_GM and
-/// correlation time T: σ_max = kGaussMarkovPeakRatio·σ_GM at τ = kGaussMarkovPeakTauOverT·T.
-/// Found numerically from GaussMarkovAllanVariance and checked against simulation in
-/// tests/sim/allan_test.cc. A datasheet bias instability B is reproduced as the height of that
-/// peak by σ_GM = B·kBiasInstabilityFactor / kGaussMarkovPeakRatio ≈ 1.52·B.
-inline constexpr double kGaussMarkovPeakRatio = 0.4365;
-inline constexpr double kGaussMarkovPeakTauOverT = 1.893;
+/// correlation time T: σ_max = kGaussMarkovPeakRatio·σ_GM at τ = kGaussMarkovPeakTauOverT·T
+/// (the literature's "0.437" is the same peak per √(q_c·T) = √2·σ_GM). The curve has a peak, not
+/// a floor: it falls again as σ_GM·√(2T/τ) for τ ≫ T. Maximum of GaussMarkovAllanVariance,
+/// checked against simulation in tests/sim/allan_test.cc. A datasheet bias instability B becomes
+/// the height of that peak, 0.664·B, with σ_GM = B·kBiasInstabilityFactor/kGaussMarkovPeakRatio
+/// ≈ 1.076·B and T = τ_B/1.893.
+inline constexpr double kGaussMarkovPeakRatio = 0.61736;
+inline constexpr double kGaussMarkovPeakTauOverT = 1.8926;
 
 /// Allan variance σ²(τ) of a continuous first-order Gauss–Markov process (autocorrelation
 /// σ_GM²·e^{−|t|/T}), in (unit of σ_GM)²:
@@ -41,8 +43,8 @@ std::vector<double> AllanTaus(std::size_t n_samples, double rate_hz, int points_
 
 /// An Allan-deviation curve: three parallel arrays, ascending in τ, plus the record it came from.
 struct AllanCurve {
-  std::vector<double> tau_s;   ///< averaging time τ = m/rate, s
-  std::vector<double> adev;    ///< overlapping Allan deviation σ(τ), unit of the signal (rad/s…)
+  std::vector<double> tau_s;  ///< averaging time τ = m/rate, s
+  std::vector<double> adev;   ///< overlapping Allan deviation σ(τ), unit of the signal (rad/s…)
   std::vector<std::size_t> m;  ///< cluster size (samples per average)
   std::size_t n_samples = 0;   ///< samples in the record; 0 = unknown (FitAllan then trusts all τ)
   double rate_hz = 0.0;        ///< sample rate of the record, Hz
@@ -80,6 +82,10 @@ struct AllanFit {
   std::string message;
   std::size_t white_points = 0;        ///< τ points the N line was fitted to
   std::size_t random_walk_points = 0;  ///< τ points the K line was fitted to (0: K not found)
+  /// No τ region of slope ≈ −½: N comes from the shortest τ and is only an upper bound.
+  bool white_density_is_bound = false;
+  /// The minimum lies at the shortest or longest usable τ: B is only an upper bound.
+  bool bias_instability_is_bound = false;
 };
 
 /// Reads N, B and K off `curve`. τ with fewer than 10 independent clusters (n_samples/m < 10)
@@ -88,8 +94,11 @@ struct AllanFit {
 /// least-squares slope over ±¼ decade. N: fixed −½-slope line, its offset fitted in log space
 /// over the first run of τ whose slope lies in [−0.7, −0.3] (else over the 3 shortest τ, said in
 /// message). K: fixed +½-slope line over the longest later run (≥ 3 τ) with slope in
-/// [0.3, 0.7]; none → K = 0, said in message. B: from the minimum of σ. Never throws for a
-/// curve whose arrays have equal lengths (else std::invalid_argument).
+/// [0.3, 0.7]; none → K = 0, said in message. Each line is fitted to σ² minus the other line's
+/// variance (N²/τ, K²τ/3; iterated), so the other term at the edge of a region does not bias it.
+/// B: from the minimum of σ over the usable τ (a flicker floor, or the white/random-walk
+/// crossover; for a single Gauss–Markov bias see kGaussMarkovPeakRatio). Never throws for a curve
+/// whose arrays have equal lengths (else std::invalid_argument).
 AllanFit FitAllan(const AllanCurve& curve);
 
 }  // namespace armsim::sim

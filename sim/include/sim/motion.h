@@ -1,6 +1,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <cstdint>
 #include <memory>
 #include <vector>
 
@@ -58,6 +59,23 @@ class SplineMotion final : public Motion {
   double dt_s_;
   double hold_start_s_;
   double hold_end_s_;
+};
+
+/// Arm laxity (the paper's α moving): adds to one joint a band-limited random signal, the sum of
+/// `components` sinusoids of equal amplitude at frequencies evenly spaced over [band_lo, band_hi]
+/// with random phases — a flat spectrum of the given RMS in that band. Derivatives are analytic.
+class LaxityMotion final : public Motion {
+ public:
+  LaxityMotion(std::unique_ptr<Motion> inner, int joint, double rms_rad, double band_lo_hz,
+               double band_hi_hz, int components, std::uint64_t seed);
+  int dof() const override { return inner_->dof(); }
+  double duration_s() const override { return inner_->duration_s(); }
+  void Evaluate(double t_s, double* q, double* qd, double* qdd) const override;
+
+ private:
+  std::unique_ptr<Motion> inner_;
+  int joint_;
+  std::vector<double> amp_, omega_, phase_;
 };
 
 /// Minimum-jerk blend s(τ) = 10τ³ − 15τ⁴ + 6τ⁵ on [0, 1] and its derivatives with respect to τ.

@@ -1,5 +1,6 @@
 #pragma once
 
+#include <array>
 #include <cstdint>
 #include <optional>
 #include <stdexcept>
@@ -53,6 +54,13 @@ struct Expectation {
   std::string where;          ///< "file:line:col" of the entry, for messages
 };
 
+/// `arm:` — properties of the arm beyond the model file.
+struct ArmConfig {
+  double laxity_rms_deg = 0.0;                  ///< RMS of the carrying/laxity hinge's motion
+  std::array<double, 2> laxity_band_hz{0.1, 1.0};  ///< its flat spectrum's band
+  int laxity_components = 8;                    ///< sinusoids making up that spectrum
+};
+
 struct Scenario {
   std::string file;  ///< path as given
   std::string name;  ///< defaults to the file's stem
@@ -67,6 +75,7 @@ struct Scenario {
   ImuConfig upper = ImuConfig::Named("imu_upper");
   ImuConfig fore = ImuConfig::Named("imu_fore");
   TrackerConfig tracker;
+  ArmConfig arm;
   std::vector<Expectation> expect;
 };
 
