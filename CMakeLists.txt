@@ -26,6 +26,7 @@ if(NOT ARMSIM_TRACKER_ONLY)
   find_package(nlohmann_json 3 REQUIRED)
   find_package(CLI11 REQUIRED)
   add_subdirectory(sim)
+  add_subdirectory(render)
   add_subdirectory(apps)
 endif()
 

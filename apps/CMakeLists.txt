@@ -1,3 +1,6 @@
 add_executable(armsim armsim.cc regress.cc)
 target_link_libraries(armsim PRIVATE armsim::sim CLI11::CLI11)
 armsim_warnings(armsim)
+# armsim render / armsim plot / armsim run --video (render_cmd.cc)
+target_sources(armsim PRIVATE render_cmd.cc)
+target_link_libraries(armsim PRIVATE armsim::render)

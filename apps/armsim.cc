@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "regress.h"
+#include "render_cmd.h"  // armsim render / plot / run --video
 #include "sim/run.h"
 
 namespace {
@@ -18,7 +19,7 @@ using armsim::sim::ScenarioError;
 constexpr int kOk = 0, kExpectFailed = 1, kBadInput = 2, kOutputFailed = 3;
 
 int CmdRun(const std::string& file, std::string out_dir, std::optional<std::uint64_t> seed,
-           const std::vector<std::string>& overrides, bool quiet) {
+           const std::vector<std::string>& overrides, bool quiet, bool video) {
   const armsim::sim::Scenario sc = armsim::sim::LoadScenario(file, overrides);
   if (out_dir.empty()) out_dir = (fs::path("out") / sc.name).string();
   if (!quiet) std::fprintf(stderr, "armsim: running %s (%s) ...\n", sc.name.c_str(), file.c_str());
@@ -40,6 +41,10 @@ int CmdRun(const std::string& file, std::string out_dir, std::optional<std::uint
       m["orientation"]["fore"]["rmse_deg"].get<double>());
   std::printf("results in %s/ (metrics.json, timeseries.csv, imu_upper.csv, imu_fore.csv)\n",
               out_dir.c_str());
+  // --video: render the folder just written (render_cmd.h)
+  if (video) {
+    if (const int rc = armsim::apps::RenderRunVideo(out_dir, quiet); rc != kOk) return rc;
+  }
   if (!run.failures.empty()) {
     for (const auto& f : run.failures) std::printf("expectation missed: %s\n", f.c_str());
     return kExpectFailed;
@@ -85,6 +90,8 @@ int main(int argc, char** argv) {
   run->add_option("--seed", seed, "Seed of the run's random generators (default: the scenario's)");
   run->add_option("--set", overrides, "Override a scenario key: key.path=value (repeatable)");
   run->add_flag("-q,--quiet", quiet, "Do not print progress");
+  bool video = false;
+  run->add_flag("--video", video, "Also render <results folder>/video.mp4 (armsim render defaults)");
 
   std::vector<std::string> vfiles;
   CLI::App* validate = app.add_subcommand("validate", "Check scenario files without running them");
@@ -102,6 +109,10 @@ int main(int argc, char** argv) {
   regress->add_option("-o,--out", ropt.out_dir, "Also write each run's results folder under here");
   regress->add_option("--set", ropt.overrides, "Override a key in every scenario: key.path=value");
 
+  // armsim render / armsim plot (render_cmd.h)
+  armsim::apps::RenderCliState render_cli;
+  armsim::apps::AddRenderCommands(app, render_cli);
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
@@ -116,7 +127,8 @@ int main(int argc, char** argv) {
   }
 
   try {
-    if (*run) return CmdRun(file, out_dir, seed, overrides, quiet);
+    if (*run) return CmdRun(file, out_dir, seed, overrides, quiet, video);
+    if (const auto rc = armsim::apps::RunRenderCommands(render_cli)) return *rc;
     if (*validate) return CmdValidate(vfiles, overrides);
     if (*regress) {
       if (ropt.inputs.empty()) ropt.inputs.push_back("scenarios");

@@ -1,5 +1,7 @@
 #include "render/camera.h"
 
+#include <Eigen/Geometry>
+
 
 namespace armsim::render {
 namespace {

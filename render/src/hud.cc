@@ -112,15 +112,22 @@ void Hud::DrawLegend(const mjrRect& vp, const mjrContext& con) {
 }
 
 void Hud::Draw(const mjrRect& vp, double t_s, const mjrContext& con) {
-  // top left: what and when, and the errors now
+  // top left: what and when, and the errors now (built with append: GCC 12 warns falsely on
+  // "literal" + std::string)
   std::string left = "scenario\ntime";
-  std::string right = run_.scenario_name + "\n" + Format("%.2f", t_s - run_.t_s.front()) + " / " +
-                      Format("%.2f s", run_.duration_s());
+  std::string right = run_.scenario_name;
+  right.append("\n")
+      .append(Format("%.2f", t_s - run_.t_s.front()))
+      .append(" / ")
+      .append(Format("%.2f s", run_.duration_s()));
   for (std::size_t k = 0; k < run_.estimates.size(); ++k) {
-    const std::string who = run_.estimates.size() > 1 ? " (" + run_.estimates[k].label + ")" : "";
-    left += "\nwrist error" + who + "\nelbow error" + who;
-    right += "\n" + Format("%.2f cm", WristErrorCm(k, t_s)) + "\n" +
-             Format("%.2f cm", ElbowErrorCm(k, t_s));
+    std::string who;
+    if (run_.estimates.size() > 1) who.append(" (").append(run_.estimates[k].label).append(")");
+    left.append("\nwrist error").append(who).append("\nelbow error").append(who);
+    right.append("\n")
+        .append(Format("%.2f cm", WristErrorCm(k, t_s)))
+        .append("\n")
+        .append(Format("%.2f cm", ElbowErrorCm(k, t_s)));
   }
   mjr_overlay(mjFONT_NORMAL, mjGRID_TOPLEFT, vp, left.c_str(), right.c_str(), &con);
   DrawLegend(vp, con);

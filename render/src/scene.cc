@@ -9,6 +9,10 @@
 namespace armsim::render {
 namespace {
 
+constexpr double kRadPerDeg = 3.14159265358979323846 / 180.0;
+constexpr double kBackdropDistance_m = 8.0;  // beyond the floor's edge (3 m from the origin)
+constexpr double kTableSnap_m = 0.10;        // a target this close above the table is drawn on it
+
 Eigen::Matrix3d MatFromMjQuat(const mjtNum* q_wxyz) {
   return Eigen::Quaterniond(q_wxyz[0], q_wxyz[1], q_wxyz[2], q_wxyz[3]).normalized()
       .toRotationMatrix();
@@ -20,13 +24,12 @@ int RequireName(const mjModel* m, mjtObj type, const char* name) {
 
 }  // namespace
 
-ArmScene::ArmScene(const mjModel* m, const RunData& run, std::vector<Eigen::Vector3d> target_mj,
-                   SceneStyle style)
+ArmScene::ArmScene(const mjModel* m, const RunData& run,
+                   const std::vector<Eigen::Vector3d>& target_from_shoulder_m, SceneStyle style)
     : m_(m),
       run_(run),
       d_(sim::MakeData(m)),
-      style_(std::move(style)),
-      target_mj_(std::move(target_mj)) {
+      style_(std::move(style)) {
   mjv_defaultOption(&opt_);
   for (int g = 0; g < mjNGROUP; ++g) opt_.sitegroup[g] = 0;  // site markers would clutter
 
@@ -49,6 +52,17 @@ ArmScene::ArmScene(const mjModel* m, const RunData& run, std::vector<Eigen::Vect
 
   mj_kinematics(m, d_.get());
   shoulder_mj_ = Eigen::Vector3d(d_->site_xpos + 3 * site_shoulder);
+  for (const Eigen::Vector3d& p : target_from_shoulder_m) target_mj_.push_back(shoulder_mj_ + p);
+  // the target is where the wrist should go; a path just above the table is drawn on the table
+  // top, like the square the person follows (the wrist trail then floats above it, as it does)
+  if (const int table = mj_name2id(m, mjOBJ_GEOM, "table"); table >= 0 && !target_mj_.empty()) {
+    const double top_z = m->geom_pos[3 * table + 2] + m->geom_size[3 * table + 2];
+    double lowest = target_mj_.front().z();
+    for (const Eigen::Vector3d& p : target_mj_) lowest = std::min(lowest, p.z());
+    if (lowest >= top_z && lowest - top_z < kTableSnap_m) {
+      for (Eigen::Vector3d& p : target_mj_) p.z() = top_z + 0.001;
+    }
+  }
 
   // the ghost is the arm's own geoms, in their body frames, slightly inflated
   const double inflate = style_.ghost_inflate_m;
@@ -98,11 +112,11 @@ mjvGeom* ArmScene::Add(mjvScene* scn, int type, const Eigen::Vector3d& size,
 }
 
 void ArmScene::AddLine(mjvScene* scn, const Eigen::Vector3d& a, const Eigen::Vector3d& b,
-                       const Rgba& rgba) {
+                       const Rgba& rgba, double width_px) {
   if ((b - a).squaredNorm() < 1e-14) return;
   mjvGeom* g = Add(scn, mjGEOM_LINE, Eigen::Vector3d::Zero(), a, Eigen::Matrix3d::Identity(), rgba);
   if (g == nullptr) return;
-  mjv_makeConnector(g, mjGEOM_LINE, style_.line_width_px, a[0], a[1], a[2], b[0], b[1], b[2]);
+  mjv_makeConnector(g, mjGEOM_LINE, width_px, a[0], a[1], a[2], b[0], b[1], b[2]);
 }
 
 void ArmScene::AddTrail(mjvScene* scn, const std::vector<ArmState>& track, bool wrist,
@@ -126,7 +140,7 @@ void ArmScene::AddTrail(mjvScene* scn, const std::vector<ArmState>& track, bool 
     const double fade = std::clamp(1.0 - age / style_.trail_s, 0.0, 1.0);
     Rgba c = rgba;
     c[3] = static_cast<float>(rgba[3] * fade * fade);  // quadratic: the newest part stays bold
-    if (c[3] > 0.02f) AddLine(scn, older, newer, c);
+    if (c[3] > 0.02f) AddLine(scn, older, newer, c, style_.line_width_px);
     newer = older;
     newer_t = run_.t_s[i];
     if (k == n - 1) break;
@@ -141,17 +155,30 @@ void ArmScene::Build(double t_s, mjvCamera* cam, mjvScene* scn) {
   mjv_updateScene(m_, d_.get(), &opt_, nullptr, cam, mjCAT_ALL, scn);
   model_geoms_ = scn->ngeom;
 
-  // backdrop: a big sphere seen from inside (the renderer draws back faces, see Renderer)
-  if (mjvGeom* g = Add(scn, mjGEOM_SPHERE, Eigen::Vector3d::Constant(9.0), shoulder_mj_,
-                       Eigen::Matrix3d::Identity(), style_.backdrop_rgba)) {
-    g->emission = 0.6f;
-    g->specular = 0.0f;
+  // backdrop: a large thin box square to the view, far behind the look-at point (MuJoCo clears
+  // to black where nothing is drawn)
+  {
+    const double az = cam->azimuth * kRadPerDeg, el = cam->elevation * kRadPerDeg;
+    const Eigen::Vector3d fwd(std::cos(el) * std::cos(az), std::cos(el) * std::sin(az),
+                              std::sin(el));
+    const Eigen::Vector3d side =
+        (std::abs(fwd.z()) < 0.99 ? fwd.cross(Eigen::Vector3d::UnitZ()) : Eigen::Vector3d::UnitX())
+            .normalized();
+    Eigen::Matrix3d R;
+    R << side, fwd.cross(side), fwd;  // box z along the view
+    const Eigen::Vector3d lookat(cam->lookat[0], cam->lookat[1], cam->lookat[2]);
+    if (mjvGeom* g = Add(scn, mjGEOM_BOX, Eigen::Vector3d(40.0, 40.0, 0.05),
+                         lookat + kBackdropDistance_m * fwd, R, style_.backdrop_rgba)) {
+      g->emission = 0.5f;
+      g->specular = 0.0f;
+    }
   }
 
   // target path, closed
   for (std::size_t i = 0; i + 1 < target_mj_.size(); ++i)
-    AddLine(scn, target_mj_[i], target_mj_[i + 1], style_.target_rgba);
-  if (target_mj_.size() > 2) AddLine(scn, target_mj_.back(), target_mj_.front(), style_.target_rgba);
+    AddLine(scn, target_mj_[i], target_mj_[i + 1], style_.target_rgba, style_.target_width_px);
+  if (target_mj_.size() > 2)
+    AddLine(scn, target_mj_.back(), target_mj_.front(), style_.target_rgba, style_.target_width_px);
 
   const ArmState truth_now = StateAt(run_.truth, p);
   AddTrail(scn, run_.truth, false, truth_now, p, t_s, style_.true_elbow_trail_rgba);

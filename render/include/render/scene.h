@@ -21,17 +21,19 @@ using Rgba = std::array<float, 4>;
 /// Colours and sizes; the defaults are what docs/rendering.md describes.
 struct SceneStyle {
   /// Ghost colour of estimate k (cycled): cyan for the run's own, then magenta, amber, green.
-  std::vector<Rgba> ghost_rgba{{0.05f, 0.85f, 0.95f, 0.38f},
-                               {0.95f, 0.30f, 0.85f, 0.38f},
-                               {1.00f, 0.75f, 0.10f, 0.38f},
-                               {0.35f, 0.90f, 0.35f, 0.38f}};
+  /// (MuJoCo draws translucent geoms twice, so 0.3 looks like ~0.5.)
+  std::vector<Rgba> ghost_rgba{{0.05f, 0.85f, 0.95f, 0.30f},
+                               {0.95f, 0.30f, 0.85f, 0.30f},
+                               {1.00f, 0.75f, 0.10f, 0.30f},
+                               {0.35f, 0.90f, 0.35f, 0.30f}};
   Rgba true_elbow_trail_rgba{0.20f, 0.33f, 0.75f, 1.0f};  ///< the shirt's blue, deeper
   Rgba true_wrist_trail_rgba{0.85f, 0.35f, 0.15f, 1.0f};  ///< the skin's tone, deeper
-  Rgba target_rgba{1.0f, 1.0f, 1.0f, 0.85f};              ///< the target path on the table
-  Rgba backdrop_rgba{0.55f, 0.62f, 0.70f, 1.0f};          ///< what is behind the floor
+  Rgba target_rgba{1.0f, 1.0f, 1.0f, 0.80f};              ///< the target path on the table
+  Rgba backdrop_rgba{0.50f, 0.57f, 0.66f, 1.0f};          ///< what is behind the floor
   double trail_s = 5.0;         ///< trail length; older points fade out over this time
   int max_trail_segments = 150;  ///< per trail (longer trails are thinned)
-  double line_width_px = 3.0;   ///< trails and target, at the frame's size
+  double line_width_px = 3.0;   ///< trails, px (the renderer scales it with the frame height)
+  double target_width_px = 2.0;  ///< the target path, px (scaled likewise)
   double ghost_inflate_m = 0.004;  ///< the ghost is this much fatter, so a perfect estimate
                                    ///< wraps the true arm instead of flickering through it
 };
@@ -39,10 +41,12 @@ struct SceneStyle {
 /// Poses the model and fills an mjvScene for time t of a run. Holds its own mjData.
 class ArmScene {
  public:
-  /// `m` must outlive the scene. `target_mj`: the target path's points in the MuJoCo world (m),
-  /// drawn as a closed line; empty for none. Throws RunFolderError when a joint of the run is not
+  /// `m` and `run` must outlive the scene. `target_from_shoulder_m`: the target path's points
+  /// relative to the shoulder in MuJoCo world axes (the scenario's person frame), m, drawn as a
+  /// closed line; empty for none. Throws RunFolderError when a joint of the run is not
   /// in the model, std::runtime_error when the model is not the arm model.
-  ArmScene(const mjModel* m, const RunData& run, std::vector<Eigen::Vector3d> target_mj,
+  ArmScene(const mjModel* m, const RunData& run,
+           const std::vector<Eigen::Vector3d>& target_from_shoulder_m,
            SceneStyle style = {});
 
   /// Poses the true arm at t (mj_kinematics) and fills `scn` as seen by `cam`.
@@ -70,7 +74,7 @@ class ArmScene {
   mjvGeom* Add(mjvScene* scn, int type, const Eigen::Vector3d& size, const Eigen::Vector3d& pos,
                const Eigen::Matrix3d& R, const Rgba& rgba);
   void AddLine(mjvScene* scn, const Eigen::Vector3d& a, const Eigen::Vector3d& b,
-               const Rgba& rgba);
+               const Rgba& rgba, double width_px);
   void AddTrail(mjvScene* scn, const std::vector<ArmState>& track, bool wrist,
                 const ArmState& now, const SamplePoint& p, double t_s, const Rgba& rgba);
 
