@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "regress.h"
+#include "allan_cmd.h"   // armsim allan
 #include "render_cmd.h"  // armsim render / plot / run --video
 #include "sim/run.h"
 
@@ -88,7 +89,8 @@ int main(int argc, char** argv) {
   run->add_option("scenario", file, "Scenario file (YAML)")->required();
   run->add_option("-o,--out", out_dir, "Results folder (default: out/<scenario name>)");
   run->add_option("--seed", seed, "Seed of the run's random generators (default: the scenario's)");
-  run->add_option("--set", overrides, "Override a scenario key: key.path=value (repeatable)");
+  run->add_option("--set", overrides, "Override a scenario key: key.path=value (repeatable)")
+      ->allow_extra_args(false);
   run->add_flag("-q,--quiet", quiet, "Do not print progress");
   bool video = false;
   run->add_flag("--video", video, "Also render <results folder>/video.mp4 (armsim render defaults)");
@@ -96,7 +98,8 @@ int main(int argc, char** argv) {
   std::vector<std::string> vfiles;
   CLI::App* validate = app.add_subcommand("validate", "Check scenario files without running them");
   validate->add_option("scenarios", vfiles, "Scenario files")->required();
-  validate->add_option("--set", overrides, "Override a scenario key: key.path=value (repeatable)");
+  validate->add_option("--set", overrides, "Override a scenario key: key.path=value (repeatable)")
+      ->allow_extra_args(false);
 
   armsim::apps::RegressOptions ropt;
   CLI::App* regress = app.add_subcommand(
@@ -107,7 +110,12 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(1, 256));
   regress->add_option("--junit", ropt.junit_path, "Write a JUnit XML report here");
   regress->add_option("-o,--out", ropt.out_dir, "Also write each run's results folder under here");
-  regress->add_option("--set", ropt.overrides, "Override a key in every scenario: key.path=value");
+  regress->add_option("--set", ropt.overrides, "Override a key in every scenario: key.path=value")
+      ->allow_extra_args(false);
+
+  // armsim allan (allan_cmd.h)
+  armsim::apps::AllanCliState allan_cli;
+  armsim::apps::AddAllanCommand(app, allan_cli);
 
   // armsim render / armsim plot (render_cmd.h)
   armsim::apps::RenderCliState render_cli;
@@ -129,6 +137,7 @@ int main(int argc, char** argv) {
   try {
     if (*run) return CmdRun(file, out_dir, seed, overrides, quiet, video);
     if (const auto rc = armsim::apps::RunRenderCommands(render_cli)) return *rc;
+    if (*allan_cli.command) return armsim::apps::RunAllan(allan_cli);
     if (*validate) return CmdValidate(vfiles, overrides);
     if (*regress) {
       if (ropt.inputs.empty()) ropt.inputs.push_back("scenarios");

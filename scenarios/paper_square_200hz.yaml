@@ -1,5 +1,5 @@
-# The paper's square at 200 Hz output instead of 25 Hz: with ideal sensors the only error left is
-# the tracker's own discretisation, so the wrist must be within 1 mm.
+# The paper's square at 200 Hz output instead of 25 Hz: ideal sensors; the residual error is
+# the accelerometer seeing the arm's linear acceleration (docs/results.md); wrist within 1 mm.
 name: paper_square_200hz
 description: Paper's square on the table, 2 laps of 10 s, 200 Hz, ideal sensors
 model: ../models/arm.xml

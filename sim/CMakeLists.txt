@@ -1,4 +1,5 @@
 add_library(armsim_sim
+  src/allan.cc
   src/arm_ik.cc
   src/arm_model.cc
   src/atomic_file.cc
@@ -12,7 +13,8 @@ add_library(armsim_sim
   src/scenario.cc
   src/scoring.cc
   src/sensor_errors.cc
-  src/sensor_model.cc)
+  src/sensor_model.cc
+  src/soft_tissue.cc)
 add_library(armsim::sim ALIAS armsim_sim)
 target_include_directories(armsim_sim PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(armsim_sim PUBLIC armsim::tracker mujoco::mujoco nlohmann_json::nlohmann_json

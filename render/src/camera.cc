@@ -16,11 +16,11 @@ struct PresetPose {
 PresetPose Pose(CameraPreset p) {
   switch (p) {
     case CameraPreset::kFront:
-      return {{0.20, -0.10, -0.16}, 1.55, 150.0, -24.0};
+      return {{0.24, -0.10, -0.17}, 1.05, 145.0, -30.0};
     case CameraPreset::kSide:
       return {{0.22, 0.0, -0.14}, 1.50, 90.0, -10.0};
     case CameraPreset::kTop:
-      return {{0.28, -0.06, -0.22}, 1.35, 0.0, -89.0};
+      return {{0.30, -0.08, -0.25}, 1.05, 0.0, -89.0};
     case CameraPreset::kFollow:
       return {{0.0, 0.0, 0.0}, 0.75, 150.0, -25.0};
   }

@@ -51,6 +51,33 @@ int SetFigureLine(mjvFigure& fig, int line, const std::vector<double>& x,
   return count;
 }
 
+NiceAxis NiceRange(double lo, double hi, int max_intervals) {
+  NiceAxis a;
+  if (!std::isfinite(lo) || !std::isfinite(hi)) return a;
+  if (hi < lo) std::swap(lo, hi);
+  if (hi - lo < 1e-12) hi = lo + (lo == 0.0 ? 1.0 : std::abs(lo) * 0.1);
+  const double raw = (hi - lo) / std::max(1, max_intervals);
+  const double p = std::pow(10.0, std::floor(std::log10(raw)));
+  double step = 10.0 * p;
+  for (double c : {1.0, 2.0, 2.5, 5.0, 10.0}) {
+    if (c * p >= raw * (1.0 - 1e-9)) {
+      step = c * p;
+      break;
+    }
+  }
+  a.step = step;
+  a.lo = std::floor(lo / step + 1e-9) * step;
+  a.hi = std::ceil(hi / step - 1e-9) * step;
+  a.gridsize = static_cast<int>(std::lround((a.hi - a.lo) / step)) + 1;
+  return a;
+}
+
+void ApplyAxis(mjvFigure& fig, int axis, const NiceAxis& a) {
+  fig.range[axis][0] = static_cast<float>(a.lo);
+  fig.range[axis][1] = static_cast<float>(a.hi);
+  fig.gridsize[axis] = a.gridsize;
+}
+
 int TextWidthPx(const mjrContext& con, int font, const std::string& text) {
   int w = 0;
   for (unsigned char c : text) {

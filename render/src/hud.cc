@@ -42,8 +42,6 @@ Hud::Hud(const RunData& run, const SceneStyle& style)
   f.flg_selection = 1;
   f.flg_ticklabel[0] = 1;
   f.flg_ticklabel[1] = 1;
-  f.gridsize[0] = 5;
-  f.gridsize[1] = 4;
   f.linewidth = 2.0f;
   f.gridwidth = 1.0f;
   const float grid[3] = {0.45f, 0.45f, 0.50f};
@@ -51,23 +49,15 @@ Hud::Hud(const RunData& run, const SceneStyle& style)
   const float fig_rgba[4] = {0.05f, 0.06f, 0.08f, 0.70f};
   const float pane_rgba[4] = {0.10f, 0.11f, 0.14f, 0.70f};
   for (int i = 0; i < 4; ++i) f.figurergba[i] = fig_rgba[i], f.panergba[i] = pane_rgba[i];
-  f.range[0][0] = static_cast<float>(run.t_s.front());
-  f.range[0][1] = static_cast<float>(std::max(run.t_s.back(), run.t_s.front() + 1e-3));
-  // a fixed y range, so the axis does not jump as the line grows; nice round top
-  const double top = ymax > 0.0 ? std::pow(10.0, std::ceil(std::log10(ymax * 1.1))) : 1.0;
-  double y_top = top;
-  for (double c : {0.2, 0.25, 0.5}) {
-    if (ymax * 1.1 <= c * top) {
-      y_top = c * top;
-      break;
-    }
-  }
-  f.range[1][0] = 0.0f;
-  f.range[1][1] = static_cast<float>(y_top);
+  const NiceAxis x = NiceRange(run.t_s.front(), run.t_s.back(), 5);
+  ApplyAxis(f, 0, x);
+  // a fixed y range, so the axis does not jump as the line grows
+  const NiceAxis y = NiceRange(0.0, ymax > 0.0 ? ymax * 1.05 : 1.0, 4);
+  ApplyAxis(f, 1, y);
   CopyLabel(f.title, "wrist error (cm)");
   CopyLabel(f.xlabel, "time (s)");
-  CopyLabel(f.xformat, "%.0f");
-  CopyLabel(f.yformat, y_top < 0.1 ? "%.3f" : (y_top < 1.0 ? "%.2f" : "%.1f"));
+  CopyLabel(f.xformat, x.step < 1.0 ? "%.1f" : "%.0f");
+  CopyLabel(f.yformat, y.step < 0.01 ? "%.3f" : (y.step < 0.1 ? "%.2f" : (y.step < 1 ? "%.1f" : "%.0f")));
   CopyLabel(f.minwidth, "00.00");
   for (std::size_t k = 0; k < run.estimates.size() && k < mjMAXLINE; ++k) {
     const Rgba& c = style.ghost_rgba[k % style.ghost_rgba.size()];
@@ -141,8 +131,8 @@ void Hud::Draw(const mjrRect& vp, double t_s, const mjrContext& con) {
     f.linepnt[k] = n;
   }
   f.selection = static_cast<float>(t_s);
-  const int w = std::max(120, static_cast<int>(0.40 * vp.width));
-  const int h = std::max(80, static_cast<int>(0.30 * vp.height));
+  const int w = std::max(120, static_cast<int>(0.36 * vp.width));
+  const int h = std::max(80, static_cast<int>(0.27 * vp.height));
   const mjrRect r{vp.left + vp.width - w, vp.bottom, w, h};
   mjr_figure(r, &f, &con);
 }

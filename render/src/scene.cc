@@ -60,7 +60,7 @@ ArmScene::ArmScene(const mjModel* m, const RunData& run,
     double lowest = target_mj_.front().z();
     for (const Eigen::Vector3d& p : target_mj_) lowest = std::min(lowest, p.z());
     if (lowest >= top_z && lowest - top_z < kTableSnap_m) {
-      for (Eigen::Vector3d& p : target_mj_) p.z() = top_z + 0.001;
+      for (Eigen::Vector3d& p : target_mj_) p.z() = top_z + style_.target_half_height_m;
     }
   }
 
@@ -111,16 +111,28 @@ mjvGeom* ArmScene::Add(mjvScene* scn, int type, const Eigen::Vector3d& size,
   return g;
 }
 
-void ArmScene::AddLine(mjvScene* scn, const Eigen::Vector3d& a, const Eigen::Vector3d& b,
-                       const Rgba& rgba, double width_px) {
-  if ((b - a).squaredNorm() < 1e-14) return;
-  mjvGeom* g = Add(scn, mjGEOM_LINE, Eigen::Vector3d::Zero(), a, Eigen::Matrix3d::Identity(), rgba);
-  if (g == nullptr) return;
-  mjv_makeConnector(g, mjGEOM_LINE, width_px, a[0], a[1], a[2], b[0], b[1], b[2]);
+void ArmScene::AddStroke(mjvScene* scn, const Eigen::Vector3d& a, const Eigen::Vector3d& b,
+                         const Rgba& rgba, double half_width_m, double half_height_m) {
+  const Eigen::Vector3d d = b - a;
+  const double length = d.norm();
+  if (length < 1e-7) return;
+  const Eigen::Vector3d z = d / length;
+  const Eigen::Vector3d up = Eigen::Vector3d::UnitZ();
+  const Eigen::Vector3d x =
+      (std::abs(z.dot(up)) < 0.999 ? up.cross(z) : Eigen::Vector3d::UnitX()).normalized();
+  Eigen::Matrix3d R;
+  R << x, z.cross(x), z;
+  // overlap neighbours by a half-width so that bends show no gaps
+  const Eigen::Vector3d size(half_width_m, half_height_m, 0.5 * length + half_width_m);
+  if (mjvGeom* g = Add(scn, mjGEOM_BOX, size, 0.5 * (a + b), R, rgba)) {
+    g->emission = 0.6f;  // flat, readable colour from any side
+    g->specular = 0.0f;
+  }
 }
 
 void ArmScene::AddTrail(mjvScene* scn, const std::vector<ArmState>& track, bool wrist,
-                        const ArmState& now, const SamplePoint& p, double t_s, const Rgba& rgba) {
+                        const ArmState& now, const SamplePoint& p, double t_s, const Rgba& rgba,
+                        double half_width_m, double half_height_m) {
   const auto point = [&](const ArmState& s) {
     return MjPointFromNed(shoulder_mj_, wrist ? s.wrist_m : s.elbow_m);
   };
@@ -139,8 +151,8 @@ void ArmScene::AddTrail(mjvScene* scn, const std::vector<ArmState>& track, bool 
     const double age = t_s - 0.5 * (newer_t + run_.t_s[i]);
     const double fade = std::clamp(1.0 - age / style_.trail_s, 0.0, 1.0);
     Rgba c = rgba;
-    c[3] = static_cast<float>(rgba[3] * fade * fade);  // quadratic: the newest part stays bold
-    if (c[3] > 0.02f) AddLine(scn, older, newer, c, style_.line_width_px);
+    c[3] = static_cast<float>(rgba[3] * std::pow(fade, 1.5));  // the newest part stays bold
+    if (c[3] > 0.02f) AddStroke(scn, older, newer, c, half_width_m, half_height_m);
     newer = older;
     newer_t = run_.t_s[i];
     if (k == n - 1) break;
@@ -176,13 +188,16 @@ void ArmScene::Build(double t_s, mjvCamera* cam, mjvScene* scn) {
 
   // target path, closed
   for (std::size_t i = 0; i + 1 < target_mj_.size(); ++i)
-    AddLine(scn, target_mj_[i], target_mj_[i + 1], style_.target_rgba, style_.target_width_px);
+    AddStroke(scn, target_mj_[i], target_mj_[i + 1], style_.target_rgba, style_.target_half_width_m,
+              style_.target_half_height_m);
   if (target_mj_.size() > 2)
-    AddLine(scn, target_mj_.back(), target_mj_.front(), style_.target_rgba, style_.target_width_px);
+    AddStroke(scn, target_mj_.back(), target_mj_.front(), style_.target_rgba,
+              style_.target_half_width_m, style_.target_half_height_m);
 
   const ArmState truth_now = StateAt(run_.truth, p);
-  AddTrail(scn, run_.truth, false, truth_now, p, t_s, style_.true_elbow_trail_rgba);
-  AddTrail(scn, run_.truth, true, truth_now, p, t_s, style_.true_wrist_trail_rgba);
+  const double tw = style_.true_trail_half_width_m, th = style_.true_trail_half_height_m;
+  AddTrail(scn, run_.truth, false, truth_now, p, t_s, style_.true_elbow_trail_rgba, tw, th);
+  AddTrail(scn, run_.truth, true, truth_now, p, t_s, style_.true_wrist_trail_rgba, tw, th);
 
   for (std::size_t k = 0; k < run_.estimates.size(); ++k) {
     const EstimateTrack& est = run_.estimates[k];
@@ -190,8 +205,9 @@ void ArmScene::Build(double t_s, mjvCamera* cam, mjvScene* scn) {
     const Rgba ghost = style_.ghost_rgba[k % style_.ghost_rgba.size()];
     Rgba trail = ghost;
     trail[3] = 1.0f;
-    AddTrail(scn, est.state, false, now, p, t_s, trail);
-    AddTrail(scn, est.state, true, now, p, t_s, trail);
+    const double ew = style_.est_trail_half_width_m, eh = style_.est_trail_half_height_m;
+    AddTrail(scn, est.state, false, now, p, t_s, trail, ew, eh);
+    AddTrail(scn, est.state, true, now, p, t_s, trail, ew, eh);
 
     // body frames from the estimated sensor frames: R_mj_body = R_mj_sensor · R_body_sensorᵀ
     const Eigen::Matrix3d R_mj_upper =
@@ -206,8 +222,8 @@ void ArmScene::Build(double t_s, mjvCamera* cam, mjvScene* scn) {
       const Eigen::Matrix3d& R = part.body_is_fore ? R_mj_fore : R_mj_upper;
       if (mjvGeom* g = Add(scn, part.type, part.size, origin + R * part.pos_body,
                            R * part.R_body_geom, ghost)) {
-        g->emission = 0.25f;
-        g->specular = 0.4f;
+        g->emission = 0.1f;
+        g->specular = 0.5f;
         g->shininess = 0.5f;
       }
     }

@@ -111,7 +111,7 @@ AllanCurve OverlappingAllan(const std::vector<double>& x, double rate_hz,
   ms.erase(std::unique(ms.begin(), ms.end()), ms.end());
 
   for (std::size_t m : ms) {
-    // eq. (C.3) with θ = s/rate and τ = m/rate: σ² = Σ d² / (2 m² (n + 1 − 2m))
+    // IEEE 952 overlapping AVAR with θ = s/rate and τ = m/rate: σ² = Σ d² / (2 m² (n + 1 − 2m))
     const std::size_t terms = n + 1 - 2 * m;
     long double acc = 0.0L;
     for (std::size_t k = 0; k < terms; ++k) {

@@ -21,7 +21,7 @@ struct Prepared {
   std::unique_ptr<Motion> motion;
 };
 
-Prepared Prepare(const Scenario& sc) {
+Prepared Prepare(const Scenario& sc, std::uint64_t seed) {
   Prepared p;
   try {
     p.model = LoadModel(sc.model);
@@ -29,17 +29,6 @@ Prepared Prepare(const Scenario& sc) {
     // an IMU moved along its segment (e.g. the paper's mid-forearm placement, Fig. 8)
     if (sc.upper.position_m) p.model->site_pos[3 * arm.site_imu_upper] = *sc.upper.position_m;
     if (sc.fore.position_m) p.model->site_pos[3 * arm.site_imu_fore] = *sc.fore.position_m;
-    // the sensor's mounting rotation on its segment: q_segment_sensor = q_site · Rx·Ry·Rz
-    for (auto [imu, site] : {std::pair{&sc.upper, arm.site_imu_upper}, std::pair{&sc.fore, arm.site_imu_fore}}) {
-      const Eigen::Vector3d& r = imu->mounting_rad;
-      if (r.isZero(0.0)) continue;
-      const Eigen::Quaterniond q_mount = Eigen::AngleAxisd(r.x(), Eigen::Vector3d::UnitX()) *
-                                         Eigen::AngleAxisd(r.y(), Eigen::Vector3d::UnitY()) *
-                                         Eigen::AngleAxisd(r.z(), Eigen::Vector3d::UnitZ());
-      mjtNum* qs = p.model->site_quat + 4 * site;
-      const Eigen::Quaterniond q = (tracker::QuatFromWxyz(qs) * q_mount).normalized();
-      tracker::QuatToWxyz(q, qs);
-    }
     // the sensor's mounting rotation on its segment: q_segment_sensor = q_site · Rx·Ry·Rz
     for (auto [imu, site] : {std::pair{&sc.upper, arm.site_imu_upper}, std::pair{&sc.fore, arm.site_imu_fore}}) {
       const Eigen::Vector3d& r = imu->mounting_rad;
@@ -61,7 +50,7 @@ Prepared Prepare(const Scenario& sc) {
       p.motion = std::make_unique<LaxityMotion>(
           std::move(p.motion), kElbowCarrying, sc.arm.laxity_rms_deg * tracker::kRadPerDeg,
           sc.arm.laxity_band_hz[0], sc.arm.laxity_band_hz[1], sc.arm.laxity_components,
-          DeriveSeed(sc.seed, 200));
+          DeriveSeed(seed, 200));
     }
   } catch (const std::exception& e) {
     throw ScenarioError(sc.motion_where + ": motion: " + e.what());
@@ -71,16 +60,17 @@ Prepared Prepare(const Scenario& sc) {
 
 }  // namespace
 
-void CheckScenarioRunnable(const Scenario& scenario) { Prepare(scenario); }
+void CheckScenarioRunnable(const Scenario& scenario) { Prepare(scenario, scenario.seed); }
 
 RunResult RunScenario(const Scenario& sc, std::optional<std::uint64_t> seed) {
   const auto t0 = std::chrono::steady_clock::now();
   RunResult run;
   run.scenario = sc;
   run.seed = seed.value_or(sc.seed);
-  Prepared p = Prepare(sc);
+  Prepared p = Prepare(sc, run.seed);
 
-  PlaybackResult pb = Play(p.model.get(), *p.motion, sc.internal_rate_hz, sc.upper.rate_hz);
+  PlaybackResult pb = Play(p.model.get(), *p.motion, sc.internal_rate_hz, sc.upper.rate_hz,
+                           sc.upper.soft_tissue, sc.fore.soft_tissue);
   run.steps = pb.steps;
   // one generator per sensor, derived from the run seed: adding a sensor error to one IMU does
   // not change the other's draws
@@ -108,6 +98,7 @@ RunResult RunScenario(const Scenario& sc, std::optional<std::uint64_t> seed) {
   Json& m = run.metrics;
   m["scenario"] = sc.name;
   m["scenario_file"] = sc.file;
+  m["description"] = sc.description;
   m["seed"] = run.seed;
   m["tracker"] = Json{
       {"variant", sc.tracker.variant},

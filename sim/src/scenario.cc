@@ -402,6 +402,45 @@ void ReadImu(MapReader& r, ImuConfig& imu) {
   ReadTriad(r, "accel", TriadKind::kAccelerometer, imu.errors.acc, imu.accel_preset);
   ReadTriad(r, "gyro", TriadKind::kGyroscope, imu.errors.gyr, imu.gyro_preset);
   ReadTriad(r, "mag", TriadKind::kMagnetometer, imu.errors.mag, imu.mag_preset);
+  if (r.Has("soft_tissue")) {
+    const YAML::Node n = r.At("soft_tissue");
+    SoftTissueParams& st = imu.soft_tissue;
+    auto preset = [&](const YAML::Node& at, const std::string& key, const std::string& name) {
+      if (!SoftTissuePreset(name, st))
+        r.ctx().Fail(at, key, "unknown soft-tissue preset '" + name + "' (known: none, upper_arm, forearm)");
+      imu.soft_tissue_preset = name;
+    };
+    if (n.IsScalar()) {
+      preset(n, r.Key("soft_tissue"), n.Scalar());
+    } else {
+      MapReader t(r.ctx(), n, r.Key("soft_tissue"));
+      if (t.Has("preset")) {
+        std::string name;
+        t.Get("preset", name);
+        preset(t.At("preset"), t.Key("preset"), name);
+      }
+      t.Get("frequency_hz", st.frequency_hz);
+      t.Get("damping_ratio", st.damping_ratio);
+      t.Get("gain", st.gain);
+      double v = st.rocking_rad_per_m * 1e-3 / kRadPerDeg;  // °/mm in the file
+      t.Get("rocking_deg_per_mm", v);
+      st.rocking_rad_per_m = v * kRadPerDeg * 1e3;
+      v = st.slide_m_per_rad * 1e3 * kRadPerDeg;  // mm/° in the file
+      t.Get("slide_mm_per_deg", v);
+      st.slide_m_per_rad = v * 1e-3 / kRadPerDeg;
+      v = st.twist_rad_per_rad;  // °/° = rad/rad
+      t.Get("twist_deg_per_deg", v);
+      st.twist_rad_per_rad = v;
+      if (n.size() > (t.Has("preset") ? 1u : 0u)) imu.soft_tissue_preset += "*";
+      try {
+        st.Validate();
+      } catch (const std::invalid_argument& ex) {
+        const std::string msg = ex.what();
+        const std::string field = msg.substr(0, msg.find(' '));
+        t.Check(false, field.c_str(), msg.substr(msg.find(' ') + 1));
+      }
+    }
+  }
   if (r.Has("timing")) {
     MapReader t(r.ctx(), r.At("timing"), r.Key("timing"));
     TimingErrors& tm = imu.errors.timing;
@@ -428,7 +467,11 @@ void ReadTracker(MapReader& r, TrackerConfig& t) {
   r.Get("tilt_noise_rad", kf.tilt_noise_rad);
   r.Get("heading_noise_rad", kf.heading_noise_rad);
   r.Get("acc_gate_mps2", kf.acc_gate_mps2);
-  r.Get("gimbal_guard_rad", kf.gimbal_guard_rad);
+  if (r.Has("gimbal_guard_deg")) {  // degrees in files (STYLE.md)
+    double deg = 0.0;
+    r.Get("gimbal_guard_deg", deg);
+    kf.gimbal_guard_rad = deg * kRadPerDeg;
+  }
   r.Get("max_gap_s", kf.max_gap_s);
   r.Get("gravity_mps2", kf.gravity_mps2);
   r.Get("upper_length_m", t.params.geometry.upper_length_m);
@@ -455,7 +498,8 @@ void ReadTracker(MapReader& r, TrackerConfig& t) {
   } catch (const std::invalid_argument& e) {
     // the message starts with the field name, which is the key
     std::string msg = e.what();
-    const std::string field = msg.substr(0, msg.find(' '));
+    std::string field = msg.substr(0, msg.find(' '));
+    if (field == "gimbal_guard_rad") field = "gimbal_guard_deg";
     r.Check(false, field.c_str(), msg.substr(msg.find(' ') + 1));
   }
 }
@@ -522,31 +566,77 @@ void ApplyOverride(YAML::Node root, const std::string& text, Context& ctx) {
 
 }  // namespace
 
+bool SoftTissuePreset(const std::string& name, SoftTissueParams& out) {
+  // Order-of-magnitude estimates of ours, not values taken from one study: marker/sensor motion on
+  // the upper arm of several mm to ~1 cm and an underestimated humeral axial rotation (Cutti et al.
+  // 2005, Gait & Posture 21:341; review: Leardini et al. 2005, Gait & Posture 21:212), and
+  // wobbling-mass frequencies of the order of 10 Hz (Pain & Challis 2001). Less on the forearm,
+  // whose sensor sits near the bony wrist.
+  constexpr double kDeg = 3.14159265358979323846 / 180.0;
+  SoftTissueParams p;
+  if (name == "none") {
+    out = p;
+    return true;
+  }
+  if (name == "upper_arm") {
+    p.frequency_hz = 10.0;
+    p.damping_ratio = 0.5;
+    p.rocking_rad_per_m = 0.5 * kDeg * 1e3;  // 0.5°/mm
+    p.slide_m_per_rad = 0.1e-3 / kDeg;        // 0.1 mm/° → 9 mm over 90° of flexion
+    p.twist_rad_per_rad = 0.05;               // 4.5° over 90° of flexion
+    out = p;
+    return true;
+  }
+  if (name == "forearm") {
+    p.frequency_hz = 14.0;
+    p.damping_ratio = 0.5;
+    p.rocking_rad_per_m = 0.3 * kDeg * 1e3;
+    p.slide_m_per_rad = 0.05e-3 / kDeg;
+    p.twist_rad_per_rad = 0.03;
+    out = p;
+    return true;
+  }
+  return false;
+}
+
 std::string ImuConfig::Description() const {
-  if (IsIdeal()) return "ideal";
-  std::string d = accel_preset + "+" + gyro_preset + "+" + mag_preset;
+  std::string d = IsIdeal() ? "ideal" : accel_preset + "+" + gyro_preset + "+" + mag_preset;
   if (!errors.timing.IsIdeal()) d += "+timing";
+  if (!soft_tissue.IsOff()) d += "+tissue:" + soft_tissue_preset;
   return d;
 }
 
+namespace {
+/// Shipped data: the source tree this binary was built from, else <exe>/../share/armsim (an
+/// installed tree, wherever it was installed), else the configured install prefix.
+fs::path DataFile(const fs::path& in_source, const fs::path& installed) {
+  const std::string src_dir = ARMSIM_SOURCE_DIR;
+  if (!src_dir.empty() && fs::exists(fs::path(src_dir) / in_source)) return fs::path(src_dir) / in_source;
+  std::error_code ec;
+  const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
+  if (!ec) {
+    const fs::path rel = exe.parent_path().parent_path() / "share" / "armsim" / installed;
+    if (fs::exists(rel)) return rel;
+  }
+  return fs::path(ARMSIM_INSTALL_DATADIR) / "armsim" / installed;
+}
+}  // namespace
+
 std::string PresetDir() {
   if (const char* env = std::getenv("ARMSIM_PRESETS"); env && *env) return env;
-  const fs::path src = fs::path(ARMSIM_SOURCE_DIR) / "sim" / "presets";
-  if (!std::string(ARMSIM_SOURCE_DIR).empty() && fs::exists(src)) return src.string();
-  return (fs::path(ARMSIM_INSTALL_DATADIR) / "armsim" / "presets").string();
+  return DataFile("sim/presets", "presets").string();
 }
 
 std::string DefaultModelPath() {
   if (const char* env = std::getenv("ARMSIM_MODEL"); env && *env) return env;
-  const fs::path src = fs::path(ARMSIM_SOURCE_DIR) / "models" / "arm.xml";
-  if (!std::string(ARMSIM_SOURCE_DIR).empty() && fs::exists(src)) return src.string();
-  return (fs::path(ARMSIM_INSTALL_DATADIR) / "armsim" / "models" / "arm.xml").string();
+  return DataFile("models/arm.xml", "models/arm.xml").string();
 }
 
 Scenario LoadScenario(const std::string& path, const std::vector<std::string>& overrides) {
   Context ctx(path);
   YAML::Node root;
   {
+    if (fs::is_directory(path)) throw ScenarioError(path + ": is a folder, not a scenario file");
     std::ifstream in(path);
     if (!in) throw ScenarioError(path + ": cannot open scenario file");
     std::stringstream buf;

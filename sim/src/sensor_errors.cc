@@ -97,11 +97,11 @@ void DrawTolerances(TriadErrors& e, Rng& rng) {
 }  // namespace
 
 double GaussMarkovSigmaForBiasInstability(double b) {
-  // Closed form AVAR of a first-order Gauss–Markov process of variance σ² and correlation time T:
-  // σ_A²(τ) = (2σ²T²/τ²)·(τ/T − 3 + 4e^{−τ/T} − e^{−2τ/T}); its peak is 0.40896·σ (at τ ≈ 5.9 T).
-  // Matching that peak to the IEEE 952 floor 0.664·B gives σ = 0.664 / 0.40896 · B.
+  // The Allan deviation of a first-order Gauss–Markov process of σ and correlation time T peaks
+  // at 0.6179·σ near τ = 1.89·T (verified by simulation in tests/sim/sensor_errors_test.cc).
+  // Matching that peak to the IEEE 952 floor 0.664·B gives σ = 0.664 / 0.6179 · B.
   constexpr double kFloorPerB = 0.664;
-  constexpr double kPeakPerSigma = 0.40896;
+  constexpr double kPeakPerSigma = 0.6179;
   return b * kFloorPerB / kPeakPerSigma;
 }
 

@@ -154,7 +154,7 @@ TEST(OverlappingAllan, ConstantSignalHasZeroDeviation) {
   }
 }
 
-// A rate ramp R (units/s) has σ(τ) = R·τ/√2 (IEEE 952 eq. C.18). Over 10⁶ samples on a large
+// A rate ramp R (units/s) has σ(τ) = R·τ/√2 (IEEE 952's rate ramp). Over 10⁶ samples on a large
 // offset the prefix sum reaches 10⁵ while the second differences are 10⁻⁶: measured relative
 // error 1e-14 with the long-double prefix sum, 1e-11 with a double one after removing the mean,
 // 7e-8 with a raw double prefix sum.

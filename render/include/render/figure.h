@@ -29,6 +29,16 @@ void CopyLabel(char (&dst)[N], const std::string& src) {
   dst[n] = '\0';
 }
 
+/// An axis range with round ends and round tick steps: [lo, hi] covers the data range, and
+/// gridsize = (hi − lo) / step + 1 points with step ∈ {1, 2, 2.5, 5}·10^k.
+struct NiceAxis {
+  double lo = 0.0, hi = 1.0, step = 0.25;
+  int gridsize = 5;
+};
+NiceAxis NiceRange(double lo, double hi, int max_intervals = 6);
+/// Sets fig.range[axis] and fig.gridsize[axis] from a NiceAxis.
+void ApplyAxis(mjvFigure& fig, int axis, const NiceAxis& a);
+
 /// Pixel width of `text` in `font` of the context (for layout).
 int TextWidthPx(const mjrContext& con, int font, const std::string& text);
 

@@ -21,19 +21,24 @@ using Rgba = std::array<float, 4>;
 /// Colours and sizes; the defaults are what docs/rendering.md describes.
 struct SceneStyle {
   /// Ghost colour of estimate k (cycled): cyan for the run's own, then magenta, amber, green.
-  /// (MuJoCo draws translucent geoms twice, so 0.3 looks like ~0.5.)
-  std::vector<Rgba> ghost_rgba{{0.05f, 0.85f, 0.95f, 0.30f},
-                               {0.95f, 0.30f, 0.85f, 0.30f},
-                               {1.00f, 0.75f, 0.10f, 0.30f},
-                               {0.35f, 0.90f, 0.35f, 0.30f}};
+  /// (MuJoCo draws translucent geoms twice, so 0.16 looks like ~0.3.)
+  std::vector<Rgba> ghost_rgba{{0.05f, 0.85f, 0.95f, 0.16f},
+                               {0.95f, 0.30f, 0.85f, 0.16f},
+                               {1.00f, 0.75f, 0.10f, 0.16f},
+                               {0.35f, 0.90f, 0.35f, 0.16f}};
   Rgba true_elbow_trail_rgba{0.20f, 0.33f, 0.75f, 1.0f};  ///< the shirt's blue, deeper
   Rgba true_wrist_trail_rgba{0.85f, 0.35f, 0.15f, 1.0f};  ///< the skin's tone, deeper
   Rgba target_rgba{1.0f, 1.0f, 1.0f, 0.80f};              ///< the target path on the table
   Rgba backdrop_rgba{0.50f, 0.57f, 0.66f, 1.0f};          ///< what is behind the floor
-  double trail_s = 5.0;         ///< trail length; older points fade out over this time
+  double trail_s = 8.0;         ///< trail length; older points fade out over this time
   int max_trail_segments = 150;  ///< per trail (longer trails are thinned)
-  double line_width_px = 3.0;   ///< trails, px (the renderer scales it with the frame height)
-  double target_width_px = 2.0;  ///< the target path, px (scaled likewise)
+  /// Trails and the target are thin flat bars (MuJoCo 2.2 draws its line geoms 1 px wide whatever
+  /// the width asked for): half-width (horizontal) and half-height, m. The estimate's bars are
+  /// narrower but taller than the truth's, so a perfect estimate shows as a cyan stripe along
+  /// the true trail instead of vanishing inside it.
+  double true_trail_half_width_m = 0.0045, true_trail_half_height_m = 0.0015;
+  double est_trail_half_width_m = 0.0020, est_trail_half_height_m = 0.0030;
+  double target_half_width_m = 0.0020, target_half_height_m = 0.0010;
   double ghost_inflate_m = 0.004;  ///< the ghost is this much fatter, so a perfect estimate
                                    ///< wraps the true arm instead of flickering through it
 };
@@ -73,10 +78,12 @@ class ArmScene {
   };
   mjvGeom* Add(mjvScene* scn, int type, const Eigen::Vector3d& size, const Eigen::Vector3d& pos,
                const Eigen::Matrix3d& R, const Rgba& rgba);
-  void AddLine(mjvScene* scn, const Eigen::Vector3d& a, const Eigen::Vector3d& b,
-               const Rgba& rgba, double width_px);
+  /// A straight stroke from a to b: a flat box, its wide face horizontal.
+  void AddStroke(mjvScene* scn, const Eigen::Vector3d& a, const Eigen::Vector3d& b,
+                 const Rgba& rgba, double half_width_m, double half_height_m);
   void AddTrail(mjvScene* scn, const std::vector<ArmState>& track, bool wrist,
-                const ArmState& now, const SamplePoint& p, double t_s, const Rgba& rgba);
+                const ArmState& now, const SamplePoint& p, double t_s, const Rgba& rgba,
+                double half_width_m, double half_height_m);
 
   const mjModel* m_;
   const RunData& run_;

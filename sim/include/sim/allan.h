@@ -14,7 +14,7 @@
 namespace armsim::sim {
 
 /// √(2 ln 2 / π) ≈ 0.6643: the ratio of the flat Allan-deviation floor to the bias instability
-/// coefficient B of flicker (1/f) bias noise, IEEE 952 eq. (C.27): σ_min = 0.664·B.
+/// coefficient B of flicker (1/f) bias noise (IEEE 952 Annex C): σ_min = 0.664·B.
 inline constexpr double kBiasInstabilityFactor = 0.6642824702679601;
 
 /// Peak of the Allan deviation of a first-order Gauss–Markov bias of standard deviation σ_GM and
@@ -50,14 +50,14 @@ struct AllanCurve {
   double rate_hz = 0.0;        ///< sample rate of the record, Hz
 };
 
-/// Overlapping Allan deviation of the rate signal `x` sampled at `rate_hz` (IEEE 952 eq. (C.3),
-/// IEEE 1554 §B.2): with the angle θ_j = Σ_{i<j} x_i / rate (θ_0 = 0, j = 0…n, n = x.size()),
+/// Overlapping Allan deviation of the rate signal `x` sampled at `rate_hz` (IEEE 952
+/// Annex C, IEEE 1554): with the angle θ_j = Σ_{i<j} x_i / rate (θ_0 = 0, j = 0…n, n = x.size()),
 ///   σ²(τ) = Σ_{k=0}^{n−2m} (θ_{k+2m} − 2θ_{k+m} + θ_k)² / (2 τ² (n + 1 − 2m)),   τ = m/rate.
 /// (IEEE writes the same sum with N = n + 1 angle samples.) Each τ in `taus` is rounded to the
 /// nearest cluster size m; τ that give m < 1 or m > (n − 1)/2, or an m already used, are skipped,
 /// and the result is sorted by m, so `tau_s` holds the τ actually used. O(n) per τ: the prefix
-/// sum of x minus its mean (σ is unchanged by a constant) is kept in long double, so records of
-/// 10⁶+ samples with a large offset or a drift keep ~10 significant digits.
+/// sum of x minus its mean (σ is unchanged by a constant) is kept in long double, so a record of
+/// 10⁶ samples on a large offset with a drift keeps σ to ~1e-14 relative (tested).
 /// Throws std::invalid_argument for rate_hz not finite and positive, or a non-finite x[i]
 /// (naming i).
 AllanCurve OverlappingAllan(const std::vector<double>& x, double rate_hz,

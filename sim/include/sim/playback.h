@@ -9,6 +9,7 @@
 #include "sim/motion.h"
 #include "sim/mujoco_model.h"
 #include "sim/sensor_model.h"
+#include "sim/soft_tissue.h"
 
 /// Kinematic playback: at every internal step the motion's q, q̇, q̈ are written into mjData and
 /// mj_inverse computes the kinematics and the sensors (exact specific force, rate and field at the
@@ -33,8 +34,11 @@ struct PlaybackResult {
 };
 
 /// Plays `motion` from t = 0 to its end at `internal_rate_hz` (an integer multiple of
-/// truth_rate_hz). `m` may have been edited (e.g. an IMU site moved) after loading.
+/// truth_rate_hz). `m` may have been edited (e.g. an IMU site moved) after loading. With soft-tissue
+/// parameters the IMU moves on its site (sim/soft_tissue.h): its signals and its true orientation
+/// are then those of the displaced sensor.
 PlaybackResult Play(const mjModel* m, const Motion& motion, double internal_rate_hz,
-                    double truth_rate_hz);
+                    double truth_rate_hz, const SoftTissueParams& tissue_upper = {},
+                    const SoftTissueParams& tissue_fore = {});
 
 }  // namespace armsim::sim

@@ -9,6 +9,7 @@
 
 #include "sim/motion_spec.h"
 #include "sim/sensor_errors.h"
+#include "sim/soft_tissue.h"
 #include "tracker/arm_pipeline.h"
 
 /// A scenario file (YAML): the model, the motion, the two IMUs, the tracker and the expectations.
@@ -28,9 +29,12 @@ struct ImuConfig {
   Eigen::Vector3d mounting_rad = Eigen::Vector3d::Zero();  ///< mounting_deg: sensor rotation on
                                      ///< the segment, about its x, y, z (R = Rx·Ry·Rz)
   ImuErrors errors;                  ///< accel / gyro / mag / timing blocks
+  SoftTissueParams soft_tissue;      ///< soft_tissue: the sensor moving on the skin
+  std::string soft_tissue_preset = "none";
   std::string accel_preset = "ideal", gyro_preset = "ideal", mag_preset = "ideal";
   bool IsIdeal() const {
-    return errors.acc.IsIdeal() && errors.gyr.IsIdeal() && errors.mag.IsIdeal() && errors.timing.IsIdeal();
+    return errors.acc.IsIdeal() && errors.gyr.IsIdeal() && errors.mag.IsIdeal() &&
+           errors.timing.IsIdeal();
   }
   /// "ideal" or e.g. "adxl345+l3g4200d+hmc5883l" (with "*" when a preset was modified)
   std::string Description() const;
@@ -82,6 +86,9 @@ struct Scenario {
 /// Reads and checks a scenario. `overrides` are "dotted.key=value" strings applied on top of the
 /// file before it is checked (value parsed as YAML). Throws ScenarioError.
 Scenario LoadScenario(const std::string& path, const std::vector<std::string>& overrides = {});
+
+/// Soft-tissue presets by name ("none", "upper_arm", "forearm"); false for an unknown name.
+bool SoftTissuePreset(const std::string& name, SoftTissueParams& out);
 
 /// Folder of the sensor presets (presets/<name>.yaml): $ARMSIM_PRESETS, else beside the
 /// sources, else the installed one.

@@ -1,0 +1,28 @@
+# armsim::render — off-screen rendering of run folders: frames, MP4, PNG, plots (OSMesa + MuJoCo).
+# OSMesa only: linking EGL or libGL beside it makes MuJoCo's GL loader pick the wrong library.
+find_library(OSMESA_LIBRARY OSMesa)
+find_path(OSMESA_INCLUDE_DIR GL/osmesa.h)
+if(NOT OSMESA_LIBRARY OR NOT OSMESA_INCLUDE_DIR)
+  message(FATAL_ERROR "OSMesa not found: install libosmesa6-dev (tools/debian-packages.txt)")
+endif()
+
+add_library(armsim_render
+  src/camera.cc
+  src/ffmpeg_pipe.cc
+  src/figure.cc
+  src/frame_readout.cc
+  src/gl_context.cc
+  src/hud.cc
+  src/plot.cc
+  src/png_writer.cc
+  src/renderer.cc
+  src/run_folder.cc
+  src/scene.cc
+  src/video_encoder.cc
+  src/world.cc)
+add_library(armsim::render ALIAS armsim_render)
+target_include_directories(armsim_render PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_include_directories(armsim_render PRIVATE ${OSMESA_INCLUDE_DIR})
+target_link_libraries(armsim_render PUBLIC armsim::sim mujoco::mujoco nlohmann_json::nlohmann_json
+                      PRIVATE ${OSMESA_LIBRARY})
+armsim_warnings(armsim_render)

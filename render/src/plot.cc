@@ -1,0 +1,372 @@
+#include "render/plot.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <memory>
+
+#include "render/ffmpeg.h"
+#include "render/figure.h"
+#include "render/frame_readout.h"
+#include "render/gl_context.h"
+#include "render/renderer.h"
+#include "sim/mujoco_model.h"
+
+namespace armsim::render {
+namespace fs = std::filesystem;
+
+const std::array<Table2Row, 6> kPaperTable2 = {{
+    {"elbow", "x", 0.583, 0.552, 0.625},
+    {"elbow", "y", 0.238, 1.377, 1.386},
+    {"elbow", "z", 0.883, 0.736, 0.882},
+    {"wrist", "x", 0.903, 1.639, 1.750},
+    {"wrist", "y", 0.416, 1.415, 1.438},
+    {"wrist", "z", 0.550, 0.471, 0.567},
+}};
+
+void PlotOptions::Validate() const {
+  if (width < 200 || width > 4096) throw OptionError("--width must be within 200 … 4096 px");
+  if (height < 200 || height > 4096) throw OptionError("--height must be within 200 … 4096 px");
+}
+
+namespace {
+
+using Rgb = std::array<float, 3>;
+constexpr Rgb kInk{0.12f, 0.12f, 0.14f};
+constexpr Rgb kAxisRgb[3] = {{0.85f, 0.20f, 0.15f}, {0.15f, 0.62f, 0.20f}, {0.15f, 0.35f, 0.85f}};
+constexpr Rgb kRunRgb{0.05f, 0.60f, 0.75f};    // armsim: the ghost's cyan, darker for paper
+constexpr Rgb kPaperRgb{0.55f, 0.55f, 0.58f};  // the paper: grey
+constexpr Rgb kTruthRgb{0.85f, 0.35f, 0.15f};  // the true wrist trail's colour
+constexpr Rgb kTargetRgb{0.30f, 0.30f, 0.30f};
+
+/// A light 2-D canvas: OSMesa + a model-less MuJoCo render context (fonts only).
+class Canvas {
+ public:
+  Canvas(int width, int height) : width_(width), height_(height), gl_(width, height) {
+    sim::InstallMujocoErrorHandlers();
+    // mjr_makeContext wants a model: the smallest one, with an off-screen buffer of our size
+    char xml[256];
+    std::snprintf(xml, sizeof xml,
+                  "<mujoco><visual><global offwidth=\"%d\" offheight=\"%d\"/></visual></mujoco>",
+                  width, height);
+    auto vfs = std::make_unique<mjVFS>();
+    mj_defaultVFS(vfs.get());
+    const std::size_t n = std::char_traits<char>::length(xml);
+    if (mj_makeEmptyFileVFS(vfs.get(), "canvas.xml", static_cast<int>(n)) != 0)
+      throw RenderError("MuJoCo: cannot make the plot canvas model");
+    std::copy(xml, xml + n, static_cast<char*>(vfs->filedata[vfs->nfile - 1]));
+    char err[500] = "";
+    model_.reset(mj_loadXML("canvas.xml", vfs.get(), err, sizeof err));
+    mj_deleteVFS(vfs.get());
+    if (!model_) throw RenderError(std::string("MuJoCo: plot canvas model: ") + err);
+    mjr_defaultContext(&con_);
+    mjr_makeContext(model_.get(), &con_, height >= 700 ? mjFONTSCALE_150 : mjFONTSCALE_100);
+    mjr_setBuffer(mjFB_OFFSCREEN, &con_);
+    if (con_.currentBuffer != mjFB_OFFSCREEN)
+      throw RenderError("OSMesa: MuJoCo's off-screen framebuffer is not available");
+  }
+  ~Canvas() { mjr_freeContext(&con_); }
+
+  const mjrContext& con() const { return con_; }
+  int width() const { return width_; }
+  int height() const { return height_; }
+  mjrRect full() const { return {0, 0, width_, height_}; }
+
+  void Clear() { mjr_rectangle(full(), 1.0f, 1.0f, 1.0f, 1.0f); }
+
+  /// Text centred in r (pixels from the bottom left), on a background (alpha 0: none).
+  void Label(const mjrRect& r, const std::string& text, const std::array<float, 4>& bg,
+             const Rgb& ink = kInk, int font = mjFONT_NORMAL) {
+    if (bg[3] <= 0.0f) {
+      // mjr_label always paints its rectangle: paint it in white, the page colour
+      mjr_label(r, font, text.c_str(), 1, 1, 1, 1, ink[0], ink[1], ink[2], &con_);
+    } else {
+      mjr_label(r, font, text.c_str(), bg[0], bg[1], bg[2], bg[3], ink[0], ink[1], ink[2], &con_);
+    }
+  }
+
+  void Save(const std::string& path) {
+    ReadFrameTopDown(con_, full(), rgb_);
+    WritePng(path, rgb_.data(), width_, height_);
+  }
+
+ private:
+  int width_, height_;
+  OffscreenContext gl_;
+  sim::ModelPtr model_;
+  mjrContext con_{};
+  std::vector<std::uint8_t> rgb_;
+};
+
+void LightTheme(mjvFigure& f) {
+  const float fig[4] = {1.0f, 1.0f, 1.0f, 1.0f};
+  const float pane[4] = {0.975f, 0.975f, 0.98f, 1.0f};
+  const float legend[4] = {1.0f, 1.0f, 1.0f, 0.85f};
+  for (int i = 0; i < 4; ++i) f.figurergba[i] = fig[i], f.panergba[i] = pane[i];
+  for (int i = 0; i < 4; ++i) f.legendrgba[i] = legend[i];
+  for (int i = 0; i < 3; ++i) f.textrgb[i] = kInk[i], f.gridrgb[i] = 0.80f;
+  f.gridwidth = 1.0f;
+  f.linewidth = 2.0f;
+  f.flg_legend = 1;
+  f.flg_ticklabel[0] = 1;
+  f.flg_ticklabel[1] = 1;
+  f.gridsize[0] = 7;
+  f.gridsize[1] = 5;
+  f.flg_extend = 1;
+  CopyLabel(f.minwidth, "-0.000");
+}
+
+/// Symmetric ±range around zero that holds every value, with a round top.
+float NiceSymmetricTop(const std::vector<std::vector<double>>& series) {
+  double m = 0.0;
+  for (const auto& s : series)
+    for (double v : s)
+      if (std::isfinite(v)) m = std::max(m, std::abs(v));
+  if (m <= 0.0) return 1.0f;
+  const double p = std::pow(10.0, std::floor(std::log10(m)));
+  for (double c : {1.0, 2.0, 2.5, 5.0, 10.0})
+    if (m <= c * p) return static_cast<float>(c * p);
+  return static_cast<float>(10.0 * p);
+}
+
+const char* FormatFor(float top) { return top < 0.1f ? "%.3f" : (top < 1.0f ? "%.2f" : "%.1f"); }
+
+double Metric(const RunData& run, const std::string& joint, const std::string& axis,
+              const char* stat) {
+  const nlohmann::json& m = run.metrics;
+  const std::string key = "position." + joint + "." + axis + "." + stat;
+  if (!m.contains("position") || !m["position"].contains(joint) ||
+      !m["position"][joint].contains(axis) || !m["position"][joint][axis].contains(stat) ||
+      !m["position"][joint][axis][stat].is_number()) {
+    throw RunFolderError(run.dir + "/metrics.json: missing number '" + key + "'");
+  }
+  return m["position"][joint][axis][stat].get<double>();
+}
+
+std::string Cm(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, v < 0.01 ? "%.4f" : "%.3f", v);
+  return buf;
+}
+
+void PositionErrorPlot(Canvas& c, const RunData& run, const std::string& path) {
+  c.Clear();
+  const EstimateTrack& est = run.estimates.front();
+  const char* axis_name[3] = {"X (north/back)", "Y (east/left)", "Z (down)"};
+  const int h = c.height() / 2;
+  for (int j = 0; j < 2; ++j) {
+    const bool wrist = j == 1;
+    std::vector<std::vector<double>> err(3, std::vector<double>(run.size()));
+    for (std::size_t i = 0; i < run.size(); ++i) {
+      const Eigen::Vector3d d = wrist ? est.state[i].wrist_m - run.truth[i].wrist_m
+                                      : est.state[i].elbow_m - run.truth[i].elbow_m;
+      for (int a = 0; a < 3; ++a) err[a][i] = 100.0 * d[a];
+    }
+    auto f = MakeFigure();
+    LightTheme(*f);
+    f->flg_extend = 0;
+    const float top = NiceSymmetricTop(err);
+    f->range[0][0] = static_cast<float>(run.t_s.front());
+    f->range[0][1] = static_cast<float>(run.t_s.back());
+    f->range[1][0] = -top;
+    f->range[1][1] = top;
+    CopyLabel(f->yformat, FormatFor(top));
+    CopyLabel(f->xformat, "%.0f");
+    CopyLabel(f->title, std::string(wrist ? "wrist" : "elbow") +
+                            " position error, estimate - truth (cm), NED axes  -  " +
+                            run.scenario_name);
+    CopyLabel(f->xlabel, "time (s)");
+    for (int a = 0; a < 3; ++a) SetFigureLine(*f, a, run.t_s, err[a], axis_name[a], kAxisRgb[a]);
+    mjr_figure({0, wrist ? 0 : h, c.width(), h}, f.get(), &c.con());
+  }
+  c.Save(path);
+}
+
+void OrientationErrorPlot(Canvas& c, const RunData& run, const std::string& path) {
+  c.Clear();
+  auto f = MakeFigure();
+  LightTheme(*f);
+  f->flg_extend = 0;
+  double m = 0.0;
+  for (const auto* s : {&run.err_upper_deg, &run.err_fore_deg})
+    for (double v : *s)
+      if (std::isfinite(v)) m = std::max(m, v);
+  const float top = NiceSymmetricTop({{m}});
+  f->range[0][0] = static_cast<float>(run.t_s.front());
+  f->range[0][1] = static_cast<float>(run.t_s.back());
+  f->range[1][0] = 0.0f;
+  f->range[1][1] = top;
+  CopyLabel(f->yformat, FormatFor(top));
+  CopyLabel(f->xformat, "%.0f");
+  CopyLabel(f->title, "orientation error per segment (deg)  -  " + run.scenario_name);
+  CopyLabel(f->xlabel, "time (s)");
+  SetFigureLine(*f, 0, run.t_s, run.err_upper_deg, "upper arm", {0.20f, 0.33f, 0.75f});
+  SetFigureLine(*f, 1, run.t_s, run.err_fore_deg, "forearm", {0.85f, 0.35f, 0.15f});
+  mjr_figure(c.full(), f.get(), &c.con());
+  c.Save(path);
+}
+
+void Table2Plot(Canvas& c, const RunData& run, bool paper, const std::string& path) {
+  c.Clear();
+  const mjrContext& con = c.con();
+  const int W = c.width(), H = c.height();
+  const int row_h = con.charHeight * 2;
+  const int ncol = paper ? 8 : 5;
+  const int margin = W / 20;
+  const int col_w = (W - 2 * margin) / ncol;
+  const std::array<float, 4> none{0, 0, 0, 0}, head{0.88f, 0.90f, 0.93f, 1.0f},
+      band{0.96f, 0.97f, 0.98f, 1.0f}, white{1, 1, 1, 1};
+  int y = H - margin / 2 - row_h;
+  c.Label({margin, y, W - 2 * margin, row_h},
+          "Table 2: joint position error (cm)  -  " + run.scenario_name, none, kInk, mjFONT_BIG);
+  y -= row_h + row_h / 2;
+  // two header rows: group, then column
+  const std::vector<std::string> cols =
+      paper ? std::vector<std::string>{"joint", "axis", "mean |e|", "std", "RMS", "mean", "std",
+                                       "RMS"}
+            : std::vector<std::string>{"joint", "axis", "mean |e|", "std", "RMS"};
+  c.Label({margin + 2 * col_w, y, 3 * col_w, row_h}, "armsim (this run)", head, kInk);
+  if (paper) c.Label({margin + 5 * col_w, y, 3 * col_w, row_h}, "paper (Table 2)", head, kInk);
+  y -= row_h;
+  for (int k = 0; k < ncol; ++k) c.Label({margin + k * col_w, y, col_w, row_h}, cols[k], head);
+  std::vector<double> run_rms, paper_rms;
+  for (std::size_t r = 0; r < kPaperTable2.size(); ++r) {
+    const Table2Row& p = kPaperTable2[r];
+    y -= row_h;
+    const auto& bg = r % 2 ? band : white;
+    const double mean = Metric(run, p.joint, p.axis, "mean_abs_cm");
+    const double sd = Metric(run, p.joint, p.axis, "std_cm");
+    const double rms = Metric(run, p.joint, p.axis, "rms_cm");
+    run_rms.push_back(rms);
+    paper_rms.push_back(p.rms_cm);
+    std::string axis(p.axis);
+    std::transform(axis.begin(), axis.end(), axis.begin(), ::toupper);
+    const std::vector<std::string> cells = {p.joint,    axis,          Cm(mean),
+                                            Cm(sd),     Cm(rms),       Cm(p.mean_cm),
+                                            Cm(p.std_cm), Cm(p.rms_cm)};
+    for (int k = 0; k < ncol; ++k) {
+      c.Label({margin + k * col_w, y, col_w, row_h}, cells[k], bg, k >= 5 ? kPaperRgb : kInk);
+    }
+  }
+  // RMS per axis as bars: this run beside the paper
+  y -= row_h;
+  const int fig_h = y - margin / 2;
+  if (fig_h > 4 * row_h) {
+    auto f = MakeFigure();
+    LightTheme(*f);
+    f->flg_barplot = 1;
+    f->flg_extend = 1;
+    f->flg_ticklabel[0] = 0;
+    f->gridsize[0] = 2;
+    f->linewidth = static_cast<float>(std::max(6, col_w / 6));
+    f->range[0][0] = 0.4f;
+    f->range[0][1] = 6.6f;
+    f->range[1][0] = 0.0f;
+    f->range[1][1] = 0.0f;  // automatic top
+    CopyLabel(f->title, paper ? "RMS error per axis (cm): this run vs. the paper"
+                              : "RMS error per axis (cm)");
+    CopyLabel(f->yformat, "%.2f");
+    std::vector<double> xs, ys, xp, yp;
+    const double off = paper ? 0.17 : 0.0;
+    for (std::size_t r = 0; r < run_rms.size(); ++r) {
+      xs.insert(xs.end(), {r + 1.0 - off, r + 1.0 - off});
+      ys.insert(ys.end(), {0.0, run_rms[r]});
+      xp.insert(xp.end(), {r + 1.0 + off, r + 1.0 + off});
+      yp.insert(yp.end(), {0.0, paper_rms[r]});
+    }
+    SetFigureLine(*f, 0, xs, ys, "this run", kRunRgb);
+    if (paper) SetFigureLine(*f, 1, xp, yp, "paper", kPaperRgb);
+    const mjrRect fr{margin, margin / 2 + row_h, W - 2 * margin, fig_h - row_h};
+    mjr_figure(fr, f.get(), &con);
+    // category labels under the bars, where the figure put its x axis
+    const int x0 = f->xaxispixel[0], x1 = f->xaxispixel[1];
+    for (std::size_t r = 0; r < kPaperTable2.size(); ++r) {
+      const double u = (r + 1.0 - f->xaxisdata[0]) / (f->xaxisdata[1] - f->xaxisdata[0]);
+      const int cx = x0 + static_cast<int>(u * (x1 - x0));
+      std::string axis(kPaperTable2[r].axis);
+      std::transform(axis.begin(), axis.end(), axis.begin(), ::toupper);
+      c.Label({cx - col_w / 2, margin / 2, col_w, row_h},
+              std::string(kPaperTable2[r].joint) + " " + axis, none);
+    }
+  }
+  c.Save(path);
+}
+
+void WristPathPlot(Canvas& c, const RunData& run, const std::string& path) {
+  c.Clear();
+  // seen from above: to the person's right → (= −east), forward ↑ (= −north), cm
+  const auto plane = [](const Eigen::Vector3d& ned) {
+    return Eigen::Vector2d(-100.0 * ned.y(), -100.0 * ned.x());
+  };
+  std::vector<double> tx, ty, ex, ey;
+  for (std::size_t i = 0; i < run.size(); ++i) {
+    const Eigen::Vector2d a = plane(run.truth[i].wrist_m);
+    const Eigen::Vector2d b = plane(run.estimates.front().state[i].wrist_m);
+    tx.push_back(a.x()), ty.push_back(a.y()), ex.push_back(b.x()), ey.push_back(b.y());
+  }
+  const ScenarioInfo info = ResolveScenario(run);
+  std::vector<double> gx, gy;
+  for (const Eigen::Vector3d& p : info.target_from_shoulder_m) {  // person frame: x fwd, y left
+    gx.push_back(-100.0 * p.y());
+    gy.push_back(100.0 * p.x());
+  }
+  if (!gx.empty()) gx.push_back(gx.front()), gy.push_back(gy.front());
+  double lo_x = 1e9, hi_x = -1e9, lo_y = 1e9, hi_y = -1e9;
+  for (const auto* xs : {&tx, &ex, &gx})
+    for (double v : *xs)
+      if (std::isfinite(v)) lo_x = std::min(lo_x, v), hi_x = std::max(hi_x, v);
+  for (const auto* ys : {&ty, &ey, &gy})
+    for (double v : *ys)
+      if (std::isfinite(v)) lo_y = std::min(lo_y, v), hi_y = std::max(hi_y, v);
+  const double span = std::max({hi_x - lo_x, hi_y - lo_y, 1.0}) * 1.15;
+  const double cx = 0.5 * (lo_x + hi_x), cy = 0.5 * (lo_y + hi_y);
+  auto f = MakeFigure();
+  LightTheme(*f);
+  f->flg_extend = 0;
+  f->range[0][0] = static_cast<float>(cx - span / 2);
+  f->range[0][1] = static_cast<float>(cx + span / 2);
+  f->range[1][0] = static_cast<float>(cy - span / 2);
+  f->range[1][1] = static_cast<float>(cy + span / 2);
+  CopyLabel(f->xformat, "%.0f");
+  CopyLabel(f->yformat, "%.0f");
+  CopyLabel(f->title, "wrist seen from above (cm): forward up, the person's right to the right");
+  CopyLabel(f->xlabel, "cm from the shoulder");
+  int line = 0;
+  if (!gx.empty()) SetFigureLine(*f, line++, gx, gy, "target path", kTargetRgb);
+  SetFigureLine(*f, line++, tx, ty, "truth", kTruthRgb);
+  SetFigureLine(*f, line++, ex, ey, run.estimates.front().label, kRunRgb);
+  // square plot area, centred
+  const int side = std::min(c.width(), c.height());
+  mjr_figure({(c.width() - side) / 2, 0, side, side}, f.get(), &c.con());
+  c.Save(path);
+}
+
+}  // namespace
+
+std::vector<std::string> WritePlots(const RunData& run, const std::string& out_dir,
+                                    const PlotOptions& options) {
+  options.Validate();
+  if (run.size() == 0) throw RunFolderError(run.dir + "/timeseries.csv: no samples");
+  // check metrics before drawing anything
+  for (const Table2Row& r : kPaperTable2)
+    for (const char* stat : {"mean_abs_cm", "std_cm", "rms_cm"}) Metric(run, r.joint, r.axis, stat);
+  std::error_code ec;
+  fs::create_directories(out_dir, ec);
+  if (ec) throw OutputError(out_dir + ": cannot create the plot folder: " + ec.message());
+
+  Canvas c(options.width, options.height);
+  std::vector<std::string> written;
+  const auto out = [&](const char* name) { return (fs::path(out_dir) / name).string(); };
+  PositionErrorPlot(c, run, out("position_error.png"));
+  written.push_back(out("position_error.png"));
+  OrientationErrorPlot(c, run, out("orientation_error.png"));
+  written.push_back(out("orientation_error.png"));
+  Table2Plot(c, run, options.paper, out("table2.png"));
+  written.push_back(out("table2.png"));
+  WristPathPlot(c, run, out("wrist_path.png"));
+  written.push_back(out("wrist_path.png"));
+  return written;
+}
+
+}  // namespace armsim::render
