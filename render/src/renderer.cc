@@ -22,7 +22,23 @@ namespace {
 
 constexpr int kMinSidePx = 16, kMaxSidePx = 4096;
 constexpr int kMaxGeoms = 6000;  // model (~15) + ghosts + trails (≤ 150 segments each) + target
-constexpr int kTargetPoints = 160;
+constexpr int kTargetPoints = 400;
+constexpr double kTargetTurn_rad = 0.10;  // merge target segments turning less than this
+
+/// Drops points of a closed polyline where it runs straight on: a point stays when the direction
+/// since the last kept point and the direction to the next point differ by more than `turn_rad`.
+std::vector<Eigen::Vector3d> SimplifyClosedPath(const std::vector<Eigen::Vector3d>& pts,
+                                                double turn_rad) {
+  if (pts.size() < 4) return pts;
+  std::vector<Eigen::Vector3d> out{pts.front()};
+  for (std::size_t i = 1; i < pts.size(); ++i) {
+    const Eigen::Vector3d& next = pts[(i + 1) % pts.size()];
+    const Eigen::Vector3d a = (pts[i] - out.back()).normalized();
+    const Eigen::Vector3d b = (next - pts[i]).normalized();
+    if (std::acos(std::clamp(a.dot(b), -1.0, 1.0)) > turn_rad) out.push_back(pts[i]);
+  }
+  return out;
+}
 
 int FontScaleFor(int height) {
   if (height < 300) return mjFONTSCALE_50;
@@ -78,9 +94,11 @@ ScenarioInfo ResolveScenario(const RunData& run) {
     if (const auto* path = std::get_if<sim::WristPathMotionSpec>(&sc.motion)) {
       const double length = sim::SquarePathLength(*path);
       // person frame = MuJoCo axes from the shoulder; the shoulder is placed by the scene
+      // sampled finely, then straight runs merged (fewer geoms to draw)
+      std::vector<Eigen::Vector3d> fine;
       for (int i = 0; i < kTargetPoints; ++i)
-        info.target_from_shoulder_m.push_back(
-            sim::SquarePathPoint(*path, length * i / kTargetPoints));
+        fine.push_back(sim::SquarePathPoint(*path, length * i / kTargetPoints));
+      info.target_from_shoulder_m = SimplifyClosedPath(fine, kTargetTurn_rad);
     }
   } catch (const std::exception& e) {
     info.note = std::string("scenario not usable: ") + e.what();

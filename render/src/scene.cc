@@ -136,26 +136,31 @@ void ArmScene::AddTrail(mjvScene* scn, const std::vector<ArmState>& track, bool 
   const auto point = [&](const ArmState& s) {
     return MjPointFromNed(shoulder_mj_, wrist ? s.wrist_m : s.elbow_m);
   };
-  // samples newer than t − trail_s, newest first; thinned to max_trail_segments
-  std::size_t first = p.index;
-  while (first > 0 && run_.t_s[first - 1] > t_s - style_.trail_s) --first;
-  const std::size_t n = p.index - first + 1;
-  const std::size_t stride =
-      std::max<std::size_t>(1, (n + style_.max_trail_segments - 1) / style_.max_trail_segments);
+  // samples newer than t − trail_s, newest first, on a fixed grid of every stride-th sample (so
+  // the points do not shimmer from frame to frame), thinned to max_trail_segments
+  const double dt = run_.size() > 1 ? run_.duration_s() / (run_.size() - 1) : 1.0;
+  const std::size_t stride = std::max<std::size_t>(
+      1, static_cast<std::size_t>(std::ceil(style_.trail_s / dt / style_.max_trail_segments)));
   Eigen::Vector3d newer = point(now);
   double newer_t = t_s;
-  for (std::size_t k = 0;; k += stride) {
-    if (k >= n) k = n - 1;
-    const std::size_t i = p.index - k;
-    const Eigen::Vector3d older = point(track[i]);
+  // fading is opaque (MuJoCo sorts and draws translucent geoms twice, which costs a lot at
+  // hundreds of segments): the colour pales toward style.faded_rgba and the bar tapers
+  std::size_t i = p.index - p.index % stride;
+  while (true) {
     const double age = t_s - 0.5 * (newer_t + run_.t_s[i]);
-    const double fade = std::clamp(1.0 - age / style_.trail_s, 0.0, 1.0);
+    const double f = 1.0 - age / style_.trail_s;  // 1 new … 0 gone
+    if (f <= 0.0) break;
     Rgba c = rgba;
-    c[3] = static_cast<float>(rgba[3] * std::pow(fade, 1.5));  // the newest part stays bold
-    if (c[3] > 0.02f) AddStroke(scn, older, newer, c, half_width_m, half_height_m);
+    const double w = std::pow(f, 0.8);
+    for (int k = 0; k < 3; ++k) c[k] = static_cast<float>(w * rgba[k] + (1 - w) * style_.faded_rgba[k]);
+    c[3] = 1.0f;
+    const double taper = 0.35 + 0.65 * f;
+    const Eigen::Vector3d older = point(track[i]);
+    AddStroke(scn, older, newer, c, half_width_m * taper, half_height_m * taper);
     newer = older;
     newer_t = run_.t_s[i];
-    if (k == n - 1) break;
+    if (i < stride) break;
+    i -= stride;
   }
 }
 

@@ -2,6 +2,7 @@
 
 #include "sim/motion.h"
 #include "sim/scenario.h"
+#include "sim/allan.h"
 
 #include <gtest/gtest.h>
 
@@ -16,10 +17,10 @@ constexpr double kPi = 3.14159265358979323846;
 
 // a static (or slowly turning) unit at 1 kHz, `seconds` long
 IdealImuSignal Signal(double seconds, const Eigen::Vector3d& acc, const Eigen::Vector3d& gyr,
-                      const Eigen::Vector3d& mag) {
+                      const Eigen::Vector3d& mag, double internal_rate_hz = 1000.0) {
   IdealImuSignal s;
-  s.rate_hz = 1000.0;
-  const auto n = static_cast<std::size_t>(seconds * 1000.0) + 1;
+  s.rate_hz = internal_rate_hz;
+  const auto n = static_cast<std::size_t>(seconds * internal_rate_hz) + 1;
   s.acc_mps2.assign(n, acc);
   s.gyr_radps.assign(n, gyr);
   s.mag_uT.assign(n, mag);
@@ -214,6 +215,51 @@ TEST(SensorPresets, PaperRawAccelReproducesTable1) {
   const double sd = std::sqrt(q / kPoses - m * m);
   EXPECT_NEAR(m / 1.056, 1.0, 0.05) << "mean " << m;
   EXPECT_NEAR(sd / 0.094, 1.0, 0.05) << "std " << sd;
+}
+
+}  // namespace
+}  // namespace armsim::sim
+
+namespace armsim::sim {
+namespace {
+
+// Allan deviation of simulated static records recovers the injected terms (IEEE 952 fits)
+std::vector<double> GyroX(const ImuErrors& e, double seconds, double rate, std::uint64_t seed) {
+  // a static record: the internal rate may equal the output rate (nothing to band-limit)
+  const auto out = Measure(e, Signal(seconds, Eigen::Vector3d(0, 0, -9.8), Eigen::Vector3d::Zero(),
+                                     Eigen::Vector3d(20, 0, 40), rate), rate, seed);
+  std::vector<double> x;
+  x.reserve(out.size());
+  for (const auto& s : out) x.push_back(s.gyr_radps.x());
+  return x;
+}
+
+TEST(SensorAllan, WhiteNoiseAndRandomWalkRecovered) {
+  ImuErrors e;
+  e.gyr.noise_density.setConstant(5.236e-4);  // L3G4200D, 0.03 °/s/√Hz
+  e.gyr.random_walk.setConstant(2e-5);
+  const double rate = 50.0;
+  const auto x = GyroX(e, 20000.0, rate, 3);
+  const AllanCurve c = OverlappingAllan(x, rate, AllanTaus(x.size(), rate));
+  const AllanFit f = FitAllan(c);
+  EXPECT_NEAR(f.white_density / 5.236e-4, 1.0, 0.05) << f.message;
+  EXPECT_NEAR(f.random_walk / 2e-5, 1.0, 0.20) << f.message;
+}
+
+TEST(SensorAllan, BiasInstabilityPeaksAtItsDefinition) {
+  // a Gauss–Markov bias alone: its Allan deviation peaks at 0.664·B (our definition of B for a
+  // correlated bias), near τ = 1.89·T
+  ImuErrors e;
+  e.gyr.bias_instability.setConstant(1e-3);
+  e.gyr.bias_correlation_time_s = 5.0;
+  const double rate = 20.0;
+  const auto x = GyroX(e, 20000.0, rate, 4);
+  const AllanCurve c = OverlappingAllan(x, rate, AllanTaus(x.size(), rate, 20));
+  std::size_t peak = 0;
+  for (std::size_t i = 0; i < c.adev.size(); ++i)
+    if (c.tau_s[i] < 200.0 && c.adev[i] > c.adev[peak]) peak = i;
+  EXPECT_NEAR(c.adev[peak] / (0.664 * 1e-3), 1.0, 0.20);
+  EXPECT_NEAR(c.tau_s[peak] / (1.89 * 5.0), 1.0, 0.35);
 }
 
 }  // namespace

@@ -28,10 +28,11 @@ struct SceneStyle {
                                {0.35f, 0.90f, 0.35f, 0.16f}};
   Rgba true_elbow_trail_rgba{0.20f, 0.33f, 0.75f, 1.0f};  ///< the shirt's blue, deeper
   Rgba true_wrist_trail_rgba{0.85f, 0.35f, 0.15f, 1.0f};  ///< the skin's tone, deeper
-  Rgba target_rgba{1.0f, 1.0f, 1.0f, 0.80f};              ///< the target path on the table
+  Rgba target_rgba{1.0f, 1.0f, 1.0f, 1.0f};               ///< the target path on the table
   Rgba backdrop_rgba{0.50f, 0.57f, 0.66f, 1.0f};          ///< what is behind the floor
   double trail_s = 8.0;         ///< trail length; older points fade out over this time
-  int max_trail_segments = 150;  ///< per trail (longer trails are thinned)
+  int max_trail_segments = 80;  ///< per trail (longer trails are thinned)
+  Rgba faded_rgba{0.90f, 0.90f, 0.88f, 1.0f};  ///< trails pale toward this with age
   /// Trails and the target are thin flat bars (MuJoCo 2.2 draws its line geoms 1 px wide whatever
   /// the width asked for): half-width (horizontal) and half-height, m. The estimate's bars are
   /// narrower but taller than the truth's, so a perfect estimate shows as a cyan stripe along
