@@ -143,17 +143,15 @@ void ArmScene::AddTrail(mjvScene* scn, const std::vector<ArmState>& track, bool 
       1, static_cast<std::size_t>(std::ceil(style_.trail_s / dt / style_.max_trail_segments)));
   Eigen::Vector3d newer = point(now);
   double newer_t = t_s;
-  // fading is opaque (MuJoCo sorts and draws translucent geoms twice, which costs a lot at
-  // hundreds of segments): the colour pales toward style.faded_rgba and the bar tapers
+  // the newer half is opaque, the older half fades out (MuJoCo sorts translucent geoms and
+  // draws them twice: hundreds of them cost frames per second); bars taper with age too
   std::size_t i = p.index - p.index % stride;
   while (true) {
     const double age = t_s - 0.5 * (newer_t + run_.t_s[i]);
     const double f = 1.0 - age / style_.trail_s;  // 1 new … 0 gone
     if (f <= 0.0) break;
     Rgba c = rgba;
-    const double w = std::pow(f, 0.8);
-    for (int k = 0; k < 3; ++k) c[k] = static_cast<float>(w * rgba[k] + (1 - w) * style_.faded_rgba[k]);
-    c[3] = 1.0f;
+    c[3] = f >= 0.5 ? 1.0f : static_cast<float>(2.0 * f);
     const double taper = 0.35 + 0.65 * f;
     const Eigen::Vector3d older = point(track[i]);
     AddStroke(scn, older, newer, c, half_width_m * taper, half_height_m * taper);

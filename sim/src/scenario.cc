@@ -2,6 +2,7 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
@@ -285,10 +286,13 @@ void LoadPreset(const Context& ctx, const YAML::Node& at, const std::string& key
   }
   const fs::path file = fs::path(PresetDir()) / (name + ".yaml");
   if (name.find('/') != std::string::npos || !fs::is_regular_file(file)) {
-    std::string known = "ideal";
+    std::vector<std::string> names;
     if (fs::is_directory(PresetDir()))
       for (const auto& f : fs::directory_iterator(PresetDir()))
-        if (f.path().extension() == ".yaml") known += ", " + f.path().stem().string();
+        if (f.path().extension() == ".yaml") names.push_back(f.path().stem().string());
+    std::sort(names.begin(), names.end());
+    std::string known = "ideal";
+    for (const auto& n : names) known += ", " + n;
     ctx.Fail(at, key, "unknown preset '" + name + "' (known: " + known + ")");
   }
   const Context pctx(file.string());

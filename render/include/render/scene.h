@@ -30,14 +30,13 @@ struct SceneStyle {
   Rgba true_wrist_trail_rgba{0.85f, 0.35f, 0.15f, 1.0f};  ///< the skin's tone, deeper
   Rgba target_rgba{1.0f, 1.0f, 1.0f, 1.0f};               ///< the target path on the table
   Rgba backdrop_rgba{0.50f, 0.57f, 0.66f, 1.0f};          ///< what is behind the floor
-  double trail_s = 8.0;         ///< trail length; older points fade out over this time
+  double trail_s = 8.0;  ///< trail length: opaque for the newer half, fading out over the older
   int max_trail_segments = 80;  ///< per trail (longer trails are thinned)
-  Rgba faded_rgba{0.90f, 0.90f, 0.88f, 1.0f};  ///< trails pale toward this with age
   /// Trails and the target are thin flat bars (MuJoCo 2.2 draws its line geoms 1 px wide whatever
   /// the width asked for): half-width (horizontal) and half-height, m. The estimate's bars are
   /// narrower but taller than the truth's, so a perfect estimate shows as a cyan stripe along
   /// the true trail instead of vanishing inside it.
-  double true_trail_half_width_m = 0.0045, true_trail_half_height_m = 0.0015;
+  double true_trail_half_width_m = 0.0060, true_trail_half_height_m = 0.0015;
   double est_trail_half_width_m = 0.0020, est_trail_half_height_m = 0.0030;
   double target_half_width_m = 0.0020, target_half_height_m = 0.0010;
   double ghost_inflate_m = 0.004;  ///< the ghost is this much fatter, so a perfect estimate
