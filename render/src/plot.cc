@@ -36,7 +36,7 @@ using Rgb = std::array<float, 3>;
 constexpr Rgb kInk{0.12f, 0.12f, 0.14f};
 constexpr Rgb kAxisRgb[3] = {{0.85f, 0.20f, 0.15f}, {0.15f, 0.62f, 0.20f}, {0.15f, 0.35f, 0.85f}};
 constexpr Rgb kRunRgb{0.05f, 0.60f, 0.75f};    // armsim: the ghost's cyan, darker for paper
-constexpr Rgb kPaperRgb{0.55f, 0.55f, 0.58f};  // the paper: grey
+constexpr Rgb kPaperRgb{0.42f, 0.42f, 0.46f};  // the paper: grey
 constexpr Rgb kTruthRgb{0.85f, 0.35f, 0.15f};  // the true wrist trail's colour
 constexpr Rgb kTargetRgb{0.30f, 0.30f, 0.30f};
 
@@ -130,7 +130,22 @@ float NiceSymmetricTop(const std::vector<std::vector<double>>& series) {
   return static_cast<float>(10.0 * p);
 }
 
-const char* FormatFor(float top) { return top < 0.1f ? "%.3f" : (top < 1.0f ? "%.2f" : "%.1f"); }
+/// printf format for tick labels at this step: enough decimals, no more.
+const char* FormatForStep(double step) {
+  if (step >= 1.0) return "%.0f";
+  if (step >= 0.1) return "%.1f";
+  if (step >= 0.01) return "%.2f";
+  return "%.3f";
+}
+
+/// Round axis ranges and tick steps (and their label formats) for both axes.
+void NiceAxes(mjvFigure& f, double x_lo, double x_hi, double y_lo, double y_hi) {
+  const NiceAxis x = NiceRange(x_lo, x_hi, 6), y = NiceRange(y_lo, y_hi, 5);
+  ApplyAxis(f, 0, x);
+  ApplyAxis(f, 1, y);
+  CopyLabel(f.xformat, FormatForStep(x.step));
+  CopyLabel(f.yformat, FormatForStep(y.step));
+}
 
 double Metric(const RunData& run, const std::string& joint, const std::string& axis,
               const char* stat) {
@@ -167,14 +182,10 @@ void PositionErrorPlot(Canvas& c, const RunData& run, const std::string& path) {
     LightTheme(*f);
     f->flg_extend = 0;
     const float top = NiceSymmetricTop(err);
-    f->range[0][0] = static_cast<float>(run.t_s.front());
-    f->range[0][1] = static_cast<float>(run.t_s.back());
-    f->range[1][0] = -top;
-    f->range[1][1] = top;
-    CopyLabel(f->yformat, FormatFor(top));
-    CopyLabel(f->xformat, "%.0f");
+    NiceAxes(*f, run.t_s.front(), run.t_s.back(), -top, top);
+    // (two spaces in a title split it into subplot titles: single spaces only)
     CopyLabel(f->title, std::string(wrist ? "wrist" : "elbow") +
-                            " position error, estimate - truth (cm), NED axes  -  " +
+                            " position error, estimate - truth (cm), NED axes - " +
                             run.scenario_name);
     CopyLabel(f->xlabel, "time (s)");
     for (int a = 0; a < 3; ++a) SetFigureLine(*f, a, run.t_s, err[a], axis_name[a], kAxisRgb[a]);
@@ -192,14 +203,8 @@ void OrientationErrorPlot(Canvas& c, const RunData& run, const std::string& path
   for (const auto* s : {&run.err_upper_deg, &run.err_fore_deg})
     for (double v : *s)
       if (std::isfinite(v)) m = std::max(m, v);
-  const float top = NiceSymmetricTop({{m}});
-  f->range[0][0] = static_cast<float>(run.t_s.front());
-  f->range[0][1] = static_cast<float>(run.t_s.back());
-  f->range[1][0] = 0.0f;
-  f->range[1][1] = top;
-  CopyLabel(f->yformat, FormatFor(top));
-  CopyLabel(f->xformat, "%.0f");
-  CopyLabel(f->title, "orientation error per segment (deg)  -  " + run.scenario_name);
+  NiceAxes(*f, run.t_s.front(), run.t_s.back(), 0.0, m > 0.0 ? m : 1.0);
+  CopyLabel(f->title, "orientation error per segment (deg) - " + run.scenario_name);
   CopyLabel(f->xlabel, "time (s)");
   SetFigureLine(*f, 0, run.t_s, run.err_upper_deg, "upper arm", {0.20f, 0.33f, 0.75f});
   SetFigureLine(*f, 1, run.t_s, run.err_fore_deg, "forearm", {0.85f, 0.35f, 0.15f});
@@ -211,16 +216,17 @@ void Table2Plot(Canvas& c, const RunData& run, bool paper, const std::string& pa
   c.Clear();
   const mjrContext& con = c.con();
   const int W = c.width(), H = c.height();
-  const int row_h = con.charHeight * 2;
+  const int row_h = con.charHeight * 8 / 5;
   const int ncol = paper ? 8 : 5;
   const int margin = W / 20;
   const int col_w = (W - 2 * margin) / ncol;
   const std::array<float, 4> none{0, 0, 0, 0}, head{0.88f, 0.90f, 0.93f, 1.0f},
       band{0.96f, 0.97f, 0.98f, 1.0f}, white{1, 1, 1, 1};
-  int y = H - margin / 2 - row_h;
-  c.Label({margin, y, W - 2 * margin, row_h},
-          "Table 2: joint position error (cm)  -  " + run.scenario_name, none, kInk, mjFONT_BIG);
-  y -= row_h + row_h / 2;
+  const int title_h = con.charHeight * 3;  // the big font is about twice the normal one
+  int y = H - margin / 2 - title_h;
+  c.Label({margin, y, W - 2 * margin, title_h},
+          "Table 2: joint position error (cm) - " + run.scenario_name, none, kInk, mjFONT_BIG);
+  y -= row_h + row_h / 4;
   // two header rows: group, then column
   const std::vector<std::string> cols =
       paper ? std::vector<std::string>{"joint", "axis", "mean |e|", "std", "RMS", "mean", "std",
@@ -252,7 +258,7 @@ void Table2Plot(Canvas& c, const RunData& run, bool paper, const std::string& pa
   // RMS per axis as bars: this run beside the paper
   y -= row_h;
   const int fig_h = y - margin / 2;
-  if (fig_h > 4 * row_h) {
+  if (fig_h > 3 * row_h) {
     auto f = MakeFigure();
     LightTheme(*f);
     f->flg_barplot = 1;
@@ -262,11 +268,16 @@ void Table2Plot(Canvas& c, const RunData& run, bool paper, const std::string& pa
     f->linewidth = static_cast<float>(std::max(6, col_w / 6));
     f->range[0][0] = 0.4f;
     f->range[0][1] = 6.6f;
-    f->range[1][0] = 0.0f;
-    f->range[1][1] = 0.0f;  // automatic top
+    double top = 0.0;
+    for (double v : run_rms) top = std::max(top, v);
+    if (paper)
+      for (double v : paper_rms) top = std::max(top, v);
+    const NiceAxis ya = NiceRange(0.0, top > 0.0 ? top * 1.05 : 1.0, 4);
+    ApplyAxis(*f, 1, ya);
+    f->flg_extend = 0;
     CopyLabel(f->title, paper ? "RMS error per axis (cm): this run vs. the paper"
                               : "RMS error per axis (cm)");
-    CopyLabel(f->yformat, "%.2f");
+    CopyLabel(f->yformat, FormatForStep(ya.step));
     std::vector<double> xs, ys, xp, yp;
     const double off = paper ? 0.17 : 0.0;
     for (std::size_t r = 0; r < run_rms.size(); ++r) {
@@ -319,23 +330,26 @@ void WristPathPlot(Canvas& c, const RunData& run, const std::string& path) {
   for (const auto* ys : {&ty, &ey, &gy})
     for (double v : *ys)
       if (std::isfinite(v)) lo_y = std::min(lo_y, v), hi_y = std::max(hi_y, v);
-  const double span = std::max({hi_x - lo_x, hi_y - lo_y, 1.0}) * 1.15;
-  const double cx = 0.5 * (lo_x + hi_x), cy = 0.5 * (lo_y + hi_y);
+  // equal scales: the same tick step and count on both axes, around the data's middle
+  const double span = std::max({hi_x - lo_x, hi_y - lo_y, 1.0}) * 1.1;
+  const double step = NiceRange(0.0, span, 6).step;
+  const int k = static_cast<int>(std::ceil(span / step));
+  const double x0 = std::floor((0.5 * (lo_x + hi_x) - 0.5 * k * step) / step) * step;
+  const double y0 = std::floor((0.5 * (lo_y + hi_y) - 0.5 * k * step) / step) * step;
   auto f = MakeFigure();
   LightTheme(*f);
   f->flg_extend = 0;
-  f->range[0][0] = static_cast<float>(cx - span / 2);
-  f->range[0][1] = static_cast<float>(cx + span / 2);
-  f->range[1][0] = static_cast<float>(cy - span / 2);
-  f->range[1][1] = static_cast<float>(cy + span / 2);
-  CopyLabel(f->xformat, "%.0f");
-  CopyLabel(f->yformat, "%.0f");
+  ApplyAxis(*f, 0, {x0, x0 + (k + 1) * step, step, k + 2});
+  ApplyAxis(*f, 1, {y0, y0 + (k + 1) * step, step, k + 2});
+  CopyLabel(f->xformat, FormatForStep(step));
+  CopyLabel(f->yformat, FormatForStep(step));
   CopyLabel(f->title, "wrist seen from above (cm): forward up, the person's right to the right");
   CopyLabel(f->xlabel, "cm from the shoulder");
+  // mjr_figure draws line 0 last (on top): the estimate, then the truth, then the target
   int line = 0;
-  if (!gx.empty()) SetFigureLine(*f, line++, gx, gy, "target path", kTargetRgb);
-  SetFigureLine(*f, line++, tx, ty, "truth", kTruthRgb);
   SetFigureLine(*f, line++, ex, ey, run.estimates.front().label, kRunRgb);
+  SetFigureLine(*f, line++, tx, ty, "truth", kTruthRgb);
+  if (!gx.empty()) SetFigureLine(*f, line++, gx, gy, "target path", kTargetRgb);
   // square plot area, centred
   const int side = std::min(c.width(), c.height());
   mjr_figure({(c.width() - side) / 2, 0, side, side}, f.get(), &c.con());

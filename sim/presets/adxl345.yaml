@@ -8,3 +8,4 @@ bias_tolerance: [1.4710, 1.4710, 2.4517]          # 0 g offset ±150 mg X/Y, ±2
 scale_tolerance: [0.10, 0.10, 0.10]               # sensitivity 230–282 LSB/g around 256: ±10 %
 misalignment_tolerance_deg: 0.573                 # cross-axis sensitivity ±1 % ≈ ±0.57°
 # not specified by the data sheet (left 0): bias instability, random walk
+bandwidth_odr_ratio: 0.5        # "the bandwidth is half the output data rate" (Table 7, BW_RATE)

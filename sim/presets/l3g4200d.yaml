@@ -8,3 +8,4 @@ bias_tolerance: [0.17453, 0.17453, 0.17453]       # zero-rate level ±10 dps at 
 scale_tolerance: [0.02, 0.02, 0.02]               # sensitivity change ±2 % over temperature (typ.) †
 misalignment_tolerance_deg: 0.5                   # not in the data sheet: typical consumer MEMS †
 # not specified by the data sheet (left 0): bias instability, rate random walk, g-sensitivity
+bandwidth_hz: 12.5              # ODR 100 Hz, BW bits 00: cut-off 12.5 Hz (Table 21, CTRL_REG1) †

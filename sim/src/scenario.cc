@@ -335,6 +335,8 @@ void ReadTriadKeys(MapReader& r, TriadErrors& e, TriadKind kind) {
     r.Get("overflow_value", e.overflow_value);
     e.overflow_value_set = true;
   }
+  r.Get("bandwidth_hz", e.bandwidth_hz);
+  r.Get("bandwidth_odr_ratio", e.bandwidth_odr_ratio);
   GetAxes(r, "bias_tolerance", e.bias_tolerance);
   GetAxes(r, "scale_tolerance", e.scale_tolerance);
   if (r.Has("misalignment_tolerance_deg")) {

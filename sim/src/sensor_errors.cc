@@ -36,7 +36,9 @@ class TriadPath {
  public:
   TriadPath(const TriadErrors& e, double rate_hz, Rng& rng) : e_(e), K_(e.Matrix()) {
     const double dt = 1.0 / rate_hz;
-    white_sigma_ = e.noise_density * std::sqrt(rate_hz);  // IEEE 952: σ_d = N·√f_s
+    // IEEE 952: σ_d = N·√f_s; with the part's own filter the white noise went in before it
+    white_sigma_ = e.BandwidthAt(rate_hz) > 0.0 ? Eigen::Vector3d::Zero()
+                                                : Eigen::Vector3d(e.noise_density * std::sqrt(rate_hz));
     gm_sigma_ = e.bias_instability.unaryExpr([](double b) { return GaussMarkovSigmaForBiasInstability(b); });
     gm_phi_ = std::exp(-dt / e.bias_correlation_time_s);
     gm_drive_ = gm_sigma_ * std::sqrt(1.0 - gm_phi_ * gm_phi_);
@@ -85,6 +87,37 @@ double DisturbanceWeight(const TriadErrors::Disturbance& d, double t) {
   return MinimumJerkBlend(std::min({up, down, 1.0})).s;
 }
 
+/// The part's filter: white noise of density N added at the internal rate (σ = N·√f_int), then
+/// y[n] = y[n−1] + α·(x[n] − y[n−1]) with α = 1 − exp(−2π·f_c/f_int), started at rest on x[0].
+/// Noise is added to the true quantity (K and the offsets are applied after; they commute with
+/// the linear filter except for their noise, which is what a real part's noise does).
+std::vector<Eigen::Vector3d> PartFilter(const std::vector<Eigen::Vector3d>& x, double rate_hz,
+                                        double bandwidth_hz, const Eigen::Vector3d& density,
+                                        Rng& rng) {
+  std::normal_distribution<double> normal(0.0, 1.0);
+  const double alpha = 1.0 - std::exp(-2.0 * 3.14159265358979323846 * bandwidth_hz / rate_hz);
+  // K acts on x, so noise in the sensor's output unit is referred to its input by K ≈ I here
+  const Eigen::Vector3d sigma = density * std::sqrt(rate_hz);
+  std::vector<Eigen::Vector3d> y(x.size());
+  Eigen::Vector3d state = x.empty() ? Eigen::Vector3d::Zero() : x[0];
+  for (std::size_t i = 0; i < x.size(); ++i) {
+    Eigen::Vector3d in = x[i];
+    for (int a = 0; a < 3; ++a)
+      if (sigma[a] > 0.0) in[a] += sigma[a] * normal(rng);
+    state += alpha * (in - state);
+    y[i] = state;
+  }
+  return y;
+}
+
+/// Linear interpolation of an internal-rate series at time t (clamped to the record).
+Eigen::Vector3d SampleAt(const std::vector<Eigen::Vector3d>& y, double rate_hz, double t) {
+  const double u = std::clamp(t * rate_hz, 0.0, static_cast<double>(y.size() - 1));
+  const auto i = static_cast<std::size_t>(std::floor(u));
+  const double w = u - static_cast<double>(i);
+  return (i + 1 < y.size()) ? Eigen::Vector3d((1.0 - w) * y[i] + w * y[i + 1]) : y[i];
+}
+
 void DrawTolerances(TriadErrors& e, Rng& rng) {
   std::uniform_real_distribution<double> u(-1.0, 1.0);
   for (int i = 0; i < 3; ++i) {
@@ -116,7 +149,7 @@ Eigen::Matrix3d TriadErrors::Matrix() const {
 bool TriadErrors::IsIdeal() const {
   return !K && scale.isZero(0.0) && bias.isZero(0.0) && noise_density.isZero(0.0) &&
          bias_instability.isZero(0.0) && random_walk.isZero(0.0) && resolution == 0.0 &&
-         range == 0.0 && bias_tolerance.isZero(0.0) && scale_tolerance.isZero(0.0) &&
+         range == 0.0 && bandwidth_hz == 0.0 && bandwidth_odr_ratio == 0.0 && bias_tolerance.isZero(0.0) && scale_tolerance.isZero(0.0) &&
          misalignment_tolerance_rad == 0.0 && g_sensitivity.isZero(0.0) && hard_iron.isZero(0.0) &&
          soft_iron.isIdentity(0.0) && disturbances.empty() &&
          std::all_of(misalignment_rad.begin(), misalignment_rad.end(), [](double a) { return a == 0.0; });
@@ -140,6 +173,12 @@ void TriadErrors::Validate() const {
   RequireNonNegative("misalignment_tolerance_deg", misalignment_tolerance_rad);
   if (misalignment_tolerance_rad >= kHalfPi) throw std::invalid_argument("misalignment_tolerance_deg must be < 90°");
   if (!std::isfinite(overflow_value)) throw std::invalid_argument("overflow_value must be finite");
+  if (!std::isfinite(bandwidth_hz) || bandwidth_hz < 0.0 || bandwidth_hz > 2000.0)
+    throw std::invalid_argument("bandwidth_hz must be in [0, 2000] Hz");
+  if (!std::isfinite(bandwidth_odr_ratio) || bandwidth_odr_ratio < 0.0 || bandwidth_odr_ratio > 10.0)
+    throw std::invalid_argument("bandwidth_odr_ratio must be in [0, 10]");
+  if (bandwidth_hz > 0.0 && bandwidth_odr_ratio > 0.0)
+    throw std::invalid_argument("bandwidth_hz and bandwidth_odr_ratio exclude each other");
   if (!g_sensitivity.allFinite()) throw std::invalid_argument("g_sensitivity must be finite");
   if (!hard_iron.allFinite()) throw std::invalid_argument("hard_iron must be finite");
   if (!soft_iron.allFinite() || std::abs(soft_iron.determinant()) < 1e-9)
@@ -183,6 +222,13 @@ std::vector<tracker::ImuSample> ErrorSensorModel::Measure(const IdealImuSignal& 
   const bool timing_ideal = tm.IsIdeal();
   TriadPath acc(unit_.acc, output_rate_hz, rng), gyr(unit_.gyr, output_rate_hz, rng),
       mag(unit_.mag, output_rate_hz, rng);
+  // parts with their own filter: filtered internal-rate series, sampled without the FIR
+  std::vector<Eigen::Vector3d> part_acc, part_gyr, part_mag;
+  const double bw_acc = unit_.acc.BandwidthAt(output_rate_hz), bw_gyr = unit_.gyr.BandwidthAt(output_rate_hz),
+               bw_mag = unit_.mag.BandwidthAt(output_rate_hz);
+  if (bw_acc > 0.0) part_acc = PartFilter(ideal.acc_mps2, ideal.rate_hz, bw_acc, unit_.acc.noise_density, rng);
+  if (bw_gyr > 0.0) part_gyr = PartFilter(ideal.gyr_radps, ideal.rate_hz, bw_gyr, unit_.gyr.noise_density, rng);
+  if (bw_mag > 0.0) part_mag = PartFilter(ideal.mag_uT, ideal.rate_hz, bw_mag, unit_.mag.noise_density, rng);
   std::normal_distribution<double> normal(0.0, 1.0);
   std::uniform_real_distribution<double> uniform(0.0, 1.0);
   std::vector<tracker::ImuSample> out;
@@ -201,6 +247,9 @@ std::vector<tracker::ImuSample> ErrorSensorModel::Measure(const IdealImuSignal& 
       t = std::clamp(t, 0.0, duration_s);
       a = dec.AtTime(ideal.acc_mps2, t), w = dec.AtTime(ideal.gyr_radps, t), b = dec.AtTime(ideal.mag_uT, t);
     }
+    if (bw_acc > 0.0) a = SampleAt(part_acc, ideal.rate_hz, t);
+    if (bw_gyr > 0.0) w = SampleAt(part_gyr, ideal.rate_hz, t);
+    if (bw_mag > 0.0) b = SampleAt(part_mag, ideal.rate_hz, t);
     Eigen::Vector3d disturbance = Eigen::Vector3d::Zero();
     for (const auto& d : unit_.mag.disturbances) disturbance += DisturbanceWeight(d, t) * d.field;
     s.acc_mps2 = acc.Measure(a, Eigen::Vector3d::Zero(), rng);

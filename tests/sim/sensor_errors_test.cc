@@ -264,3 +264,37 @@ TEST(SensorAllan, BiasInstabilityPeaksAtItsDefinition) {
 
 }  // namespace
 }  // namespace armsim::sim
+
+namespace armsim::sim {
+namespace {
+
+// with the part's own filter, the output variance is density² × the filter's noise bandwidth
+// (two-sided, B = f_int·Σh² = f_int·α/(2 − α) for the first-order filter)
+TEST(SensorPartFilter, VarianceIsDensitySquaredTimesBandwidth) {
+  ImuErrors e;
+  e.acc.noise_density.setConstant(2.844e-3);
+  e.acc.bandwidth_odr_ratio = 0.5;  // ADXL345: bandwidth = ODR/2
+  const double rate = 25.0, f_int = 1000.0;
+  const auto out = Measure(e, Signal(400.0, Eigen::Vector3d(0, 0, -9.8), Eigen::Vector3d::Zero(),
+                                     Eigen::Vector3d(20, 0, 40)), rate, 9);
+  const double alpha = 1.0 - std::exp(-2.0 * kPi * 12.5 / f_int);
+  const double expected = 2.844e-3 * 2.844e-3 * f_int * alpha / (2.0 - alpha);
+  double sum = 0, sq = 0;
+  for (const auto& s : out) sum += s.acc_mps2.x(), sq += s.acc_mps2.x() * s.acc_mps2.x();
+  const double n = static_cast<double>(out.size());
+  EXPECT_NEAR((sq / n - (sum / n) * (sum / n)) / expected, 1.0, 0.06);
+}
+
+TEST(SensorPartFilter, StepResponseHasTheFiltersLag) {
+  IdealImuSignal s = Signal(2.0, Eigen::Vector3d(0, 0, -9.8), Eigen::Vector3d::Zero(), Eigen::Vector3d(20, 0, 40));
+  for (std::size_t i = 1000; i < s.size(); ++i) s.gyr_radps[i].x() = 1.0;  // a step at t = 1 s
+  ImuErrors e;
+  e.gyr.bandwidth_hz = 5.0;
+  const auto out = Measure(e, s, 100.0);
+  // first order: 1 − e^{−t/τ}, τ = 1/(2π·5 Hz) = 31.8 ms; 31 filter steps (1.000…1.030 s) in
+  EXPECT_NEAR(out[103].gyr_radps.x(), 1.0 - std::exp(-0.031 * 2 * kPi * 5.0), 1e-9);
+  EXPECT_NEAR(out[99].gyr_radps.x(), 0.0, 1e-12);  // causal: nothing before the step
+}
+
+}  // namespace
+}  // namespace armsim::sim

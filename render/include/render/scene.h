@@ -21,11 +21,11 @@ using Rgba = std::array<float, 4>;
 /// Colours and sizes; the defaults are what docs/rendering.md describes.
 struct SceneStyle {
   /// Ghost colour of estimate k (cycled): cyan for the run's own, then magenta, amber, green.
-  /// (MuJoCo draws translucent geoms twice, so 0.16 looks like ~0.3.)
-  std::vector<Rgba> ghost_rgba{{0.05f, 0.85f, 0.95f, 0.16f},
-                               {0.95f, 0.30f, 0.85f, 0.16f},
-                               {1.00f, 0.75f, 0.10f, 0.16f},
-                               {0.35f, 0.90f, 0.35f, 0.16f}};
+  /// (MuJoCo draws translucent geoms twice, so 0.2 looks like ~0.36.)
+  std::vector<Rgba> ghost_rgba{{0.05f, 0.85f, 0.95f, 0.20f},
+                               {0.95f, 0.30f, 0.85f, 0.20f},
+                               {1.00f, 0.75f, 0.10f, 0.20f},
+                               {0.35f, 0.90f, 0.35f, 0.20f}};
   Rgba true_elbow_trail_rgba{0.20f, 0.33f, 0.75f, 1.0f};  ///< the shirt's blue, deeper
   Rgba true_wrist_trail_rgba{0.85f, 0.35f, 0.15f, 1.0f};  ///< the skin's tone, deeper
   Rgba target_rgba{1.0f, 1.0f, 1.0f, 1.0f};               ///< the target path on the table

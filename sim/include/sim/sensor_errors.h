@@ -35,6 +35,15 @@ struct TriadErrors {
   double range = 0.0;        ///< full scale ±range; 0: unlimited
   bool overflow_value_set = false;  ///< true: an axis past range reads overflow_value (HMC5883L)
   double overflow_value = 0.0;      ///< the overflow reading, in the sensor's unit
+  /// The part's own output filter: a first-order low-pass of this −3 dB bandwidth, run at the
+  /// internal rate on signal + white noise and then sampled at each output instant (as a part
+  /// that filters internally and is polled). 0: the ideal anti-alias filter instead.
+  double bandwidth_hz = 0.0;
+  double bandwidth_odr_ratio = 0.0;  ///< the same as a fraction of the output rate (ADXL345: 0.5)
+  /// The bandwidth in Hz at this output rate (0 when none is set).
+  double BandwidthAt(double output_rate_hz) const {
+    return bandwidth_hz > 0.0 ? bandwidth_hz : bandwidth_odr_ratio * output_rate_hz;
+  }
   // --- per-unit tolerances: each unit draws its own scale, bias and misalignment once per run
   Eigen::Vector3d bias_tolerance = Eigen::Vector3d::Zero();   ///< ± limit, uniform draw
   Eigen::Vector3d scale_tolerance = Eigen::Vector3d::Zero();  ///< ± limit, uniform draw
