@@ -43,13 +43,17 @@ $(BUILD_DIR)/CMakeCache.txt: | deps
 build: deps configure
 	cmake --build $(BUILD_DIR) -j$(JOBS)
 
-# The demo: run one scenario, then say where its results are. Further steps (rendering, plots)
-# go between the run and the report.
+# The demo: run one scenario, render its video and plots (off-screen, docs/rendering.md), then
+# say where its results are.
 demo: build
 	$(ARMSIM) run $(DEMO_SCENARIO) -o $(DEMO_OUT)
+	$(ARMSIM) render $(DEMO_OUT) -o $(DEMO_OUT)/video.mp4
+	$(ARMSIM) plot $(DEMO_OUT)
 	@echo ""
 	@echo "Demo results in $(abspath $(DEMO_OUT))/:"
 	@find $(DEMO_OUT) -type f | sort | sed 's|^|  |'
+	@echo "  video.mp4: the true arm (opaque) and the tracker's estimate (cyan ghost), trails,"
+	@echo "  target square, errors; plots/: position and orientation error, Table 2, wrist path"
 
 test: build
 	ctest --test-dir $(BUILD_DIR) --output-on-failure -j$(JOBS) --timeout 600

@@ -7,8 +7,8 @@
 #include <string>
 #include <vector>
 
+#include "allan_cmd.h"  // armsim allan
 #include "regress.h"
-#include "allan_cmd.h"   // armsim allan
 #include "render_cmd.h"  // armsim render / plot / run --video
 #include "sim/run.h"
 
@@ -93,7 +93,8 @@ int main(int argc, char** argv) {
       ->allow_extra_args(false);
   run->add_flag("-q,--quiet", quiet, "Do not print progress");
   bool video = false;
-  run->add_flag("--video", video, "Also render <results folder>/video.mp4 (armsim render defaults)");
+  run->add_flag("--video", video,
+                "Also render <results folder>/video.mp4 (armsim render defaults)");
 
   std::vector<std::string> vfiles;
   CLI::App* validate = app.add_subcommand("validate", "Check scenario files without running them");

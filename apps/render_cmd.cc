@@ -75,11 +75,11 @@ render::RenderOptions OptionsFrom(const RenderCliState& st) {
   return o;
 }
 
-void PrintNote(const render::RunData& run, bool quiet) {
+void PrintNote(const char* cmd, const render::RunData& run, bool quiet) {
   if (quiet) return;
   const render::ScenarioInfo info = render::ResolveScenario(run);
   if (!info.note.empty())
-    std::fprintf(stderr, "armsim render: note: %s; drawing without a target path\n",
+    std::fprintf(stderr, "armsim %s: note: %s; drawing without a target path\n", cmd,
                  info.note.c_str());
 }
 
@@ -87,7 +87,7 @@ int Render(const RenderCliState& st) {
   const render::RenderOptions o = OptionsFrom(st);
   render::RunData run = render::ReadRunFolder(st.run_dir);
   for (const std::string& other : st.compare) render::AddComparison(run, other);
-  PrintNote(run, st.quiet);
+  PrintNote("render", run, st.quiet);
 
   if (st.still_s) {
     const double t = *st.still_s;
@@ -124,6 +124,7 @@ int Plot(const RenderCliState& st) {
   o.paper = !st.no_paper;
   o.Validate();
   const render::RunData run = render::ReadRunFolder(st.plot_run_dir);
+  PrintNote("plot", run, false);
   const std::string out =
       st.plot_out.empty() ? (fs::path(st.plot_run_dir) / "plots").string() : st.plot_out;
   const std::vector<std::string> files = render::WritePlots(run, out, o);

@@ -2,6 +2,7 @@ add_subdirectory(tracker)
 if(NOT ARMSIM_TRACKER_ONLY)
   add_subdirectory(sim)
   add_subdirectory(apps)
+  add_subdirectory(render)
 endif()
 if(NOT ARMSIM_TRACKER_ONLY)
   # Installed-package test: install this build into a temporary prefix, then build and run the

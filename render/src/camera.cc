@@ -2,7 +2,6 @@
 
 #include <Eigen/Geometry>
 
-
 namespace armsim::render {
 namespace {
 
@@ -70,8 +69,8 @@ mjvCamera PresetCamera(CameraPreset preset, const Eigen::Vector3d& shoulder_mj,
 std::optional<Eigen::Vector2d> ProjectToPixel(const mjvGLCamera& cam, int width, int height,
                                               const Eigen::Vector3d& p_mj) {
   const Eigen::Vector3d pos(cam.pos[0], cam.pos[1], cam.pos[2]);
-  const Eigen::Vector3d fwd = Eigen::Vector3d(cam.forward[0], cam.forward[1], cam.forward[2])
-                                  .normalized();
+  const Eigen::Vector3d fwd =
+      Eigen::Vector3d(cam.forward[0], cam.forward[1], cam.forward[2]).normalized();
   const Eigen::Vector3d up0(cam.up[0], cam.up[1], cam.up[2]);
   // the look-at frame mjr_lookAt builds: right = forward × up, up re-orthogonalised
   const Eigen::Vector3d right = fwd.cross(up0).normalized();

@@ -52,7 +52,8 @@ void EnsureParentFolder(const std::string& path) {
   if (parent.empty()) return;
   std::error_code ec;
   fs::create_directories(parent, ec);
-  if (ec) throw OutputError(path + ": cannot create folder " + parent.string() + ": " + ec.message());
+  if (ec)
+    throw OutputError(path + ": cannot create folder " + parent.string() + ": " + ec.message());
 }
 
 void MoveIntoPlace(const std::string& from, const std::string& to) {
@@ -72,24 +73,18 @@ FfmpegPipe::FfmpegPipe(const std::vector<std::string>& args, std::string output)
   std::string log_template = (fs::temp_directory_path() / "armsim-ffmpeg-XXXXXX").string();
   std::vector<char> tmpl(log_template.begin(), log_template.end());
   tmpl.push_back('\0');
-  const int log_fd = ::mkstemp(tmpl.data());
+  const int log_fd = ::mkostemp(tmpl.data(), O_CLOEXEC);
   if (log_fd < 0) throw OutputError(output_ + ": cannot create a log file for ffmpeg");
   log_path_ = tmpl.data();
 
   int fds[2];
   if (::pipe2(fds, O_CLOEXEC) != 0) {
     ::close(log_fd);
+    ::unlink(log_path_.c_str());
     throw OutputError(output_ + ": cannot create a pipe to ffmpeg: " + std::strerror(errno));
   }
   // a bigger pipe lets rendering run ahead of encoding by a frame or so (best effort)
   (void)::fcntl(fds[1], F_SETPIPE_SZ, 1 << 20);
-
-  auto* old = new struct sigaction;
-  struct sigaction ignore {};
-  ignore.sa_handler = SIG_IGN;
-  sigemptyset(&ignore.sa_mask);
-  ::sigaction(SIGPIPE, &ignore, old);
-  old_sigpipe_ = old;
 
   posix_spawn_file_actions_t fa;
   posix_spawn_file_actions_init(&fa);
@@ -107,10 +102,18 @@ FfmpegPipe::FfmpegPipe(const std::vector<std::string>& args, std::string output)
   ::close(log_fd);
   if (rc != 0) {
     ::close(fds[1]);
+    ::unlink(log_path_.c_str());
     throw OutputError(output_ + ": cannot start " + exe + ": " + std::strerror(rc));
   }
   pid_ = pid;
   stdin_fd_ = fds[1];
+  // nothing below throws: the destructor restores SIGPIPE
+  auto* old = new struct sigaction;
+  struct sigaction ignore {};
+  ignore.sa_handler = SIG_IGN;
+  sigemptyset(&ignore.sa_mask);
+  ::sigaction(SIGPIPE, &ignore, old);
+  old_sigpipe_ = old;
 }
 
 FfmpegPipe::~FfmpegPipe() {

@@ -14,6 +14,8 @@ double Interp(const std::vector<double>& y, const SamplePoint& p) {
   return (1.0 - p.weight) * y[p.index] + p.weight * y[p.index + 1];
 }
 
+constexpr int kMinRowsForChart = 360;
+
 std::string Format(const char* fmt, double v) {
   char buf[64];
   std::snprintf(buf, sizeof buf, fmt, v);
@@ -22,8 +24,8 @@ std::string Format(const char* fmt, double v) {
 
 }  // namespace
 
-Hud::Hud(const RunData& run, const SceneStyle& style)
-    : run_(run), style_(style), chart_(MakeFigure()) {
+Hud::Hud(const RunData& run, const SceneStyle& style, bool has_target)
+    : run_(run), style_(style), has_target_(has_target), chart_(MakeFigure()) {
   double ymax = 0.0;
   for (const EstimateTrack& est : run.estimates) {
     std::vector<double> w(run.size()), e(run.size());
@@ -37,7 +39,7 @@ Hud::Hud(const RunData& run, const SceneStyle& style)
   }
 
   mjvFigure& f = *chart_;
-  f.flg_legend = run.estimates.size() > 1;
+  f.flg_legend = 0;  // the legend chips (bottom left) name the colours
   f.flg_extend = 0;
   f.flg_selection = 1;
   f.flg_ticklabel[0] = 1;
@@ -52,12 +54,13 @@ Hud::Hud(const RunData& run, const SceneStyle& style)
   const NiceAxis x = NiceRange(run.t_s.front(), run.t_s.back(), 5);
   ApplyAxis(f, 0, x);
   // a fixed y range, so the axis does not jump as the line grows
-  const NiceAxis y = NiceRange(0.0, ymax > 0.0 ? ymax * 1.05 : 1.0, 4);
+  const NiceAxis y = NiceRange(0.0, ymax > 0.0 ? ymax * 1.05 : 1.0, 3);
   ApplyAxis(f, 1, y);
-  CopyLabel(f.title, "wrist error (cm)");
-  CopyLabel(f.xlabel, "time (s)");
+  // no x label: the title says it, and the plot area keeps its height at big font sizes
+  CopyLabel(f.title, "wrist error (cm) over time (s)");
   CopyLabel(f.xformat, x.step < 1.0 ? "%.1f" : "%.0f");
-  CopyLabel(f.yformat, y.step < 0.01 ? "%.3f" : (y.step < 0.1 ? "%.2f" : (y.step < 1 ? "%.1f" : "%.0f")));
+  CopyLabel(f.yformat,
+            y.step < 0.01 ? "%.3f" : (y.step < 0.1 ? "%.2f" : (y.step < 1 ? "%.1f" : "%.0f")));
   CopyLabel(f.minwidth, "00.00");
   for (std::size_t k = 0; k < run.estimates.size() && k < mjMAXLINE; ++k) {
     const Rgba& c = style.ghost_rgba[k % style.ghost_rgba.size()];
@@ -90,13 +93,13 @@ void Hud::DrawLegend(const mjrRect& vp, const mjrContext& con) {
     c[3] = 0.95f;
     chips.push_back({run_.estimates[k].label, c});
   }
-  chips.push_back({"target", {0.95f, 0.95f, 0.95f, 0.95f}});
+  if (has_target_) chips.push_back({"target", {0.95f, 0.95f, 0.95f, 0.95f}});
   int y = vp.bottom + pad;
   for (auto it = chips.rbegin(); it != chips.rend(); ++it) {
     const int w = TextWidthPx(con, mjFONT_NORMAL, it->text) + 4 * pad;
     const mjrRect r{vp.left + pad, y, w, h};
-    mjr_label(r, mjFONT_NORMAL, it->text.c_str(), it->bg[0], it->bg[1], it->bg[2], it->bg[3],
-              0.05f, 0.05f, 0.08f, &con);
+    mjr_label(r, mjFONT_NORMAL, it->text.c_str(), it->bg[0], it->bg[1], it->bg[2], it->bg[3], 0.05f,
+              0.05f, 0.08f, &con);
     y += h + pad;
   }
 }
@@ -120,6 +123,7 @@ void Hud::Draw(const mjrRect& vp, double t_s, const mjrContext& con) {
         .append(Format("%.2f cm", ElbowErrorCm(k, t_s)));
   }
   mjr_overlay(mjFONT_NORMAL, mjGRID_TOPLEFT, vp, left.c_str(), right.c_str(), &con);
+  if (vp.height < kMinRowsForChart) return;
   DrawLegend(vp, con);
 
   // bottom right: the wrist error so far
@@ -132,7 +136,7 @@ void Hud::Draw(const mjrRect& vp, double t_s, const mjrContext& con) {
   }
   f.selection = static_cast<float>(t_s);
   const int w = std::max(120, static_cast<int>(0.36 * vp.width));
-  const int h = std::max(80, static_cast<int>(0.27 * vp.height));
+  const int h = std::max(80, static_cast<int>(0.28 * vp.height));
   const mjrRect r{vp.left + vp.width - w, vp.bottom, w, h};
   mjr_figure(r, &f, &con);
 }

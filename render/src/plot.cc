@@ -1,6 +1,7 @@
 #include "render/plot.h"
 
 #include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -229,8 +230,8 @@ void Table2Plot(Canvas& c, const RunData& run, bool paper, const std::string& pa
   y -= row_h + row_h / 4;
   // two header rows: group, then column
   const std::vector<std::string> cols =
-      paper ? std::vector<std::string>{"joint", "axis", "mean |e|", "std", "RMS", "mean", "std",
-                                       "RMS"}
+      paper ? std::vector<std::string>{"joint", "axis", "mean |e|", "std",
+                                       "RMS",   "mean", "std",      "RMS"}
             : std::vector<std::string>{"joint", "axis", "mean |e|", "std", "RMS"};
   c.Label({margin + 2 * col_w, y, 3 * col_w, row_h}, "armsim (this run)", head, kInk);
   if (paper) c.Label({margin + 5 * col_w, y, 3 * col_w, row_h}, "paper (Table 2)", head, kInk);
@@ -247,10 +248,9 @@ void Table2Plot(Canvas& c, const RunData& run, bool paper, const std::string& pa
     run_rms.push_back(rms);
     paper_rms.push_back(p.rms_cm);
     std::string axis(p.axis);
-    std::transform(axis.begin(), axis.end(), axis.begin(), ::toupper);
-    const std::vector<std::string> cells = {p.joint,    axis,          Cm(mean),
-                                            Cm(sd),     Cm(rms),       Cm(p.mean_cm),
-                                            Cm(p.std_cm), Cm(p.rms_cm)};
+    for (char& ch : axis) ch = static_cast<char>(std::toupper(static_cast<unsigned char>(ch)));
+    const std::vector<std::string> cells = {p.joint, axis,          Cm(mean),     Cm(sd),
+                                            Cm(rms), Cm(p.mean_cm), Cm(p.std_cm), Cm(p.rms_cm)};
     for (int k = 0; k < ncol; ++k) {
       c.Label({margin + k * col_w, y, col_w, row_h}, cells[k], bg, k >= 5 ? kPaperRgb : kInk);
     }
@@ -296,7 +296,7 @@ void Table2Plot(Canvas& c, const RunData& run, bool paper, const std::string& pa
       const double u = (r + 1.0 - f->xaxisdata[0]) / (f->xaxisdata[1] - f->xaxisdata[0]);
       const int cx = x0 + static_cast<int>(u * (x1 - x0));
       std::string axis(kPaperTable2[r].axis);
-      std::transform(axis.begin(), axis.end(), axis.begin(), ::toupper);
+      for (char& ch : axis) ch = static_cast<char>(std::toupper(static_cast<unsigned char>(ch)));
       c.Label({cx - col_w / 2, margin / 2, col_w, row_h},
               std::string(kPaperTable2[r].joint) + " " + axis, none);
     }

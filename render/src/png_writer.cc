@@ -10,9 +10,11 @@ void WritePng(const std::string& path, const std::uint8_t* rgb_top_down, int wid
   const std::string partial = path + ".partial";
   const std::string size = std::to_string(width) + "x" + std::to_string(height);
   try {
-    FfmpegPipe pipe({"-hide_banner", "-loglevel", "error", "-nostdin", "-y", "-f", "rawvideo",
-                     "-pix_fmt", "rgb24", "-s", size, "-i", "-", "-frames:v", "1", "-c:v", "png",
-                     "-pred", "mixed", "-f", "image2", "-update", "1", partial},
+    FfmpegPipe pipe({"-hide_banner", "-loglevel", "error",    "-nostdin",  "-y",
+                     "-f",           "rawvideo",  "-pix_fmt", "rgb24",     "-s",
+                     size,           "-i",        "-",        "-frames:v", "1",
+                     "-c:v",         "png",       "-pred",    "mixed",     "-f",
+                     "image2",       "-update",   "1",        partial},
                     path);
     pipe.Write(rgb_top_down, static_cast<std::size_t>(width) * height * 3);
     pipe.Finish();

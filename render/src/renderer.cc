@@ -1,7 +1,5 @@
 #include "render/renderer.h"
 
-#include <GL/osmesa.h>
-
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -148,8 +146,14 @@ RunRenderer::RunRenderer(const RunData& run, const RenderOptions& options)
   if (con_.offWidth < opt_.width || con_.offHeight < opt_.height)
     throw RenderError("OSMesa: off-screen buffer smaller than the frame");
 
-  scene_ = std::make_unique<ArmScene>(m, run, info_.target_from_shoulder_m, opt_.style);
-  hud_ = std::make_unique<Hud>(run, opt_.style);
+  try {
+    scene_ = std::make_unique<ArmScene>(m, run, info_.target_from_shoulder_m, opt_.style);
+  } catch (const RunFolderError&) {
+    throw;
+  } catch (const std::runtime_error& e) {  // a model without the arm's named parts
+    throw RunFolderError(info_.model_path + ": " + e.what());
+  }
+  hud_ = std::make_unique<Hud>(run, opt_.style, !info_.target_from_shoulder_m.empty());
 }
 
 RunRenderer::~RunRenderer() {
@@ -192,8 +196,8 @@ VideoReport RenderVideo(const RunData& run, const RenderOptions& options, const 
                         const ProgressFn& progress) {
   const auto t0 = std::chrono::steady_clock::now();
   RunRenderer r(run, options);
-  const H264Settings h264 = options.quality == Quality::kHigh ? H264Settings{"medium", 18}
-                                                              : H264Settings{"veryfast", 23};
+  const H264Settings h264 =
+      options.quality == Quality::kHigh ? H264Settings{"medium", 18} : H264Settings{"veryfast", 23};
   VideoEncoder enc(path, options.width, options.height, options.fps, h264);
   VideoReport report;
   const int n = r.FrameCount();

@@ -18,8 +18,9 @@ namespace {
 std::string ReadWholeFile(const fs::path& path) {
   std::error_code ec;
   if (!fs::exists(path, ec)) {
-    throw RunFolderError(path.string() + ": missing (not a complete run folder; run `armsim run` "
-                                         "first)");
+    throw RunFolderError(path.string() +
+                         ": missing (not a complete run folder; run `armsim run` "
+                         "first)");
   }
   std::ifstream in(path, std::ios::binary);
   if (!in) throw RunFolderError(path.string() + ": cannot open for reading");
@@ -184,9 +185,10 @@ RunData ReadRunFolder(const std::string& dir) {
   run.dir = dir;
   run.metrics = std::move(f.metrics);
   run.scenario_name = RequireString(run.metrics, "scenario", f.metrics_path);
-  run.scenario_file = run.metrics.contains("scenario_file") && run.metrics["scenario_file"].is_string()
-                          ? run.metrics["scenario_file"].get<std::string>()
-                          : std::string();
+  run.scenario_file =
+      run.metrics.contains("scenario_file") && run.metrics["scenario_file"].is_string()
+          ? run.metrics["scenario_file"].get<std::string>()
+          : std::string();
 
   const std::string ts_path = (fs::path(dir) / "timeseries.csv").string();
   const Table t(ts_path, ReadWholeFile(ts_path));
@@ -243,9 +245,9 @@ void AddComparison(RunData& run, const std::string& other_dir) {
   }
   for (std::size_t i = 0; i < run.t_s.size(); ++i) {
     if (std::abs(other.t_s[i] - run.t_s[i]) > 1e-9) {
-      throw RunFolderError(ts_path + ": sample " + std::to_string(i) + " is at t = " +
-                           std::to_string(other.t_s[i]) + " s, not " + std::to_string(run.t_s[i]) +
-                           " s as in " + run.dir);
+      throw RunFolderError(ts_path + ": sample " + std::to_string(i) +
+                           " is at t = " + std::to_string(other.t_s[i]) + " s, not " +
+                           std::to_string(run.t_s[i]) + " s as in " + run.dir);
     }
   }
   EstimateTrack e = std::move(other.estimates.front());
@@ -288,7 +290,8 @@ std::vector<double> JointsAt(const RunData& run, const SamplePoint& p) {
   std::vector<double> q(nj);
   const std::size_t i1 = std::min(p.index + 1, run.size() - 1);
   for (std::size_t j = 0; j < nj; ++j) {
-    q[j] = (1.0 - p.weight) * run.joints_rad[p.index * nj + j] + p.weight * run.joints_rad[i1 * nj + j];
+    q[j] = (1.0 - p.weight) * run.joints_rad[p.index * nj + j] +
+           p.weight * run.joints_rad[i1 * nj + j];
   }
   return q;
 }

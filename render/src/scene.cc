@@ -14,22 +14,16 @@ constexpr double kBackdropDistance_m = 8.0;  // beyond the floor's edge (3 m fro
 constexpr double kTableSnap_m = 0.10;        // a target this close above the table is drawn on it
 
 Eigen::Matrix3d MatFromMjQuat(const mjtNum* q_wxyz) {
-  return Eigen::Quaterniond(q_wxyz[0], q_wxyz[1], q_wxyz[2], q_wxyz[3]).normalized()
+  return Eigen::Quaterniond(q_wxyz[0], q_wxyz[1], q_wxyz[2], q_wxyz[3])
+      .normalized()
       .toRotationMatrix();
-}
-
-int RequireName(const mjModel* m, mjtObj type, const char* name) {
-  return sim::RequireId(m, type, name);
 }
 
 }  // namespace
 
 ArmScene::ArmScene(const mjModel* m, const RunData& run,
                    const std::vector<Eigen::Vector3d>& target_from_shoulder_m, SceneStyle style)
-    : m_(m),
-      run_(run),
-      d_(sim::MakeData(m)),
-      style_(std::move(style)) {
+    : m_(m), run_(run), d_(sim::MakeData(m)), style_(std::move(style)) {
   mjv_defaultOption(&opt_);
   for (int g = 0; g < mjNGROUP; ++g) opt_.sitegroup[g] = 0;  // site markers would clutter
 
@@ -41,12 +35,12 @@ ArmScene::ArmScene(const mjModel* m, const RunData& run,
     }
     qpos_adr_.push_back(m->jnt_qposadr[id]);
   }
-  const int body_upper = RequireName(m, mjOBJ_BODY, "upper_arm");
-  body_fore_ = RequireName(m, mjOBJ_BODY, "forearm");
-  site_wrist_ = RequireName(m, mjOBJ_SITE, "wrist");
-  const int site_shoulder = RequireName(m, mjOBJ_SITE, "shoulder");
-  const int site_upper = RequireName(m, mjOBJ_SITE, "imu_upper");
-  const int site_fore = RequireName(m, mjOBJ_SITE, "imu_fore");
+  const int body_upper = sim::RequireId(m, mjOBJ_BODY, "upper_arm");
+  body_fore_ = sim::RequireId(m, mjOBJ_BODY, "forearm");
+  site_wrist_ = sim::RequireId(m, mjOBJ_SITE, "wrist");
+  const int site_shoulder = sim::RequireId(m, mjOBJ_SITE, "shoulder");
+  const int site_upper = sim::RequireId(m, mjOBJ_SITE, "imu_upper");
+  const int site_fore = sim::RequireId(m, mjOBJ_SITE, "imu_fore");
   R_body_site_upper_ = MatFromMjQuat(m->site_quat + 4 * site_upper);
   R_body_site_fore_ = MatFromMjQuat(m->site_quat + 4 * site_fore);
 
@@ -115,7 +109,7 @@ void ArmScene::AddStroke(mjvScene* scn, const Eigen::Vector3d& a, const Eigen::V
                          const Rgba& rgba, double half_width_m, double half_height_m) {
   const Eigen::Vector3d d = b - a;
   const double length = d.norm();
-  if (length < 1e-7) return;
+  if (!(length >= 1e-7) || !a.allFinite()) return;  // also drops NaN estimates
   const Eigen::Vector3d z = d / length;
   const Eigen::Vector3d up = Eigen::Vector3d::UnitZ();
   const Eigen::Vector3d x =
@@ -220,6 +214,8 @@ void ArmScene::Build(double t_s, mjvCamera* cam, mjvScene* scn) {
     const Eigen::Vector3d elbow_mj = MjPointFromNed(shoulder_mj_, now.elbow_m);
     ghost_elbow_mj_[k] = elbow_mj;
     ghost_wrist_mj_[k] = MjPointFromNed(shoulder_mj_, now.wrist_m);
+    // a tracker that lost itself (NaN) has no ghost in this frame
+    if (!R_mj_upper.allFinite() || !R_mj_fore.allFinite() || !elbow_mj.allFinite()) continue;
     for (const GhostPart& part : ghost_parts_) {
       const Eigen::Vector3d& origin = part.body_is_fore ? elbow_mj : shoulder_mj_;
       const Eigen::Matrix3d& R = part.body_is_fore ? R_mj_fore : R_mj_upper;

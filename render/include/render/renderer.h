@@ -47,13 +47,13 @@ struct RenderOptions {
 
 /// What the renderer found out about the run's scenario (for the target path and the model).
 struct ScenarioInfo {
-  std::string model_path;                   ///< the MJCF the arm is drawn from
+  std::string model_path;  ///< the MJCF the arm is drawn from
   /// Target path points relative to the shoulder, MuJoCo world axes (the person frame), m;
   /// empty: none.
   std::vector<Eigen::Vector3d> target_from_shoulder_m;
   /// IMU sites moved along their segments by the scenario (imu.*.position_m), m.
   std::optional<double> upper_imu_position_m, fore_imu_position_m;
-  std::string note;                         ///< non-empty: why the scenario could not be used
+  std::string note;  ///< non-empty: why the scenario could not be used
 };
 
 /// Loads the run's scenario (metrics.json "scenario_file", relative to the working directory as
@@ -82,8 +82,9 @@ class RunRenderer {
   /// valid until the next call.
   const std::vector<std::uint8_t>& RenderFrame(double t_s);
 
-  /// After RenderFrame: the camera it used (for projecting points) and the scene it drew.
-  const mjvGLCamera& gl_camera() const { return scn_.camera[0]; }
+  /// After RenderFrame: the camera it used (the mono average of the scene's two eyes, as
+  /// mjr_render draws with; for ProjectToPixel) and the scene it drew.
+  mjvGLCamera gl_camera() const { return mjv_averageCamera(scn_.camera, scn_.camera + 1); }
   const ArmScene& scene() const { return *scene_; }
   const mjvScene& mjv_scene() const { return scn_; }
   const ScenarioInfo& scenario() const { return info_; }

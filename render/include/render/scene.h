@@ -51,8 +51,7 @@ class ArmScene {
   /// closed line; empty for none. Throws RunFolderError when a joint of the run is not
   /// in the model, std::runtime_error when the model is not the arm model.
   ArmScene(const mjModel* m, const RunData& run,
-           const std::vector<Eigen::Vector3d>& target_from_shoulder_m,
-           SceneStyle style = {});
+           const std::vector<Eigen::Vector3d>& target_from_shoulder_m, SceneStyle style = {});
 
   /// Poses the true arm at t (mj_kinematics) and fills `scn` as seen by `cam`.
   void Build(double t_s, mjvCamera* cam, mjvScene* scn);
@@ -81,9 +80,9 @@ class ArmScene {
   /// A straight stroke from a to b: a flat box, its wide face horizontal.
   void AddStroke(mjvScene* scn, const Eigen::Vector3d& a, const Eigen::Vector3d& b,
                  const Rgba& rgba, double half_width_m, double half_height_m);
-  void AddTrail(mjvScene* scn, const std::vector<ArmState>& track, bool wrist,
-                const ArmState& now, const SamplePoint& p, double t_s, const Rgba& rgba,
-                double half_width_m, double half_height_m);
+  void AddTrail(mjvScene* scn, const std::vector<ArmState>& track, bool wrist, const ArmState& now,
+                const SamplePoint& p, double t_s, const Rgba& rgba, double half_width_m,
+                double half_height_m);
 
   const mjModel* m_;
   const RunData& run_;

@@ -1,0 +1,25 @@
+#pragma once
+
+#include <Eigen/Core>
+#include <functional>
+#include <string>
+
+#include "tracker/accel_calibration.h"
+
+// shared by the ant-colony solvers; not installed.
+namespace armsim::tracker::calib_internal {
+
+/// Index of the first parameter within 1e-6 of the box width of a bound, or −1.
+int BoundaryIndex(const Eigen::VectorXd& x, const Eigen::VectorXd& lower,
+                  const Eigen::VectorXd& upper);
+
+/// Fills result (calibration, x, objective, status, message) from the final best x; a non-finite
+/// objective, or a parameter on the box boundary where the box binds (a step outward lowers the
+/// objective by more than 1e-6 relative), turns the status into kDiverged with the reason appended.
+/// Boundary entries where the objective is flat (kFull12's rotation drift) are not flagged.
+void Finish(const Eigen::VectorXd& x, const Eigen::VectorXd& lower, const Eigen::VectorXd& upper,
+            double f, CalibStatus status, const std::string& what,
+            const std::function<double(const Eigen::VectorXd&)>& evaluate,
+            CalibrationResult* result);
+
+}  // namespace armsim::tracker::calib_internal
