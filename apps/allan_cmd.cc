@@ -1,5 +1,7 @@
 #include "allan_cmd.h"
 
+#include "render/log_plot.h"
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -41,14 +43,42 @@ KeyUnits UnitsOf(const std::string& unit) {
   return {"mps2", "mps2_per_rthz", "mps2_per_rts"};
 }
 
-// PLOT HOOK — allan.png. The off-screen plotting facility under render/ is not there yet; when
-// it is, draw here (see the report in the issue): log-log axes, σ against τ for the three gyro
-// axes in one panel (rad/s) and the three accelerometer axes in another (m/s²), each axis's
-// fitted lines N/√τ and K·√(τ/3) dashed over the τ range, and B marked at (τ_B, 0.664·B).
-// Returns the paths written; none for now.
-std::vector<std::string> WriteAllanPlot(const AllanResult& /*result*/,
-                                        const std::string& /*out_dir*/) {
-  return {};
+// allan.png: log–log σ(τ) per axis, gyro and accelerometer panels, with each axis's fitted
+// white-noise line N/√τ and random-walk line K·√(τ/3) in a lighter shade, and the bias-instability
+// floor 0.664·B drawn as a short bar around τ_B.
+std::vector<std::string> WriteAllanPlot(const AllanResult& result, const std::string& out_dir) {
+  const std::array<render::Rgb, 3> kAxis = {{{0.85f, 0.20f, 0.15f}, {0.15f, 0.62f, 0.20f}, {0.15f, 0.35f, 0.85f}}};
+  std::vector<render::LogPanel> panels(2);
+  panels[0].title = "gyroscope Allan deviation";
+  panels[0].y_label = "sigma [rad/s]";
+  panels[1].title = "accelerometer Allan deviation";
+  panels[1].y_label = "sigma [m/s2]";
+  for (auto& p : panels) p.x_label = "tau [s]";
+  for (std::size_t i = 0; i < result.axes.size() && i < 6; ++i) {
+    const AllanAxis& ax = result.axes[i];
+    render::LogPanel& panel = panels[i < 3 ? 0 : 1];
+    const render::Rgb rgb = kAxis[i % 3];
+    const render::Rgb light{0.55f + 0.45f * rgb[0], 0.55f + 0.45f * rgb[1], 0.55f + 0.45f * rgb[2]};
+    panel.series.push_back({ax.curve.tau_s, ax.curve.adev, ax.name, rgb});
+    const sim::AllanFit& f = ax.fit;
+    if (f.white_density > 0.0) {
+      std::vector<double> y;
+      for (double t : ax.curve.tau_s) y.push_back(f.white_density / std::sqrt(t));
+      panel.series.push_back({ax.curve.tau_s, y, ax.name + " N/sqrt(tau)", light});
+    }
+    if (f.random_walk > 0.0) {
+      std::vector<double> y;
+      for (double t : ax.curve.tau_s) y.push_back(f.random_walk * std::sqrt(t / 3.0));
+      panel.series.push_back({ax.curve.tau_s, y, ax.name + " K*sqrt(tau/3)", light});
+    }
+    if (f.bias_instability > 0.0 && f.bias_instability_tau_s > 0.0) {
+      const double tb = f.bias_instability_tau_s, yb = 0.664 * f.bias_instability;
+      panel.series.push_back({{tb / 2.0, tb * 2.0}, {yb, yb}, ax.name + " 0.664 B", light});
+    }
+  }
+  const std::string path = (fs::path(out_dir) / "allan.png").string();
+  render::WriteLogLogPlot(path, panels);
+  return {path};
 }
 
 void PrintSummary(const AllanResult& r, const std::string& out_dir,

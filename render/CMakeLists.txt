@@ -13,6 +13,7 @@ add_library(armsim_render
   src/frame_readout.cc
   src/gl_context.cc
   src/hud.cc
+  src/log_plot.cc
   src/plot.cc
   src/png_writer.cc
   src/renderer.cc

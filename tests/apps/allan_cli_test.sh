@@ -74,6 +74,11 @@ check "allan exits 0" test "$rc" -eq 0
 check "allan: nothing on stderr" test -z "$err"
 check "wrote allan.csv" test -s "$tmp/a/allan.csv"
 check "wrote allan_fit.json" test -s "$tmp/a/allan_fit.json"
+check "wrote allan.png" test -s "$tmp/a/allan.png"
+if command -v ffprobe >/dev/null 2>&1; then
+  check "allan.png decodes as a 1400x620 PNG" test "$(ffprobe -v error -select_streams v:0 \
+    -show_entries stream=codec_name,width,height -of csv=p=0 "$tmp/a/allan.png")" = "png,1400,620"
+fi
 check "no temporary files left" test -z "$(ls "$tmp/a" | grep tmp)"
 check "allan.csv header" test "$(head -n1 "$tmp/a/allan.csv")" = \
   "tau_s,gyr_x_radps,gyr_y_radps,gyr_z_radps,acc_x_mps2,acc_y_mps2,acc_z_mps2"
