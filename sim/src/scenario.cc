@@ -173,6 +173,21 @@ class MapReader {
   bool finished_ = false;
 };
 
+/// Runs a `…Params::Validate()`-style check and turns its std::invalid_argument — whose message
+/// starts with the field name, which is the scenario key — into a ScenarioError at that key.
+template <class Fn>
+void ValidateAt(MapReader& r, Fn&& validate, const char* renamed_from = nullptr,
+                const char* renamed_to = nullptr) {
+  try {
+    validate();
+  } catch (const std::invalid_argument& ex) {
+    const std::string msg = ex.what();
+    std::string field = msg.substr(0, msg.find(' '));
+    if (renamed_from != nullptr && field == renamed_from) field = renamed_to;
+    r.Check(false, field.c_str(), msg.substr(msg.find(' ') + 1));
+  }
+}
+
 std::string Num(double v) {
   std::ostringstream os;
   os << v;
@@ -361,13 +376,7 @@ void ReadTriadKeys(MapReader& r, TriadErrors& e, TriadKind kind) {
       }
     }
   }
-  try {
-    e.Validate();
-  } catch (const std::invalid_argument& ex) {
-    const std::string msg = ex.what();
-    const std::string field = msg.substr(0, msg.find(' '));
-    r.Check(false, field.c_str(), msg.substr(msg.find(' ') + 1));
-  }
+  ValidateAt(r, [&] { e.Validate(); });
 }
 
 /// `accel: adxl345` or `accel: {preset: adxl345, bias: [...], ...}`.
@@ -438,13 +447,7 @@ void ReadImu(MapReader& r, ImuConfig& imu) {
       t.Get("twist_deg_per_deg", v);
       st.twist_rad_per_rad = v;
       if (n.size() > (t.Has("preset") ? 1u : 0u)) imu.soft_tissue_preset += "*";
-      try {
-        st.Validate();
-      } catch (const std::invalid_argument& ex) {
-        const std::string msg = ex.what();
-        const std::string field = msg.substr(0, msg.find(' '));
-        t.Check(false, field.c_str(), msg.substr(msg.find(' ') + 1));
-      }
+      ValidateAt(t, [&] { st.Validate(); });
     }
   }
   if (r.Has("timing")) {
@@ -454,13 +457,7 @@ void ReadImu(MapReader& r, ImuConfig& imu) {
     t.Get("clock_drift_ppm", tm.clock_drift_ppm);
     t.Get("jitter_s", tm.jitter_s);
     t.Get("drop_probability", tm.drop_probability);
-    try {
-      tm.Validate();
-    } catch (const std::invalid_argument& ex) {
-      const std::string msg = ex.what();
-      const std::string field = msg.substr(0, msg.find(' '));
-      t.Check(false, field.c_str(), msg.substr(msg.find(' ') + 1));
-    }
+    ValidateAt(t, [&] { tm.Validate(); });
   }
 }
 
@@ -498,16 +495,13 @@ void ReadTracker(MapReader& r, TrackerConfig& t) {
             "unknown integration '" + integration + "' (known: first_order, trapezoidal)");
   t.params.upper = kf;
   t.params.fore = kf;
-  try {
-    kf.Validate();
-    t.params.geometry.Validate();
-  } catch (const std::invalid_argument& e) {
-    // the message starts with the field name, which is the key
-    std::string msg = e.what();
-    std::string field = msg.substr(0, msg.find(' '));
-    if (field == "gimbal_guard_rad") field = "gimbal_guard_deg";
-    r.Check(false, field.c_str(), msg.substr(msg.find(' ') + 1));
-  }
+  ValidateAt(
+      r,
+      [&] {
+        kf.Validate();
+        t.params.geometry.Validate();
+      },
+      "gimbal_guard_rad", "gimbal_guard_deg");
 }
 
 void ReadExpect(const Context& ctx, const YAML::Node& list, std::vector<Expectation>& out) {

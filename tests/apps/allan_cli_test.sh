@@ -6,27 +6,7 @@
 set -uo pipefail
 armsim=$1
 src=$(cd "$2" && pwd)  # unused beyond the check that it exists: the CSVs are made here
-tmp=$(mktemp -d)
-trap 'rm -rf "$tmp"' EXIT
-fails=0
-passes=0
-check() {  # check NAME CONDITION-COMMAND...
-  local name=$1
-  shift
-  if "$@"; then
-    passes=$((passes + 1))
-  else
-    echo "FAIL: $name"
-    fails=$((fails + 1))
-  fi
-}
-# run CMD... → sets $rc, $out (stdout), $err (stderr)
-run() {
-  "$@" >"$tmp/out" 2>"$tmp/err"
-  rc=$?
-  out=$(cat "$tmp/out")
-  err=$(cat "$tmp/err")
-}
+source "$(dirname "${BASH_SOURCE[0]}")/../cli_lib.sh"
 one_line() { test "$(wc -l <"$tmp/err")" -eq 1; }
 # near VALUE EXPECTED REL_TOL: |value/expected − 1| ≤ tol
 near() { awk -v v="$1" -v e="$2" -v t="$3" 'BEGIN { r = v / e - 1; exit !(r <= t && -r <= t) }'; }

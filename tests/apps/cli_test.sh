@@ -5,27 +5,7 @@
 set -uo pipefail
 armsim=$1
 src=$(cd "$2" && pwd)
-tmp=$(mktemp -d)
-trap 'rm -rf "$tmp"' EXIT
-fails=0
-passes=0
-check() {  # check NAME CONDITION-COMMAND...
-  local name=$1
-  shift
-  if "$@"; then
-    passes=$((passes + 1))
-  else
-    echo "FAIL: $name"
-    fails=$((fails + 1))
-  fi
-}
-# run CMD... → sets $rc, $out (stdout), $err (stderr)
-run() {
-  "$@" >"$tmp/out" 2>"$tmp/err"
-  rc=$?
-  out=$(cat "$tmp/out")
-  err=$(cat "$tmp/err")
-}
+source "$(dirname "${BASH_SOURCE[0]}")/../cli_lib.sh"
 
 # --help on every command
 for sub in "" run validate regress; do
@@ -103,5 +83,4 @@ cp "$tmp/bad.yaml" "$tmp/suite/zbad.yaml"
 run "$armsim" regress "$tmp/suite"
 check "regress with bad input exits 2" test "$rc" -eq 2
 
-echo "$passes passed, $fails failed"
-test "$fails" -eq 0
+finish

@@ -9,24 +9,7 @@ set -uo pipefail
 unset DISPLAY
 armsim=$1
 src=$(cd "$2" && pwd)
-tmp=$(mktemp -d)
-trap 'rm -rf "$tmp"' EXIT
-fails=0
-passes=0
-check() {  # check NAME CONDITION-COMMAND...
-  local name=$1
-  shift
-  if "$@"; then
-    passes=$((passes + 1))
-  else
-    echo "FAIL: $name"
-    fails=$((fails + 1))
-  fi
-}
-run() {  # run CMD... → $rc, $tmp/out, $tmp/err
-  "$@" >"$tmp/out" 2>"$tmp/err"
-  rc=$?
-}
+source "$(dirname "${BASH_SOURCE[0]}")/../cli_lib.sh"
 probe() {  # probe FILE ENTRY → one ffprobe stream field
   ffprobe -v error -select_streams v:0 -count_frames -show_entries "stream=$2" \
     -of default=nokey=1:noprint_wrappers=1 "$1"

@@ -8,6 +8,8 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "calib_common.h"
+
 namespace armsim::tracker {
 
 const char* ToString(CalibStatus status) {
@@ -281,18 +283,27 @@ CalibDataCheck CheckPoseSet(const Eigen::Matrix3Xd& poses_g, const CalibDataChec
   return check;
 }
 
+namespace calib_internal {
+bool StartFit(const std::vector<Eigen::Vector3d>& pose_averages_g, CalibParameterisation p,
+              CalibObjective objective, const CalibDataCheckParams& check_params,
+              CalibrationResult& result, Eigen::Matrix3Xd& poses) {
+  result.parameterisation = p;
+  result.objective_kind = objective;
+  poses = PackPoses(pose_averages_g);
+  const CalibDataCheck check = CheckPoseSet(poses, check_params);
+  if (check.ok) return true;
+  result.status = CalibStatus::kIllConditioned;
+  result.message = check.message;
+  return false;
+}
+}  // namespace calib_internal
+
 CalibrationResult FitEllipsoidLinear(const std::vector<Eigen::Vector3d>& pose_averages_g,
                                      const CalibDataCheckParams& check_params) {
   CalibrationResult result;
-  result.parameterisation = CalibParameterisation::kUpper9;
-  result.objective_kind = CalibObjective::kSquared;
-  const Eigen::Matrix3Xd poses = PackPoses(pose_averages_g);
-  const CalibDataCheck check = CheckPoseSet(poses, check_params);
-  if (!check.ok) {
-    result.status = CalibStatus::kIllConditioned;
-    result.message = check.message;
+  Eigen::Matrix3Xd poses;
+  if (!calib_internal::StartFit(pose_averages_g, CalibParameterisation::kUpper9, CalibObjective::kSquared, check_params, result, poses))
     return result;
-  }
   const Eigen::MatrixXd D = EllipsoidDesign(poses);
   const Eigen::VectorXd v = D.colPivHouseholderQr().solve(Eigen::VectorXd::Ones(poses.cols()));
   Eigen::Matrix3d Q;

@@ -42,15 +42,9 @@ CalibrationResult FitAcoPaper(const std::vector<Eigen::Vector3d>& pose_averages_
                               const AcoPaperParams& params, std::uint64_t seed) {
   params.Validate();
   CalibrationResult result;
-  result.parameterisation = params.parameterisation;
-  result.objective_kind = params.objective;
-  const Eigen::Matrix3Xd poses = PackPoses(pose_averages_g);
-  const CalibDataCheck check = CheckPoseSet(poses, params.data_check);
-  if (!check.ok) {
-    result.status = CalibStatus::kIllConditioned;
-    result.message = check.message;
+  Eigen::Matrix3Xd poses;
+  if (!calib_internal::StartFit(pose_averages_g, params.parameterisation, params.objective, params.data_check, result, poses))
     return result;
-  }
   const CalibParameterisation p = params.parameterisation;
   const int d = ParameterCount(p);
   const int n = params.n_ants;

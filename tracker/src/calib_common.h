@@ -3,11 +3,19 @@
 #include <Eigen/Core>
 #include <functional>
 #include <string>
+#include <vector>
 
 #include "tracker/accel_calibration.h"
 
 // shared by the ant-colony solvers; not installed.
 namespace armsim::tracker::calib_internal {
+
+/// The common start of every fit: `result` tagged with the parameterisation and objective, the
+/// poses packed into `poses`, and the data check applied. Returns false — `result` then says
+/// ill_conditioned with the check's message — when the poses cannot identify the model.
+bool StartFit(const std::vector<Eigen::Vector3d>& pose_averages_g, CalibParameterisation p,
+              CalibObjective objective, const CalibDataCheckParams& check_params,
+              CalibrationResult& result, Eigen::Matrix3Xd& poses);
 
 /// Index of the first parameter within 1e-6 of the box width of a bound, or −1.
 int BoundaryIndex(const Eigen::VectorXd& x, const Eigen::VectorXd& lower,
