@@ -343,6 +343,7 @@ void ReadTriadKeys(MapReader& r, TriadErrors& e, TriadKind kind) {
   GetAxes(r, "noise_density", e.noise_density);
   GetAxes(r, "bias_instability", e.bias_instability);
   r.Get("bias_correlation_time_s", e.bias_correlation_time_s);
+  r.Get("bias_decades", e.bias_decades);
   GetAxes(r, "random_walk", e.random_walk);
   r.Get("resolution", e.resolution);
   r.Get("range", e.range);

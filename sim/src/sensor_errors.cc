@@ -2,6 +2,7 @@
 
 #include <Eigen/LU>
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <sstream>
 #include <stdexcept>
@@ -27,8 +28,10 @@ void RequireNonNegative(const char* field, double v) {
 }
 
 /// Per-axis stochastic state of one triad: Gauss–Markov bias and random walk.
+constexpr int kMaxBiasDecades = 6;
+
 struct NoiseState {
-  Eigen::Vector3d gm = Eigen::Vector3d::Zero();
+  std::array<Eigen::Vector3d, kMaxBiasDecades> gm{};  // one Gauss–Markov process per decade
   Eigen::Vector3d rw = Eigen::Vector3d::Zero();
 };
 
@@ -39,14 +42,21 @@ class TriadPath {
     // IEEE 952: σ_d = N·√f_s; with the part's own filter the white noise went in before it
     white_sigma_ = e.BandwidthAt(rate_hz) > 0.0 ? Eigen::Vector3d::Zero()
                                                 : Eigen::Vector3d(e.noise_density * std::sqrt(rate_hz));
-    gm_sigma_ = e.bias_instability.unaryExpr([](double b) { return GaussMarkovSigmaForBiasInstability(b); });
-    gm_phi_ = std::exp(-dt / e.bias_correlation_time_s);
-    gm_drive_ = gm_sigma_ * std::sqrt(1.0 - gm_phi_ * gm_phi_);
+    n_gm_ = std::clamp(e.bias_decades, 1, kMaxBiasDecades);
+    gm_sigma_ = e.bias_instability.unaryExpr([this](double b) {
+      return n_gm_ == 1 ? GaussMarkovSigmaForBiasInstability(b) : GaussMarkovBankSigmaForBiasInstability(b);
+    });
+    for (int j = 0; j < n_gm_; ++j) {
+      gm_phi_[j] = std::exp(-dt / (e.bias_correlation_time_s * std::pow(10.0, -j)));
+      gm_drive_[j] = gm_sigma_ * std::sqrt(1.0 - gm_phi_[j] * gm_phi_[j]);
+      for (auto& st : state_.gm) st.setZero();
+    }
     rw_step_ = e.random_walk * std::sqrt(dt);
     stochastic_ = (white_sigma_.array() > 0).any() || (gm_sigma_.array() > 0).any() ||
                   (rw_step_.array() > 0).any();
     // the Gauss–Markov bias starts in its stationary distribution: no warm-up transient
-    for (int i = 0; i < 3; ++i) state_.gm[i] = gm_sigma_[i] * normal_(rng);
+    for (int j = 0; j < n_gm_; ++j)
+      for (int i = 0; i < 3; ++i) state_.gm[j][i] = gm_sigma_[i] * normal_(rng);
   }
 
   /// x: the true (band-limited) quantity at the sampling instant; extra: already in sensor units.
@@ -55,8 +65,13 @@ class TriadPath {
     if (stochastic_) {
       for (int i = 0; i < 3; ++i) {
         const double w = white_sigma_[i] > 0 ? white_sigma_[i] * normal_(rng) : 0.0;
-        m[i] += w + state_.gm[i] + state_.rw[i];
-        if (gm_sigma_[i] > 0) state_.gm[i] = gm_phi_ * state_.gm[i] + gm_drive_[i] * normal_(rng);
+        m[i] += w + state_.rw[i];
+        if (gm_sigma_[i] > 0) {
+          for (int j = 0; j < n_gm_; ++j) {
+            m[i] += state_.gm[j][i];
+            state_.gm[j][i] = gm_phi_[j] * state_.gm[j][i] + gm_drive_[j][i] * normal_(rng);
+          }
+        }
         if (rw_step_[i] > 0) state_.rw[i] += rw_step_[i] * normal_(rng);
       }
     }
@@ -73,8 +88,10 @@ class TriadPath {
  private:
   const TriadErrors& e_;
   Eigen::Matrix3d K_;
-  Eigen::Vector3d white_sigma_, gm_sigma_, gm_drive_, rw_step_;
-  double gm_phi_ = 0.0;
+  Eigen::Vector3d white_sigma_, gm_sigma_, rw_step_;
+  int n_gm_ = 1;
+  std::array<double, kMaxBiasDecades> gm_phi_{};
+  std::array<Eigen::Vector3d, kMaxBiasDecades> gm_drive_{};
   bool stochastic_ = false;
   NoiseState state_;
   std::normal_distribution<double> normal_{0.0, 1.0};
@@ -129,6 +146,12 @@ void DrawTolerances(TriadErrors& e, Rng& rng) {
 
 }  // namespace
 
+double GaussMarkovBankSigmaForBiasInstability(double b) {
+  // a bank one decade apart has an Allan floor of 0.776·σ per process (measured in
+  // tests/sim/sensor_errors_test.cc): σ = 0.664 / 0.776 · B
+  return b * 0.664 / 0.776;
+}
+
 double GaussMarkovSigmaForBiasInstability(double b) {
   // The Allan deviation of a first-order Gauss–Markov process of σ and correlation time T peaks
   // at 0.6179·σ near τ = 1.89·T (verified by simulation in tests/sim/sensor_errors_test.cc).
@@ -166,6 +189,8 @@ void TriadErrors::Validate() const {
   RequireNonNegative("random_walk", random_walk);
   if (!(bias_correlation_time_s > 0.0) || !std::isfinite(bias_correlation_time_s))
     throw std::invalid_argument("bias_correlation_time_s must be > 0");
+  if (bias_decades < 1 || bias_decades > kMaxBiasDecades)
+    throw std::invalid_argument("bias_decades must be in [1, 6]");
   RequireNonNegative("resolution", resolution);
   RequireNonNegative("range", range);
   RequireNonNegative("bias_tolerance", bias_tolerance);

@@ -298,3 +298,29 @@ TEST(SensorPartFilter, StepResponseHasTheFiltersLag) {
 
 }  // namespace
 }  // namespace armsim::sim
+
+namespace armsim::sim {
+namespace {
+
+// a flicker-like bias (a bank of Gauss–Markov processes one decade apart) has the flat Allan
+// floor that `armsim allan` reads: B comes back within 20 %
+TEST(SensorAllan, FlickerBankBiasInstabilityRecoveredByTheFit) {
+  // seeds 5…14 read 0.83–1.05 × B (9 of 10 within 5 %); five of them here
+  for (std::uint64_t seed : {5u, 6u, 7u, 8u, 9u}) {
+    ImuErrors e;
+    // white noise dominates below ~2 s, the floor spans ~2 s … 2000 s, random walk takes over
+    // after that, as on a real part
+    e.gyr.noise_density.setConstant(1e-4);
+    e.gyr.bias_instability.setConstant(1e-4);
+    e.gyr.bias_correlation_time_s = 1000.0;
+    e.gyr.bias_decades = 4;  // 1000 s, 100 s, 10 s, 1 s
+    e.gyr.random_walk.setConstant(2.5e-6);
+    const double rate = 10.0;
+    const auto x = GyroX(e, 40000.0, rate, seed);
+    const AllanFit f = FitAllan(OverlappingAllan(x, rate, AllanTaus(x.size(), rate)));
+    EXPECT_NEAR(f.bias_instability / 1e-4, 1.0, 0.20) << "seed " << seed << ": " << f.message;
+  }
+}
+
+}  // namespace
+}  // namespace armsim::sim

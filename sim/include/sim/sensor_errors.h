@@ -29,6 +29,10 @@ struct TriadErrors {
   Eigen::Vector3d noise_density = Eigen::Vector3d::Zero();     ///< white noise N, unit/√Hz
   Eigen::Vector3d bias_instability = Eigen::Vector3d::Zero();  ///< B (Allan floor / 0.664), unit
   double bias_correlation_time_s = 100.0;  ///< Gauss–Markov correlation time of the bias
+  /// 1: one Gauss–Markov process (σ = 1.075·B, Allan peak 0.664·B near 1.89·T). n > 1: a
+  /// flicker-like bank of n processes with correlation times T, T/10, …, T/10ⁿ⁻¹, each of
+  /// σ = 0.856·B, whose Allan deviation is flat at ≈ 0.664·B over those decades.
+  int bias_decades = 1;
   Eigen::Vector3d random_walk = Eigen::Vector3d::Zero();       ///< K (rate random walk), unit/√s
   // --- output stage
   double resolution = 0.0;   ///< one LSB; 0: no quantisation
@@ -98,7 +102,9 @@ class ErrorSensorModel final : public SensorModel {
   ImuErrors unit_;
 };
 
-/// σ of the first-order Gauss–Markov bias whose Allan deviation floor equals 0.664·B.
+/// σ of the first-order Gauss–Markov bias whose Allan deviation peak equals 0.664·B.
 double GaussMarkovSigmaForBiasInstability(double b);
+/// σ of each process of a bank one decade apart whose Allan floor is 0.664·B.
+double GaussMarkovBankSigmaForBiasInstability(double b);
 
 }  // namespace armsim::sim
