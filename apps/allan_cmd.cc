@@ -1,7 +1,5 @@
 #include "allan_cmd.h"
 
-#include "render/log_plot.h"
-
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -11,6 +9,7 @@
 #include <system_error>
 
 #include "imu_csv.h"
+#include "render/log_plot.h"
 #include "sim/atomic_file.h"
 
 namespace armsim::apps {
@@ -47,7 +46,8 @@ KeyUnits UnitsOf(const std::string& unit) {
 // white-noise line N/√τ and random-walk line K·√(τ/3) in a lighter shade, and the bias-instability
 // floor 0.664·B drawn as a short bar around τ_B.
 std::vector<std::string> WriteAllanPlot(const AllanResult& result, const std::string& out_dir) {
-  const std::array<render::Rgb, 3> kAxis = {{{0.85f, 0.20f, 0.15f}, {0.15f, 0.62f, 0.20f}, {0.15f, 0.35f, 0.85f}}};
+  const std::array<render::Rgb, 3> kAxis = {
+      {{0.85f, 0.20f, 0.15f}, {0.15f, 0.62f, 0.20f}, {0.15f, 0.35f, 0.85f}}};
   std::vector<render::LogPanel> panels(2);
   panels[0].title = "gyroscope Allan deviation";
   panels[0].y_label = "sigma [rad/s]";

@@ -113,16 +113,16 @@ void SplineMotion::Evaluate(double t_s, double* q, double* qd, double* qdd) cons
 }
 
 LaxityMotion::LaxityMotion(std::unique_ptr<Motion> inner, int joint, double rms_rad,
-                           double band_lo_hz, double band_hi_hz, int components,
-                           std::uint64_t seed)
+                           double band_lo_hz, double band_hi_hz, int components, std::uint64_t seed)
     : inner_(std::move(inner)), joint_(joint) {
   std::mt19937_64 rng(seed);
   std::uniform_real_distribution<double> phase(0.0, 2.0 * kPi);
   // equal amplitudes A with N·A²/2 = rms²
   const double a = rms_rad * std::sqrt(2.0 / components);
   for (int i = 0; i < components; ++i) {
-    const double f = (components == 1) ? band_lo_hz
-                                       : band_lo_hz + (band_hi_hz - band_lo_hz) * i / (components - 1);
+    const double f = (components == 1)
+                         ? band_lo_hz
+                         : band_lo_hz + (band_hi_hz - band_lo_hz) * i / (components - 1);
     amp_.push_back(a);
     omega_.push_back(2.0 * kPi * f);
     phase_.push_back(phase(rng));

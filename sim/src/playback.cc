@@ -53,8 +53,9 @@ PlaybackResult Play(const mjModel* m, const Motion& motion, double internal_rate
     IdealImuSignal* signal;
     TissueOffset off;
   };
-  Tissue tissues[2] = {{!tissue_upper.IsOff(), SoftTissue(tissue_upper), arm.site_imu_upper, &out.upper, {}},
-                       {!tissue_fore.IsOff(), SoftTissue(tissue_fore), arm.site_imu_fore, &out.fore, {}}};
+  Tissue tissues[2] = {
+      {!tissue_upper.IsOff(), SoftTissue(tissue_upper), arm.site_imu_upper, &out.upper, {}},
+      {!tissue_fore.IsOff(), SoftTissue(tissue_fore), arm.site_imu_fore, &out.fore, {}}};
   const double dt_s = 1.0 / internal_rate_hz;
   for (std::size_t i = 0; i < n; ++i) {
     const double t = static_cast<double>(i) / internal_rate_hz;
@@ -79,12 +80,15 @@ PlaybackResult Play(const mjModel* m, const Motion& motion, double internal_rate
       mjtNum vel[6], acc[6];
       mj_objectVelocity(m, d, mjOBJ_SITE, ts.site, vel, 1);
       mj_objectAcceleration(m, d, mjOBJ_SITE, ts.site, acc, 1);
-      const Eigen::Map<const Eigen::Matrix<mjtNum, 3, 3, Eigen::RowMajor>> R(d->site_xmat + 9 * ts.site);
+      const Eigen::Map<const Eigen::Matrix<mjtNum, 3, 3, Eigen::RowMajor>> R(d->site_xmat +
+                                                                             9 * ts.site);
       const Eigen::Vector3d f = Vec(acc + 3);
       const Eigen::Vector3d a = f + R.transpose() * Vec(m->opt.gravity);  // f = a − g
-      ts.off = ts.model.Step(i == 0 ? 0.0 : dt_s, a, q[kElbowFlexion], qd[kElbowFlexion], qdd[kElbowFlexion]);
-      SensorSignalsWithOffset(ts.off, Vec(vel), Vec(acc), f, ts.signal->mag_uT[i], ts.signal->gyr_radps[i],
-                              ts.signal->acc_mps2[i], ts.signal->mag_uT[i]);
+      ts.off = ts.model.Step(i == 0 ? 0.0 : dt_s, a, q[kElbowFlexion], qd[kElbowFlexion],
+                             qdd[kElbowFlexion]);
+      SensorSignalsWithOffset(ts.off, Vec(vel), Vec(acc), f, ts.signal->mag_uT[i],
+                              ts.signal->gyr_radps[i], ts.signal->acc_mps2[i],
+                              ts.signal->mag_uT[i]);
     }
 
     if (i % static_cast<std::size_t>(every) != 0) continue;
@@ -94,8 +98,10 @@ PlaybackResult Play(const mjModel* m, const Motion& motion, double internal_rate
     ts.q_world_fore = NedFromMj(QuatOfMat(d->xmat + 9 * arm.body_fore));
     ts.q_world_imu_upper = NedFromMj(QuatOfMat(d->site_xmat + 9 * arm.site_imu_upper));
     ts.q_world_imu_fore = NedFromMj(QuatOfMat(d->site_xmat + 9 * arm.site_imu_fore));
-    if (tissues[0].on) ts.q_world_imu_upper = (ts.q_world_imu_upper * tissues[0].off.q_site_sensor).normalized();
-    if (tissues[1].on) ts.q_world_imu_fore = (ts.q_world_imu_fore * tissues[1].off.q_site_sensor).normalized();
+    if (tissues[0].on)
+      ts.q_world_imu_upper = (ts.q_world_imu_upper * tissues[0].off.q_site_sensor).normalized();
+    if (tissues[1].on)
+      ts.q_world_imu_fore = (ts.q_world_imu_fore * tissues[1].off.q_site_sensor).normalized();
     const Eigen::Vector3d shoulder = Vec(d->site_xpos + 3 * arm.site_shoulder);
     ts.elbow_m = NedFromMj(Vec(d->xpos + 3 * arm.body_fore) - shoulder);
     ts.wrist_m = NedFromMj(Vec(d->site_xpos + 3 * arm.site_wrist) - shoulder);

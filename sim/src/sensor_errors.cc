@@ -24,7 +24,8 @@ void RequireNonNegative(const char* field, const Eigen::Vector3d& v) {
 }
 void RequireNonNegative(const char* field, double v) {
   if (!std::isfinite(v) || v < 0.0)
-    throw std::invalid_argument(std::string(field) + " must be finite and ≥ 0 (got " + std::to_string(v) + ")");
+    throw std::invalid_argument(std::string(field) + " must be finite and ≥ 0 (got " +
+                                std::to_string(v) + ")");
 }
 
 /// Per-axis stochastic state of one triad: Gauss–Markov bias and random walk.
@@ -40,11 +41,13 @@ class TriadPath {
   TriadPath(const TriadErrors& e, double rate_hz, Rng& rng) : e_(e), K_(e.Matrix()) {
     const double dt = 1.0 / rate_hz;
     // IEEE 952: σ_d = N·√f_s; with the part's own filter the white noise went in before it
-    white_sigma_ = e.BandwidthAt(rate_hz) > 0.0 ? Eigen::Vector3d::Zero()
-                                                : Eigen::Vector3d(e.noise_density * std::sqrt(rate_hz));
+    white_sigma_ = e.BandwidthAt(rate_hz) > 0.0
+                       ? Eigen::Vector3d::Zero()
+                       : Eigen::Vector3d(e.noise_density * std::sqrt(rate_hz));
     n_gm_ = std::clamp(e.bias_decades, 1, kMaxBiasDecades);
     gm_sigma_ = e.bias_instability.unaryExpr([this](double b) {
-      return n_gm_ == 1 ? GaussMarkovSigmaForBiasInstability(b) : GaussMarkovBankSigmaForBiasInstability(b);
+      return n_gm_ == 1 ? GaussMarkovSigmaForBiasInstability(b)
+                        : GaussMarkovBankSigmaForBiasInstability(b);
     });
     for (int j = 0; j < n_gm_; ++j) {
       gm_phi_[j] = std::exp(-dt / (e.bias_correlation_time_s * std::pow(10.0, -j)));
@@ -172,17 +175,22 @@ Eigen::Matrix3d TriadErrors::Matrix() const {
 bool TriadErrors::IsIdeal() const {
   return !K && scale.isZero(0.0) && bias.isZero(0.0) && noise_density.isZero(0.0) &&
          bias_instability.isZero(0.0) && random_walk.isZero(0.0) && resolution == 0.0 &&
-         range == 0.0 && bandwidth_hz == 0.0 && bandwidth_odr_ratio == 0.0 && bias_tolerance.isZero(0.0) && scale_tolerance.isZero(0.0) &&
+         range == 0.0 && bandwidth_hz == 0.0 && bandwidth_odr_ratio == 0.0 &&
+         bias_tolerance.isZero(0.0) && scale_tolerance.isZero(0.0) &&
          misalignment_tolerance_rad == 0.0 && g_sensitivity.isZero(0.0) && hard_iron.isZero(0.0) &&
          soft_iron.isIdentity(0.0) && disturbances.empty() &&
-         std::all_of(misalignment_rad.begin(), misalignment_rad.end(), [](double a) { return a == 0.0; });
+         std::all_of(misalignment_rad.begin(), misalignment_rad.end(),
+                     [](double a) { return a == 0.0; });
 }
 
 void TriadErrors::Validate() const {
-  if (!scale.allFinite() || (scale.array() <= -1.0).any()) throw std::invalid_argument("scale must be finite and > −1");
+  if (!scale.allFinite() || (scale.array() <= -1.0).any())
+    throw std::invalid_argument("scale must be finite and > −1");
   for (double a : misalignment_rad)
-    if (!std::isfinite(a) || std::abs(a) >= kHalfPi) throw std::invalid_argument("misalignment_deg must be within ±90°");
-  if (K && (!K->allFinite() || std::abs(K->determinant()) < 1e-9)) throw std::invalid_argument("K must be finite and invertible");
+    if (!std::isfinite(a) || std::abs(a) >= kHalfPi)
+      throw std::invalid_argument("misalignment_deg must be within ±90°");
+  if (K && (!K->allFinite() || std::abs(K->determinant()) < 1e-9))
+    throw std::invalid_argument("K must be finite and invertible");
   if (!bias.allFinite()) throw std::invalid_argument("bias must be finite");
   RequireNonNegative("noise_density", noise_density);
   RequireNonNegative("bias_instability", bias_instability);
@@ -196,11 +204,13 @@ void TriadErrors::Validate() const {
   RequireNonNegative("bias_tolerance", bias_tolerance);
   RequireNonNegative("scale_tolerance", scale_tolerance);
   RequireNonNegative("misalignment_tolerance_deg", misalignment_tolerance_rad);
-  if (misalignment_tolerance_rad >= kHalfPi) throw std::invalid_argument("misalignment_tolerance_deg must be < 90°");
+  if (misalignment_tolerance_rad >= kHalfPi)
+    throw std::invalid_argument("misalignment_tolerance_deg must be < 90°");
   if (!std::isfinite(overflow_value)) throw std::invalid_argument("overflow_value must be finite");
   if (!std::isfinite(bandwidth_hz) || bandwidth_hz < 0.0 || bandwidth_hz > 2000.0)
     throw std::invalid_argument("bandwidth_hz must be in [0, 2000] Hz");
-  if (!std::isfinite(bandwidth_odr_ratio) || bandwidth_odr_ratio < 0.0 || bandwidth_odr_ratio > 10.0)
+  if (!std::isfinite(bandwidth_odr_ratio) || bandwidth_odr_ratio < 0.0 ||
+      bandwidth_odr_ratio > 10.0)
     throw std::invalid_argument("bandwidth_odr_ratio must be in [0, 10]");
   if (bandwidth_hz > 0.0 && bandwidth_odr_ratio > 0.0)
     throw std::invalid_argument("bandwidth_hz and bandwidth_odr_ratio exclude each other");
@@ -209,13 +219,16 @@ void TriadErrors::Validate() const {
   if (!soft_iron.allFinite() || std::abs(soft_iron.determinant()) < 1e-9)
     throw std::invalid_argument("soft_iron must be finite and invertible");
   for (const auto& d : disturbances) {
-    if (!(d.end_s > d.start_s) || d.ramp_s < 0.0 || 2.0 * d.ramp_s > d.end_s - d.start_s || !d.field.allFinite())
-      throw std::invalid_argument("disturbances: need end_s > start_s, 0 ≤ 2·ramp_s ≤ end_s − start_s, finite field");
+    if (!(d.end_s > d.start_s) || d.ramp_s < 0.0 || 2.0 * d.ramp_s > d.end_s - d.start_s ||
+        !d.field.allFinite())
+      throw std::invalid_argument(
+          "disturbances: need end_s > start_s, 0 ≤ 2·ramp_s ≤ end_s − start_s, finite field");
   }
 }
 
 bool TimingErrors::IsIdeal() const {
-  return clock_offset_s == 0.0 && clock_drift_ppm == 0.0 && jitter_s == 0.0 && drop_probability == 0.0;
+  return clock_offset_s == 0.0 && clock_drift_ppm == 0.0 && jitter_s == 0.0 &&
+         drop_probability == 0.0;
 }
 
 void TimingErrors::Validate() const {
@@ -229,7 +242,8 @@ void TimingErrors::Validate() const {
     throw std::invalid_argument("drop_probability must be in [0, 1)");
 }
 
-ErrorSensorModel::ErrorSensorModel(ImuErrors errors, std::uint64_t unit_seed) : unit_(std::move(errors)) {
+ErrorSensorModel::ErrorSensorModel(ImuErrors errors, std::uint64_t unit_seed)
+    : unit_(std::move(errors)) {
   // one draw per unit, from its own stream: two ADXL345s in a scenario differ, and the draw does
   // not change when the noise settings do
   Rng rng(unit_seed);
@@ -249,11 +263,15 @@ std::vector<tracker::ImuSample> ErrorSensorModel::Measure(const IdealImuSignal& 
       mag(unit_.mag, output_rate_hz, rng);
   // parts with their own filter: filtered internal-rate series, sampled without the FIR
   std::vector<Eigen::Vector3d> part_acc, part_gyr, part_mag;
-  const double bw_acc = unit_.acc.BandwidthAt(output_rate_hz), bw_gyr = unit_.gyr.BandwidthAt(output_rate_hz),
+  const double bw_acc = unit_.acc.BandwidthAt(output_rate_hz),
+               bw_gyr = unit_.gyr.BandwidthAt(output_rate_hz),
                bw_mag = unit_.mag.BandwidthAt(output_rate_hz);
-  if (bw_acc > 0.0) part_acc = PartFilter(ideal.acc_mps2, ideal.rate_hz, bw_acc, unit_.acc.noise_density, rng);
-  if (bw_gyr > 0.0) part_gyr = PartFilter(ideal.gyr_radps, ideal.rate_hz, bw_gyr, unit_.gyr.noise_density, rng);
-  if (bw_mag > 0.0) part_mag = PartFilter(ideal.mag_uT, ideal.rate_hz, bw_mag, unit_.mag.noise_density, rng);
+  if (bw_acc > 0.0)
+    part_acc = PartFilter(ideal.acc_mps2, ideal.rate_hz, bw_acc, unit_.acc.noise_density, rng);
+  if (bw_gyr > 0.0)
+    part_gyr = PartFilter(ideal.gyr_radps, ideal.rate_hz, bw_gyr, unit_.gyr.noise_density, rng);
+  if (bw_mag > 0.0)
+    part_mag = PartFilter(ideal.mag_uT, ideal.rate_hz, bw_mag, unit_.mag.noise_density, rng);
   std::normal_distribution<double> normal(0.0, 1.0);
   std::uniform_real_distribution<double> uniform(0.0, 1.0);
   std::vector<tracker::ImuSample> out;
@@ -270,7 +288,8 @@ std::vector<tracker::ImuSample> ErrorSensorModel::Measure(const IdealImuSignal& 
       t = (s.t_s - tm.clock_offset_s) / (1.0 + 1e-6 * tm.clock_drift_ppm);
       if (tm.jitter_s > 0.0) t += tm.jitter_s * normal(rng);
       t = std::clamp(t, 0.0, duration_s);
-      a = dec.AtTime(ideal.acc_mps2, t), w = dec.AtTime(ideal.gyr_radps, t), b = dec.AtTime(ideal.mag_uT, t);
+      a = dec.AtTime(ideal.acc_mps2, t), w = dec.AtTime(ideal.gyr_radps, t),
+      b = dec.AtTime(ideal.mag_uT, t);
     }
     if (bw_acc > 0.0) a = SampleAt(part_acc, ideal.rate_hz, t);
     if (bw_gyr > 0.0) w = SampleAt(part_gyr, ideal.rate_hz, t);

@@ -14,16 +14,18 @@ void Require(bool ok, const char* field, const char* what) {
 }  // namespace
 
 void SoftTissueParams::Validate() const {
-  Require(std::isfinite(frequency_hz) && (frequency_hz == 0.0 || (frequency_hz >= 1.0 && frequency_hz <= 100.0)),
+  Require(std::isfinite(frequency_hz) &&
+              (frequency_hz == 0.0 || (frequency_hz >= 1.0 && frequency_hz <= 100.0)),
           "frequency_hz", "must be 0 (off) or in [1, 100] Hz");
-  Require(std::isfinite(damping_ratio) && damping_ratio > 0.0 && damping_ratio <= 5.0, "damping_ratio", "must be in (0, 5]");
+  Require(std::isfinite(damping_ratio) && damping_ratio > 0.0 && damping_ratio <= 5.0,
+          "damping_ratio", "must be in (0, 5]");
   Require(std::isfinite(gain) && gain >= 0.0 && gain <= 10.0, "gain", "must be in [0, 10]");
-  Require(std::isfinite(rocking_rad_per_m) && std::abs(rocking_rad_per_m) <= 100.0, "rocking_deg_per_mm",
-          "must be within ±5.7°/mm");
+  Require(std::isfinite(rocking_rad_per_m) && std::abs(rocking_rad_per_m) <= 100.0,
+          "rocking_deg_per_mm", "must be within ±5.7°/mm");
   Require(std::isfinite(slide_m_per_rad) && std::abs(slide_m_per_rad) <= 0.05, "slide_mm_per_deg",
           "must be within ±0.87 mm/°");
-  Require(std::isfinite(twist_rad_per_rad) && std::abs(twist_rad_per_rad) <= 0.5, "twist_deg_per_deg",
-          "must be within ±0.5°/°");
+  Require(std::isfinite(twist_rad_per_rad) && std::abs(twist_rad_per_rad) <= 0.5,
+          "twist_deg_per_deg", "must be within ±0.5°/°");
 }
 
 TissueOffset SoftTissue::Step(double dt_s, const Eigen::Vector3d& a_site, double flex, double dflex,
@@ -56,8 +58,9 @@ TissueOffset SoftTissue::Step(double dt_s, const Eigen::Vector3d& a_site, double
   off.q_site_sensor = Eigen::Quaterniond(rx * ry * rz);
   // exact body rate of R = Rx(ax)·Ry(ay)·Rz(az): ω = Rzᵀ·Ryᵀ·(ȧx e_x) + Rzᵀ·(ȧy e_y) + ȧz e_z
   const Eigen::Matrix3d Ry = ry.toRotationMatrix(), Rz = rz.toRotationMatrix();
-  off.w_rel_sensor = Rz.transpose() * (Ry.transpose() * Eigen::Vector3d(dax, 0, 0) + Eigen::Vector3d(0, day, 0)) +
-                     Eigen::Vector3d(0, 0, daz);
+  off.w_rel_sensor =
+      Rz.transpose() * (Ry.transpose() * Eigen::Vector3d(dax, 0, 0) + Eigen::Vector3d(0, day, 0)) +
+      Eigen::Vector3d(0, 0, daz);
   return off;
 }
 
@@ -66,7 +69,8 @@ void SensorSignalsWithOffset(const TissueOffset& off, const Eigen::Vector3d& w,
                              const Eigen::Vector3d& mag_site, Eigen::Vector3d& gyr,
                              Eigen::Vector3d& acc, Eigen::Vector3d& mag) {
   const Eigen::Vector3d& r = off.p;
-  const Eigen::Vector3d f_p = f + alpha.cross(r) + w.cross(w.cross(r)) + 2.0 * w.cross(off.pd) + off.pdd;
+  const Eigen::Vector3d f_p =
+      f + alpha.cross(r) + w.cross(w.cross(r)) + 2.0 * w.cross(off.pd) + off.pdd;
   const Eigen::Matrix3d R_sensor_site = off.q_site_sensor.conjugate().toRotationMatrix();
   acc = R_sensor_site * f_p;
   gyr = R_sensor_site * w + off.w_rel_sensor;

@@ -102,20 +102,31 @@ TEST_F(ScenarioFile, WrongTypesAndRanges) {
 
 TEST_F(ScenarioFile, SensorErrorValues) {
   const std::string base = std::string(kMinimal) + "imu:\n  fore:\n";
-  EXPECT_NE(ErrorOf(base + "    gyro: adxl345\n").find("imu.fore.gyro: preset 'adxl345' is a accelerometer, not a gyroscope"),
+  EXPECT_NE(ErrorOf(base + "    gyro: adxl345\n")
+                .find("imu.fore.gyro: preset 'adxl345' is a accelerometer, not a gyroscope"),
             std::string::npos);
-  EXPECT_NE(ErrorOf(base + "    accel: {noise_density: -0.01}\n").find("imu.fore.accel.noise_density: must be finite and ≥ 0"),
+  EXPECT_NE(ErrorOf(base + "    accel: {noise_density: -0.01}\n")
+                .find("imu.fore.accel.noise_density: must be finite and ≥ 0"),
             std::string::npos);
-  EXPECT_NE(ErrorOf(base + "    gyro: {bias_correlation_time_s: 0}\n").find("imu.fore.gyro.bias_correlation_time_s: must be > 0"),
+  EXPECT_NE(ErrorOf(base + "    gyro: {bias_correlation_time_s: 0}\n")
+                .find("imu.fore.gyro.bias_correlation_time_s: must be > 0"),
             std::string::npos);
-  EXPECT_NE(ErrorOf(base + "    accel: {misalignment_deg: [90, 0, 0, 0, 0, 0]}\n").find("imu.fore.accel.misalignment_deg: must be within ±90°"),
+  EXPECT_NE(ErrorOf(base + "    accel: {misalignment_deg: [90, 0, 0, 0, 0, 0]}\n")
+                .find("imu.fore.accel.misalignment_deg: must be within ±90°"),
             std::string::npos);
-  EXPECT_NE(ErrorOf(base + "    accel: {misalignment_deg: [1, 2]}\n").find("expected 6 angles"), std::string::npos);
-  EXPECT_NE(ErrorOf(base + "    mag: {soft_iron: [[1, 0], [0, 1]]}\n").find("imu.fore.mag.soft_iron: expected 3 rows"), std::string::npos);
-  EXPECT_NE(ErrorOf(base + "    accel: {hard_iron: [1, 2, 3]}\n").find("imu.fore.accel.hard_iron: unknown key"), std::string::npos);
-  EXPECT_NE(ErrorOf(base + "    timing: {drop_probability: 1.5}\n").find("imu.fore.timing.drop_probability: must be in [0, 1)"),
+  EXPECT_NE(ErrorOf(base + "    accel: {misalignment_deg: [1, 2]}\n").find("expected 6 angles"),
             std::string::npos);
-  const Scenario sc = LoadScenario(Write(base + "    accel: {preset: adxl345, bias: [0.1, 0, 0]}\n    gyro: l3g4200d\n"));
+  EXPECT_NE(ErrorOf(base + "    mag: {soft_iron: [[1, 0], [0, 1]]}\n")
+                .find("imu.fore.mag.soft_iron: expected 3 rows"),
+            std::string::npos);
+  EXPECT_NE(ErrorOf(base + "    accel: {hard_iron: [1, 2, 3]}\n")
+                .find("imu.fore.accel.hard_iron: unknown key"),
+            std::string::npos);
+  EXPECT_NE(ErrorOf(base + "    timing: {drop_probability: 1.5}\n")
+                .find("imu.fore.timing.drop_probability: must be in [0, 1)"),
+            std::string::npos);
+  const Scenario sc = LoadScenario(
+      Write(base + "    accel: {preset: adxl345, bias: [0.1, 0, 0]}\n    gyro: l3g4200d\n"));
   EXPECT_EQ(sc.fore.accel_preset, "adxl345*");
   EXPECT_EQ(sc.fore.gyro_preset, "l3g4200d");
   EXPECT_DOUBLE_EQ(sc.fore.errors.acc.bias.x(), 0.1);

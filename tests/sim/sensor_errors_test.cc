@@ -1,14 +1,14 @@
 #include "sim/sensor_errors.h"
 
-#include "sim/motion.h"
-#include "sim/scenario.h"
-#include "sim/allan.h"
-
 #include <gtest/gtest.h>
 
 #include <Eigen/Dense>
 #include <cmath>
 #include <cstdio>
+
+#include "sim/allan.h"
+#include "sim/motion.h"
+#include "sim/scenario.h"
 
 namespace armsim::sim {
 namespace {
@@ -39,8 +39,10 @@ TEST(SensorErrors, WhiteNoiseSigmaMatchesDensity) {
   ImuErrors e;
   e.gyr.noise_density = Eigen::Vector3d(5e-4, 1e-3, 2e-3);
   const double rate = 100.0;
-  const auto out = Measure(e, Signal(200.0, Eigen::Vector3d(0, 0, -9.8), Eigen::Vector3d::Zero(),
-                                     Eigen::Vector3d(20, 0, 40)), rate);
+  const auto out = Measure(e,
+                           Signal(200.0, Eigen::Vector3d(0, 0, -9.8), Eigen::Vector3d::Zero(),
+                                  Eigen::Vector3d(20, 0, 40)),
+                           rate);
   ASSERT_EQ(out.size(), 20001u);
   for (int a = 0; a < 3; ++a) {
     double sum = 0, sq = 0;
@@ -56,14 +58,17 @@ TEST(SensorErrors, SameSeedIdenticalOtherSeedUncorrelated) {
   e.acc.noise_density.setConstant(3e-3);
   e.acc.bias_instability.setConstant(1e-3);
   e.acc.random_walk.setConstant(1e-4);
-  const IdealImuSignal s = Signal(100.0, Eigen::Vector3d(0, 0, -9.8), Eigen::Vector3d::Zero(), Eigen::Vector3d(20, 0, 40));
+  const IdealImuSignal s = Signal(100.0, Eigen::Vector3d(0, 0, -9.8), Eigen::Vector3d::Zero(),
+                                  Eigen::Vector3d(20, 0, 40));
   const auto a = Measure(e, s, 100.0, 7), b = Measure(e, s, 100.0, 7), c = Measure(e, s, 100.0, 8);
   ASSERT_EQ(a.size(), b.size());
-  for (std::size_t i = 0; i < a.size(); ++i) ASSERT_EQ(a[i].acc_mps2, b[i].acc_mps2);  // bit-identical
+  for (std::size_t i = 0; i < a.size(); ++i)
+    ASSERT_EQ(a[i].acc_mps2, b[i].acc_mps2);  // bit-identical
   // white parts of two seeds: first differences remove the slow bias terms
   double sab = 0, saa = 0, sbb = 0;
   for (std::size_t i = 1; i < a.size(); ++i) {
-    const double x = a[i].acc_mps2.x() - a[i - 1].acc_mps2.x(), y = c[i].acc_mps2.x() - c[i - 1].acc_mps2.x();
+    const double x = a[i].acc_mps2.x() - a[i - 1].acc_mps2.x(),
+                 y = c[i].acc_mps2.x() - c[i - 1].acc_mps2.x();
     sab += x * y, saa += x * x, sbb += y * y;
   }
   EXPECT_LT(std::abs(sab / std::sqrt(saa * sbb)), 4.0 / std::sqrt(static_cast<double>(a.size())));
@@ -77,8 +82,10 @@ TEST(SensorErrors, QuantisationAndSaturationAreExact) {
   e.mag.range = 130.0;
   e.mag.overflow_value_set = true;
   e.mag.overflow_value = -375.78;
-  const auto out = Measure(e, Signal(1.0, Eigen::Vector3d(0.123, 25.0, -9.81), Eigen::Vector3d::Zero(),
-                                     Eigen::Vector3d(27.56, 200.0, -44.1)), 25.0);
+  const auto out = Measure(e,
+                           Signal(1.0, Eigen::Vector3d(0.123, 25.0, -9.81), Eigen::Vector3d::Zero(),
+                                  Eigen::Vector3d(27.56, 200.0, -44.1)),
+                           25.0);
   for (const auto& s : out) {
     EXPECT_DOUBLE_EQ(s.acc_mps2.x(), std::round(0.123 / 0.04) * 0.04);
     EXPECT_DOUBLE_EQ(s.acc_mps2.y(), 19.6);  // clamped at full scale
@@ -96,11 +103,13 @@ TEST(SensorErrors, LeastSquaresRecoversKAndBias) {
   e.acc.bias = Eigen::Vector3d(0.2, -0.3, 0.5);
   Eigen::MatrixXd A(12, 4), Y(12, 3);
   int row = 0;
-  for (const Eigen::Vector3d& x : {Eigen::Vector3d(9.8, 0, 0), Eigen::Vector3d(0, 9.8, 0), Eigen::Vector3d(0, 0, 9.8),
-                                   Eigen::Vector3d(-9.8, 0, 0), Eigen::Vector3d(0, -9.8, 0), Eigen::Vector3d(0, 0, -9.8),
-                                   Eigen::Vector3d(5, 5, 5), Eigen::Vector3d(-3, 7, 1), Eigen::Vector3d(2, -6, 4),
-                                   Eigen::Vector3d(1, 1, -8), Eigen::Vector3d(-4, -4, 2), Eigen::Vector3d(6, 0, -7)}) {
-    const auto out = Measure(e, Signal(0.5, x, Eigen::Vector3d::Zero(), Eigen::Vector3d(20, 0, 40)), 25.0);
+  for (const Eigen::Vector3d& x :
+       {Eigen::Vector3d(9.8, 0, 0), Eigen::Vector3d(0, 9.8, 0), Eigen::Vector3d(0, 0, 9.8),
+        Eigen::Vector3d(-9.8, 0, 0), Eigen::Vector3d(0, -9.8, 0), Eigen::Vector3d(0, 0, -9.8),
+        Eigen::Vector3d(5, 5, 5), Eigen::Vector3d(-3, 7, 1), Eigen::Vector3d(2, -6, 4),
+        Eigen::Vector3d(1, 1, -8), Eigen::Vector3d(-4, -4, 2), Eigen::Vector3d(6, 0, -7)}) {
+    const auto out =
+        Measure(e, Signal(0.5, x, Eigen::Vector3d::Zero(), Eigen::Vector3d(20, 0, 40)), 25.0);
     A.row(row) << x.transpose(), 1.0;
     Y.row(row) = out[5].acc_mps2.transpose();
     ++row;
@@ -135,15 +144,17 @@ TEST(SensorErrors, GyroGSensitivityHardSoftIronAndDisturbance) {
   const auto out = Measure(e, Signal(8.0, acc, Eigen::Vector3d::Zero(), field), 25.0);
   EXPECT_TRUE(out[10].gyr_radps.isApprox(1e-3 * acc, 1e-12));
   const Eigen::Vector3d base = e.mag.soft_iron * field + e.mag.hard_iron;
-  EXPECT_TRUE(out[25].mag_uT.isApprox(base, 1e-12));                                // t = 1 s
-  EXPECT_TRUE(out[100].mag_uT.isApprox(base + Eigen::Vector3d(0, 30, 0), 1e-12));   // t = 4 s
-  EXPECT_NEAR(out[63].mag_uT.y() - base.y(), 30.0 * MinimumJerkBlend(0.52).s, 1e-9);  // ramp, 2.52 s
-  EXPECT_TRUE(out[175].mag_uT.isApprox(base, 1e-12));                               // t = 7 s
+  EXPECT_TRUE(out[25].mag_uT.isApprox(base, 1e-12));                               // t = 1 s
+  EXPECT_TRUE(out[100].mag_uT.isApprox(base + Eigen::Vector3d(0, 30, 0), 1e-12));  // t = 4 s
+  EXPECT_NEAR(out[63].mag_uT.y() - base.y(), 30.0 * MinimumJerkBlend(0.52).s,
+              1e-9);                                   // ramp, 2.52 s
+  EXPECT_TRUE(out[175].mag_uT.isApprox(base, 1e-12));  // t = 7 s
 }
 
 TEST(SensorErrors, ClockOffsetDriftJitterAndDrops) {
   // a gyro axis ramping with time exposes when each sample was really taken
-  IdealImuSignal s = Signal(20.0, Eigen::Vector3d(0, 0, -9.8), Eigen::Vector3d::Zero(), Eigen::Vector3d(20, 0, 40));
+  IdealImuSignal s = Signal(20.0, Eigen::Vector3d(0, 0, -9.8), Eigen::Vector3d::Zero(),
+                            Eigen::Vector3d(20, 0, 40));
   for (std::size_t i = 0; i < s.size(); ++i) s.gyr_radps[i].x() = 0.01 * (i / 1000.0);
   ImuErrors e;
   e.timing.clock_offset_s = 0.2;
@@ -202,9 +213,12 @@ TEST(SensorPresets, PaperRawAccelReproducesTable1) {
   std::vector<double> mags;
   const int kPoses = 200;
   for (int i = 0; i < kPoses; ++i) {
-    const double z = 1 - 2 * (i + 0.5) / kPoses, r = std::sqrt(1 - z * z), ph = i * 2.399963229728653;
+    const double z = 1 - 2 * (i + 0.5) / kPoses, r = std::sqrt(1 - z * z),
+                 ph = i * 2.399963229728653;
     const Eigen::Vector3d up(r * std::cos(ph), r * std::sin(ph), z);
-    const auto out = Measure(sc.fore.errors, Signal(2.0, kG * up, Eigen::Vector3d::Zero(), Eigen::Vector3d(20, 0, 40)), 25.0, i + 1);
+    const auto out = Measure(
+        sc.fore.errors, Signal(2.0, kG * up, Eigen::Vector3d::Zero(), Eigen::Vector3d(20, 0, 40)),
+        25.0, i + 1);
     Eigen::Vector3d mean = Eigen::Vector3d::Zero();
     for (const auto& s : out) mean += s.acc_mps2;
     mags.push_back((mean / out.size()).norm() / kG);
@@ -226,8 +240,10 @@ namespace {
 // Allan deviation of simulated static records recovers the injected terms (IEEE 952 fits)
 std::vector<double> GyroX(const ImuErrors& e, double seconds, double rate, std::uint64_t seed) {
   // a static record: the internal rate may equal the output rate (nothing to band-limit)
-  const auto out = Measure(e, Signal(seconds, Eigen::Vector3d(0, 0, -9.8), Eigen::Vector3d::Zero(),
-                                     Eigen::Vector3d(20, 0, 40), rate), rate, seed);
+  const auto out = Measure(e,
+                           Signal(seconds, Eigen::Vector3d(0, 0, -9.8), Eigen::Vector3d::Zero(),
+                                  Eigen::Vector3d(20, 0, 40), rate),
+                           rate, seed);
   std::vector<double> x;
   x.reserve(out.size());
   for (const auto& s : out) x.push_back(s.gyr_radps.x());
@@ -275,8 +291,10 @@ TEST(SensorPartFilter, VarianceIsDensitySquaredTimesBandwidth) {
   e.acc.noise_density.setConstant(2.844e-3);
   e.acc.bandwidth_odr_ratio = 0.5;  // ADXL345: bandwidth = ODR/2
   const double rate = 25.0, f_int = 1000.0;
-  const auto out = Measure(e, Signal(400.0, Eigen::Vector3d(0, 0, -9.8), Eigen::Vector3d::Zero(),
-                                     Eigen::Vector3d(20, 0, 40)), rate, 9);
+  const auto out = Measure(e,
+                           Signal(400.0, Eigen::Vector3d(0, 0, -9.8), Eigen::Vector3d::Zero(),
+                                  Eigen::Vector3d(20, 0, 40)),
+                           rate, 9);
   const double alpha = 1.0 - std::exp(-2.0 * kPi * 12.5 / f_int);
   const double expected = 2.844e-3 * 2.844e-3 * f_int * alpha / (2.0 - alpha);
   double sum = 0, sq = 0;
@@ -286,7 +304,8 @@ TEST(SensorPartFilter, VarianceIsDensitySquaredTimesBandwidth) {
 }
 
 TEST(SensorPartFilter, StepResponseHasTheFiltersLag) {
-  IdealImuSignal s = Signal(2.0, Eigen::Vector3d(0, 0, -9.8), Eigen::Vector3d::Zero(), Eigen::Vector3d(20, 0, 40));
+  IdealImuSignal s =
+      Signal(2.0, Eigen::Vector3d(0, 0, -9.8), Eigen::Vector3d::Zero(), Eigen::Vector3d(20, 0, 40));
   for (std::size_t i = 1000; i < s.size(); ++i) s.gyr_radps[i].x() = 1.0;  // a step at t = 1 s
   ImuErrors e;
   e.gyr.bandwidth_hz = 5.0;

@@ -13,8 +13,12 @@ constexpr double kDt = 1e-3;  // the internal rate
 // about z at the origin, the sensor moving on it along r(t)
 TEST(SoftTissue, TransferMatchesFiniteDifferences) {
   const double W = 1.3, a = 0.01, c = 7.0;
-  auto r = [&](double t) { return Eigen::Vector3d(a * std::sin(c * t), 0.5 * a * std::cos(c * t), 0.2 * a * t); };
-  auto x = [&](double t) { return Eigen::Vector3d(Eigen::AngleAxisd(W * t, Eigen::Vector3d::UnitZ()) * r(t)); };
+  auto r = [&](double t) {
+    return Eigen::Vector3d(a * std::sin(c * t), 0.5 * a * std::cos(c * t), 0.2 * a * t);
+  };
+  auto x = [&](double t) {
+    return Eigen::Vector3d(Eigen::AngleAxisd(W * t, Eigen::Vector3d::UnitZ()) * r(t));
+  };
   const Eigen::Vector3d g(0, 0, -9.81);
   for (double t : {0.3, 1.1, 2.7}) {
     const double h = 1e-4;
@@ -26,7 +30,8 @@ TEST(SoftTissue, TransferMatchesFiniteDifferences) {
     off.pdd = (r(t + h) - 2 * r(t) + r(t - h)) / (h * h);
     const Eigen::Vector3d w(0, 0, W), f_site = -R.transpose() * g;  // origin at rest: f = −g
     Eigen::Vector3d gyr, acc, mag;
-    SensorSignalsWithOffset(off, w, Eigen::Vector3d::Zero(), f_site, Eigen::Vector3d(20, 0, 40), gyr, acc, mag);
+    SensorSignalsWithOffset(off, w, Eigen::Vector3d::Zero(), f_site, Eigen::Vector3d(20, 0, 40),
+                            gyr, acc, mag);
     EXPECT_TRUE(acc.isApprox(R.transpose() * (acc_world - g), 1e-5)) << acc.transpose();
     EXPECT_TRUE(gyr.isApprox(w, 1e-12));
     EXPECT_TRUE(mag.isApprox(Eigen::Vector3d(20, 0, 40), 1e-12));
@@ -44,7 +49,8 @@ TEST(SoftTissue, OffsetDerivativesAreConsistent) {
   for (int i = 0; i < 3000; ++i) {
     const double t = i * kDt;
     const Eigen::Vector3d a(0.0, 3.0 * std::sin(4.0 * t), 2.0 * std::cos(3.0 * t));
-    offs.push_back(st.Step(i == 0 ? 0.0 : kDt, a, 0.5 + 0.4 * std::sin(t), 0.4 * std::cos(t), -0.4 * std::sin(t)));
+    offs.push_back(st.Step(i == 0 ? 0.0 : kDt, a, 0.5 + 0.4 * std::sin(t), 0.4 * std::cos(t),
+                           -0.4 * std::sin(t)));
   }
   double worst_v = 0, worst_w = 0, scale_v = 0;
   for (int i = 1000; i < 2999; ++i) {

@@ -302,7 +302,8 @@ CalibrationResult FitEllipsoidLinear(const std::vector<Eigen::Vector3d>& pose_av
                                      const CalibDataCheckParams& check_params) {
   CalibrationResult result;
   Eigen::Matrix3Xd poses;
-  if (!calib_internal::StartFit(pose_averages_g, CalibParameterisation::kUpper9, CalibObjective::kSquared, check_params, result, poses))
+  if (!calib_internal::StartFit(pose_averages_g, CalibParameterisation::kUpper9,
+                                CalibObjective::kSquared, check_params, result, poses))
     return result;
   const Eigen::MatrixXd D = EllipsoidDesign(poses);
   const Eigen::VectorXd v = D.colPivHouseholderQr().solve(Eigen::VectorXd::Ones(poses.cols()));

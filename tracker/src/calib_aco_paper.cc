@@ -43,7 +43,8 @@ CalibrationResult FitAcoPaper(const std::vector<Eigen::Vector3d>& pose_averages_
   params.Validate();
   CalibrationResult result;
   Eigen::Matrix3Xd poses;
-  if (!calib_internal::StartFit(pose_averages_g, params.parameterisation, params.objective, params.data_check, result, poses))
+  if (!calib_internal::StartFit(pose_averages_g, params.parameterisation, params.objective,
+                                params.data_check, result, poses))
     return result;
   const CalibParameterisation p = params.parameterisation;
   const int d = ParameterCount(p);

@@ -34,9 +34,9 @@ struct PlaybackResult {
 };
 
 /// Plays `motion` from t = 0 to its end at `internal_rate_hz` (an integer multiple of
-/// truth_rate_hz). `m` may have been edited (e.g. an IMU site moved) after loading. With soft-tissue
-/// parameters the IMU moves on its site (sim/soft_tissue.h): its signals and its true orientation
-/// are then those of the displaced sensor.
+/// truth_rate_hz). `m` may have been edited (e.g. an IMU site moved) after loading. With
+/// soft-tissue parameters the IMU moves on its site (sim/soft_tissue.h): its signals and its true
+/// orientation are then those of the displaced sensor.
 PlaybackResult Play(const mjModel* m, const Motion& motion, double internal_rate_hz,
                     double truth_rate_hz, const SoftTissueParams& tissue_upper = {},
                     const SoftTissueParams& tissue_fore = {});

@@ -23,8 +23,8 @@ struct TriadErrors {
   /// misalignment_deg: the paper's T angles (t_xy, t_xz, t_yx, t_yz, t_zx, t_zy), degrees in the
   /// file, radians here: T = [[1, −t_xy, t_xz], [t_yx, 1, −t_yz], [−t_zx, t_zy, 1]].
   std::array<double, 6> misalignment_rad{};
-  std::optional<Eigen::Matrix3d> K;                 ///< full 3×3 matrix; replaces scale/misalignment
-  Eigen::Vector3d bias = Eigen::Vector3d::Zero();   ///< constant bias b
+  std::optional<Eigen::Matrix3d> K;  ///< full 3×3 matrix; replaces scale/misalignment
+  Eigen::Vector3d bias = Eigen::Vector3d::Zero();  ///< constant bias b
   // --- noise (per axis), IEEE 952 units
   Eigen::Vector3d noise_density = Eigen::Vector3d::Zero();     ///< white noise N, unit/√Hz
   Eigen::Vector3d bias_instability = Eigen::Vector3d::Zero();  ///< B (Allan floor / 0.664), unit
@@ -33,10 +33,10 @@ struct TriadErrors {
   /// flicker-like bank of n processes with correlation times T, T/10, …, T/10ⁿ⁻¹, each of
   /// σ = 0.856·B, whose Allan deviation is flat at ≈ 0.664·B over those decades.
   int bias_decades = 1;
-  Eigen::Vector3d random_walk = Eigen::Vector3d::Zero();       ///< K (rate random walk), unit/√s
+  Eigen::Vector3d random_walk = Eigen::Vector3d::Zero();  ///< K (rate random walk), unit/√s
   // --- output stage
-  double resolution = 0.0;   ///< one LSB; 0: no quantisation
-  double range = 0.0;        ///< full scale ±range; 0: unlimited
+  double resolution = 0.0;          ///< one LSB; 0: no quantisation
+  double range = 0.0;               ///< full scale ±range; 0: unlimited
   bool overflow_value_set = false;  ///< true: an axis past range reads overflow_value (HMC5883L)
   double overflow_value = 0.0;      ///< the overflow reading, in the sensor's unit
   /// The part's own output filter: a first-order low-pass of this −3 dB bandwidth, run at the
@@ -53,11 +53,13 @@ struct TriadErrors {
   Eigen::Vector3d scale_tolerance = Eigen::Vector3d::Zero();  ///< ± limit, uniform draw
   double misalignment_tolerance_rad = 0.0;                    ///< ± limit on each T angle
   // --- sensor-specific terms
-  Eigen::Matrix3d g_sensitivity = Eigen::Matrix3d::Zero();  ///< gyro: rad/s per m/s² of specific force
-  Eigen::Vector3d hard_iron = Eigen::Vector3d::Zero();      ///< magnetometer: offset, µT
+  Eigen::Matrix3d g_sensitivity =
+      Eigen::Matrix3d::Zero();                          ///< gyro: rad/s per m/s² of specific force
+  Eigen::Vector3d hard_iron = Eigen::Vector3d::Zero();  ///< magnetometer: offset, µT
   Eigen::Matrix3d soft_iron = Eigen::Matrix3d::Identity();  ///< magnetometer: m = S·B + h
   struct Disturbance {
-    double start_s = 0.0, end_s = 0.0, ramp_s = 0.0;  ///< full field between start+ramp and end−ramp
+    double start_s = 0.0, end_s = 0.0,
+           ramp_s = 0.0;  ///< full field between start+ramp and end−ramp
     Eigen::Vector3d field = Eigen::Vector3d::Zero();  ///< added field, sensor frame, µT
   };
   std::vector<Disturbance> disturbances;  ///< magnetometer: time-windowed added fields

@@ -15,12 +15,12 @@
 namespace armsim::sim {
 
 struct SoftTissueParams {
-  double frequency_hz = 0.0;        ///< natural frequency ω₀/2π of the wobble; 0: no wobble
-  double damping_ratio = 0.5;       ///< ζ
-  double gain = 1.0;                ///< drive: 1 = a free mass on the spring
-  double rocking_rad_per_m = 0.0;   ///< tilt of the sensor per metre of transverse displacement
-  double slide_m_per_rad = 0.0;     ///< displacement along the segment per rad of elbow flexion
-  double twist_rad_per_rad = 0.0;   ///< rotation about the segment per rad of elbow flexion
+  double frequency_hz = 0.0;       ///< natural frequency ω₀/2π of the wobble; 0: no wobble
+  double damping_ratio = 0.5;      ///< ζ
+  double gain = 1.0;               ///< drive: 1 = a free mass on the spring
+  double rocking_rad_per_m = 0.0;  ///< tilt of the sensor per metre of transverse displacement
+  double slide_m_per_rad = 0.0;    ///< displacement along the segment per rad of elbow flexion
+  double twist_rad_per_rad = 0.0;  ///< rotation about the segment per rad of elbow flexion
   bool IsOff() const {
     return frequency_hz == 0.0 && slide_m_per_rad == 0.0 && twist_rad_per_rad == 0.0;
   }
@@ -32,7 +32,8 @@ struct TissueOffset {
   Eigen::Vector3d p = Eigen::Vector3d::Zero(), pd = Eigen::Vector3d::Zero(),
                   pdd = Eigen::Vector3d::Zero();  ///< displacement, m, m/s, m/s²
   Eigen::Quaterniond q_site_sensor = Eigen::Quaterniond::Identity();
-  Eigen::Vector3d w_rel_sensor = Eigen::Vector3d::Zero();  ///< sensor rate relative to the site, sensor frame
+  Eigen::Vector3d w_rel_sensor =
+      Eigen::Vector3d::Zero();  ///< sensor rate relative to the site, sensor frame
 };
 
 class SoftTissue {
