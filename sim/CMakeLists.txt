@@ -3,6 +3,7 @@ add_library(armsim_sim
   src/arm_ik.cc
   src/arm_model.cc
   src/atomic_file.cc
+  src/calibration_run.cc
   src/decimator.cc
   src/frames.cc
   src/motion.cc

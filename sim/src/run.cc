@@ -6,6 +6,7 @@
 
 #include "sim/arm_model.h"
 #include "sim/atomic_file.h"
+#include "sim/calibration_run.h"
 #include "sim/motion_builder.h"
 #include "sim/mujoco_model.h"
 #include "sim/sensor_errors.h"
@@ -75,15 +76,36 @@ RunResult RunScenario(const Scenario& sc, std::optional<std::uint64_t> seed) {
   // one generator per sensor, derived from the run seed: adding a sensor error to one IMU does
   // not change the other's draws
   Rng rng_upper(DeriveSeed(run.seed, 0)), rng_fore(DeriveSeed(run.seed, 1));
+  ImuErrors drawn[2];  // each unit's drawn instance (tolerances applied): the calibration's truth
   auto make = [&](const ImuConfig& imu, std::uint64_t unit) -> std::unique_ptr<SensorModel> {
     if (imu.IsIdeal()) return std::make_unique<IdealSensorModel>();
     // the unit's tolerances come from their own stream, apart from its noise
-    return std::make_unique<ErrorSensorModel>(imu.errors, DeriveSeed(run.seed, 100 + unit));
+    auto model = std::make_unique<ErrorSensorModel>(imu.errors, DeriveSeed(run.seed, 100 + unit));
+    drawn[unit] = model->unit();
+    return model;
   };
   run.upper = make(sc.upper, 0)->Measure(pb.upper, sc.upper.rate_hz, rng_upper);
   run.fore = make(sc.fore, 1)->Measure(pb.fore, sc.fore.rate_hz, rng_fore);
 
-  run.estimate = tracker::TrackArm(run.upper, run.fore, sc.tracker.params);
+  Json calibration;  // `calibration:` block (sim/calibration_run.h)
+  const bool cal_fore = sc.calibration.imu == "fore";
+  std::optional<tracker::AccelCalibration> fitted;
+  if (sc.calibration.enabled) {
+    calibration = RunCalibration(sc.calibration, cal_fore ? run.fore : run.upper,
+                                 drawn[cal_fore ? 1 : 0].acc, DeriveSeed(run.seed, 300), &fitted);
+  }
+  if (sc.tracker.calibrate) {
+    // the tracker sees the measured samples corrected by a fit to those same samples; without a
+    // fit (status ill_conditioned or diverged) it sees them uncorrected, and metrics say so
+    calibration["applied"] = fitted.has_value();
+    if (fitted) {
+      const double g = 9.80665;  // the unit of the fit: g, as in PoseAveragesG
+      run.estimate = cal_fore ? tracker::TrackArm(run.upper, ApplyAccelCalibration(*fitted, run.fore, g), sc.tracker.params)
+                              : tracker::TrackArm(ApplyAccelCalibration(*fitted, run.upper, g), run.fore, sc.tracker.params);
+    }
+  }
+  if (!sc.tracker.calibrate || !fitted)
+    run.estimate = tracker::TrackArm(run.upper, run.fore, sc.tracker.params);
   // pair each estimate (at an upper-arm timestamp) with the truth at that time: a dropped sample
   // has no estimate, and a unit's clock error shows as the error it causes
   run.truth.reserve(run.estimate.size());
@@ -118,6 +140,7 @@ RunResult RunScenario(const Scenario& sc, std::optional<std::uint64_t> seed) {
                      {"realtime_factor", wall_s > 0.0 ? pb.simulated_s / wall_s : 0.0},
                      {"internal_rate_hz", sc.internal_rate_hz},
                      {"internal_steps", pb.steps}};
+  if (sc.calibration.enabled) m["calibration"] = calibration;
   run.failures = CheckExpectations(sc.expect, m);
   m["expect"] = Json{{"passed", run.failures.empty()}, {"failures", run.failures}};
   return run;

@@ -480,6 +480,7 @@ void ReadTracker(MapReader& r, TrackerConfig& t) {
   r.Get("gravity_mps2", kf.gravity_mps2);
   r.Get("upper_length_m", t.params.geometry.upper_length_m);
   r.Get("fore_length_m", t.params.geometry.fore_length_m);
+  r.Get("calibrate", t.calibrate);
   if (t.variant == "paper")
     kf.heading = tracker::HeadingMode::kPaper;
   else if (t.variant == "tilt_compensated")
@@ -503,6 +504,56 @@ void ReadTracker(MapReader& r, TrackerConfig& t) {
         t.params.geometry.Validate();
       },
       "gimbal_guard_rad", "gimbal_guard_deg");
+}
+
+void ReadCalibration(MapReader& r, CalibrationConfig& c) {
+  c.enabled = true;
+  r.Get("solver", c.solver);
+  r.Check(c.solver == "lm" || c.solver == "acor" || c.solver == "aco_paper", "solver",
+          "unknown solver '" + c.solver + "' (known: lm, acor, aco_paper)");
+  if (r.Has("objective")) {
+    std::string o;
+    r.Get("objective", o);
+    if (o == "signed")
+      c.objective = tracker::CalibObjective::kSigned;
+    else if (o == "abs")
+      c.objective = tracker::CalibObjective::kAbs;
+    else if (o == "squared")
+      c.objective = tracker::CalibObjective::kSquared;
+    else
+      r.Check(false, "objective", "unknown objective '" + o + "' (known: signed, abs, squared)");
+    r.Check(c.solver != "lm" || *c.objective == tracker::CalibObjective::kSquared, "objective",
+            "solver lm minimises squared only (got '" + o + "')");
+  }
+  if (r.Has("parameterisation")) {
+    std::string p;
+    r.Get("parameterisation", p);
+    if (p == "full12")
+      c.parameterisation = tracker::CalibParameterisation::kFull12;
+    else if (p == "upper9")
+      c.parameterisation = tracker::CalibParameterisation::kUpper9;
+    else
+      r.Check(false, "parameterisation", "unknown parameterisation '" + p + "' (known: full12, upper9)");
+  }
+  r.Get("imu", c.imu);
+  r.Check(c.imu == "upper" || c.imu == "fore", "imu", "unknown imu '" + c.imu + "' (known: upper, fore)");
+  r.Get("folds", c.folds);
+  r.Check(c.folds >= 2 && c.folds <= 50, "folds", "must be in [2, 50] (got " + Num(c.folds) + ")");
+  tracker::StaticDetectorParams& d = c.detector;
+  r.Get("window_s", d.window_s);
+  r.Get("acc_noise_mps2", d.acc_noise_mps2);
+  r.Get("threshold_factor", d.threshold_factor);
+  r.Get("gyr_noise_radps", d.gyr_noise_radps);
+  r.Get("min_interval_s", d.min_interval_s);
+  try {  // its messages read "StaticDetectorParams.FIELD must …": FIELD is the key
+    d.Validate();
+  } catch (const std::invalid_argument& ex) {
+    std::string msg = ex.what();
+    const std::string prefix = "StaticDetectorParams.";
+    if (msg.rfind(prefix, 0) == 0) msg = msg.substr(prefix.size());
+    const std::string field = msg.substr(0, msg.find(' '));
+    r.Check(false, field.c_str(), msg.substr(msg.find(' ') + 1));
+  }
 }
 
 void ReadExpect(const Context& ctx, const YAML::Node& list, std::vector<Expectation>& out) {
@@ -753,6 +804,12 @@ Scenario LoadScenario(const std::string& path, const std::vector<std::string>& o
   if (top.Has("tracker")) {
     MapReader r(ctx, top.Node("tracker"), "tracker");
     ReadTracker(r, sc.tracker);
+    r.Check(!sc.tracker.calibrate || top.Has("calibration"), "calibrate",
+            "needs a calibration: block (the fit it applies)");
+  }
+  if (top.Has("calibration")) {
+    MapReader r(ctx, top.Node("calibration"), "calibration");
+    ReadCalibration(r, sc.calibration);
   }
   if (top.Has("expect")) ReadExpect(ctx, top.Node("expect"), sc.expect);
   top.Finish();

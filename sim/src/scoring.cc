@@ -5,6 +5,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "sim/calibration_run.h"
 #include "tracker/rotation.h"
 
 namespace armsim::sim {
@@ -144,6 +145,8 @@ const std::vector<std::string>& MetricPaths() {
     Flatten(Score({t}, {tracker::ArmEstimate{}}, 0.0), "", out);
     for (const char* k : {"timing.wall_s", "timing.simulated_s", "timing.realtime_factor"})
       out.push_back(k);
+    // written only by runs with a `calibration:` block (sim/calibration_run.h)
+    for (const std::string& k : CalibrationMetricPaths()) out.push_back(k);
     return out;
   }();
   return paths;

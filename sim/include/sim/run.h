@@ -11,7 +11,8 @@
 #include "tracker/arm_pipeline.h"
 
 /// One scenario run end to end: model → motion → playback → sensor models → tracker → score →
-/// expectations. The tracker sees only the measured IMU samples.
+/// expectations. The tracker sees only the measured IMU samples (with `tracker.calibrate`, those
+/// samples corrected by the run's own `calibration:` fit to them; sim/calibration_run.h).
 namespace armsim::sim {
 
 struct RunResult {

@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "sim/calibration_run.h"
 #include "sim/motion_spec.h"
 #include "sim/sensor_errors.h"
 #include "sim/soft_tissue.h"
@@ -26,10 +27,11 @@ struct ImuConfig {
   std::string site;                  ///< MuJoCo site of the IMU (fixed: imu_upper / imu_fore)
   double rate_hz = 25.0;             ///< output data rate (the paper: 25 Hz)
   std::optional<double> position_m;  ///< distance along the segment from its proximal joint
-  Eigen::Vector3d mounting_rad = Eigen::Vector3d::Zero();  ///< mounting_deg: sensor rotation on
-                                     ///< the segment, about its x, y, z (R = Rx·Ry·Rz)
-  ImuErrors errors;                  ///< accel / gyro / mag / timing blocks
-  SoftTissueParams soft_tissue;      ///< soft_tissue: the sensor moving on the skin
+  Eigen::Vector3d mounting_rad =
+      Eigen::Vector3d::Zero();   ///< mounting_deg: sensor rotation on
+                                 ///< the segment, about its x, y, z (R = Rx·Ry·Rz)
+  ImuErrors errors;              ///< accel / gyro / mag / timing blocks
+  SoftTissueParams soft_tissue;  ///< soft_tissue: the sensor moving on the skin
   std::string soft_tissue_preset = "none";
   std::string accel_preset = "ideal", gyro_preset = "ideal", mag_preset = "ideal";
   bool IsIdeal() const {
@@ -48,6 +50,9 @@ struct ImuConfig {
 struct TrackerConfig {
   std::string variant = "tilt_compensated";  ///< paper | tilt_compensated (the heading, eq. 9)
   tracker::ArmTrackerParams params;          ///< same filter parameters for both IMUs
+  /// tracker.calibrate: the run's `calibration:` fit corrects that IMU's accelerometer samples
+  /// before tracking (imu_*.csv keep the measured samples)
+  bool calibrate = false;
 };
 
 /// A bound on one metric, checked after the run.
@@ -60,9 +65,9 @@ struct Expectation {
 
 /// `arm:` — properties of the arm beyond the model file.
 struct ArmConfig {
-  double laxity_rms_deg = 0.0;                  ///< RMS of the carrying/laxity hinge's motion
+  double laxity_rms_deg = 0.0;                     ///< RMS of the carrying/laxity hinge's motion
   std::array<double, 2> laxity_band_hz{0.1, 1.0};  ///< its flat spectrum's band
-  int laxity_components = 8;                    ///< sinusoids making up that spectrum
+  int laxity_components = 8;                       ///< sinusoids making up that spectrum
 };
 
 struct Scenario {
@@ -80,6 +85,7 @@ struct Scenario {
   ImuConfig fore = ImuConfig::Named("imu_fore");
   TrackerConfig tracker;
   ArmConfig arm;
+  CalibrationConfig calibration;  ///< `calibration:` (sim/calibration_run.h)
   std::vector<Expectation> expect;
 };
 
