@@ -6,3 +6,5 @@ target_sources(armsim PRIVATE render_cmd.cc)
 target_link_libraries(armsim PRIVATE armsim::render)
 # armsim allan (allan_cmd.cc) and the IMU CSV reader
 target_sources(armsim PRIVATE allan_cmd.cc imu_csv.cc)
+# armsim calibrate (calibrate_cmd.cc)
+target_sources(armsim PRIVATE calibrate_cmd.cc)

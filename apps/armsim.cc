@@ -7,7 +7,8 @@
 #include <string>
 #include <vector>
 
-#include "allan_cmd.h"  // armsim allan
+#include "allan_cmd.h"      // armsim allan
+#include "calibrate_cmd.h"  // armsim calibrate
 #include "regress.h"
 #include "render_cmd.h"  // armsim render / plot / run --video
 #include "sim/run.h"
@@ -114,6 +115,10 @@ int main(int argc, char** argv) {
   regress->add_option("--set", ropt.overrides, "Override a key in every scenario: key.path=value")
       ->allow_extra_args(false);
 
+  // armsim calibrate (calibrate_cmd.h)
+  armsim::apps::CalibrateCliState calibrate_cli;
+  armsim::apps::AddCalibrateCommand(app, calibrate_cli);
+
   // armsim allan (allan_cmd.h)
   armsim::apps::AllanCliState allan_cli;
   armsim::apps::AddAllanCommand(app, allan_cli);
@@ -139,6 +144,7 @@ int main(int argc, char** argv) {
     if (*run) return CmdRun(file, out_dir, seed, overrides, quiet, video);
     if (const auto rc = armsim::apps::RunRenderCommands(render_cli)) return *rc;
     if (*allan_cli.command) return armsim::apps::RunAllan(allan_cli);
+    if (*calibrate_cli.command) return armsim::apps::RunCalibrate(calibrate_cli);
     if (*validate) return CmdValidate(vfiles, overrides);
     if (*regress) {
       if (ropt.inputs.empty()) ropt.inputs.push_back("scenarios");

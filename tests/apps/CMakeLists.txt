@@ -15,3 +15,7 @@ set_tests_properties(apps.cli PROPERTIES TIMEOUT 300 LABELS cli)
 add_test(NAME apps.allan_cli
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/allan_cli_test.sh $<TARGET_FILE:armsim> ${PROJECT_SOURCE_DIR})
 set_tests_properties(apps.allan_cli PROPERTIES TIMEOUT 120 LABELS cli)
+
+add_test(NAME apps.calibrate_cli
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/calibrate_cli_test.sh $<TARGET_FILE:armsim> ${PROJECT_SOURCE_DIR})
+set_tests_properties(apps.calibrate_cli PROPERTIES TIMEOUT 120 LABELS cli)

@@ -1,0 +1,99 @@
+#include "calibrate_cmd.h"
+
+#include <cstdio>
+#include <filesystem>
+#include <stdexcept>
+
+#include "imu_csv.h"
+#include "sim/atomic_file.h"
+#include "sim/calibration_run.h"
+
+namespace armsim::apps {
+namespace fs = std::filesystem;
+namespace {
+constexpr int kOk = 0, kNoCalibration = 1, kBadInput = 2, kOutputFailed = 3;
+}
+
+void AddCalibrateCommand(CLI::App& app, CalibrateCliState& st) {
+  CLI::App* c = app.add_subcommand(
+      "calibrate",
+      "Fit the accelerometer error model (K, b; the paper's eqs. 3-6) to the static poses of a "
+      "recording and write it as JSON");
+  st.command = c;
+  c->add_option("csv", st.csv_path, "IMU CSV (armsim's header or t,gx,gy,gz,ax,ay,az[,mx,my,mz])")
+      ->required();
+  c->add_option("-o,--out", st.out_path, "Calibration JSON (default: <csv stem>_cal.json)");
+  c->add_option("--solver", st.solver, "lm | acor | aco_paper")
+      ->check(CLI::IsMember({"lm", "acor", "aco_paper"}));
+  c->add_option("--objective", st.objective, "signed | abs | squared (default: the solver's)")
+      ->check(CLI::IsMember({"signed", "abs", "squared"}));
+  c->add_option("--parameterisation", st.parameterisation, "full12 | upper9 (default: the solver's)")
+      ->check(CLI::IsMember({"full12", "upper9"}));
+  c->add_option("--folds", st.folds, "k of the k-fold held-out evaluation")->check(CLI::Range(2, 50));
+  c->add_option("--window-s", st.window_s, "Static detector: moving-variance window, s");
+  c->add_option("--acc-noise", st.acc_noise_mps2, "Static detector: accelerometer σ per sample, m/s²");
+  c->add_option("--threshold-factor", st.threshold_factor, "Static detector: variance threshold factor");
+  c->add_option("--min-interval-s", st.min_interval_s, "Static detector: shortest pose, s");
+  c->add_option("--seed", st.seed, "Seed of the random solvers (acor, aco_paper)");
+}
+
+int RunCalibrate(const CalibrateCliState& st) {
+  std::vector<tracker::ImuSample> samples;
+  sim::CalibrationConfig cfg;
+  try {
+    ImuCsvOptions opt;
+    opt.require_mag = false;
+    samples = ReadImuCsv(st.csv_path, opt);
+    cfg.enabled = true;
+    cfg.solver = st.solver;
+    cfg.folds = st.folds;
+    if (st.objective == "signed") cfg.objective = tracker::CalibObjective::kSigned;
+    if (st.objective == "abs") cfg.objective = tracker::CalibObjective::kAbs;
+    if (st.objective == "squared") cfg.objective = tracker::CalibObjective::kSquared;
+    if (st.parameterisation == "full12") cfg.parameterisation = tracker::CalibParameterisation::kFull12;
+    if (st.parameterisation == "upper9") cfg.parameterisation = tracker::CalibParameterisation::kUpper9;
+    if (cfg.solver == "lm" && cfg.objective && *cfg.objective != tracker::CalibObjective::kSquared)
+      throw std::invalid_argument("--objective: lm minimises the squared residual only");
+    cfg.detector.window_s = st.window_s;
+    cfg.detector.acc_noise_mps2 = st.acc_noise_mps2;
+    cfg.detector.threshold_factor = st.threshold_factor;
+    cfg.detector.min_interval_s = st.min_interval_s;
+    cfg.detector.Validate();
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "armsim calibrate: error: %s\n", e.what());
+    return kBadInput;
+  }
+  // a user's recording has no known truth: the harness's floor and parameter error do not apply
+  sim::Json j = sim::RunCalibration(cfg, samples, sim::TriadErrors{}, st.seed);
+  for (const char* k : {"true", "floor_g", "parameter_error"}) j.erase(k);
+  j["input"] = st.csv_path;
+  j["samples"] = samples.size();
+  j["model"] = "a_m = K·a + b (the paper's eq. 3), a in g; correction a = C·(a_m − b), C = K⁻¹";
+  const std::string out =
+      st.out_path.empty()
+          ? (fs::path(st.csv_path).parent_path() / (fs::path(st.csv_path).stem().string() + "_cal.json")).string()
+          : st.out_path;
+  try {
+    sim::WriteFileAtomic(out, j.dump(2) + "\n");
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "armsim calibrate: error: %s\n", e.what());
+    return kOutputFailed;
+  }
+  const std::string status = j.value("status", "unknown");
+  std::printf("%s: %zu samples, %d static poses, solver %s: %s\n", st.csv_path.c_str(), samples.size(),
+              j.value("poses", 0), st.solver.c_str(), status.c_str());
+  if (j.contains("raw") && j.contains("corrected")) {
+    std::printf("  |a| raw mean %.4f g std %.4f g -> corrected mean %.4f g std %.4f g", j["raw"]["mean_g"].get<double>(),
+                j["raw"]["std_g"].get<double>(), j["corrected"]["mean_g"].get<double>(),
+                j["corrected"]["std_g"].get<double>());
+    if (j.contains("heldout") && j["heldout"].contains("std_g"))
+      std::printf(" (held-out %.4f g)", j["heldout"]["std_g"].get<double>());
+    std::printf("\n");
+  }
+  if (j.contains("message")) std::printf("  %s\n", j["message"].get<std::string>().c_str());
+  std::printf("wrote %s\n", out.c_str());
+  const bool fitted = status == "converged" || status == "iteration_cap" || status == "stalled";
+  return fitted ? kOk : kNoCalibration;
+}
+
+}  // namespace armsim::apps

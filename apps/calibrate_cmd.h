@@ -1,0 +1,28 @@
+#pragma once
+
+#include <CLI/CLI.hpp>
+#include <string>
+
+/// `armsim calibrate IMU.csv [--solver …] -o cal.json`: fits the accelerometer error model (the
+/// paper's eqs. 3–6) to the static intervals of a recording — ours or a user's — with the same
+/// detector and solvers as a scenario's `calibration:` block (docs/calibration.md).
+namespace armsim::apps {
+
+struct CalibrateCliState {
+  CLI::App* command = nullptr;
+  std::string csv_path;
+  std::string out_path;  ///< default: <csv stem>_cal.json beside the CSV
+  std::string solver = "lm";
+  std::string objective;         ///< empty: the solver's default
+  std::string parameterisation;  ///< empty: the solver's default
+  int folds = 5;
+  double window_s = 1.0, acc_noise_mps2 = 0.03, threshold_factor = 2.0, min_interval_s = 2.0;
+  std::uint64_t seed = 1;
+};
+
+void AddCalibrateCommand(CLI::App& app, CalibrateCliState& state);
+/// Exit status: 0 a calibration was fitted, 1 the recording does not determine one (status
+/// ill_conditioned or diverged: the file says why), 2 bad input, 3 the output could not be written.
+int RunCalibrate(const CalibrateCliState& state);
+
+}  // namespace armsim::apps

@@ -1,0 +1,43 @@
+#!/usr/bin/env bash
+# `armsim calibrate` as a user meets it: a recording of scenarios/paper_calibration.yaml is fitted
+# (exit 0, status and Table 1 figures in the JSON), a recording whose poses the detector cannot
+# find says so (exit 1), bad input exits 2 with one line, an unwritable output exits 3.
+# Usage: calibrate_cli_test.sh ARMSIM SOURCE_DIR
+set -uo pipefail
+armsim=$1
+src=$(cd "$2" && pwd)
+source "$(dirname "${BASH_SOURCE[0]}")/../cli_lib.sh"
+det=(--window-s 0.4 --acc-noise 0.02 --min-interval-s 0.6)
+
+run "$armsim" calibrate --help
+check "help exits 0" test "$rc" -eq 0
+run "$armsim" run "$src/scenarios/paper_calibration.yaml" -o "$tmp/rec" -q
+check "recording made" test -s "$tmp/rec/imu_fore.csv"
+
+run "$armsim" calibrate "$tmp/rec/imu_fore.csv" -o "$tmp/cal.json" "${det[@]}"
+check "lm fit exits 0" test "$rc" -eq 0
+check "status converged" grep -q '"status": "converged"' "$tmp/cal.json"
+check "26 poses found" grep -q '"poses": 26' "$tmp/cal.json"
+check "summary printed" grep -q "raw mean 1.05.* g -> corrected mean 1.00" "$tmp/out"
+check "no truth in a user's calibration" test -z "$(grep -E '"(floor_g|true|parameter_error)"' "$tmp/cal.json")"
+run "$armsim" calibrate "$tmp/rec/imu_fore.csv" -o "$tmp/acor.json" --solver acor "${det[@]}"
+check "acor fit exits 0" test "$rc" -eq 0
+
+run "$armsim" calibrate "$tmp/rec/imu_fore.csv" -o "$tmp/none.json"
+check "default detector on 2 s holds: no calibration, exit 1" test "$rc" -eq 1
+check "says ill_conditioned" grep -q '"status": "ill_conditioned"' "$tmp/none.json"
+run "$armsim" calibrate "$tmp/rec/imu_fore.csv" -o "$tmp/s.json" --solver aco_paper --objective signed "${det[@]}"
+check "the printed signed objective diverges: exit 1" test "$rc" -eq 1
+check "says diverged" grep -q '"status": "diverged"' "$tmp/s.json"
+
+run "$armsim" calibrate "$tmp/missing.csv"
+check "missing file exits 2" test "$rc" -eq 2
+check "missing file: one line" test "$(wc -l <"$tmp/err")" -eq 1
+run "$armsim" calibrate "$tmp/rec/imu_fore.csv" --solver magic
+check "unknown solver exits 2" test "$rc" -eq 2
+run "$armsim" calibrate "$tmp/rec/imu_fore.csv" --objective abs
+check "lm with abs exits 2" test "$rc" -eq 2
+touch "$tmp/file"
+run "$armsim" calibrate "$tmp/rec/imu_fore.csv" -o "$tmp/file/cal.json" "${det[@]}"
+check "unwritable output exits 3" test "$rc" -eq 3
+finish
