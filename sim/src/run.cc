@@ -94,18 +94,24 @@ RunResult RunScenario(const Scenario& sc, std::optional<std::uint64_t> seed) {
     calibration = RunCalibration(sc.calibration, cal_fore ? run.fore : run.upper,
                                  drawn[cal_fore ? 1 : 0].acc, DeriveSeed(run.seed, 300), &fitted);
   }
+  // what the tracker sees: each IMU's samples, corrected by its calibration file if it has one,
+  // and by the run's own fit with tracker.calibrate
+  const double g = 9.80665;  // the unit of the fits: g, as in PoseAveragesG
+  std::vector<tracker::ImuSample> upper_in = run.upper, fore_in = run.fore;
+  if (sc.upper.accel_calibration)
+    upper_in = ApplyAccelCalibration(*sc.upper.accel_calibration, std::move(upper_in), g);
+  if (sc.fore.accel_calibration)
+    fore_in = ApplyAccelCalibration(*sc.fore.accel_calibration, std::move(fore_in), g);
   if (sc.tracker.calibrate) {
-    // the tracker sees the measured samples corrected by a fit to those same samples; without a
-    // fit (status ill_conditioned or diverged) it sees them uncorrected, and metrics say so
+    // a fit to those same samples; without a fit (status ill_conditioned or diverged) the tracker
+    // sees them uncorrected, and metrics say so
     calibration["applied"] = fitted.has_value();
     if (fitted) {
-      const double g = 9.80665;  // the unit of the fit: g, as in PoseAveragesG
-      run.estimate = cal_fore ? tracker::TrackArm(run.upper, ApplyAccelCalibration(*fitted, run.fore, g), sc.tracker.params)
-                              : tracker::TrackArm(ApplyAccelCalibration(*fitted, run.upper, g), run.fore, sc.tracker.params);
+      std::vector<tracker::ImuSample>& in = cal_fore ? fore_in : upper_in;
+      in = ApplyAccelCalibration(*fitted, std::move(in), g);
     }
   }
-  if (!sc.tracker.calibrate || !fitted)
-    run.estimate = tracker::TrackArm(run.upper, run.fore, sc.tracker.params);
+  run.estimate = tracker::TrackArm(upper_in, fore_in, sc.tracker.params);
   // pair each estimate (at an upper-arm timestamp) with the truth at that time: a dropped sample
   // has no estimate, and a unit's clock error shows as the error it causes
   run.truth.reserve(run.estimate.size());
@@ -133,6 +139,8 @@ RunResult RunScenario(const Scenario& sc, std::optional<std::uint64_t> seed) {
                   {"fore",
                    {{"rate_hz", sc.fore.rate_hz}, {"sensors", sc.fore.Description()},
                     {"samples", run.fore.size()}}}};
+  for (auto [name, imu] : {std::pair{"upper", &sc.upper}, std::pair{"fore", &sc.fore}})
+    if (!imu->calibration_file.empty()) m["imu"][name]["calibration_file"] = imu->calibration_file;
   Json score = Score(run.truth, run.estimate, sc.warmup_s);
   for (auto it = score.begin(); it != score.end(); ++it) m[it.key()] = *it;
   m["timing"] = Json{{"wall_s", wall_s},

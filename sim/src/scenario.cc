@@ -2,6 +2,9 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include <Eigen/LU>
+#include <nlohmann/json.hpp>
+
 #include <algorithm>
 #include <cmath>
 #include <cstdlib>
@@ -418,6 +421,29 @@ void ReadImu(MapReader& r, ImuConfig& imu) {
   ReadTriad(r, "accel", TriadKind::kAccelerometer, imu.errors.acc, imu.accel_preset);
   ReadTriad(r, "gyro", TriadKind::kGyroscope, imu.errors.gyr, imu.gyro_preset);
   ReadTriad(r, "mag", TriadKind::kMagnetometer, imu.errors.mag, imu.mag_preset);
+  if (r.Has("calibration_file")) {
+    r.Get("calibration_file", imu.calibration_file);
+    const fs::path cp(imu.calibration_file);
+    const std::string path =
+        cp.is_absolute() ? cp.string() : (fs::path(r.ctx().file()).parent_path() / cp).lexically_normal().string();
+    std::ifstream in(path);
+    if (!in) r.Check(false, "calibration_file", "cannot open " + path);
+    try {
+      const nlohmann::json j = nlohmann::json::parse(in);
+      Eigen::Matrix3d K;
+      Eigen::Vector3d b;
+      for (int i = 0; i < 3; ++i) {
+        b[i] = j.at("b_g").at(i).get<double>();
+        for (int k = 0; k < 3; ++k) K(i, k) = j.at("K").at(i).at(k).get<double>();
+      }
+      if (!K.allFinite() || !b.allFinite() || std::abs(K.determinant()) < 1e-6)
+        throw std::invalid_argument("K must be finite and invertible, b_g finite");
+      imu.accel_calibration = tracker::AccelCalibration::FromK(K, b);
+      imu.calibration_file = path;
+    } catch (const std::exception& e) {
+      r.Check(false, "calibration_file", path + ": not a calibration (need K [3][3] and b_g [3]): " + e.what());
+    }
+  }
   if (r.Has("soft_tissue")) {
     const YAML::Node n = r.At("soft_tissue");
     SoftTissueParams& st = imu.soft_tissue;
@@ -810,6 +836,14 @@ Scenario LoadScenario(const std::string& path, const std::vector<std::string>& o
   if (top.Has("calibration")) {
     MapReader r(ctx, top.Node("calibration"), "calibration");
     ReadCalibration(r, sc.calibration);
+  }
+  if (sc.tracker.calibrate) {
+    const ImuConfig& imu = sc.calibration.imu == "fore" ? sc.fore : sc.upper;
+    if (imu.accel_calibration) {
+      const YAML::Node& croot = root;
+      ctx.Fail(croot["tracker"], "tracker.calibrate",
+               "imu." + sc.calibration.imu + " already has a calibration_file: it would be corrected twice");
+    }
   }
   if (top.Has("expect")) ReadExpect(ctx, top.Node("expect"), sc.expect);
   top.Finish();

@@ -37,6 +37,18 @@ run "$armsim" calibrate "$tmp/rec/imu_fore.csv" --solver magic
 check "unknown solver exits 2" test "$rc" -eq 2
 run "$armsim" calibrate "$tmp/rec/imu_fore.csv" --objective abs
 check "lm with abs exits 2" test "$rc" -eq 2
+# a scenario takes the calibration file: the paper's square with the paper's raw accelerometer
+raw=(--set imu.upper.accel=paper_raw_accel --set imu.fore.accel=paper_raw_accel)
+wrist() { grep -A14 '"wrist": {' "$1/metrics.json" | grep '"rmse_3d_cm"' | head -n1 | tr -dc '0-9.'; }
+run "$armsim" run "$src/scenarios/paper_square.yaml" -o "$tmp/sq_raw" -q "${raw[@]}"
+run "$armsim" run "$src/scenarios/paper_square.yaml" -o "$tmp/sq_cal" -q "${raw[@]}" \
+  --set imu.upper.calibration_file="$tmp/cal.json" --set imu.fore.calibration_file="$tmp/cal.json"
+check "calibration file recorded in metrics" grep -q '"calibration_file"' "$tmp/sq_cal/metrics.json"
+check "calibrated wrist error below uncalibrated" awk -v a="$(wrist "$tmp/sq_cal")" -v b="$(wrist "$tmp/sq_raw")" 'BEGIN { exit !(a < b) }'
+echo '{"K": [[1, 0], [0, 1]]}' >"$tmp/bad_cal.json"
+run "$armsim" validate "$src/scenarios/paper_square.yaml" --set imu.fore.calibration_file="$tmp/bad_cal.json"
+check "a bad calibration file exits 2" test "$rc" -eq 2
+check "and names the key" grep -q "imu.fore.calibration_file" "$tmp/err"
 touch "$tmp/file"
 run "$armsim" calibrate "$tmp/rec/imu_fore.csv" -o "$tmp/file/cal.json" "${det[@]}"
 check "unwritable output exits 3" test "$rc" -eq 3

@@ -11,6 +11,7 @@
 #include "sim/motion_spec.h"
 #include "sim/sensor_errors.h"
 #include "sim/soft_tissue.h"
+#include "tracker/accel_calibration.h"
 #include "tracker/arm_pipeline.h"
 
 /// A scenario file (YAML): the model, the motion, the two IMUs, the tracker and the expectations.
@@ -32,6 +33,10 @@ struct ImuConfig {
                                  ///< the segment, about its x, y, z (R = Rx·Ry·Rz)
   ImuErrors errors;              ///< accel / gyro / mag / timing blocks
   SoftTissueParams soft_tissue;  ///< soft_tissue: the sensor moving on the skin
+  /// calibration_file: an accelerometer calibration (`armsim calibrate` JSON: K, b_g) applied to
+  /// this IMU's samples before the tracker sees them
+  std::string calibration_file;
+  std::optional<tracker::AccelCalibration> accel_calibration;
   std::string soft_tissue_preset = "none";
   std::string accel_preset = "ideal", gyro_preset = "ideal", mag_preset = "ideal";
   bool IsIdeal() const {
