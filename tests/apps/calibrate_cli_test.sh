@@ -39,7 +39,7 @@ run "$armsim" calibrate "$tmp/rec/imu_fore.csv" --objective abs
 check "lm with abs exits 2" test "$rc" -eq 2
 # a scenario takes the calibration file: the paper's square with the paper's raw accelerometer
 raw=(--set imu.upper.accel=paper_raw_accel --set imu.fore.accel=paper_raw_accel)
-wrist() { grep -A14 '"wrist": {' "$1/metrics.json" | grep '"rmse_3d_cm"' | head -n1 | tr -dc '0-9.'; }
+wrist() { grep -A20 '"wrist": {' "$1/metrics.json" | grep '"rmse_3d_cm"' | head -n1 | tr -dc '0-9.'; }
 run "$armsim" run "$src/scenarios/paper_square.yaml" -o "$tmp/sq_raw" -q "${raw[@]}"
 run "$armsim" run "$src/scenarios/paper_square.yaml" -o "$tmp/sq_cal" -q "${raw[@]}" \
   --set imu.upper.calibration_file="$tmp/cal.json" --set imu.fore.calibration_file="$tmp/cal.json"
