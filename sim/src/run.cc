@@ -52,6 +52,23 @@ Prepared Prepare(const Scenario& sc, std::uint64_t seed) {
           std::move(p.motion), kElbowCarrying, sc.arm.laxity_rms_deg * tracker::kRadPerDeg,
           sc.arm.laxity_band_hz[0], sc.arm.laxity_band_hz[1], sc.arm.laxity_components,
           DeriveSeed(seed, 200));
+      // the wandering hinge must stay inside its range (checked every 10 ms of the motion)
+      const ArmModel arm(p.model.get());
+      const int id = arm.jnt_id[kElbowCarrying];
+      const double lo = p.model->jnt_range[2 * id], hi = p.model->jnt_range[2 * id + 1];
+      double q[kArmDof], qd[kArmDof], qdd[kArmDof];
+      for (double t = 0.0; t <= p.motion->duration_s(); t += 0.01) {
+        p.motion->Evaluate(t, q, qd, qdd);
+        if (q[kElbowCarrying] < lo || q[kElbowCarrying] > hi) {
+          char buf[200];
+          std::snprintf(buf, sizeof buf,
+                        "arm.laxity_rms_deg: the carrying hinge reaches %.1f° at t = %.2f s, outside "
+                        "its range %.0f…%.0f°",
+                        q[kElbowCarrying] * tracker::kDegPerRad, t, lo * tracker::kDegPerRad,
+                        hi * tracker::kDegPerRad);
+          throw MotionError(buf);
+        }
+      }
     }
   } catch (const std::exception& e) {
     throw ScenarioError(sc.motion_where + ": motion: " + e.what());

@@ -35,6 +35,9 @@ check "validate bad exits 2" test "$rc" -eq 2
 run "$armsim" validate "$src/scenarios/paper_square.yaml" --set motion.center_m='[0.7,0,-0.25]'
 check "validate finds an unreachable path" test "$rc" -eq 2
 check "unreachable path message" grep -q "out of reach" "$tmp/err"
+run "$armsim" validate "$src/scenarios/paper_square.yaml" --set motion.carrying_deg=15 --set arm.laxity_rms_deg=3
+check "laxity beyond the carrying range exits 2" test "$rc" -eq 2
+check "laxity message names the key" grep -q "arm.laxity_rms_deg: the carrying hinge reaches" "$tmp/err"
 run "$armsim" validate "$src"/scenarios/*.yaml
 check "validate shipped scenarios exits 0" test "$rc" -eq 0
 
