@@ -27,12 +27,16 @@ void AddCalibrateCommand(CLI::App& app, CalibrateCliState& st) {
       ->check(CLI::IsMember({"lm", "acor", "aco_paper"}));
   c->add_option("--objective", st.objective, "signed | abs | squared (default: the solver's)")
       ->check(CLI::IsMember({"signed", "abs", "squared"}));
-  c->add_option("--parameterisation", st.parameterisation, "full12 | upper9 (default: the solver's)")
+  c->add_option("--parameterisation", st.parameterisation,
+                "full12 | upper9 (default: the solver's)")
       ->check(CLI::IsMember({"full12", "upper9"}));
-  c->add_option("--folds", st.folds, "k of the k-fold held-out evaluation")->check(CLI::Range(2, 50));
+  c->add_option("--folds", st.folds, "k of the k-fold held-out evaluation")
+      ->check(CLI::Range(2, 50));
   c->add_option("--window-s", st.window_s, "Static detector: moving-variance window, s");
-  c->add_option("--acc-noise", st.acc_noise_mps2, "Static detector: accelerometer σ per sample, m/s²");
-  c->add_option("--threshold-factor", st.threshold_factor, "Static detector: variance threshold factor");
+  c->add_option("--acc-noise", st.acc_noise_mps2,
+                "Static detector: accelerometer σ per sample, m/s²");
+  c->add_option("--threshold-factor", st.threshold_factor,
+                "Static detector: variance threshold factor");
   c->add_option("--min-interval-s", st.min_interval_s, "Static detector: shortest pose, s");
   c->add_option("--seed", st.seed, "Seed of the random solvers (acor, aco_paper)");
 }
@@ -47,18 +51,16 @@ int RunCalibrate(const CalibrateCliState& st) {
     cfg.enabled = true;
     cfg.solver = st.solver;
     cfg.folds = st.folds;
-    if (st.objective == "signed") cfg.objective = tracker::CalibObjective::kSigned;
-    if (st.objective == "abs") cfg.objective = tracker::CalibObjective::kAbs;
-    if (st.objective == "squared") cfg.objective = tracker::CalibObjective::kSquared;
-    if (st.parameterisation == "full12") cfg.parameterisation = tracker::CalibParameterisation::kFull12;
-    if (st.parameterisation == "upper9") cfg.parameterisation = tracker::CalibParameterisation::kUpper9;
-    if (cfg.solver == "lm" && cfg.objective && *cfg.objective != tracker::CalibObjective::kSquared)
-      throw std::invalid_argument("--objective: lm minimises the squared residual only");
+    // the option values were checked by CLI11 against the names FromString knows
+    tracker::CalibObjective o{};
+    if (tracker::FromString(st.objective, o)) cfg.objective = o;
+    tracker::CalibParameterisation p{};
+    if (tracker::FromString(st.parameterisation, p)) cfg.parameterisation = p;
     cfg.detector.window_s = st.window_s;
     cfg.detector.acc_noise_mps2 = st.acc_noise_mps2;
     cfg.detector.threshold_factor = st.threshold_factor;
     cfg.detector.min_interval_s = st.min_interval_s;
-    cfg.detector.Validate();
+    cfg.Validate();  // the same rules as a scenario's calibration: block
   } catch (const std::exception& e) {
     std::fprintf(stderr, "armsim calibrate: error: %s\n", e.what());
     return kBadInput;
@@ -69,10 +71,11 @@ int RunCalibrate(const CalibrateCliState& st) {
   j["input"] = st.csv_path;
   j["samples"] = samples.size();
   j["model"] = "a_m = K·a + b (the paper's eq. 3), a in g; correction a = C·(a_m − b), C = K⁻¹";
-  const std::string out =
-      st.out_path.empty()
-          ? (fs::path(st.csv_path).parent_path() / (fs::path(st.csv_path).stem().string() + "_cal.json")).string()
-          : st.out_path;
+  const std::string out = st.out_path.empty()
+                              ? (fs::path(st.csv_path).parent_path() /
+                                 (fs::path(st.csv_path).stem().string() + "_cal.json"))
+                                    .string()
+                              : st.out_path;
   try {
     sim::WriteFileAtomic(out, j.dump(2) + "\n");
   } catch (const std::exception& e) {
@@ -80,12 +83,12 @@ int RunCalibrate(const CalibrateCliState& st) {
     return kOutputFailed;
   }
   const std::string status = j.value("status", "unknown");
-  std::printf("%s: %zu samples, %d static poses, solver %s: %s\n", st.csv_path.c_str(), samples.size(),
-              j.value("poses", 0), st.solver.c_str(), status.c_str());
+  std::printf("%s: %zu samples, %d static poses, solver %s: %s\n", st.csv_path.c_str(),
+              samples.size(), j.value("poses", 0), st.solver.c_str(), status.c_str());
   if (j.contains("raw") && j.contains("corrected")) {
-    std::printf("  |a| raw mean %.4f g std %.4f g -> corrected mean %.4f g std %.4f g", j["raw"]["mean_g"].get<double>(),
-                j["raw"]["std_g"].get<double>(), j["corrected"]["mean_g"].get<double>(),
-                j["corrected"]["std_g"].get<double>());
+    std::printf("  |a| raw mean %.4f g std %.4f g -> corrected mean %.4f g std %.4f g",
+                j["raw"]["mean_g"].get<double>(), j["raw"]["std_g"].get<double>(),
+                j["corrected"]["mean_g"].get<double>(), j["corrected"]["std_g"].get<double>());
     if (j.contains("heldout") && j["heldout"].contains("std_g"))
       std::printf(" (held-out %.4f g)", j["heldout"]["std_g"].get<double>());
     std::printf("\n");

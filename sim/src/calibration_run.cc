@@ -1,10 +1,23 @@
 #include "sim/calibration_run.h"
 
 #include <chrono>
+#include <stdexcept>
 
 #include "tracker/calib_solvers.h"
 
 namespace armsim::sim {
+
+void CalibrationConfig::Validate() const {
+  if (solver != "lm" && solver != "acor" && solver != "aco_paper")
+    throw std::invalid_argument("solver unknown solver '" + solver +
+                                "' (known: lm, acor, aco_paper)");
+  if (solver == "lm" && objective && *objective != tracker::CalibObjective::kSquared)
+    throw std::invalid_argument(std::string("objective solver lm minimises squared only (got '") +
+                                tracker::ToString(*objective) + "')");
+  if (folds < 2 || folds > 50)
+    throw std::invalid_argument("folds must be in [2, 50] (got " + std::to_string(folds) + ")");
+  detector.Validate();
+}
 namespace {
 
 using tracker::CalibObjective;
@@ -72,7 +85,8 @@ Json RunCalibration(const CalibrationConfig& cfg, const std::vector<tracker::Imu
   j["imu"] = cfg.imu;
   j["folds"] = cfg.folds;
 
-  const std::vector<tracker::StaticInterval> intervals = tracker::DetectStatic(measured, cfg.detector);
+  const std::vector<tracker::StaticInterval> intervals =
+      tracker::DetectStatic(measured, cfg.detector);
   const std::vector<Eigen::Vector3d> poses = tracker::PoseAveragesG(intervals, kGravity);
   j["poses"] = poses.size();
 
@@ -125,9 +139,8 @@ Json RunCalibration(const CalibrationConfig& cfg, const std::vector<tracker::Imu
     }
     Json h{{"failed_folds", failed}};
     if (failed == 0) {
-      const tracker::MagnitudeStats s =
-          tracker::ComputeMagnitudeStats(Eigen::Map<const Eigen::VectorXd>(
-              held.data(), static_cast<Eigen::Index>(held.size())));
+      const tracker::MagnitudeStats s = tracker::ComputeMagnitudeStats(
+          Eigen::Map<const Eigen::VectorXd>(held.data(), static_cast<Eigen::Index>(held.size())));
       h["mean_g"] = s.mean;
       h["std_g"] = s.std;
     }
@@ -144,15 +157,22 @@ std::vector<tracker::ImuSample> ApplyAccelCalibration(const tracker::AccelCalibr
 }
 
 const std::vector<std::string>& CalibrationMetricPaths() {
-  static const std::vector<std::string> paths = {
-      "calibration.poses",         "calibration.iterations",
-      "calibration.evaluations",   "calibration.time_s",
-      "calibration.folds",         "calibration.objective_value",
-      "calibration.raw.mean_g",    "calibration.raw.std_g",
-      "calibration.corrected.mean_g", "calibration.corrected.std_g",
-      "calibration.heldout.mean_g", "calibration.heldout.std_g",
-      "calibration.heldout.failed_folds", "calibration.floor_g",
-      "calibration.parameter_error.ctc_frobenius", "calibration.parameter_error.bias_g"};
+  static const std::vector<std::string> paths = {"calibration.poses",
+                                                 "calibration.iterations",
+                                                 "calibration.evaluations",
+                                                 "calibration.time_s",
+                                                 "calibration.folds",
+                                                 "calibration.objective_value",
+                                                 "calibration.raw.mean_g",
+                                                 "calibration.raw.std_g",
+                                                 "calibration.corrected.mean_g",
+                                                 "calibration.corrected.std_g",
+                                                 "calibration.heldout.mean_g",
+                                                 "calibration.heldout.std_g",
+                                                 "calibration.heldout.failed_folds",
+                                                 "calibration.floor_g",
+                                                 "calibration.parameter_error.ctc_frobenius",
+                                                 "calibration.parameter_error.bias_g"};
   return paths;
 }
 

@@ -184,7 +184,10 @@ void ValidateAt(MapReader& r, Fn&& validate, const char* renamed_from = nullptr,
   try {
     validate();
   } catch (const std::invalid_argument& ex) {
-    const std::string msg = ex.what();
+    std::string msg = ex.what();
+    // "StaticDetectorParams.window_s must …": the part after "Params." is the key
+    if (const auto dot = msg.find("Params."); dot != std::string::npos && dot < msg.find(' '))
+      msg = msg.substr(dot + 7);
     std::string field = msg.substr(0, msg.find(' '));
     if (renamed_from != nullptr && field == renamed_from) field = renamed_to;
     r.Check(false, field.c_str(), msg.substr(msg.find(' ') + 1));
@@ -535,51 +538,31 @@ void ReadTracker(MapReader& r, TrackerConfig& t) {
 void ReadCalibration(MapReader& r, CalibrationConfig& c) {
   c.enabled = true;
   r.Get("solver", c.solver);
-  r.Check(c.solver == "lm" || c.solver == "acor" || c.solver == "aco_paper", "solver",
-          "unknown solver '" + c.solver + "' (known: lm, acor, aco_paper)");
   if (r.Has("objective")) {
     std::string o;
     r.Get("objective", o);
-    if (o == "signed")
-      c.objective = tracker::CalibObjective::kSigned;
-    else if (o == "abs")
-      c.objective = tracker::CalibObjective::kAbs;
-    else if (o == "squared")
-      c.objective = tracker::CalibObjective::kSquared;
-    else
-      r.Check(false, "objective", "unknown objective '" + o + "' (known: signed, abs, squared)");
-    r.Check(c.solver != "lm" || *c.objective == tracker::CalibObjective::kSquared, "objective",
-            "solver lm minimises squared only (got '" + o + "')");
+    tracker::CalibObjective v{};
+    r.Check(tracker::FromString(o, v), "objective", "unknown objective '" + o + "' (known: signed, abs, squared)");
+    c.objective = v;
   }
   if (r.Has("parameterisation")) {
     std::string p;
     r.Get("parameterisation", p);
-    if (p == "full12")
-      c.parameterisation = tracker::CalibParameterisation::kFull12;
-    else if (p == "upper9")
-      c.parameterisation = tracker::CalibParameterisation::kUpper9;
-    else
-      r.Check(false, "parameterisation", "unknown parameterisation '" + p + "' (known: full12, upper9)");
+    tracker::CalibParameterisation v{};
+    r.Check(tracker::FromString(p, v), "parameterisation",
+            "unknown parameterisation '" + p + "' (known: full12, upper9)");
+    c.parameterisation = v;
   }
   r.Get("imu", c.imu);
   r.Check(c.imu == "upper" || c.imu == "fore", "imu", "unknown imu '" + c.imu + "' (known: upper, fore)");
   r.Get("folds", c.folds);
-  r.Check(c.folds >= 2 && c.folds <= 50, "folds", "must be in [2, 50] (got " + Num(c.folds) + ")");
   tracker::StaticDetectorParams& d = c.detector;
   r.Get("window_s", d.window_s);
   r.Get("acc_noise_mps2", d.acc_noise_mps2);
   r.Get("threshold_factor", d.threshold_factor);
   r.Get("gyr_noise_radps", d.gyr_noise_radps);
   r.Get("min_interval_s", d.min_interval_s);
-  try {  // its messages read "StaticDetectorParams.FIELD must …": FIELD is the key
-    d.Validate();
-  } catch (const std::invalid_argument& ex) {
-    std::string msg = ex.what();
-    const std::string prefix = "StaticDetectorParams.";
-    if (msg.rfind(prefix, 0) == 0) msg = msg.substr(prefix.size());
-    const std::string field = msg.substr(0, msg.find(' '));
-    r.Check(false, field.c_str(), msg.substr(msg.find(' ') + 1));
-  }
+  ValidateAt(r, [&] { c.Validate(); });
 }
 
 void ReadExpect(const Context& ctx, const YAML::Node& list, std::vector<Expectation>& out) {

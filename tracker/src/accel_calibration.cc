@@ -44,6 +44,27 @@ const char* ToString(CalibParameterisation p) {
   return p == CalibParameterisation::kFull12 ? "full12" : "upper9";
 }
 
+bool FromString(const std::string& name, CalibObjective& out) {
+  for (CalibObjective o :
+       {CalibObjective::kSigned, CalibObjective::kAbs, CalibObjective::kSquared}) {
+    if (name == ToString(o)) {
+      out = o;
+      return true;
+    }
+  }
+  return false;
+}
+
+bool FromString(const std::string& name, CalibParameterisation& out) {
+  for (CalibParameterisation p : {CalibParameterisation::kFull12, CalibParameterisation::kUpper9}) {
+    if (name == ToString(p)) {
+      out = p;
+      return true;
+    }
+  }
+  return false;
+}
+
 int ParameterCount(CalibParameterisation p) { return p == CalibParameterisation::kFull12 ? 12 : 9; }
 
 AccelCalibration AccelCalibration::FromK(const Eigen::Matrix3d& K, const Eigen::Vector3d& b_g) {

@@ -29,6 +29,9 @@ struct CalibrationConfig {
   std::string imu = "fore";  ///< whose accelerometer: upper | fore
   int folds = 5;             ///< k of the k-fold held-out evaluation over poses, in [2, 50]
   tracker::StaticDetectorParams detector;  ///< window_s, acc_noise_mps2, threshold_factor, …
+  /// The rules that combine keys (lm fits the squared residual only; folds in [2, 50]; the
+  /// detector's own checks). Throws std::invalid_argument "field: message".
+  void Validate() const;
 };
 
 /// Runs the calibration on `measured` (that IMU's samples, m/s²). `true_acc` is the unit's drawn

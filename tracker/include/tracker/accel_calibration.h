@@ -38,10 +38,14 @@ enum class CalibObjective {
   kSquared,  ///< (1/N) Σ r_i² (maximum likelihood for Gaussian magnitude noise)
 };
 const char* ToString(CalibObjective objective);  ///< "signed", "abs", "squared"
+/// Inverse of ToString; false for an unknown name.
+bool FromString(const std::string& name, CalibObjective& out);
 
 enum class CalibParameterisation { kFull12, kUpper9 };
 const char* ToString(CalibParameterisation p);  ///< "full12", "upper9"
-int ParameterCount(CalibParameterisation p);    ///< 12 or 9
+/// Inverse of ToString; false for an unknown name.
+bool FromString(const std::string& name, CalibParameterisation& out);
+int ParameterCount(CalibParameterisation p);  ///< 12 or 9
 
 /// The calibration: the paper's K and b (eq. 3), with the correction C = K⁻¹ kept alongside.
 struct AccelCalibration {
