@@ -11,7 +11,9 @@
 #include "calibrate_cmd.h"  // armsim calibrate
 #include "regress.h"
 #include "render_cmd.h"  // armsim render / plot / run --video
+#include "seed_study.h"  // armsim run --seeds
 #include "sim/run.h"
+#include "track_cmd.h"  // armsim track
 
 namespace {
 
@@ -21,8 +23,10 @@ using armsim::sim::ScenarioError;
 constexpr int kOk = 0, kExpectFailed = 1, kBadInput = 2, kOutputFailed = 3;
 
 int CmdRun(const std::string& file, std::string out_dir, std::optional<std::uint64_t> seed,
-           const std::vector<std::string>& overrides, bool quiet, bool video) {
-  const armsim::sim::Scenario sc = armsim::sim::LoadScenario(file, overrides);
+           const std::vector<std::string>& overrides, bool quiet, bool video, bool compare) {
+  armsim::sim::Scenario sc = armsim::sim::LoadScenario(file, overrides);
+  // --compare: the scenario's own `compare:` list, else the built-in variants and ablations
+  if (compare && sc.compare.empty()) sc.compare = armsim::sim::DefaultComparison(sc.tracker);
   if (out_dir.empty()) out_dir = (fs::path("out") / sc.name).string();
   if (!quiet) std::fprintf(stderr, "armsim: running %s (%s) ...\n", sc.name.c_str(), file.c_str());
   const armsim::sim::RunResult run = armsim::sim::RunScenario(sc, seed);
@@ -41,8 +45,15 @@ int CmdRun(const std::string& file, std::string out_dir, std::optional<std::uint
       m["position"]["elbow"]["rmse_3d_cm"].get<double>(),
       m["orientation"]["upper"]["rmse_deg"].get<double>(),
       m["orientation"]["fore"]["rmse_deg"].get<double>());
-  std::printf("results in %s/ (metrics.json, timeseries.csv, imu_upper.csv, imu_fore.csv)\n",
-              out_dir.c_str());
+  std::printf("results in %s/ (metrics.json, timeseries.csv, imu_upper.csv, imu_fore.csv%s)\n",
+              out_dir.c_str(), m.contains("comparison") ? ", comparison.md" : "");
+  if (m.contains("comparison")) {
+    for (const auto& r : m["comparison"])
+      std::printf("  %-32s wrist %7.3f cm  elbow %7.3f cm  upper %6.2f°  fore %6.2f°\n",
+                  r["name"].get<std::string>().c_str(), r["wrist_rmse_cm"].get<double>(),
+                  r["elbow_rmse_cm"].get<double>(), r["upper_rmse_deg"].get<double>(),
+                  r["fore_rmse_deg"].get<double>());
+  }
   // --video: render the folder just written (render_cmd.h)
   if (video) {
     if (const int rc = armsim::apps::RenderRunVideo(out_dir, quiet); rc != kOk) return rc;
@@ -96,6 +107,17 @@ int main(int argc, char** argv) {
   bool video = false;
   run->add_flag("--video", video,
                 "Also render <results folder>/video.mp4 (armsim render defaults)");
+  int seeds = 0;
+  run->add_option("--seeds", seeds,
+                  "Run N seeds (from --seed, default the scenario's) and write median and worst of "
+                  "every metric to <out>/seeds.json and seeds.md; exit 1 if any seed misses an "
+                  "expectation")
+      ->check(CLI::Range(1, 10000));
+  bool compare = false;
+  run->add_flag("--compare", compare,
+                "Also run the scenario's compare: trackers (or, without that list, the paper, "
+                "tilt_compensated, armsim and ablations of the scenario's tracker) on the same "
+                "signals; writes metrics.json's comparison and comparison.md");
 
   std::vector<std::string> vfiles;
   CLI::App* validate = app.add_subcommand("validate", "Check scenario files without running them");
@@ -123,6 +145,10 @@ int main(int argc, char** argv) {
   armsim::apps::AllanCliState allan_cli;
   armsim::apps::AddAllanCommand(app, allan_cli);
 
+  // armsim track (track_cmd.h)
+  armsim::apps::TrackCliState track_cli;
+  armsim::apps::AddTrackCommand(app, track_cli);
+
   // armsim render / armsim plot (render_cmd.h)
   armsim::apps::RenderCliState render_cli;
   armsim::apps::AddRenderCommands(app, render_cli);
@@ -141,10 +167,18 @@ int main(int argc, char** argv) {
   }
 
   try {
-    if (*run) return CmdRun(file, out_dir, seed, overrides, quiet, video);
+    if (*run && seeds > 0) {
+      armsim::apps::SeedStudyOptions so;
+      so.scenario = file, so.out_dir = out_dir, so.count = seeds, so.overrides = overrides;
+      so.compare = compare, so.quiet = quiet;
+      so.first_seed = seed.value_or(armsim::sim::LoadScenario(file, overrides).seed);
+      return armsim::apps::RunSeedStudy(so);
+    }
+    if (*run) return CmdRun(file, out_dir, seed, overrides, quiet, video, compare);
     if (const auto rc = armsim::apps::RunRenderCommands(render_cli)) return *rc;
     if (*allan_cli.command) return armsim::apps::RunAllan(allan_cli);
     if (*calibrate_cli.command) return armsim::apps::RunCalibrate(calibrate_cli);
+    if (*track_cli.command) return armsim::apps::RunTrack(track_cli);
     if (*validate) return CmdValidate(vfiles, overrides);
     if (*regress) {
       if (ropt.inputs.empty()) ropt.inputs.push_back("scenarios");

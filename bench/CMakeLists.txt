@@ -20,3 +20,8 @@ add_executable(armsim_calib_table calib_table.cc)
 target_link_libraries(armsim_calib_table PRIVATE armsim::tracker)
 target_include_directories(armsim_calib_table PRIVATE ${PROJECT_SOURCE_DIR}/tests/tracker)
 armsim_warnings(armsim_calib_table)
+
+# armsim_filter_bench: ns per attitude-filter update, QuatFilter vs EulerKf (docs/tracker.md)
+add_executable(armsim_filter_bench filter_bench.cc)
+target_link_libraries(armsim_filter_bench PRIVATE armsim::tracker benchmark::benchmark)
+armsim_warnings(armsim_filter_bench)

@@ -3,6 +3,7 @@ add_library(armsim_sim
   src/arm_ik.cc
   src/arm_model.cc
   src/atomic_file.cc
+  src/bench_calibration.cc
   src/calibration_run.cc
   src/decimator.cc
   src/frames.cc
@@ -15,7 +16,8 @@ add_library(armsim_sim
   src/scoring.cc
   src/sensor_errors.cc
   src/sensor_model.cc
-  src/soft_tissue.cc)
+  src/soft_tissue.cc
+  src/tracker_report.cc)
 add_library(armsim::sim ALIAS armsim_sim)
 target_include_directories(armsim_sim PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(armsim_sim PUBLIC armsim::tracker mujoco::mujoco nlohmann_json::nlohmann_json

@@ -1,13 +1,16 @@
 add_library(armsim_tracker
   src/rotation.cc
   src/euler_kf.cc
+  src/quat_filter.cc
   src/arm_kinematics.cc
+  src/elbow_constraints.cc
   src/arm_pipeline.cc
   src/accel_calibration.cc
   src/calib_lm.cc
   src/calib_acor.cc
   src/calib_aco_paper.cc
-  src/static_detector.cc)
+  src/static_detector.cc
+  src/mounting_alignment.cc)
 add_library(armsim::tracker ALIAS armsim_tracker)
 set_target_properties(armsim_tracker PROPERTIES EXPORT_NAME tracker OUTPUT_NAME armsim_tracker
                       POSITION_INDEPENDENT_CODE ON)

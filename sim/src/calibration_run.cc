@@ -1,6 +1,10 @@
 #include "sim/calibration_run.h"
 
+#include <cerrno>
 #include <chrono>
+#include <cmath>
+#include <cstring>
+#include <fstream>
 #include <stdexcept>
 
 #include "tracker/calib_solvers.h"
@@ -154,6 +158,30 @@ std::vector<tracker::ImuSample> ApplyAccelCalibration(const tracker::AccelCalibr
                                                       double gravity_mps2) {
   for (auto& s : samples) s.acc_mps2 = gravity_mps2 * cal.Correct(s.acc_mps2 / gravity_mps2);
   return samples;
+}
+
+tracker::AccelCalibration LoadAccelCalibrationJson(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw std::runtime_error(path + ": cannot open: " + std::strerror(errno));
+  try {
+    const Json j = Json::parse(in);
+    if (j.is_object() && !j.contains("K") && j.contains("status"))
+      throw std::invalid_argument(
+          "its fit ended " +
+          (j["status"].is_string() ? j["status"].get<std::string>() : j["status"].dump()) +
+          " and gave no K, b_g");
+    Eigen::Matrix3d K;
+    Eigen::Vector3d b;
+    for (int i = 0; i < 3; ++i) {
+      b[i] = j.at("b_g").at(i).get<double>();
+      for (int k = 0; k < 3; ++k) K(i, k) = j.at("K").at(i).at(k).get<double>();
+    }
+    if (!K.allFinite() || !b.allFinite() || std::abs(K.determinant()) < 1e-6)
+      throw std::invalid_argument("K must be finite and invertible, b_g finite");
+    return tracker::AccelCalibration::FromK(K, b);
+  } catch (const std::exception& e) {
+    throw std::runtime_error(path + ": not a calibration (need K [3][3] and b_g [3]): " + e.what());
+  }
 }
 
 const std::vector<std::string>& CalibrationMetricPaths() {

@@ -142,4 +142,18 @@ void LaxityMotion::Evaluate(double t_s, double* q, double* qd, double* qdd) cons
   }
 }
 
+PrefixedMotion::PrefixedMotion(std::unique_ptr<Motion> prefix, std::unique_ptr<Motion> inner)
+    : prefix_(std::move(prefix)), inner_(std::move(inner)) {
+  if (!prefix_ || !inner_) throw std::invalid_argument("prefixed motion needs two motions");
+  if (prefix_->dof() != inner_->dof()) throw std::invalid_argument("motions differ in dof");
+  prefix_s_ = prefix_->duration_s();
+}
+
+void PrefixedMotion::Evaluate(double t_s, double* q, double* qd, double* qdd) const {
+  if (t_s < prefix_s_)
+    prefix_->Evaluate(t_s, q, qd, qdd);
+  else
+    inner_->Evaluate(t_s - prefix_s_, q, qd, qdd);
+}
+
 }  // namespace armsim::sim

@@ -175,4 +175,48 @@ std::unique_ptr<Motion> BuildMotion(const mjModel* m, const MotionSpec& spec) {
   return std::visit([m](const auto& s) { return Build(m, s); }, spec);
 }
 
+Eigen::VectorXd HangingPose() { return Eigen::VectorXd::Zero(kArmDof); }
+
+Eigen::VectorXd ReferencePose() {
+  Eigen::VectorXd q = Eigen::VectorXd::Zero(kArmDof);
+  q[kShoulderFlexion] = 90.0 * kRad;
+  return q;
+}
+
+std::unique_ptr<Motion> WithCalibrationPosture(const mjModel* m, std::unique_ptr<Motion> inner,
+                                               const CalibrationPostureSpec& posture) {
+  if (!posture.enabled) return inner;
+  if (!(posture.hang_s > 0.0) || !(posture.move_s > 0.0) || !(posture.reference_s > 0.0))
+    throw MotionError("calibration_posture: hold and move times must be > 0");
+  if (inner->dof() != kArmDof) throw MotionError("calibration_posture: motion is not the arm's");
+  const ArmModel arm(m);
+  const Eigen::VectorXd hang = HangingPose(), ref = ReferencePose();
+  for (const auto* pose : {&hang, &ref}) {
+    for (int j = 0; j < kArmDof; ++j) {
+      const int id = arm.jnt_id[j];
+      const double lo = m->jnt_range[2 * id], hi = m->jnt_range[2 * id + 1];
+      if (m->jnt_limited[id] && ((*pose)[j] < lo - 1e-12 || (*pose)[j] > hi + 1e-12))
+        throw MotionError(std::string("calibration_posture: joint '") + kArmJointNames[j] + "' " +
+                          Fmt("%g° is outside its range %.1f…%.1f°", (*pose)[j] / kRad,
+                              lo / kRad, hi / kRad));
+    }
+  }
+  Eigen::VectorXd start(kArmDof), qd(kArmDof), qdd(kArmDof);
+  inner->Evaluate(0.0, start.data(), qd.data(), qdd.data());
+  double t = 0.0;
+  std::vector<Waypoint> wps;
+  wps.push_back({t, hang});
+  wps.push_back({t += posture.hang_s, hang});
+  wps.push_back({t += posture.move_s, ref});
+  wps.push_back({t += posture.reference_s, ref});
+  wps.push_back({t += posture.move_s, start});
+  return std::make_unique<PrefixedMotion>(std::make_unique<MinimumJerkMotion>(std::move(wps)),
+                                          std::move(inner));
+}
+
+std::unique_ptr<Motion> BuildMotion(const mjModel* m, const MotionSpec& spec,
+                                    const CalibrationPostureSpec& posture) {
+  return WithCalibrationPosture(m, BuildMotion(m, spec), posture);
+}
+
 }  // namespace armsim::sim

@@ -1,16 +1,21 @@
 #include "sim/run.h"
 
+#include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 
 #include "sim/arm_model.h"
 #include "sim/atomic_file.h"
+#include "sim/bench_calibration.h"
+#include "sim/frames.h"
 #include "sim/calibration_run.h"
 #include "sim/motion_builder.h"
 #include "sim/mujoco_model.h"
 #include "sim/sensor_errors.h"
 #include "sim/sensor_model.h"
+#include "sim/tracker_report.h"
 #include "tracker/rotation.h"
 
 namespace armsim::sim {
@@ -20,7 +25,19 @@ namespace {
 struct Prepared {
   ModelPtr model;
   std::unique_ptr<Motion> motion;
+  /// the mounting actually used, segment ← sensor (the site's quaternion in its body): upper, fore
+  Eigen::Quaterniond q_segment_sensor[2] = {Eigen::Quaterniond::Identity(),
+                                            Eigen::Quaterniond::Identity()};
 };
+
+/// imu.*.mounting_random_deg: `angle_rad` about an axis uniform on the sphere, from its own stream.
+Eigen::Quaterniond RandomMounting(double angle_rad, std::uint64_t seed) {
+  Rng rng(seed);
+  std::uniform_real_distribution<double> u(-1.0, 1.0), phi(0.0, 2.0 * tracker::kPi);
+  const double z = u(rng), a = phi(rng), r = std::sqrt(std::max(0.0, 1.0 - z * z));
+  return Eigen::Quaterniond(
+      Eigen::AngleAxisd(angle_rad, Eigen::Vector3d(r * std::cos(a), r * std::sin(a), z)));
+}
 
 Prepared Prepare(const Scenario& sc, std::uint64_t seed) {
   Prepared p;
@@ -30,22 +47,29 @@ Prepared Prepare(const Scenario& sc, std::uint64_t seed) {
     // an IMU moved along its segment (e.g. the paper's mid-forearm placement, Fig. 8)
     if (sc.upper.position_m) p.model->site_pos[3 * arm.site_imu_upper] = *sc.upper.position_m;
     if (sc.fore.position_m) p.model->site_pos[3 * arm.site_imu_fore] = *sc.fore.position_m;
-    // the sensor's mounting rotation on its segment: q_segment_sensor = q_site · Rx·Ry·Rz
+    // the sensor's mounting rotation on its segment:
+    // q_segment_sensor = q_site · Rx·Ry·Rz (mounting_deg) · Rot(random axis, mounting_random_deg)
+    int unit = 0;
     for (auto [imu, site] : {std::pair{&sc.upper, arm.site_imu_upper}, std::pair{&sc.fore, arm.site_imu_fore}}) {
-      const Eigen::Vector3d& r = imu->mounting_rad;
-      if (r.isZero(0.0)) continue;
-      const Eigen::Quaterniond q_mount = Eigen::AngleAxisd(r.x(), Eigen::Vector3d::UnitX()) *
-                                         Eigen::AngleAxisd(r.y(), Eigen::Vector3d::UnitY()) *
-                                         Eigen::AngleAxisd(r.z(), Eigen::Vector3d::UnitZ());
       mjtNum* qs = p.model->site_quat + 4 * site;
-      const Eigen::Quaterniond q = (tracker::QuatFromWxyz(qs) * q_mount).normalized();
-      tracker::QuatToWxyz(q, qs);
+      const Eigen::Vector3d& r = imu->mounting_rad;
+      Eigen::Quaterniond q_mount = Eigen::AngleAxisd(r.x(), Eigen::Vector3d::UnitX()) *
+                                   Eigen::AngleAxisd(r.y(), Eigen::Vector3d::UnitY()) *
+                                   Eigen::AngleAxisd(r.z(), Eigen::Vector3d::UnitZ());
+      // the axis from a stream of its own per IMU (400 upper, 401 fore): --seed changes it
+      if (imu->mounting_random_rad > 0.0)
+        q_mount = q_mount * RandomMounting(imu->mounting_random_rad, DeriveSeed(seed, 400 + unit));
+      if (!r.isZero(0.0) || imu->mounting_random_rad > 0.0) {
+        const Eigen::Quaterniond q = (tracker::QuatFromWxyz(qs) * q_mount).normalized();
+        tracker::QuatToWxyz(q, qs);
+      }
+      p.q_segment_sensor[unit++] = tracker::QuatFromWxyz(qs).normalized();
     }
   } catch (const std::runtime_error& e) {
     throw ScenarioError(sc.file + ": model: " + e.what());
   }
   try {
-    p.motion = BuildMotion(p.model.get(), sc.motion);
+    p.motion = BuildMotion(p.model.get(), sc.motion, sc.calibration_posture);
     if (sc.arm.laxity_rms_deg > 0.0) {
       // the carrying hinge wanders a few degrees: eq. (16) then holds only approximately
       p.motion = std::make_unique<LaxityMotion>(
@@ -87,8 +111,12 @@ RunResult RunScenario(const Scenario& sc, std::optional<std::uint64_t> seed) {
   run.seed = seed.value_or(sc.seed);
   Prepared p = Prepare(sc, run.seed);
 
+  // the soft tissue's random motion: a stream of its own per IMU (500 upper, 501 fore), so
+  // --seed changes it and no other draw moves
+  SoftTissueParams tissue[2] = {sc.upper.soft_tissue, sc.fore.soft_tissue};
+  for (int unit = 0; unit < 2; ++unit) tissue[unit].random_seed = DeriveSeed(run.seed, 500 + unit);
   PlaybackResult pb = Play(p.model.get(), *p.motion, sc.internal_rate_hz, sc.upper.rate_hz,
-                           sc.upper.soft_tissue, sc.fore.soft_tissue);
+                           tissue[0], tissue[1]);
   run.steps = pb.steps;
   // one generator per sensor, derived from the run seed: adding a sensor error to one IMU does
   // not change the other's draws
@@ -119,16 +147,44 @@ RunResult RunScenario(const Scenario& sc, std::optional<std::uint64_t> seed) {
     upper_in = ApplyAccelCalibration(*sc.upper.accel_calibration, std::move(upper_in), g);
   if (sc.fore.accel_calibration)
     fore_in = ApplyAccelCalibration(*sc.fore.accel_calibration, std::move(fore_in), g);
-  if (sc.tracker.calibrate) {
+  // … and by its bench calibration: the same drawn unit (stream 100 + unit) turned on a bench,
+  // with noise of its own (stream 500 + unit); sim/bench_calibration.h
+  Json bench;
+  for (int unit = 0; unit < 2; ++unit) {
+    const ImuConfig& imu = unit == 0 ? sc.upper : sc.fore;
+    if (!imu.bench_calibration.enabled) continue;
+    const BenchCalibrationResult b = RunBenchCalibration(
+        imu.bench_calibration, imu.errors, DeriveSeed(run.seed, 100 + unit),
+        DeriveSeed(run.seed, 500 + unit), imu.rate_hz,
+        NedFromMj(Eigen::Vector3d(p.model->opt.gravity[0], p.model->opt.gravity[1],
+                                  p.model->opt.gravity[2])),
+        NedFromMj(Eigen::Vector3d(p.model->opt.magnetic[0], p.model->opt.magnetic[1],
+                                  p.model->opt.magnetic[2])));
+    std::vector<tracker::ImuSample>& in = unit == 0 ? upper_in : fore_in;
+    in = ApplyBenchCalibration(b, std::move(in));
+    bench[unit == 0 ? "upper" : "fore"] = b.metrics;
+  }
+  std::vector<tracker::ImuSample> upper_cal, fore_cal;  // … and with the run's own fit
+  const bool any_calibrate =
+      sc.tracker.calibrate ||
+      std::any_of(sc.compare.begin(), sc.compare.end(),
+                  [](const ComparisonEntry& c) { return c.tracker.calibrate; });
+  if (any_calibrate) {
     // a fit to those same samples; without a fit (status ill_conditioned or diverged) the tracker
     // sees them uncorrected, and metrics say so
     calibration["applied"] = fitted.has_value();
+    upper_cal = upper_in, fore_cal = fore_in;
     if (fitted) {
-      std::vector<tracker::ImuSample>& in = cal_fore ? fore_in : upper_in;
+      std::vector<tracker::ImuSample>& in = cal_fore ? fore_cal : upper_cal;
       in = ApplyAccelCalibration(*fitted, std::move(in), g);
     }
   }
-  run.estimate = tracker::TrackArm(upper_in, fore_in, sc.tracker.params);
+  auto track = [&](const TrackerConfig& cfg) {
+    return cfg.calibrate ? tracker::RunArmTracker(upper_cal, fore_cal, cfg.params)
+                         : tracker::RunArmTracker(upper_in, fore_in, cfg.params);
+  };
+  const tracker::ArmTrack main_track = track(sc.tracker);
+  run.estimate = main_track.estimates;
   // pair each estimate (at an upper-arm timestamp) with the truth at that time: a dropped sample
   // has no estimate, and a unit's clock error shows as the error it causes
   run.truth.reserve(run.estimate.size());
@@ -145,11 +201,7 @@ RunResult RunScenario(const Scenario& sc, std::optional<std::uint64_t> seed) {
   m["scenario_file"] = sc.file;
   m["description"] = sc.description;
   m["seed"] = run.seed;
-  m["tracker"] = Json{
-      {"variant", sc.tracker.variant},
-      {"integration", sc.tracker.params.upper.integration == tracker::GyroIntegration::kFirstOrder
-                          ? "first_order"
-                          : "trapezoidal"}};
+  m["tracker"] = TrackerBlock(sc.tracker);
   m["imu"] = Json{{"upper",
                    {{"rate_hz", sc.upper.rate_hz}, {"sensors", sc.upper.Description()},
                     {"samples", run.upper.size()}}},
@@ -158,14 +210,33 @@ RunResult RunScenario(const Scenario& sc, std::optional<std::uint64_t> seed) {
                     {"samples", run.fore.size()}}}};
   for (auto [name, imu] : {std::pair{"upper", &sc.upper}, std::pair{"fore", &sc.fore}})
     if (!imu->calibration_file.empty()) m["imu"][name]["calibration_file"] = imu->calibration_file;
-  Json score = Score(run.truth, run.estimate, sc.warmup_s);
+  for (int unit = 0; unit < 2; ++unit) {  // the injected mounting, segment ← sensor, w ≥ 0
+    Eigen::Quaterniond q = p.q_segment_sensor[unit];
+    if (q.w() < 0.0) q.coeffs() = -q.coeffs();
+    m["imu"][unit == 0 ? "upper" : "fore"]["mounting_true_wxyz"] = {q.w(), q.x(), q.y(), q.z()};
+  }
+  // the calibration posture is not scored: warmup_s counts from the motion's own start
+  Json score = Score(run.truth, run.estimate, ScoredFrom(sc));
   for (auto it = score.begin(); it != score.end(); ++it) m[it.key()] = *it;
+  const Json stages =
+      TrackBlocks(sc, main_track, run.truth, ScoredFrom(sc), p.q_segment_sensor[0], p.q_segment_sensor[1]);
+  for (auto it = stages.begin(); it != stages.end(); ++it) m[it.key()] = *it;
+  if (!sc.compare.empty()) {
+    // every variant on the very same measured signals (sim/scenario.h, ComparisonEntry)
+    Json rows = Json::array();
+    for (const ComparisonEntry& c : sc.compare) {
+      const tracker::ArmTrack t = track(c.tracker);
+      rows.push_back(ComparisonRow(c, t, run.truth, ScoredFrom(sc)));
+    }
+    m["comparison"] = rows;
+  }
   m["timing"] = Json{{"wall_s", wall_s},
                      {"simulated_s", pb.simulated_s},
                      {"realtime_factor", wall_s > 0.0 ? pb.simulated_s / wall_s : 0.0},
                      {"internal_rate_hz", sc.internal_rate_hz},
                      {"internal_steps", pb.steps}};
   if (sc.calibration.enabled) m["calibration"] = calibration;
+  if (!bench.is_null()) m["bench_calibration"] = bench;
   run.failures = CheckExpectations(sc.expect, m);
   m["expect"] = Json{{"passed", run.failures.empty()}, {"failures", run.failures}};
   return run;
@@ -247,8 +318,8 @@ std::string TimeseriesCsv(const RunResult& run) {
     const TruthSample& t = run.truth[i];
     const tracker::ArmEstimate& e = run.estimate[i];
     Append(s, t.t_s);
-    AppendQuat(s, t.q_world_imu_upper);
-    AppendQuat(s, t.q_world_imu_fore);
+    AppendQuat(s, t.q_world_upper);
+    AppendQuat(s, t.q_world_fore);
     AppendVec(s, t.elbow_m);
     AppendVec(s, t.wrist_m);
     for (double a : {t.flexion_rad, t.carrying_rad, t.pronation_rad})
@@ -259,10 +330,10 @@ std::string TimeseriesCsv(const RunResult& run) {
     AppendVec(s, e.pose.wrist_m);
     for (double a : {e.angles.flexion_rad, e.angles.carrying_rad, e.angles.pronation_rad})
       s += ',', Append(s, a * kDegPerRad);
-    s += ',', Append(s, tracker::ErrorBetween(e.q_world_upper, t.q_world_imu_upper).total_rad *
+    s += ',', Append(s, tracker::ErrorBetween(e.q_world_upper, t.q_world_upper).total_rad *
                             kDegPerRad);
     s += ',',
-        Append(s, tracker::ErrorBetween(e.q_world_fore, t.q_world_imu_fore).total_rad * kDegPerRad);
+        Append(s, tracker::ErrorBetween(e.q_world_fore, t.q_world_fore).total_rad * kDegPerRad);
     s += ',', Append(s, 100.0 * (e.pose.elbow_m - t.elbow_m).norm());
     s += ',', Append(s, 100.0 * (e.pose.wrist_m - t.wrist_m).norm());
     for (double q : t.q_rad) s += ',', Append(s, q * kDegPerRad);
@@ -279,6 +350,9 @@ void WriteRunOutputs(const RunResult& run, const std::string& dir) {
   WriteFileAtomic((fs::path(dir) / "imu_upper.csv").string(), ImuCsv(run.upper));
   WriteFileAtomic((fs::path(dir) / "imu_fore.csv").string(), ImuCsv(run.fore));
   WriteFileAtomic((fs::path(dir) / "timeseries.csv").string(), TimeseriesCsv(run));
+  if (run.metrics.contains("comparison"))
+    WriteFileAtomic((fs::path(dir) / "comparison.md").string(),
+                    ComparisonMarkdown(run.scenario.name, run.metrics["comparison"]));
   WriteFileAtomic((fs::path(dir) / "metrics.json").string(), run.metrics.dump(2) + "\n");
 }
 

@@ -407,6 +407,26 @@ void ReadTriad(MapReader& parent, const char* key, TriadKind kind, TriadErrors& 
   if (own_keys > 0) preset += "*";  // a preset (or ideal) with scenario values on top
 }
 
+/// `bench_calibration: true | false` or a mapping of BenchCalibrationConfig's keys (enables it).
+void ReadBenchCalibration(MapReader& r, BenchCalibrationConfig& b) {
+  const YAML::Node n = r.Node("bench_calibration");
+  if (n.IsScalar()) {
+    r.Get("bench_calibration", b.enabled);
+  } else {
+    MapReader m(r.ctx(), n, r.Key("bench_calibration"));
+    b.enabled = true;
+    m.Get("accel", b.accel);
+    m.Get("mag", b.mag);
+    m.Get("gyro", b.gyro);
+    m.Get("poses", b.poses);
+    m.Get("hold_s", b.hold_s);
+    m.Get("move_s", b.move_s);
+    m.Get("rate_hz", b.rate_hz);
+    m.Get("solver", b.solver);
+    ValidateAt(m, [&] { b.Validate(); });
+  }
+}
+
 void ReadImu(MapReader& r, ImuConfig& imu) {
   r.Get("rate_hz", imu.rate_hz);
   if (r.Has("position_m")) {
@@ -420,6 +440,12 @@ void ReadImu(MapReader& r, ImuConfig& imu) {
     r.Check((imu.mounting_rad.array().abs() <= 180.0).all(), "mounting_deg", "must be within ±180°");
     imu.mounting_rad *= kRadPerDeg;
   }
+  if (r.Has("mounting_random_deg")) {
+    double deg = 0.0;
+    r.Get("mounting_random_deg", deg);
+    r.Check(deg >= 0.0 && deg <= 90.0, "mounting_random_deg", "must be in [0, 90]° (got " + Num(deg) + ")");
+    imu.mounting_random_rad = deg * kRadPerDeg;
+  }
   r.Check(imu.rate_hz > 0.0 && imu.rate_hz <= 1000.0, "rate_hz", "must be in (0, 1000] Hz");
   ReadTriad(r, "accel", TriadKind::kAccelerometer, imu.errors.acc, imu.accel_preset);
   ReadTriad(r, "gyro", TriadKind::kGyroscope, imu.errors.gyr, imu.gyro_preset);
@@ -432,20 +458,19 @@ void ReadImu(MapReader& r, ImuConfig& imu) {
     std::ifstream in(path);
     if (!in) r.Check(false, "calibration_file", "cannot open " + path);
     try {
-      const nlohmann::json j = nlohmann::json::parse(in);
-      Eigen::Matrix3d K;
-      Eigen::Vector3d b;
-      for (int i = 0; i < 3; ++i) {
-        b[i] = j.at("b_g").at(i).get<double>();
-        for (int k = 0; k < 3; ++k) K(i, k) = j.at("K").at(i).at(k).get<double>();
-      }
-      if (!K.allFinite() || !b.allFinite() || std::abs(K.determinant()) < 1e-6)
-        throw std::invalid_argument("K must be finite and invertible, b_g finite");
-      imu.accel_calibration = tracker::AccelCalibration::FromK(K, b);
+      // "PATH: not a calibration (need K [3][3] and b_g [3]): what" (sim/calibration_run.h)
+      imu.accel_calibration = LoadAccelCalibrationJson(path);
       imu.calibration_file = path;
     } catch (const std::exception& e) {
-      r.Check(false, "calibration_file", path + ": not a calibration (need K [3][3] and b_g [3]): " + e.what());
+      r.Check(false, "calibration_file", e.what());
     }
+  }
+  if (r.Has("bench_calibration")) {
+    ReadBenchCalibration(r, imu.bench_calibration);
+    r.Check(!(imu.bench_calibration.enabled && imu.bench_calibration.accel && imu.accel_calibration),
+            "bench_calibration",
+            "corrects the accelerometer, and calibration_file already does: it would be corrected "
+            "twice (set bench_calibration: {accel: false} to leave the accelerometer to the file)");
   }
   if (r.Has("soft_tissue")) {
     const YAML::Node n = r.At("soft_tissue");
@@ -476,6 +501,35 @@ void ReadImu(MapReader& r, ImuConfig& imu) {
       v = st.twist_rad_per_rad;  // °/° = rad/rad
       t.Get("twist_deg_per_deg", v);
       st.twist_rad_per_rad = v;
+      // the band-limited random motion: degrees and millimetres in the file, per axis
+      if (t.Has("random_rot_rms_deg")) {
+        Eigen::Vector3d deg = Eigen::Vector3d::Zero();
+        t.Get("random_rot_rms_deg", deg);
+        st.random_rot_rms_rad = deg * kRadPerDeg;
+      }
+      if (t.Has("random_disp_rms_mm") && t.Has("random_disp_rms_3d_mm"))
+        t.Check(false, "random_disp_rms_3d_mm",
+                "give random_disp_rms_mm (per axis) or random_disp_rms_3d_mm (3-D total), not both");
+      if (t.Has("random_disp_rms_mm")) {
+        Eigen::Vector3d mm = Eigen::Vector3d::Zero();
+        t.Get("random_disp_rms_mm", mm);
+        st.random_disp_rms_m = mm * 1e-3;
+      }
+      if (t.Has("random_disp_rms_3d_mm")) {  // a total √(E|d|²), shared equally by x, y, z
+        double mm = 0.0;
+        t.Get("random_disp_rms_3d_mm", mm);
+        t.Check(mm >= 0.0 && mm <= 50.0, "random_disp_rms_3d_mm",
+                "must be in [0, 50] mm (got " + Num(mm) + ")");
+        st.random_disp_rms_m.setConstant(mm * 1e-3 / std::sqrt(3.0));
+      }
+      if (t.Has("random_band_hz")) {
+        const YAML::Node b = t.At("random_band_hz");
+        if (!b.IsSequence() || b.size() != 2)
+          r.ctx().Fail(b, t.Key("random_band_hz"), "expected [low, high] in Hz");
+        st.random_band_hz = {t.Number(b[0], t.Key("random_band_hz") + "[0]"),
+                             t.Number(b[1], t.Key("random_band_hz") + "[1]")};
+      }
+      t.Get("random_components", st.random_components);
       if (n.size() > (t.Has("preset") ? 1u : 0u)) imu.soft_tissue_preset += "*";
       ValidateAt(t, [&] { st.Validate(); });
     }
@@ -491,32 +545,121 @@ void ReadImu(MapReader& r, ImuConfig& imu) {
   }
 }
 
+// Reads [low, high] in degrees into radians.
+void GetRangeDeg(MapReader& r, const char* key, double& lo_rad, double& hi_rad) {
+  if (!r.Has(key)) return;
+  const YAML::Node n = r.At(key);
+  if (!n.IsSequence() || n.size() != 2) r.ctx().Fail(n, r.Key(key), "expected [low, high] in degrees");
+  lo_rad = r.Number(n[0], r.Key(key) + "[0]") * kRadPerDeg;
+  hi_rad = r.Number(n[1], r.Key(key) + "[1]") * kRadPerDeg;
+}
+
+void GetDeg(MapReader& r, const char* key, double& out_rad) {
+  if (!r.Has(key)) return;
+  double deg = 0.0;
+  r.Get(key, deg);
+  out_rad = deg * kRadPerDeg;
+}
+
+// `tracker.quat:` — QuatFilterParams, the same for both IMUs (angles in degrees in files).
+void ReadQuatFilter(MapReader& r, tracker::QuatFilterParams& q) {
+  r.Get("gravity_mps2", q.gravity_mps2);
+  r.Get("gyro_noise_radps", q.gyro_noise_radps);
+  r.Get("gyro_bias_walk_radps2", q.gyro_bias_walk_radps2);
+  r.Get("gyro_bias_init_radps", q.gyro_bias_init_radps);
+  r.Get("estimate_gyro_bias", q.estimate_gyro_bias);
+  r.Get("acc_noise_mps2", q.acc_noise_mps2);
+  r.Get("acc_gate_mps2", q.acc_gate_mps2);
+  r.Get("heading_noise_rad", q.heading_noise_rad);
+  r.Get("use_mag", q.use_mag);
+  r.Get("mag_norm_tol", q.mag_norm_tol);
+  GetDeg(r, "mag_dip_tol_deg", q.mag_dip_tol_rad);
+  r.Get("rest_gyro_radps", q.rest_gyro_radps);
+  r.Get("rest_acc_mps2", q.rest_acc_mps2);
+  r.Get("rest_min_s", q.rest_min_s);
+  r.Get("max_gap_s", q.max_gap_s);
+  ValidateAt(r, [&] { q.Validate(); }, "mag_dip_tol_rad", "mag_dip_tol_deg");
+}
+
+// `tracker.constraints:` — the elbow constraints (tracker/elbow_constraints.h), degrees in files.
+void ReadConstraints(MapReader& r, TrackerConfig& t) {
+  if (r.Has("mode")) {
+    std::string mode;
+    r.Get("mode", mode);
+    r.Check(tracker::ConstraintModeFromString(mode, t.params.constraint), "mode",
+            "unknown mode '" + mode + "' (known: none, reject, project, pseudo_measurement)");
+  }
+  tracker::ElbowRanges& g = t.params.ranges;
+  GetRangeDeg(r, "flexion_deg", g.flexion_min_rad, g.flexion_max_rad);
+  GetRangeDeg(r, "pronation_deg", g.pronation_min_rad, g.pronation_max_rad);
+  GetDeg(r, "carrying_deg", g.carrying_nominal_rad);
+  GetDeg(r, "carrying_tol_deg", g.carrying_tol_rad);
+  GetDeg(r, "noise_deg", t.params.pseudo.noise_rad);
+  r.Get("clamp_ranges", t.params.pseudo.clamp_ranges);
+  auto check_range = [&](const char* key, double lo, double hi) {
+    r.Check(lo < hi, key, "low must be below high");
+  };
+  check_range("flexion_deg", g.flexion_min_rad, g.flexion_max_rad);
+  check_range("pronation_deg", g.pronation_min_rad, g.pronation_max_rad);
+  ValidateAt(r, [&] { g.Validate(); }, "carrying_tol_rad", "carrying_tol_deg");
+  r.Check(t.params.pseudo.noise_rad > 0.0, "noise_deg", "must be > 0");
+}
+
+// A named tracker: the defaults the variant stands for; keys given beside it override them.
+bool ApplyVariant(const std::string& name, TrackerConfig& t) {
+  tracker::ArmTrackerParams& p = t.params;
+  if (name == "paper") {
+    // the paper as printed: Euler-angle KF, eq. 9 heading, infeasible orientations dropped (§4)
+    p.filter = tracker::FilterKind::kEulerKf;
+    p.upper.heading = p.fore.heading = tracker::HeadingMode::kPaper;
+    p.constraint = tracker::ConstraintMode::kReject;
+  } else if (name == "tilt_compensated") {
+    p.filter = tracker::FilterKind::kEulerKf;
+    p.upper.heading = p.fore.heading = tracker::HeadingMode::kTiltCompensated;
+    p.constraint = tracker::ConstraintMode::kNone;
+  } else if (name == "armsim") {
+    // ours: quaternion filter with bias estimation and the elbow as a pseudo-measurement
+    p.filter = tracker::FilterKind::kQuatFilter;
+    p.constraint = tracker::ConstraintMode::kPseudoMeasurement;
+  } else {
+    return false;
+  }
+  return true;
+}
+
 void ReadTracker(MapReader& r, TrackerConfig& t) {
-  tracker::EulerKfParams kf;
-  std::string integration = "trapezoidal";
   r.Get("variant", t.variant);
+  r.Check(ApplyVariant(t.variant, t), "variant",
+          "unknown variant '" + t.variant + "' (known: paper, tilt_compensated, armsim)");
+  tracker::EulerKfParams kf = t.params.upper;
+  if (r.Has("filter")) {
+    std::string f;
+    r.Get("filter", f);
+    r.Check(tracker::FilterKindFromString(f, t.params.filter), "filter",
+            "unknown filter '" + f + "' (known: euler, quat)");
+  }
+  if (r.Has("heading")) {
+    std::string h;
+    r.Get("heading", h);
+    if (h == "paper")
+      kf.heading = tracker::HeadingMode::kPaper;
+    else if (h == "tilt_compensated")
+      kf.heading = tracker::HeadingMode::kTiltCompensated;
+    else
+      r.Check(false, "heading", "unknown heading '" + h + "' (known: paper, tilt_compensated)");
+  }
+  std::string integration = "trapezoidal";
   r.Get("integration", integration);
   r.Get("gyro_noise_radps", kf.gyro_noise_radps);
   r.Get("tilt_noise_rad", kf.tilt_noise_rad);
   r.Get("heading_noise_rad", kf.heading_noise_rad);
   r.Get("acc_gate_mps2", kf.acc_gate_mps2);
-  if (r.Has("gimbal_guard_deg")) {  // degrees in files (STYLE.md)
-    double deg = 0.0;
-    r.Get("gimbal_guard_deg", deg);
-    kf.gimbal_guard_rad = deg * kRadPerDeg;
-  }
+  GetDeg(r, "gimbal_guard_deg", kf.gimbal_guard_rad);  // degrees in files (STYLE.md)
   r.Get("max_gap_s", kf.max_gap_s);
   r.Get("gravity_mps2", kf.gravity_mps2);
   r.Get("upper_length_m", t.params.geometry.upper_length_m);
   r.Get("fore_length_m", t.params.geometry.fore_length_m);
   r.Get("calibrate", t.calibrate);
-  if (t.variant == "paper")
-    kf.heading = tracker::HeadingMode::kPaper;
-  else if (t.variant == "tilt_compensated")
-    kf.heading = tracker::HeadingMode::kTiltCompensated;
-  else
-    r.Check(false, "variant",
-            "unknown variant '" + t.variant + "' (known: paper, tilt_compensated)");
   if (integration == "first_order")
     kf.integration = tracker::GyroIntegration::kFirstOrder;
   else if (integration == "trapezoidal")
@@ -533,6 +676,22 @@ void ReadTracker(MapReader& r, TrackerConfig& t) {
         t.params.geometry.Validate();
       },
       "gimbal_guard_rad", "gimbal_guard_deg");
+  if (r.Has("quat")) {
+    MapReader q(r.ctx(), r.Node("quat"), r.Key("quat"));
+    ReadQuatFilter(q, t.params.upper_q);
+    t.params.fore_q = t.params.upper_q;
+  }
+  if (r.Has("constraints")) {
+    MapReader c(r.ctx(), r.Node("constraints"), r.Key("constraints"));
+    ReadConstraints(c, t);
+  }
+  if (r.Has("alignment")) {
+    std::string a;
+    r.Get("alignment", a);
+    r.Check(tracker::AlignmentModeFromString(a, t.params.alignment), "alignment",
+            "unknown alignment '" + a + "' (known: none, posture)");
+  }
+  ValidateAt(r, [&] { t.params.Validate(); });
 }
 
 void ReadCalibration(MapReader& r, CalibrationConfig& c) {
@@ -756,6 +915,7 @@ Scenario LoadScenario(const std::string& path, const std::vector<std::string>& o
     sc.motion_where = ctx.Where(mn, "motion");
     MapReader r(ctx, mn, "motion");
     r.Get("kind", sc.motion_kind);
+    r.Get("calibration_posture", sc.calibration_posture.enabled);
     if (sc.motion_kind == "keyframes") {
       KeyframesMotionSpec s;
       ReadKeyframes(r, s);
@@ -828,9 +988,90 @@ Scenario LoadScenario(const std::string& path, const std::vector<std::string>& o
                "imu." + sc.calibration.imu + " already has a calibration_file: it would be corrected twice");
     }
   }
+  if (top.Has("compare")) {
+    const YAML::Node list = top.Node("compare");
+    if (!list.IsSequence() || list.size() == 0)
+      ctx.Fail(list, "compare", "expected a non-empty list of {name, tracker}");
+    for (std::size_t i = 0; i < list.size(); ++i) {
+      const std::string key = "compare[" + std::to_string(i) + "]";
+      MapReader r(ctx, list[i], key);
+      ComparisonEntry c;
+      r.Get("name", c.name);
+      if (c.name.empty()) r.Check(false, "name", "required (a label for the comparison table)");
+      for (const ComparisonEntry& other : sc.compare)
+        r.Check(other.name != c.name, "name", "duplicate name '" + c.name + "'");
+      // a complete tracker block of its own: nothing is inherited from `tracker:`
+      if (r.Has("tracker")) {
+        MapReader t(ctx, r.Node("tracker"), key + ".tracker");
+        ReadTracker(t, c.tracker);
+        t.Check(!c.tracker.calibrate || top.Has("calibration"), "calibrate",
+                "needs a calibration: block (the fit it applies)");
+      }
+      sc.compare.push_back(c);
+    }
+  }
+  {  // the run's own fit (tracker.calibrate) is to the measured samples: not on top of a bench fit
+    const ImuConfig& imu = sc.calibration.imu == "fore" ? sc.fore : sc.upper;
+    const bool calibrates = sc.tracker.calibrate ||
+                            std::any_of(sc.compare.begin(), sc.compare.end(),
+                                        [](const ComparisonEntry& c) { return c.tracker.calibrate; });
+    if (calibrates && imu.bench_calibration.enabled && imu.bench_calibration.accel) {
+      const YAML::Node& croot = root;
+      ctx.Fail(croot["imu"][sc.calibration.imu]["bench_calibration"],
+               "imu." + sc.calibration.imu + ".bench_calibration",
+               "corrects the accelerometer that tracker.calibrate corrects: it would be corrected "
+               "twice (set its accel: false)");
+    }
+  }
   if (top.Has("expect")) ReadExpect(ctx, top.Node("expect"), sc.expect);
   top.Finish();
   return sc;
+}
+
+std::vector<ComparisonEntry> DefaultComparison(const TrackerConfig& base) {
+  std::vector<ComparisonEntry> out;
+  auto add = [&](std::string name, const TrackerConfig& t) {
+    for (const ComparisonEntry& c : out)
+      if (c.name == name) return;
+    out.push_back({std::move(name), t});
+  };
+  add("scenario (" + base.variant + ")", base);
+  for (const char* v : {"paper", "tilt_compensated", "armsim"}) {
+    TrackerConfig t;  // the variant's defaults, with this setup's lengths and calibration
+    ApplyVariant(v, t);
+    t.variant = v;
+    t.params.geometry = base.params.geometry;
+    t.calibrate = base.calibrate;
+    t.params.alignment = base.params.alignment;
+    add(v, t);
+  }
+  using tracker::ConstraintMode;
+  for (ConstraintMode mode : {ConstraintMode::kNone, ConstraintMode::kReject,
+                              ConstraintMode::kProject, ConstraintMode::kPseudoMeasurement}) {
+    if (mode == base.params.constraint) continue;
+    if (mode == ConstraintMode::kPseudoMeasurement &&
+        base.params.filter != tracker::FilterKind::kQuatFilter)
+      continue;
+    TrackerConfig t = base;
+    t.params.constraint = mode;
+    add(std::string("constraints: ") + tracker::ToString(mode), t);
+  }
+  if (base.params.filter == tracker::FilterKind::kQuatFilter) {
+    TrackerConfig t = base;
+    t.params.upper_q.estimate_gyro_bias = t.params.fore_q.estimate_gyro_bias = false;
+    add("no gyro-bias estimation", t);
+  }
+  if (base.params.alignment != tracker::AlignmentMode::kNone) {
+    TrackerConfig t = base;
+    t.params.alignment = tracker::AlignmentMode::kNone;
+    add("no alignment", t);
+  }
+  if (base.calibrate) {
+    TrackerConfig t = base;
+    t.calibrate = false;
+    add("no calibration", t);
+  }
+  return out;
 }
 
 }  // namespace armsim::sim

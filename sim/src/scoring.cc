@@ -5,7 +5,9 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "sim/bench_calibration.h"
 #include "sim/calibration_run.h"
+#include "sim/tracker_report.h"
 #include "tracker/rotation.h"
 
 namespace armsim::sim {
@@ -17,7 +19,17 @@ struct AngleSeries {
   std::vector<double> total, heading, inclination;
 };
 
-Json OrientationBlock(const AngleSeries& s) {
+// least-squares slope of y over t, per minute (0 for fewer than two samples).
+double SlopePerMin(const std::vector<double>& t_s, const std::vector<double>& y) {
+  const double n = static_cast<double>(y.size());
+  double st = 0, sy = 0, stt = 0, sty = 0;
+  for (std::size_t i = 0; i < y.size(); ++i)
+    st += t_s[i], sy += y[i], stt += t_s[i] * t_s[i], sty += t_s[i] * y[i];
+  const double den = n * stt - st * st;
+  return (y.size() > 1 && den > 0.0) ? 60.0 * (n * sty - st * sy) / den : 0.0;
+}
+
+Json OrientationBlock(const AngleSeries& s, const std::vector<double>& t_s) {
   auto rms = [](const std::vector<double>& v) {
     double sum = 0.0;
     for (double x : v) sum += x * x;
@@ -27,7 +39,9 @@ Json OrientationBlock(const AngleSeries& s) {
   return Json{{"rmse_deg", rms(s.total) * kDegPerRad},
               {"heading_rmse_deg", rms(s.heading) * kDegPerRad},
               {"inclination_rmse_deg", rms(s.inclination) * kDegPerRad},
-              {"max_deg", mx * kDegPerRad}};
+              {"max_deg", mx * kDegPerRad},
+              // drift: least-squares slope of the total error over time
+              {"drift_deg_per_min", SlopePerMin(t_s, s.total) * kDegPerRad}};
 }
 
 Json PositionBlock(const std::vector<Eigen::Vector3d>& err_m, const std::vector<double>& t_s) {
@@ -49,14 +63,9 @@ Json PositionBlock(const std::vector<Eigen::Vector3d>& err_m, const std::vector<
   block["rmse_3d_cm"] = 100.0 * std::sqrt(sum / n);
   block["max_3d_cm"] = 100.0 * mx;
   // drift: least-squares slope of the 3-D error over time
-  double st = 0, se = 0, stt = 0, ste = 0;
-  for (std::size_t i = 0; i < err_m.size(); ++i) {
-    const double e = 100.0 * err_m[i].norm();
-    st += t_s[i], se += e, stt += t_s[i] * t_s[i], ste += t_s[i] * e;
-  }
-  const double den = n * stt - st * st;
-  block["drift_cm_per_min"] =
-      (err_m.size() > 1 && den > 0.0) ? 60.0 * (n * ste - st * se) / den : 0.0;
+  std::vector<double> e3(err_m.size());
+  for (std::size_t i = 0; i < err_m.size(); ++i) e3[i] = 100.0 * err_m[i].norm();
+  block["drift_cm_per_min"] = SlopePerMin(t_s, e3);
   return block;
 }
 
@@ -97,9 +106,10 @@ Json Score(const std::vector<TruthSample>& truth, const std::vector<tracker::Arm
       throw std::invalid_argument("truth and estimate times differ");
     if (tr.t_s < warmup_s) continue;
     t_s.push_back(tr.t_s);
-    // the tracker estimates the sensor orientation; sensor = segment until mounting is estimated
-    for (auto [series, q_est, q_true] : {std::tuple{&upper, es.q_world_upper, tr.q_world_imu_upper},
-                                         std::tuple{&fore, es.q_world_fore, tr.q_world_imu_fore}}) {
+    // segment orientations: the tracker's (sensor = segment unless it estimates the mounting)
+    // against the true segment's, so an unestimated mounting rotation counts as error
+    for (auto [series, q_est, q_true] : {std::tuple{&upper, es.q_world_upper, tr.q_world_upper},
+                                         std::tuple{&fore, es.q_world_fore, tr.q_world_fore}}) {
       const tracker::OrientationError oe = tracker::ErrorBetween(q_est, q_true);
       series->total.push_back(oe.total_rad);
       series->heading.push_back(oe.heading_rad);
@@ -112,7 +122,8 @@ Json Score(const std::vector<TruthSample>& truth, const std::vector<tracker::Arm
     carry.push_back(tracker::WrapAngle(es.angles.carrying_rad - tr.carrying_rad));
   }
   Json j;
-  j["orientation"] = Json{{"upper", OrientationBlock(upper)}, {"fore", OrientationBlock(fore)}};
+  j["orientation"] =
+      Json{{"upper", OrientationBlock(upper, t_s)}, {"fore", OrientationBlock(fore, t_s)}};
   j["position"] =
       Json{{"elbow", PositionBlock(elbow_err, t_s)}, {"wrist", PositionBlock(wrist_err, t_s)}};
   j["angles"] = Json{{"flexion_rmse_deg", Rmse(flex) * kDegPerRad},
@@ -147,6 +158,10 @@ const std::vector<std::string>& MetricPaths() {
       out.push_back(k);
     // written only by runs with a `calibration:` block (sim/calibration_run.h)
     for (const std::string& k : CalibrationMetricPaths()) out.push_back(k);
+    // written only for IMUs with `bench_calibration` (sim/bench_calibration.h)
+    for (const std::string& k : BenchCalibrationMetricPaths()) out.push_back(k);
+    // constraints, alignment, filter and magnetic blocks (sim/tracker_report.h)
+    for (const std::string& k : TrackMetricPaths()) out.push_back(k);
     return out;
   }();
   return paths;

@@ -11,6 +11,12 @@ constexpr double kTwoPi = 6.283185307179586;
 void Require(bool ok, const char* field, const char* what) {
   if (!ok) throw std::invalid_argument(std::string(field) + " " + what);
 }
+
+Eigen::Matrix3d Skew(const Eigen::Vector3d& v) {
+  Eigen::Matrix3d s;
+  s << 0.0, -v.z(), v.y(), v.z(), 0.0, -v.x(), -v.y(), v.x(), 0.0;
+  return s;
+}
 }  // namespace
 
 void SoftTissueParams::Validate() const {
@@ -26,6 +32,81 @@ void SoftTissueParams::Validate() const {
           "must be within ±0.87 mm/°");
   Require(std::isfinite(twist_rad_per_rad) && std::abs(twist_rad_per_rad) <= 0.5,
           "twist_deg_per_deg", "must be within ±0.5°/°");
+  // the file's units in the messages: the field name is the scenario key
+  constexpr double kMaxRotRad = 20.0 * kTwoPi / 360.0;
+  Require(random_rot_rms_rad.allFinite() && (random_rot_rms_rad.array() >= 0.0).all() &&
+              (random_rot_rms_rad.array() <= kMaxRotRad * (1.0 + 1e-12)).all(),
+          "random_rot_rms_deg", "must be finite, each in [0, 20]°");
+  Require(random_disp_rms_m.allFinite() && (random_disp_rms_m.array() >= 0.0).all() &&
+              (random_disp_rms_m.array() <= 0.05 * (1.0 + 1e-12)).all(),
+          "random_disp_rms_mm", "must be finite, each in [0, 50] mm");
+  Require(std::isfinite(random_band_hz[0]) && std::isfinite(random_band_hz[1]) &&
+              random_band_hz[0] > 0.0 && random_band_hz[0] < random_band_hz[1] &&
+              random_band_hz[1] <= 50.0,
+          "random_band_hz", "must be [low, high] with 0 < low < high ≤ 50 Hz");
+  Require(random_components >= 1 && random_components <= 200, "random_components",
+          "must be in [1, 200]");
+}
+
+BandLimitedSignal::BandLimitedSignal(double rms, double lo_hz, double hi_hz, int components,
+                                     std::mt19937_64& rng) {
+  std::uniform_real_distribution<double> unit(0.0, 1.0), phase(0.0, kTwoPi);
+  // equal amplitudes A with N·A²/2 = rms²
+  amp_ = rms * std::sqrt(2.0 / components);
+  for (int i = 0; i < components; ++i) {
+    // one frequency in the middle half of each of N equal sub-bands: no common period, and no
+    // two closer than half a sub-band (no slow beat that would make short windows' RMS wander)
+    const double u = unit(rng);
+    const double f = lo_hz + (hi_hz - lo_hz) * (i + 0.25 + 0.5 * u) / components;
+    omega_.push_back(kTwoPi * f);
+    phase_.push_back(phase(rng));
+  }
+}
+
+void BandLimitedSignal::Evaluate(double t_s, double& x, double& xd, double& xdd) const {
+  x = xd = xdd = 0.0;
+  for (std::size_t i = 0; i < omega_.size(); ++i) {
+    const double arg = omega_[i] * t_s + phase_[i], s = std::sin(arg), c = std::cos(arg);
+    x += s;
+    xd += omega_[i] * c;
+    xdd -= omega_[i] * omega_[i] * s;
+  }
+  x *= amp_;
+  xd *= amp_;
+  xdd *= amp_;
+}
+
+std::vector<double> BandLimitedSignal::frequencies_hz() const {
+  std::vector<double> f;
+  for (double w : omega_) f.push_back(w / kTwoPi);
+  return f;
+}
+
+Eigen::Vector3d RotationVectorBodyRate(const Eigen::Vector3d& phi, const Eigen::Vector3d& phi_dot) {
+  const double th2 = phi.squaredNorm(), th = std::sqrt(th2);
+  double a, b;  // (1 − cos θ)/θ², (θ − sin θ)/θ³
+  if (th < 1e-4) {
+    a = 0.5 - th2 / 24.0;
+    b = 1.0 / 6.0 - th2 / 120.0;
+  } else {
+    a = (1.0 - std::cos(th)) / th2;
+    b = (th - std::sin(th)) / (th2 * th);
+  }
+  const Eigen::Matrix3d S = Skew(phi);
+  return phi_dot - a * (S * phi_dot) + b * (S * (S * phi_dot));
+}
+
+SoftTissue::SoftTissue(const SoftTissueParams& params)
+    : params_(params), random_(params.HasRandom()) {
+  if (!random_) return;  // no draws: the first two mechanisms exactly as without this one
+  std::mt19937_64 rng(params_.random_seed);
+  const double lo = params_.random_band_hz[0], hi = params_.random_band_hz[1];
+  const int n = params_.random_components;
+  // a fixed order of draws (rotation x, y, z, then displacement x, y, z), whatever is zero
+  for (int k = 0; k < 3; ++k)
+    rot_[k] = BandLimitedSignal(params_.random_rot_rms_rad[k], lo, hi, n, rng);
+  for (int k = 0; k < 3; ++k)
+    disp_[k] = BandLimitedSignal(params_.random_disp_rms_m[k], lo, hi, n, rng);
 }
 
 TissueOffset SoftTissue::Step(double dt_s, const Eigen::Vector3d& a_site, double flex, double dflex,
@@ -61,6 +142,26 @@ TissueOffset SoftTissue::Step(double dt_s, const Eigen::Vector3d& a_site, double
   off.w_rel_sensor =
       Rz.transpose() * (Ry.transpose() * Eigen::Vector3d(dax, 0, 0) + Eigen::Vector3d(0, day, 0)) +
       Eigen::Vector3d(0, 0, daz);
+
+  t_s_ += dt_s;
+  if (!random_) return off;
+  // 3. the random motion at t: displacement added, rotation vector φ about the site's axes
+  Eigen::Vector3d phi, dphi;
+  for (int i = 0; i < 3; ++i) {
+    double x, xd, xdd;
+    disp_[i].Evaluate(t_s_, x, xd, xdd);
+    off.p[i] += x;
+    off.pd[i] += xd;
+    off.pdd[i] += xdd;
+    rot_[i].Evaluate(t_s_, phi[i], dphi[i], xdd);
+  }
+  // R = E·R₁₂ with E = exp([φ]×): Rᵀ·Ṙ = R₁₂ᵀ·[ω_E]×·R₁₂ + [ω₁₂]×, so ω = R₁₂ᵀ·ω_E + ω₁₂
+  const double th = phi.norm();
+  const Eigen::Quaterniond qe = th > 0.0 ? Eigen::Quaterniond(Eigen::AngleAxisd(th, phi / th))
+                                         : Eigen::Quaterniond::Identity();
+  const Eigen::Vector3d w_e = RotationVectorBodyRate(phi, dphi);
+  off.w_rel_sensor = off.q_site_sensor.conjugate() * w_e + off.w_rel_sensor;
+  off.q_site_sensor = qe * off.q_site_sensor;
   return off;
 }
 

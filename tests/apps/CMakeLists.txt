@@ -19,3 +19,53 @@ set_tests_properties(apps.allan_cli PROPERTIES TIMEOUT 120 LABELS cli)
 add_test(NAME apps.calibrate_cli
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/calibrate_cli_test.sh $<TARGET_FILE:armsim> ${PROJECT_SOURCE_DIR})
 set_tests_properties(apps.calibrate_cli PROPERTIES TIMEOUT 120 LABELS cli)
+
+# armsim track (docs/track.md): help, ENU/NED, flags, every bad input, atomic output, the arm
+# against a paper_square run's truth, --calibration, --reference.
+add_test(NAME apps.track_cli
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/track_cli_test.sh $<TARGET_FILE:armsim> ${PROJECT_SOURCE_DIR})
+set_tests_properties(apps.track_cli PROPERTIES TIMEOUT 300 LABELS cli)
+
+# BROAD (docs/accuracy.md): total RMSE per trial and mean, BROAD's metric. The bounds follow the
+# filter armsim track uses by default: the QuatFilter once tracker/src/quat_filter.cc is built
+# (as apps/CMakeLists.txt decides), EulerKf before.
+get_target_property(_armsim_tracker_sources armsim_tracker SOURCES)
+list(FILTER _armsim_tracker_sources INCLUDE REGEX "quat_filter\\.cc$")
+if(_armsim_tracker_sources)
+  set(ARMSIM_BROAD_MEAN 3.5)
+  set(ARMSIM_BROAD_TRIALS
+      01_undisturbed_slow_rotation_A=2.8 06_undisturbed_fast_rotation_A=5.5
+      10_undisturbed_slow_translation_A=2.9 24_disturbed_tapping_A=2.2
+      28_disturbed_stationary_magnet_A=2.9 32_disturbed_attached_magnet_1cm=2.2)
+  set(ARMSIM_BROAD_EXCERPT 5.0)
+else()
+  set(ARMSIM_BROAD_MEAN 8.0)
+  set(ARMSIM_BROAD_TRIALS
+      01_undisturbed_slow_rotation_A=7.5 06_undisturbed_fast_rotation_A=5.5
+      10_undisturbed_slow_translation_A=3.5 24_disturbed_tapping_A=12.5
+      28_disturbed_stationary_magnet_A=6.5 32_disturbed_attached_magnet_1cm=11.0)
+  set(ARMSIM_BROAD_EXCERPT 1.5)
+endif()
+# the six full trials beside the source tree (../shared/data/broad): skipped where absent
+add_test(NAME apps.broad
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/broad_test.sh $<TARGET_FILE:armsim>
+                 ${PROJECT_SOURCE_DIR}/../shared/data/broad ${ARMSIM_BROAD_MEAN} ${ARMSIM_BROAD_TRIALS})
+set_tests_properties(apps.broad PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300 LABELS "cli;broad")
+# the committed excerpt of trial 01 (tests/data/broad/README.md): always runs, default filter
+# and EulerKf
+add_test(NAME apps.broad_excerpt
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/broad_test.sh $<TARGET_FILE:armsim>
+                 ${PROJECT_SOURCE_DIR}/tests/data/broad ${ARMSIM_BROAD_EXCERPT}
+                 01_undisturbed_slow_rotation_A_30-46s=${ARMSIM_BROAD_EXCERPT})
+set_tests_properties(apps.broad_excerpt PROPERTIES TIMEOUT 120 LABELS "cli;broad")
+add_test(NAME apps.broad_excerpt_euler
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/broad_test.sh $<TARGET_FILE:armsim>
+                 ${PROJECT_SOURCE_DIR}/tests/data/broad 1.5 --filter euler
+                 01_undisturbed_slow_rotation_A_30-46s=1.5)
+set_tests_properties(apps.broad_excerpt_euler PROPERTIES TIMEOUT 120 LABELS "cli;broad")
+
+# The CSV edge itself (apps/imu_csv.cc, compiled in): numbers bit-identical to std::from_chars,
+# the streaming reader, strict errors, the reference reader.
+armsim_test(apps_imu_csv_test SOURCES imu_csv_test.cc ${PROJECT_SOURCE_DIR}/apps/imu_csv.cc
+            LIBS armsim::tracker)
+target_include_directories(apps_imu_csv_test PRIVATE ${PROJECT_SOURCE_DIR}/apps)

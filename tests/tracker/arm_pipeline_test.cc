@@ -166,5 +166,109 @@ TEST(ArmTrackerParamsTest, ValidatePrefixesTheField) {
   EXPECT_THROW(TrackArm(stream, stream, params), std::invalid_argument);
 }
 
+// A static pair whose elbow has a 12° third rotation: infeasible with the default ±5° band.
+struct InfeasiblePair {
+  Eigen::Quaterniond q_world_upper = QuatFromEuler({0.1, -0.3, 1.0});
+  ElbowAngles elbow;
+  Eigen::Quaterniond q_world_fore;
+  InfeasiblePair() {
+    elbow.flexion_rad = 60.0 * kRadPerDeg;
+    elbow.carrying_rad = 12.0 * kRadPerDeg;
+    elbow.pronation_rad = 20.0 * kRadPerDeg;
+    q_world_fore = q_world_upper * QuatUpperFore(elbow);
+  }
+};
+
+TEST(RunArmTrackerTest, RejectHoldsTheLastFeasiblePair) {
+  // feasible for 10 samples, then the forearm turns 12° about its carrying axis
+  const InfeasiblePair bad;
+  ElbowAngles good_elbow = bad.elbow;
+  good_elbow.carrying_rad = 0.0;
+  const Eigen::Quaterniond q_fore_good = bad.q_world_upper * QuatUpperFore(good_elbow);
+  std::vector<ImuSample> fore = StaticStream(q_fore_good, 10);
+  for (const ImuSample& s : StaticStream(bad.q_world_fore, 10, 10 * kDt_s)) fore.push_back(s);
+  ArmTrackerParams params;
+  params.constraint = ConstraintMode::kReject;
+  // a filter that follows the accelerometer and magnetometer almost at once
+  params.upper.tilt_noise_rad = params.fore.tilt_noise_rad = 1e-4;
+  params.upper.heading_noise_rad = params.fore.heading_noise_rad = 1e-4;
+  const ArmTrack track = RunArmTracker(StaticStream(bad.q_world_upper, 20), fore, params);
+  ASSERT_EQ(track.estimates.size(), 20u);
+  EXPECT_FALSE(track.estimates[5].held);
+  EXPECT_TRUE(track.estimates[15].held);
+  EXPECT_GT(track.estimates[15].violation_before_rad, 6.0 * kRadPerDeg);
+  EXPECT_EQ(track.estimates[15].violation_after_rad, 0.0);
+  EXPECT_EQ(track.estimates[15].q_world_fore.coeffs(), track.estimates[9].q_world_fore.coeffs());
+  EXPECT_GE(track.held, 9u);
+}
+
+TEST(RunArmTrackerTest, ProjectMakesEveryOutputFeasible) {
+  const InfeasiblePair bad;
+  ArmTrackerParams params;
+  params.constraint = ConstraintMode::kProject;
+  const ArmTrack track =
+      RunArmTracker(StaticStream(bad.q_world_upper, 20), StaticStream(bad.q_world_fore, 20), params);
+  EXPECT_EQ(track.projected, 20u);
+  for (const ArmEstimate& e : track.estimates) {
+    EXPECT_GT(e.violation_before_rad, 6.0 * kRadPerDeg);
+    EXPECT_LE(e.violation_after_rad, 0.0);
+    EXPECT_NEAR(e.angles.carrying_rad, params.ranges.carrying_tol_rad, 1e-9);
+  }
+}
+
+TEST(RunArmTrackerTest, PseudoMeasurementPullsBothFiltersTowardEq16) {
+  const InfeasiblePair bad;
+  ArmTrackerParams params;
+  params.filter = FilterKind::kQuatFilter;
+  params.constraint = ConstraintMode::kPseudoMeasurement;
+  params.pseudo.noise_rad = 0.5 * kRadPerDeg;
+  const ArmTrack track = RunArmTracker(StaticStream(bad.q_world_upper, 200),
+                                       StaticStream(bad.q_world_fore, 200), params);
+  EXPECT_GT(track.pseudo_updates, 100u);
+  // the constraint fights the accelerometer and magnetometer of both segments; it must win part
+  // of the 12° and never make it worse
+  const double carrying_end = std::abs(track.estimates.back().angles.carrying_rad);
+  EXPECT_LT(carrying_end, 11.0 * kRadPerDeg);
+  for (const ArmEstimate& e : track.estimates) EXPECT_TRUE(e.pose.wrist_m.allFinite());
+
+  params.filter = FilterKind::kEulerKf;  // the Euler KF has no error state to update
+  EXPECT_THROW(params.Validate(), std::invalid_argument);
+}
+
+TEST(RunArmTrackerTest, AlignmentRemovesAKnownMounting) {
+  // both segments: hanging (segment X down) then forward (Y down), the sensor mounted 8° off
+  const Eigen::Quaterniond q_seg_sensor =
+      QuatFromRotationVector(Eigen::Vector3d(0.05, -0.10, 0.08));
+  const Eigen::Quaterniond q_hang = QuatFromEuler({0.0, -kPi / 2.0, kPi});
+  const Eigen::Quaterniond q_forward = QuatFromEuler({kPi / 2.0, 0.0, kPi});  // Y down
+  std::vector<ImuSample> stream = StaticStream(q_hang * q_seg_sensor, 60);
+  for (const ImuSample& s : StaticStream(q_forward * q_seg_sensor, 120, 60 * kDt_s))
+    stream.push_back(s);
+  ArmTrackerParams params;
+  params.alignment = AlignmentMode::kPosture;
+  params.alignment_params.min_static_s = 1.0;
+  // the stream jumps between the poses without a gyro rate: let the filter follow at once
+  params.upper.tilt_noise_rad = params.upper.heading_noise_rad = 1e-4;
+  const ArmTrack track = RunArmTracker(stream, stream, params);
+  ASSERT_TRUE(track.upper.mounting.valid) << track.upper.mounting.message;
+  EXPECT_LT(track.upper.mounting.q_segment_sensor.angularDistance(q_seg_sensor), 1e-6);
+  // the output is the segment: forward, palm down
+  EXPECT_LT(track.estimates.back().q_world_upper.angularDistance(q_forward), 1e-3);
+}
+
+TEST(FilterKindTest, NamesRoundTrip) {
+  for (FilterKind k : {FilterKind::kEulerKf, FilterKind::kQuatFilter}) {
+    FilterKind back{};
+    ASSERT_TRUE(FilterKindFromString(ToString(k), back));
+    EXPECT_EQ(back, k);
+  }
+  FilterKind k{};
+  EXPECT_FALSE(FilterKindFromString("kalman", k));
+  AlignmentMode a{};
+  EXPECT_TRUE(AlignmentModeFromString("posture", a));
+  EXPECT_EQ(a, AlignmentMode::kPosture);
+  EXPECT_FALSE(AlignmentModeFromString("auto", a));
+}
+
 }  // namespace
 }  // namespace armsim::tracker

@@ -50,6 +50,12 @@ std::vector<tracker::ImuSample> ApplyAccelCalibration(const tracker::AccelCalibr
                                                       std::vector<tracker::ImuSample> samples,
                                                       double gravity_mps2 = 9.80665);
 
+/// Reads an `armsim calibrate` result (or any JSON with "K": [[3]×3] and "b_g": [3], the paper's
+/// eq. 3 in g). Throws std::runtime_error with one line: "PATH: cannot open: REASON", or
+/// "PATH: not a calibration (need K [3][3] and b_g [3]): WHAT" for a file that does not parse,
+/// lacks a key, or whose K is not finite and invertible (|det K| < 1e-6).
+tracker::AccelCalibration LoadAccelCalibrationJson(const std::string& path);
+
 /// The numeric metric paths RunCalibration can write (for `expect:`).
 const std::vector<std::string>& CalibrationMetricPaths();
 

@@ -78,6 +78,25 @@ class LaxityMotion final : public Motion {
   std::vector<double> amp_, omega_, phase_;
 };
 
+/// `prefix`, then `inner` shifted in time by prefix's duration: q(t) = prefix(t) for t < T_p and
+/// inner(t − T_p) after (T_p = prefix->duration_s()). Continuous at the join as far as the prefix
+/// ends where, and as, the inner motion starts (e.g. a minimum-jerk move onto its start pose, at
+/// rest, joins a motion starting at rest with zero acceleration seamlessly).
+class PrefixedMotion final : public Motion {
+ public:
+  /// Both non-null, with equal dof().
+  PrefixedMotion(std::unique_ptr<Motion> prefix, std::unique_ptr<Motion> inner);
+  int dof() const override { return inner_->dof(); }
+  double duration_s() const override { return prefix_s_ + inner_->duration_s(); }
+  void Evaluate(double t_s, double* q, double* qd, double* qdd) const override;
+  double prefix_s() const { return prefix_s_; }
+  const Motion& inner() const { return *inner_; }
+
+ private:
+  std::unique_ptr<Motion> prefix_, inner_;
+  double prefix_s_;
+};
+
 /// Minimum-jerk blend s(τ) = 10τ³ − 15τ⁴ + 6τ⁵ on [0, 1] and its derivatives with respect to τ.
 struct Blend {
   double s, ds, dds;

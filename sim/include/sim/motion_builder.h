@@ -20,6 +20,17 @@ class MotionError : public std::runtime_error {
 
 /// Turns a motion spec into a playable motion for this model. Throws MotionError.
 std::unique_ptr<Motion> BuildMotion(const mjModel* m, const MotionSpec& spec);
+/// The same, preceded by the calibration posture when posture.enabled (WithCalibrationPosture).
+std::unique_ptr<Motion> BuildMotion(const mjModel* m, const MotionSpec& spec,
+                                    const CalibrationPostureSpec& posture);
+/// `inner` preceded by the calibration posture (sim/motion_spec.h): hanging, reference pose, then
+/// a minimum-jerk move onto inner's pose at t = 0. Returns inner unchanged when !posture.enabled.
+/// Throws MotionError (a pose outside the model's joint ranges, a duration ≤ 0).
+std::unique_ptr<Motion> WithCalibrationPosture(const mjModel* m, std::unique_ptr<Motion> inner,
+                                               const CalibrationPostureSpec& posture);
+/// The posture's two poses (rad, model joint order): arm hanging, and the reference pose.
+Eigen::VectorXd HangingPose();
+Eigen::VectorXd ReferencePose();
 
 /// Wrist point at arc length s (wrapped to one lap) of the rounded square, person frame, m.
 Eigen::Vector3d SquarePathPoint(const WristPathMotionSpec& spec, double s_m);

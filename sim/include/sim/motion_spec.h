@@ -59,4 +59,19 @@ struct WristPathMotionSpec {
 
 using MotionSpec = std::variant<KeyframesMotionSpec, ElbowCyclesMotionSpec, WristPathMotionSpec>;
 
+/// `motion.calibration_posture: true` (any kind): the sensor-to-segment calibration posture
+/// (tracker/mounting_alignment.h) played before the motion. The arm hangs straight down (every
+/// joint 0: elbow straight, palm backward), holds hang_s, rises by a minimum-jerk move of move_s
+/// to the reference pose (shoulder_flexion 90°, every other joint 0: arm forward, palm down),
+/// holds reference_s, and moves (minimum jerk, move_s) to the motion's own start pose; the
+/// motion then follows, shifted by duration_s().
+struct CalibrationPostureSpec {
+  bool enabled = false;
+  double hang_s = 2.0;
+  double move_s = 1.5;
+  double reference_s = 2.0;
+  /// the prelude's length: 0 when not enabled
+  double duration_s() const { return enabled ? hang_s + move_s + reference_s + move_s : 0.0; }
+};
+
 }  // namespace armsim::sim

@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "sim/bench_calibration.h"
 #include "sim/calibration_run.h"
 #include "sim/motion_spec.h"
 #include "sim/sensor_errors.h"
@@ -31,12 +32,19 @@ struct ImuConfig {
   Eigen::Vector3d mounting_rad =
       Eigen::Vector3d::Zero();   ///< mounting_deg: sensor rotation on
                                  ///< the segment, about its x, y, z (R = Rx·Ry·Rz)
+  /// mounting_random_deg: a further rotation of this angle about an axis drawn from the run's
+  /// seed (sim/run.cc), after mounting_deg: q_segment_sensor = Rx·Ry·Rz · Rot(axis, angle)
+  double mounting_random_rad = 0.0;
   ImuErrors errors;              ///< accel / gyro / mag / timing blocks
   SoftTissueParams soft_tissue;  ///< soft_tissue: the sensor moving on the skin
   /// calibration_file: an accelerometer calibration (`armsim calibrate` JSON: K, b_g) applied to
   /// this IMU's samples before the tracker sees them
   std::string calibration_file;
   std::optional<tracker::AccelCalibration> accel_calibration;
+  /// bench_calibration: before the run this very unit (same drawn tolerances) is turned through
+  /// static poses on a bench and its accelerometer and magnetometer are fitted; the corrections
+  /// are applied to its samples before the tracker sees them (sim/bench_calibration.h)
+  BenchCalibrationConfig bench_calibration;
   std::string soft_tissue_preset = "none";
   std::string accel_preset = "ideal", gyro_preset = "ideal", mag_preset = "ideal";
   bool IsIdeal() const {
@@ -53,12 +61,26 @@ struct ImuConfig {
 };
 
 struct TrackerConfig {
-  std::string variant = "tilt_compensated";  ///< paper | tilt_compensated (the heading, eq. 9)
+  /// paper (Euler KF, eq. 9 heading, reject) | tilt_compensated (Euler KF, levelled heading) |
+  /// armsim (quaternion filter, pseudo-measurement); the keys beside it override its defaults
+  std::string variant = "tilt_compensated";
   tracker::ArmTrackerParams params;          ///< same filter parameters for both IMUs
   /// tracker.calibrate: the run's `calibration:` fit corrects that IMU's accelerometer samples
   /// before tracking (imu_*.csv keep the measured samples)
   bool calibrate = false;
 };
+
+/// One tracker of a comparison: run on the very same measured signals as the scenario's own.
+struct ComparisonEntry {
+  std::string name;
+  TrackerConfig tracker;
+};
+
+/// The built-in comparison (`armsim run --compare` on a scenario without a `compare:` list):
+/// the scenario's own tracker, the paper, tilt_compensated, and ablations of the scenario's
+/// tracker — each constraint mode, no gyro-bias estimation (quat filter), no alignment, no
+/// calibration (where the scenario uses them).
+std::vector<ComparisonEntry> DefaultComparison(const TrackerConfig& base);
 
 /// A bound on one metric, checked after the run.
 struct Expectation {
@@ -85,14 +107,22 @@ struct Scenario {
   double warmup_s = 0.0;             ///< scoring.warmup_s: samples before this are not scored
   std::string motion_kind;           ///< keyframes | elbow_cycles | wrist_path
   MotionSpec motion;
+  /// motion.calibration_posture: the posture played before the motion (scored after it, see
+  /// ScoredFrom)
+  CalibrationPostureSpec calibration_posture;
   std::string motion_where;  ///< location of the motion block, for motion errors
   ImuConfig upper = ImuConfig::Named("imu_upper");
   ImuConfig fore = ImuConfig::Named("imu_fore");
   TrackerConfig tracker;
   ArmConfig arm;
   CalibrationConfig calibration;  ///< `calibration:` (sim/calibration_run.h)
+  std::vector<ComparisonEntry> compare;  ///< `compare:` — trackers run beside `tracker:`
   std::vector<Expectation> expect;
 };
+
+/// Time from which samples are scored: scoring.warmup_s counted from the start of the motion
+/// proper, i.e. after the calibration posture when there is one.
+inline double ScoredFrom(const Scenario& sc) { return sc.calibration_posture.duration_s() + sc.warmup_s; }
 
 /// Reads and checks a scenario. `overrides` are "dotted.key=value" strings applied on top of the
 /// file before it is checked (value parsed as YAML). Throws ScenarioError.

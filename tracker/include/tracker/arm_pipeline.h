@@ -1,35 +1,96 @@
 #pragma once
 
+#include <cstddef>
+#include <cstdint>
+#include <string>
 #include <vector>
 
 #include "tracker/arm_kinematics.h"
+#include "tracker/elbow_constraints.h"
 #include "tracker/euler_kf.h"
 #include "tracker/imu_sample.h"
+#include "tracker/mounting_alignment.h"
+#include "tracker/quat_filter.h"
 
-/// The whole tracker for a two-IMU arm: one attitude filter per segment, forward kinematics and the
-/// elbow's angles. Sensor frame = segment frame (the mounting estimate comes later).
+/// The whole tracker for a two-IMU arm: one attitude filter per segment, the sensor-to-segment
+/// alignment, the elbow constraints, forward kinematics and the elbow's angles.
 namespace armsim::tracker {
 
+/// Which attitude filter runs on each IMU.
+enum class FilterKind {
+  kEulerKf,     ///< the paper's Euler-angle Kalman filter (tracker/euler_kf.h)
+  kQuatFilter,  ///< armsim's quaternion error-state filter (tracker/quat_filter.h)
+};
+/// "euler" | "quat"; false for anything else.
+bool FilterKindFromString(const std::string& name, FilterKind& out);
+const char* ToString(FilterKind kind);
+
+/// How each sensor's mounting on its segment is known.
+enum class AlignmentMode {
+  kNone,     ///< sensor frame = segment frame (the paper)
+  kPosture,  ///< estimated from the calibration posture (tracker/mounting_alignment.h)
+};
+bool AlignmentModeFromString(const std::string& name, AlignmentMode& out);  ///< "none" | "posture"
+const char* ToString(AlignmentMode mode);
+
 struct ArmTrackerParams {
-  EulerKfParams upper;   ///< filter of the upper-arm IMU
-  EulerKfParams fore;    ///< filter of the forearm IMU
-  ArmGeometry geometry;  ///< segment lengths
-  void Validate()
-      const;  ///< throws std::invalid_argument naming the field ("upper.tilt_noise_rad")
+  FilterKind filter = FilterKind::kEulerKf;
+  EulerKfParams upper;        ///< EulerKf of the upper-arm IMU (filter = kEulerKf)
+  EulerKfParams fore;         ///< EulerKf of the forearm IMU
+  QuatFilterParams upper_q;   ///< QuatFilter of the upper-arm IMU (filter = kQuatFilter)
+  QuatFilterParams fore_q;    ///< QuatFilter of the forearm IMU
+  ArmGeometry geometry;       ///< segment lengths
+  ConstraintMode constraint = ConstraintMode::kNone;
+  ElbowRanges ranges;                 ///< the feasible elbow (reject, project, pseudo_measurement)
+  PseudoMeasurementParams pseudo;     ///< pseudo_measurement only
+  AlignmentMode alignment = AlignmentMode::kNone;
+  AlignmentParams alignment_params;   ///< posture only
+  /// Throws std::invalid_argument naming the field ("upper.tilt_noise_rad"); pseudo_measurement
+  /// needs the quaternion filter (it updates the filters' error states).
+  void Validate() const;
 };
 
 /// One output sample, at an upper-arm sample time.
 struct ArmEstimate {
   double t_s = 0.0;
-  Eigen::Quaterniond q_world_upper = Eigen::Quaterniond::Identity();
-  Eigen::Quaterniond q_world_fore = Eigen::Quaterniond::Identity();
+  Eigen::Quaterniond q_world_upper = Eigen::Quaterniond::Identity();  ///< segment → NED
+  Eigen::Quaterniond q_world_fore = Eigen::Quaterniond::Identity();   ///< segment → NED
   ArmPose pose;        ///< elbow and wrist, world frame, relative to the shoulder
   ElbowAngles angles;  ///< from q_upper_fore
+  double violation_before_rad = 0.0;  ///< constraint violation of the filters' pair (CheckElbow)
+  double violation_after_rad = 0.0;   ///< … of the pair output (after reject / project)
+  bool held = false;                  ///< reject: this sample repeats the last feasible pair
+  bool upper_mag_disturbed = false;   ///< quat filter: the field was judged disturbed
+  bool fore_mag_disturbed = false;
 };
 
-/// Runs both filters over their streams (each sorted by time) and returns one estimate per
-/// upper-arm sample. The forearm orientation at that time is interpolated (slerp) between the two
-/// bracketing forearm filter outputs, held at the ends. Streams of equal timestamps pair exactly.
+/// What one segment's chain did over the run.
+struct SegmentReport {
+  MountingEstimate mounting;  ///< alignment = posture (valid = false and identity otherwise)
+  std::uint64_t samples = 0, rejected = 0;  ///< filter counters (tracker/*_kf.h, quat_filter.h)
+  std::uint64_t mag_rejected = 0, rest_samples = 0;            ///< quat filter only
+  Eigen::Vector3d gyr_bias_radps = Eigen::Vector3d::Zero();  ///< final estimate (quat filter)
+};
+
+struct ArmTrack {
+  std::vector<ArmEstimate> estimates;  ///< one per upper-arm sample
+  SegmentReport upper, fore;
+  std::size_t infeasible = 0;      ///< estimates whose filter pair violated the constraints
+  std::size_t held = 0;            ///< reject: estimates holding the last feasible pair
+  std::size_t projected = 0;       ///< project: estimates moved onto the feasible set
+  std::size_t pseudo_updates = 0;  ///< pseudo_measurement: joint filter updates applied
+};
+
+/// Runs both filters over their streams (each sorted by time) in time order, applies the
+/// alignment and the constraints, and returns one estimate per upper-arm sample. The forearm
+/// orientation at an upper-arm time is interpolated (slerp) between the two bracketing forearm
+/// outputs, held at the ends; streams of equal timestamps pair exactly. With
+/// pseudo_measurement, after each upper-arm sample the joint update couples both filters'
+/// current states (the forearm's newest sample at or before that time).
+ArmTrack RunArmTracker(const std::vector<ImuSample>& upper, const std::vector<ImuSample>& fore,
+                       const ArmTrackerParams& params);
+
+/// RunArmTracker(...).estimates.
 std::vector<ArmEstimate> TrackArm(const std::vector<ImuSample>& upper,
                                   const std::vector<ImuSample>& fore,
                                   const ArmTrackerParams& params);

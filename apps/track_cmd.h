@@ -1,0 +1,49 @@
+#pragma once
+
+#include <CLI/CLI.hpp>
+#include <string>
+
+/// `armsim track`: runs the tracker on real recordings (docs/track.md).
+/// - One IMU: `armsim track --imu FILE.csv [--frame enu|ned] [--filter quat|euler|euler_paper]
+///   [--calibration CAL.json] [--reference REF.csv [--score-json FILE]] -o OUT.csv` writes the
+///   orientation sensor → world per sample, `t_s,qw,qx,qy,qz,flags`, and with a reference scores
+///   it with BROAD's metric.
+/// - Two IMUs on an arm: `armsim track --upper U.csv --fore F.csv -o DIR [--upper-length M
+///   --fore-length M] [--calibration-upper CAL --calibration-fore CAL]` runs tracker::TrackArm and
+///   writes DIR/arm.csv (joint positions in NED relative to the shoulder, elbow angles, segment
+///   orientations).
+namespace armsim::apps {
+
+struct TrackCliState {
+  CLI::App* command = nullptr;
+  // one IMU
+  std::string imu_path;
+  std::string frame = "enu";
+  std::string filter;  ///< empty: the default (quat when this build has the QuatFilter)
+  std::string calibration_path;
+  std::string reference_path;
+  std::string score_json_path;  ///< default: <OUT stem>.score.json beside OUT
+  // arm
+  std::string upper_path, fore_path;
+  std::string calibration_upper_path, calibration_fore_path;
+  double upper_length_m = 0.30, fore_length_m = 0.30;
+  // both
+  std::string out_path;  ///< OUT.csv (one IMU) or DIR (arm)
+  bool quiet = false;
+  // the options, to tell which were given (mode checks)
+  CLI::Option *opt_imu = nullptr, *opt_frame = nullptr, *opt_filter = nullptr,
+              *opt_calibration = nullptr, *opt_reference = nullptr, *opt_score_json = nullptr,
+              *opt_upper = nullptr, *opt_fore = nullptr, *opt_cal_upper = nullptr,
+              *opt_cal_fore = nullptr, *opt_upper_length = nullptr, *opt_fore_length = nullptr;
+};
+
+void AddTrackCommand(CLI::App& app, TrackCliState& state);
+/// Exit status: 0 done, 2 bad input (options, a CSV, a calibration, units, time order),
+/// 3 an output could not be written.
+int RunTrack(const TrackCliState& state);
+
+/// The filter `armsim track` uses without --filter: "quat" when this build has
+/// tracker::QuatFilter (tracker/src/quat_filter.cc), "euler" otherwise.
+const char* DefaultTrackFilter();
+
+}  // namespace armsim::apps

@@ -1,0 +1,46 @@
+# Issue 5, error set "sensor errors": the paper's square with the paper's parts on both IMUs
+# (ADXL345, L3G4200D, HMC5883L at their data-sheet tolerances, each unit its own draw from the
+# seed), each unit bench-calibrated before it is strapped on (accelerometer and magnetometer;
+# docs/calibration.md, "Bench calibration"), and each sensor mounted 2° off its segment about a
+# random axis. The recording starts with the calibration posture (arm hanging, then forward, palm
+# down) from which the tracker estimates the mounting. The gyro's zero-rate level (up to ±10 °/s)
+# is left to the filter's bias estimation. 25 Hz, as in the paper.
+name: paper_square_sensor_errors
+description: Paper's square, 25 Hz, paper parts bench-calibrated, 2° random mounting, armsim tracker
+model: ../models/arm.xml
+seed: 1
+motion:
+  kind: wrist_path
+  path: square
+  side_m: 0.25
+  center_m: [0.33, -0.05, -0.25]
+  corner_radius_m: 0.02
+  lap_time_s: 10
+  laps: 2
+  ramp_s: 1.0
+  hold_start_s: 1.0
+  hold_end_s: 1.0
+  swivel_deg: 20
+  pronation_deg: 0
+  calibration_posture: true
+imu:
+  upper: {rate_hz: 25, accel: adxl345, gyro: l3g4200d, mag: hmc5883l, mounting_random_deg: 2, bench_calibration: {gyro: false}}
+  fore: {rate_hz: 25, accel: adxl345, gyro: l3g4200d, mag: hmc5883l, mounting_random_deg: 2, bench_calibration: {gyro: false}}
+tracker:
+  variant: armsim
+  alignment: posture
+compare:
+  - {name: paper, tracker: {variant: paper}}
+  - {name: tilt_compensated, tracker: {variant: tilt_compensated}}
+  - {name: armsim, tracker: {variant: armsim, alignment: posture}}
+  - {name: armsim without alignment, tracker: {variant: armsim}}
+  - {name: armsim without bias estimation, tracker: {variant: armsim, alignment: posture, quat: {estimate_gyro_bias: false}}}
+  - {name: armsim constraints none, tracker: {variant: armsim, alignment: posture, constraints: {mode: none}}}
+  - {name: armsim constraints reject, tracker: {variant: armsim, alignment: posture, constraints: {mode: reject}}}
+  - {name: armsim constraints project, tracker: {variant: armsim, alignment: posture, constraints: {mode: project}}}
+# Issue 5 asks for wrist ≤ 0.5 cm and elbow ≤ 0.35 cm on every one of 10 seeds; not met yet. Today
+# (armsim run --seeds 10): wrist median 0.567, worst 0.933 cm; elbow median 0.312, worst 0.444 cm;
+# seed 1 0.599 / 0.437. The bounds below are regression guards around seed 1, to be tightened.
+expect:
+  - {metric: position.wrist.rmse_3d_cm, max: 0.75}
+  - {metric: position.elbow.rmse_3d_cm, max: 0.55}
