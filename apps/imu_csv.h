@@ -8,8 +8,9 @@
 #include "tracker/imu_sample.h"
 
 /// Reading IMU recordings (and BROAD-style orientation references) from CSV, the edge where files
-/// become tracker types. The whole file is read into one buffer and parsed with std::from_chars:
-/// no allocation per row.
+/// become tracker types. The whole file is mapped (or, for a pipe, read) into one buffer and
+/// parsed in place, with no allocation per row; numbers come out bit-identical to
+/// std::from_chars (a fast path for plain decimals, from_chars itself for the rest).
 namespace armsim::apps {
 
 /// Columns are found by header name, in any order; other columns are ignored. Each field takes

@@ -287,12 +287,13 @@ struct GapStats {
   }
 };
 
-double MedianOf(std::vector<double> v) {  // by value: nth_element reorders
+double MedianInPlace(std::vector<double>& v) {  // reorders v
   if (v.empty()) return 0.0;
   const auto mid = v.begin() + static_cast<std::ptrdiff_t>(v.size() / 2);
   std::nth_element(v.begin(), mid, v.end());
   return *mid;
 }
+double MedianOf(std::vector<double> v) { return MedianInPlace(v); }
 
 void CheckSomeFinite(const std::string& path, const ImuCsvReport& report, std::size_t rows) {
   if (report.nonfinite_rows == rows) {
@@ -370,8 +371,7 @@ Recording LoadRecording(const std::string& path, const std::string& cal_path) {
   return r;
 }
 
-// ---- reference and score
-// -------------------------------------------------------------------------
+// ---- reference and score ------------------------------------------------------------------------
 
 struct Reference {
   std::string path;
@@ -426,8 +426,7 @@ struct Score {
   }
 };
 
-// ---- the single-IMU run
-// --------------------------------------------------------------------------
+// ---- the single-IMU run -------------------------------------------------------------------------
 
 std::uint64_t AccUpdates(const tracker::EulerKfState& s) { return s.tilt_updates; }
 unsigned FilterFlags(const tracker::EulerKfState&) { return 0u; }
@@ -456,8 +455,9 @@ struct SingleResult {
   std::size_t bytes = 0;
 };
 
-// One pass over the recording: each row is parsed, checked, calibrated, filtered, scored and
-// formatted into the output before the next is read, so no recording is ever held in memory.
+// One pass over the recording, a block of kBlockRows rows at a time: rows are parsed and checked,
+// then calibrated, filtered, scored and formatted into the output, so no recording is ever held
+// in memory.
 // Gaps need the median step, known only at the end: rows are judged against the median of the
 // first kBlockRows steps (the first rows wait for it) or `known_median_s` when given; if the final
 // median would have judged any step differently, the result says so and the caller runs again
@@ -600,8 +600,9 @@ SingleResult TrackSingle(Filter& filter, const TrackCliState& st, const Referenc
   if (ref != nullptr && ref->csv.rows.size() != res.rows)
     ReferenceLengthMismatch(*ref, st.imu_path, res.rows);
 
-  // the median of every step: does it judge the same steps as gaps?
-  res.median_step_s = MedianOf(steps);
+  // the median of every step: does it judge the same steps as gaps? (a question of counts, so
+  // the order nth_element leaves does not matter)
+  res.median_step_s = MedianInPlace(steps);
   const double limit = kGapFactor * res.median_step_s;
   const double lo = std::min(limit, gap_limit_s), hi = std::max(limit, gap_limit_s);
   res.gaps_consistent =
@@ -709,8 +710,7 @@ int RunSingle(const TrackCliState& st) {
   return kOk;
 }
 
-// ---- the arm run
-// ---------------------------------------------------------------------------------
+// ---- the arm run --------------------------------------------------------------------------------
 
 int RunArm(const TrackCliState& st) {
   for (const auto& [name, v] : {std::pair<const char*, double>{"--upper-length", st.upper_length_m},

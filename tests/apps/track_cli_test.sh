@@ -79,6 +79,16 @@ check "NaN row holds the previous estimate" test "$(awk -F, 'NR == 10 || NR == 1
 check "row after the gap carries flag 2" test "$(awk -F, 'NR == 51 { print int($6 / 2) % 2 }' "$tmp/holes_out.csv")" = 1
 check "only those rows carry flags 1 and 2" test "$(awk -F, 'NR > 1 && $6 % 4 != 0' "$tmp/holes_out.csv" | wc -l)" -eq 2
 
+# gaps are judged against the whole recording's median step, even when the first rows run at
+# another rate: 5 000 rows at 100 Hz, then 20 000 at 1 kHz (median 1 ms: every 10 ms step is a gap)
+awk 'BEGIN { print "t,gx,gy,gz,ax,ay,az,mx,my,mz"; t = 0
+  for (i = 0; i < 25000; i++) { print t ",0.01,0,0,0,0,9.81,20,0,-40"; t += (i < 5000) ? 0.01 : 0.001 } }' >"$tmp/rates.csv"
+run "$armsim" track --imu "$tmp/rates.csv" -o "$tmp/rates_out.csv"
+check "two rates exit 0" test "$rc" -eq 0
+check "two rates: 5000 rows flagged 2" test "$(awk -F, 'NR > 1 && int($6 / 2) % 2 == 1' "$tmp/rates_out.csv" | wc -l)" -eq 5000
+check "two rates: one warning with the whole median (got: $err)" \
+  test "$(grep -c "5000 gaps in time (step > 5 × the median 0.001 s" "$tmp/err")" -eq 1
+
 # bad input: exit 2, one line naming file:line and column, no output written (and an existing
 # output left as it was)
 head -n 40 "$tmp/sq/imu_fore.csv" >"$tmp/good.csv"
