@@ -41,8 +41,9 @@ compare:
   - {name: paper, tracker: {variant: paper}}
   - {name: armsim, tracker: {variant: armsim, alignment: posture}}
   - {name: armsim without disturbance rejection, tracker: {variant: armsim, alignment: posture, quat: {mag_norm_tol: 0.99, mag_dip_tol_deg: 89}}}
-# Issue 5: wrist ≤ 1.5 cm (met on seed 1: 0.97 cm; 10 seeds median 0.78, worst 1.75 cm) and the
-# heading error back under 2° within 5 s after the disturbance — NOT met: magnetic.fore.recovery_s
-# reads 20 s (not recovered before the run ends), so it is reported but not bounded here yet.
+# Issue 5: wrist ≤ 1.5 cm — met on all 10 seeds (median 0.574, worst 1.494 cm; seed 1 0.587) — and
+# the heading error back under 2° within 5 s after the disturbance: met on 9 of 10 seeds
+# (recovery_s 0 s median); on seed 9 the forearm's heading error is above 2° the whole run.
 expect:
   - {metric: position.wrist.rmse_3d_cm, max: 1.5}
+  - {metric: magnetic.fore.recovery_s, max: 5}

@@ -51,12 +51,12 @@ compare:
   - {name: armsim constraints none, tracker: {variant: armsim, alignment: posture, constraints: {mode: none}}}
   - {name: armsim constraints reject, tracker: {variant: armsim, alignment: posture, constraints: {mode: reject}}}
   - {name: armsim constraints project, tracker: {variant: armsim, alignment: posture, constraints: {mode: project}}}
-# Issue 5 asks for wrist ≤ 0.85 cm and elbow ≤ 0.6 cm on 10 seeds; far from met. With soft tissue
-# moving the sensors all the time, rest detection and the calibration posture's static detector
-# find no still interval (alignment invalid, bias learned only in motion) and the magnetometer is
-# judged disturbed most of the time, so the heading rides on a poorly known gyro bias: armsim's
-# wrist error is about 12 cm median, 23 cm on seed 1 (constraints none: 6 cm, project: 3.9 cm).
-# The bounds below only guard against worse.
+# Issue 5 asks for wrist ≤ 0.85 cm and elbow ≤ 0.6 cm on 10 seeds; far from met (wrist median 5.1, worst 17.3 cm; elbow 4.0 / 8.3 cm; seed 1 5.3 / 3.9).
+# With soft tissue moving the sensors all the time, rest detection and the calibration posture's
+# static detector find no still interval (alignment invalid, bias learned only in motion) and the
+# magnetometer is judged disturbed most of the time. The pseudo-measurement still feeds part of the
+# tissue's apparent third rotation into both filters: `constraints: project` does better here
+# (wrist median 2.6 cm). The bounds below only guard against worse.
 expect:
-  - {metric: position.wrist.rmse_3d_cm, max: 30}
-  - {metric: position.elbow.rmse_3d_cm, max: 10}
+  - {metric: position.wrist.rmse_3d_cm, max: 7}
+  - {metric: position.elbow.rmse_3d_cm, max: 5}

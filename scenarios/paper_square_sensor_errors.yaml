@@ -39,8 +39,8 @@ compare:
   - {name: armsim constraints reject, tracker: {variant: armsim, alignment: posture, constraints: {mode: reject}}}
   - {name: armsim constraints project, tracker: {variant: armsim, alignment: posture, constraints: {mode: project}}}
 # Issue 5 asks for wrist ≤ 0.5 cm and elbow ≤ 0.35 cm on every one of 10 seeds; not met yet. Today
-# (armsim run --seeds 10): wrist median 0.567, worst 0.933 cm; elbow median 0.312, worst 0.444 cm;
-# seed 1 0.599 / 0.437. The bounds below are regression guards around seed 1, to be tightened.
+# (armsim run --seeds 10): wrist median 0.505, worst 1.048 cm; elbow median 0.263, worst 0.439 cm;
+# seed 1 0.506 / 0.421. The bounds below are regression guards around seed 1, to be tightened.
 expect:
-  - {metric: position.wrist.rmse_3d_cm, max: 0.75}
-  - {metric: position.elbow.rmse_3d_cm, max: 0.55}
+  - {metric: position.wrist.rmse_3d_cm, max: 0.6}
+  - {metric: position.elbow.rmse_3d_cm, max: 0.5}

@@ -38,9 +38,9 @@ compare:
   - {name: armsim constraints none, tracker: {variant: armsim, alignment: posture, constraints: {mode: none}}}
   - {name: armsim constraints reject, tracker: {variant: armsim, alignment: posture, constraints: {mode: reject}}}
   - {name: armsim constraints project, tracker: {variant: armsim, alignment: posture, constraints: {mode: project}}}
-# Issue 5 asks for wrist ≤ 0.4 cm and elbow ≤ 0.3 cm on 10 seeds; not met: at 100 Hz the tracker is
-# worse than at 25 Hz (wrist median 1.275, worst 1.984 cm; elbow median 1.103, worst 1.439 cm;
-# seed 1 1.436 / 1.106), a rate dependence still to be found. Regression guards around seed 1.
+# Issue 5 asks for wrist ≤ 0.4 cm and elbow ≤ 0.3 cm on 10 seeds; not met yet: wrist median 0.468,
+# worst 0.926 cm; elbow median 0.252, worst 0.440 cm; seed 1 0.486 / 0.440. Regression guards
+# around seed 1.
 expect:
-  - {metric: position.wrist.rmse_3d_cm, max: 1.8}
-  - {metric: position.elbow.rmse_3d_cm, max: 1.4}
+  - {metric: position.wrist.rmse_3d_cm, max: 0.6}
+  - {metric: position.elbow.rmse_3d_cm, max: 0.52}

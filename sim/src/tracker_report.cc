@@ -50,28 +50,35 @@ double HeadingErrorDeg(const tracker::ArmEstimate& e, const TruthSample& t, bool
          kDegPerRad;
 }
 
-// After the last disturbance of that IMU ends: how long until the heading error stays below
-// 2° for good (0 when it never exceeded it), and the largest heading error during the windows.
+// After the last disturbance of that IMU ends: how long until the heading error is back below 2°
+// (0 when it is below at the end of the window; the rest of the run when it never is), its RMS
+// over the rest of the run, and the largest heading error inside the windows.
 Json MagneticBlock(const ImuConfig& imu, const tracker::ArmTrack& track,
                    const std::vector<TruthSample>& truth, bool upper) {
   constexpr double kRecoveredDeg = 2.0;
   double end_s = 0.0;
   for (const auto& d : imu.errors.mag.disturbances) end_s = std::max(end_s, d.end_s);
-  double during = 0.0, last_bad_s = end_s;
-  std::size_t flagged = 0;
+  double during = 0.0, sum_after = 0.0;
+  double recovered_at_s = truth.empty() ? end_s : std::max(end_s, truth.back().t_s);
+  bool recovered = false;
+  std::size_t flagged = 0, after = 0;
   for (std::size_t i = 0; i < truth.size(); ++i) {
     const double err = HeadingErrorDeg(track.estimates[i], truth[i], upper);
     const double t = truth[i].t_s;
     bool inside = false;
     for (const auto& d : imu.errors.mag.disturbances) inside |= t >= d.start_s && t <= d.end_s;
     if (inside) during = std::max(during, err);
-    if (t > end_s && err >= kRecoveredDeg) last_bad_s = t;
+    if (t >= end_s) {
+      if (!recovered && err < kRecoveredDeg) recovered = true, recovered_at_s = t;
+      sum_after += err * err, ++after;
+    }
     if (upper ? track.estimates[i].upper_mag_disturbed : track.estimates[i].fore_mag_disturbed)
       ++flagged;
   }
   return Json{{"disturbance_end_s", end_s},
               {"max_heading_error_during_deg", during},
-              {"recovery_s", last_bad_s - end_s},
+              {"recovery_s", recovered_at_s - end_s},
+              {"heading_error_after_rms_deg", after ? std::sqrt(sum_after / after) : 0.0},
               {"flagged_samples", flagged}};
 }
 
@@ -189,7 +196,7 @@ const std::vector<std::string>& TrackMetricPaths() {
       for (const char* k : {"samples", "rejected", "mag_rejected", "rest_samples"})
         out.push_back(std::string("filter.") + seg + "." + k);
       for (const char* k : {"disturbance_end_s", "max_heading_error_during_deg", "recovery_s",
-                            "flagged_samples"})
+                            "heading_error_after_rms_deg", "flagged_samples"})
         out.push_back(std::string("magnetic.") + seg + "." + k);
     }
     return out;

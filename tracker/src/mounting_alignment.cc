@@ -127,7 +127,16 @@ MountingEstimate EstimateMounting(const std::vector<ImuSample>& samples,
   det.threshold_factor = params.threshold_factor;
   det.gyr_noise_radps = params.gyr_noise_radps;
   det.min_interval_s = params.min_static_s;
-  const std::vector<StaticInterval> intervals = DetectStatic(head, det);
+  // the noise per sample grows with the output rate (a part's bandwidth follows it) and the skin
+  // never lets a sensor be perfectly still: when the configured level finds fewer than two held
+  // poses, the detector is retried with the level raised step by step, up to 16× — far below the
+  // variance of the moves between the poses, so a move is still not taken for a hold.
+  std::vector<StaticInterval> intervals;
+  for (double factor = 1.0; factor <= 16.0; factor *= 2.0) {
+    det.acc_noise_mps2 = params.acc_noise_mps2 * factor;
+    intervals = DetectStatic(head, det);
+    if (intervals.size() >= 2) break;
+  }
   if (intervals.empty()) {
     out.message = Fmt("no pose held still for %.2f s in the first %.1f s", params.min_static_s,
                       params.search_s);

@@ -83,7 +83,7 @@ CarryingMeasurement CarryingWithJacobian(const Eigen::Quaterniond& q_world_upper
                                          const Eigen::Quaterniond& q_world_fore);
 
 struct PseudoMeasurementParams {
-  double noise_rad = 2.0 * kRadPerDeg;  ///< σ of ω in eq. (16), as an angle
+  double noise_rad = 5.0 * kRadPerDeg;  ///< σ of ω in eq. (16), as an angle (= the default ±5° band)
   bool clamp_ranges = true;  ///< also project flexion/pronation back into range afterwards
   void Validate() const;
 };
