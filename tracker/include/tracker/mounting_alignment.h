@@ -48,8 +48,10 @@ struct MountingEstimate {
 };
 
 /// Finds the two poses (the first static interval, then the first later one whose up direction is
-/// at least min_separation_rad away) and solves for q_segment_sensor. Not valid (with a message)
-/// when fewer than two such intervals exist in the search window.
+/// at least min_separation_rad away) and solves for q_segment_sensor. When the static detector
+/// finds fewer than two held poses at acc_noise_mps2, it is retried at 2, 4, 8 and 16 times that
+/// level (the per-sample noise grows with the output rate). Not valid (with a message) when fewer
+/// than two such intervals exist in the search window.
 MountingEstimate EstimateMounting(const std::vector<ImuSample>& samples,
                                   const AlignmentParams& params = {});
 
