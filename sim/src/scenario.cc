@@ -576,6 +576,18 @@ void ReadQuatFilter(MapReader& r, tracker::QuatFilterParams& q) {
   GetDeg(r, "mag_dip_tol_deg", q.mag_dip_tol_rad);
   r.Get("rest_gyro_radps", q.rest_gyro_radps);
   r.Get("rest_acc_mps2", q.rest_acc_mps2);
+  r.Get("rest_mag_uT", q.rest_mag_uT);
+  r.Get("rest_bias_noise_radps", q.rest_bias_noise_radps);
+  r.Get("gyro_scale_noise", q.gyro_scale_noise);
+  r.Get("acc_lp_tau_s", q.acc_lp_tau_s);
+  r.Get("mag_ref_tau_s", q.mag_ref_tau_s);
+  r.Get("mag_new_ref_s", q.mag_new_ref_s);
+  r.Get("estimate_hard_iron", q.estimate_hard_iron);
+  r.Get("hard_iron_memory", q.hard_iron_memory);
+  r.Get("hard_iron_step_rad", q.hard_iron_step_rad);
+  r.Get("hard_iron_min_spread", q.hard_iron_min_spread);
+  r.Get("hard_iron_max_rms_uT", q.hard_iron_max_rms_uT);
+  r.Get("rest_lp_tau_s", q.rest_lp_tau_s);
   r.Get("rest_min_s", q.rest_min_s);
   r.Get("max_gap_s", q.max_gap_s);
   ValidateAt(r, [&] { q.Validate(); }, "mag_dip_tol_rad", "mag_dip_tol_deg");
