@@ -101,14 +101,11 @@ Json TrackerBlock(const TrackerConfig& c) {
   return j;
 }
 
-Json TrackBlocks(const Scenario& sc, const tracker::ArmTrack& track,
-                 const std::vector<TruthSample>& truth, double warmup_s,
-                 const Eigen::Quaterniond& true_upper_sensor,
-                 const Eigen::Quaterniond& true_fore_sensor) {
+// the `constraints` block over the scored samples (t ≥ warmup_s)
+static Json ConstraintsBlock(const tracker::ArmTrack& track, double warmup_s) {
   std::vector<double> before, after;
   std::size_t held = 0;
-  for (std::size_t i = 0; i < track.estimates.size() && i < truth.size(); ++i) {
-    const tracker::ArmEstimate& e = track.estimates[i];
+  for (const tracker::ArmEstimate& e : track.estimates) {
     if (e.t_s < warmup_s) continue;
     before.push_back(e.violation_before_rad * kDegPerRad);
     after.push_back(e.violation_after_rad * kDegPerRad);
@@ -117,17 +114,24 @@ Json TrackBlocks(const Scenario& sc, const tracker::ArmTrack& track,
   auto count_positive = [](const std::vector<double>& v) {
     return static_cast<std::size_t>(std::count_if(v.begin(), v.end(), [](double x) { return x > 0.0; }));
   };
+  return Json{{"scored", before.size()},
+              {"infeasible_before", count_positive(before)},
+              {"infeasible_after", count_positive(after)},
+              {"held", held},
+              {"projected", track.projected},
+              {"pseudo_updates", track.pseudo_updates},
+              {"violation_before_rms_deg", Rms(before)},
+              {"violation_before_max_deg", Max(before)},
+              {"violation_after_rms_deg", Rms(after)},
+              {"violation_after_max_deg", Max(after)}};
+}
+
+Json TrackBlocks(const Scenario& sc, const tracker::ArmTrack& track,
+                 const std::vector<TruthSample>& truth, double warmup_s,
+                 const Eigen::Quaterniond& true_upper_sensor,
+                 const Eigen::Quaterniond& true_fore_sensor) {
   Json j;
-  j["constraints"] = Json{{"scored", before.size()},
-                          {"infeasible_before", count_positive(before)},
-                          {"infeasible_after", count_positive(after)},
-                          {"held", held},
-                          {"projected", track.projected},
-                          {"pseudo_updates", track.pseudo_updates},
-                          {"violation_before_rms_deg", Rms(before)},
-                          {"violation_before_max_deg", Max(before)},
-                          {"violation_after_rms_deg", Rms(after)},
-                          {"violation_after_max_deg", Max(after)}};
+  j["constraints"] = ConstraintsBlock(track, warmup_s);
   j["alignment"] = Json{{"upper", MountingBlock(track.upper.mounting, true_upper_sensor)},
                         {"fore", MountingBlock(track.fore.mounting, true_fore_sensor)}};
   j["filter"] = Json{{"upper", FilterBlock(track.upper)}, {"fore", FilterBlock(track.fore)}};
@@ -150,15 +154,9 @@ Json ComparisonRow(const ComparisonEntry& entry, const tracker::ArmTrack& track,
   row["fore_rmse_deg"] = s["orientation"]["fore"]["rmse_deg"];
   row["flexion_rmse_deg"] = s["angles"]["flexion_rmse_deg"];
   row["pronation_rmse_deg"] = s["angles"]["pronation_rmse_deg"];
-  std::vector<double> after;
-  std::size_t held = 0;
-  for (const tracker::ArmEstimate& e : track.estimates) {
-    if (e.t_s < warmup_s) continue;
-    after.push_back(e.violation_after_rad * kDegPerRad);
-    held += e.held ? 1 : 0;
-  }
-  row["violation_after_rms_deg"] = Rms(after);
-  row["held"] = held;
+  const Json c = ConstraintsBlock(track, warmup_s);
+  row["violation_after_rms_deg"] = c["violation_after_rms_deg"];
+  row["held"] = c["held"];
   row["projected"] = track.projected;
   return row;
 }

@@ -14,22 +14,7 @@
 
 #include "tracker/rotation.h"
 
-// counts operator new in this binary, so a test can check that the per-sample path stays off the
-// heap (Eigen's fixed-size types never allocate; this catches strings, streams, vectors).
-namespace {
-long g_allocations = 0;
-}  // namespace
-// gcc pairs the replaced new with free() after inlining and flags it; the pairing is intended.
-#pragma GCC diagnostic push
-#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
-void* operator new(std::size_t size) {
-  ++g_allocations;
-  if (void* p = std::malloc(size == 0 ? 1 : size)) return p;
-  throw std::bad_alloc();
-}
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
-#pragma GCC diagnostic pop
+#include "count_allocations.h"  // g_allocations
 
 namespace armsim::tracker {
 namespace {

@@ -269,13 +269,14 @@ ArmTrack RunArmTracker(const std::vector<ImuSample>& upper, const std::vector<Im
     }
     e.q_world_upper = pair.q_world_upper;
     e.q_world_fore = pair.q_world_fore;
-    e.violation_after_rad =
-        params.constraint == ConstraintMode::kNone || params.constraint ==
-                                                          ConstraintMode::kPseudoMeasurement
-            ? before.violation_rad
-            : CheckElbow(e.q_world_upper, e.q_world_fore, params.ranges).violation_rad;
+    // only reject and project change the output pair; otherwise the check above stands for it
+    const bool output_changed = params.constraint == ConstraintMode::kReject ||
+                                params.constraint == ConstraintMode::kProject;
+    const ConstraintCheck after =
+        output_changed ? CheckElbow(e.q_world_upper, e.q_world_fore, params.ranges) : before;
+    e.violation_after_rad = after.violation_rad;
     e.pose = ForwardKinematics(e.q_world_upper, e.q_world_fore, params.geometry);
-    e.angles = ElbowAnglesFrom(e.q_world_upper, e.q_world_fore);
+    e.angles = after.angles;  // ElbowAnglesFrom of the output pair (CheckElbow computes it)
     out.estimates.push_back(e);
   }
   return out;
