@@ -17,12 +17,13 @@ FORMAT_FILES   = $(shell git ls-files --cached --others --exclude-standard -- '*
 
 .DEFAULT_GOAL := help
 MAKEFLAGS += --no-print-directory
-.PHONY: help deps configure build demo test bench format format-check clean
+.PHONY: help deps configure build demo test test-slurm bench format format-check clean
 
 help:
 	@echo "armsim make targets:"
 	@echo "  make demo          build, run $(DEMO_SCENARIO) into $(DEMO_OUT)/, list the results"
 	@echo "  make test          build, run every CTest test (unit tests + scenario regressions)"
+	@echo "  make test-slurm    build, start a local 1-node Slurm (root), sweep through it, stop it"
 	@echo "  make bench         build, run the Google Benchmark programs"
 	@echo "  make build         install missing deps (if root), configure once, build ($(BUILD_TYPE))"
 	@echo "  make deps          check/install the Debian packages in tools/debian-packages.txt"
@@ -57,6 +58,16 @@ demo: build
 
 test: build
 	ctest --test-dir $(BUILD_DIR) --output-on-failure -j$(JOBS) --timeout 600
+
+# `armsim sweep` through a real single-node Slurm (tools/slurm-local.sh installs and starts
+# munge, slurmctld and slurmd; root). The cluster is stopped afterwards whatever the test did;
+# the status is the test's (77: skipped), or start's if the cluster did not come up.
+test-slurm: build
+	@tools/slurm-local.sh start </dev/null; st=$$?; \
+	if [ $$st -eq 0 ] || [ $$st -eq 77 ]; then \
+	  bash tests/apps/slurm_test.sh $(ARMSIM) $(CURDIR); st=$$?; \
+	fi; \
+	tools/slurm-local.sh stop; exit $$st
 
 bench: build
 	$(ARMSIM_BENCH) --benchmark_min_time=1

@@ -13,6 +13,7 @@
 #include "render_cmd.h"  // armsim render / plot / run --video
 #include "seed_study.h"  // armsim run --seeds
 #include "sim/run.h"
+#include "sweep_cmd.h"  // armsim sweep
 #include "track_cmd.h"  // armsim track
 
 namespace {
@@ -149,6 +150,10 @@ int main(int argc, char** argv) {
   armsim::apps::TrackCliState track_cli;
   armsim::apps::AddTrackCommand(app, track_cli);
 
+  // armsim sweep (sweep_cmd.h)
+  armsim::apps::SweepCliState sweep_cli;
+  armsim::apps::AddSweepCommand(app, sweep_cli);
+
   // armsim render / armsim plot (render_cmd.h)
   armsim::apps::RenderCliState render_cli;
   armsim::apps::AddRenderCommands(app, render_cli);
@@ -179,6 +184,7 @@ int main(int argc, char** argv) {
     if (*allan_cli.command) return armsim::apps::RunAllan(allan_cli);
     if (*calibrate_cli.command) return armsim::apps::RunCalibrate(calibrate_cli);
     if (*track_cli.command) return armsim::apps::RunTrack(track_cli);
+    if (*sweep_cli.command) return armsim::apps::RunSweepCommand(sweep_cli, argv[0]);
     if (*validate) return CmdValidate(vfiles, overrides);
     if (*regress) {
       if (ropt.inputs.empty()) ropt.inputs.push_back("scenarios");

@@ -1,5 +1,6 @@
 # armsim::render — off-screen rendering of run folders: frames, MP4, PNG, plots (OSMesa + MuJoCo).
 # OSMesa only: linking EGL or libGL beside it makes MuJoCo's GL loader pick the wrong library.
+find_package(ZLIB REQUIRED)  # PNG files (render/src/png_writer.cc)
 find_library(OSMESA_LIBRARY OSMesa)
 find_path(OSMESA_INCLUDE_DIR GL/osmesa.h)
 if(NOT OSMESA_LIBRARY OR NOT OSMESA_INCLUDE_DIR)
@@ -19,11 +20,12 @@ add_library(armsim_render
   src/renderer.cc
   src/run_folder.cc
   src/scene.cc
+  src/sweep_plot.cc
   src/video_encoder.cc
   src/world.cc)
 add_library(armsim::render ALIAS armsim_render)
 target_include_directories(armsim_render PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_include_directories(armsim_render PRIVATE ${OSMESA_INCLUDE_DIR})
 target_link_libraries(armsim_render PUBLIC armsim::sim mujoco::mujoco nlohmann_json::nlohmann_json
-                      PRIVATE ${OSMESA_LIBRARY})
+                      PRIVATE ${OSMESA_LIBRARY} ZLIB::ZLIB)
 armsim_warnings(armsim_render)

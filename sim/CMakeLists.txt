@@ -17,6 +17,8 @@ add_library(armsim_sim
   src/sensor_errors.cc
   src/sensor_model.cc
   src/soft_tissue.cc
+  src/sweep.cc
+  src/sweep_results.cc
   src/tracker_report.cc)
 add_library(armsim::sim ALIAS armsim_sim)
 target_include_directories(armsim_sim PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)

@@ -39,10 +39,15 @@ Eigen::Quaterniond RandomMounting(double angle_rad, std::uint64_t seed) {
       Eigen::AngleAxisd(angle_rad, Eigen::Vector3d(r * std::cos(a), r * std::sin(a), z)));
 }
 
-Prepared Prepare(const Scenario& sc, std::uint64_t seed) {
+Prepared Prepare(const Scenario& sc, std::uint64_t seed, const mjModel* shared = nullptr) {
   Prepared p;
   try {
-    p.model = LoadModel(sc.model);
+    if (shared != nullptr) {
+      p.model.reset(mj_copyModel(nullptr, shared));
+      if (!p.model) throw std::runtime_error(sc.model + ": cannot copy the compiled model");
+    } else {
+      p.model = LoadModel(sc.model);
+    }
     const ArmModel arm(p.model.get());
     // an IMU moved along its segment (e.g. the paper's mid-forearm placement, Fig. 8)
     if (sc.upper.position_m) p.model->site_pos[3 * arm.site_imu_upper] = *sc.upper.position_m;
@@ -105,11 +110,17 @@ Prepared Prepare(const Scenario& sc, std::uint64_t seed) {
 void CheckScenarioRunnable(const Scenario& scenario) { Prepare(scenario, scenario.seed); }
 
 RunResult RunScenario(const Scenario& sc, std::optional<std::uint64_t> seed) {
+  RunOptions o;
+  o.seed = seed;
+  return RunScenario(sc, o);
+}
+
+RunResult RunScenario(const Scenario& sc, const RunOptions& options) {
   const auto t0 = std::chrono::steady_clock::now();
   RunResult run;
   run.scenario = sc;
-  run.seed = seed.value_or(sc.seed);
-  Prepared p = Prepare(sc, run.seed);
+  run.seed = options.seed.value_or(sc.seed);
+  Prepared p = Prepare(sc, run.seed, options.model);
 
   // the soft tissue's random motion: a stream of its own per IMU (500 upper, 501 fore), so
   // --seed changes it and no other draw moves
@@ -215,18 +226,25 @@ RunResult RunScenario(const Scenario& sc, std::optional<std::uint64_t> seed) {
     if (q.w() < 0.0) q.coeffs() = -q.coeffs();
     m["imu"][unit == 0 ? "upper" : "fore"]["mounting_true_wxyz"] = {q.w(), q.x(), q.y(), q.z()};
   }
-  // the calibration posture is not scored: warmup_s counts from the motion's own start
-  Json score = Score(run.truth, run.estimate, ScoredFrom(sc));
-  for (auto it = score.begin(); it != score.end(); ++it) m[it.key()] = *it;
-  const Json stages =
-      TrackBlocks(sc, main_track, run.truth, ScoredFrom(sc), p.q_segment_sensor[0], p.q_segment_sensor[1]);
-  for (auto it = stages.begin(); it != stages.end(); ++it) m[it.key()] = *it;
+  // the tracker's own blocks: score (the calibration posture is not scored: warmup_s counts from
+  // the motion's own start), then the constraint, alignment, filter and magnetic blocks
+  auto tracker_blocks = [&](const tracker::ArmTrack& t, const std::vector<TruthSample>& truth) {
+    Json b = Score(truth, t.estimates, ScoredFrom(sc));
+    const Json stages = TrackBlocks(sc, t, truth, ScoredFrom(sc), p.q_segment_sensor[0],
+                                    p.q_segment_sensor[1]);
+    for (auto it = stages.begin(); it != stages.end(); ++it) b[it.key()] = *it;
+    return b;
+  };
+  const Json main_blocks = tracker_blocks(main_track, run.truth);
+  for (auto it = main_blocks.begin(); it != main_blocks.end(); ++it) m[it.key()] = *it;
+  std::vector<Json> variant_blocks;  // with options.variant_metrics, one per compare: entry
   if (!sc.compare.empty()) {
     // every variant on the very same measured signals (sim/scenario.h, ComparisonEntry)
     Json rows = Json::array();
     for (const ComparisonEntry& c : sc.compare) {
       const tracker::ArmTrack t = track(c.tracker);
       rows.push_back(ComparisonRow(c, t, run.truth, ScoredFrom(sc)));
+      if (options.variant_metrics) variant_blocks.push_back(tracker_blocks(t, run.truth));
     }
     m["comparison"] = rows;
   }
@@ -239,6 +257,22 @@ RunResult RunScenario(const Scenario& sc, std::optional<std::uint64_t> seed) {
   if (!bench.is_null()) m["bench_calibration"] = bench;
   run.failures = CheckExpectations(sc.expect, m);
   m["expect"] = Json{{"passed", run.failures.empty()}, {"failures", run.failures}};
+  for (std::size_t k = 0; k < variant_blocks.size(); ++k) {
+    // the scenario-level blocks as they are, the tracker's own replaced by the variant's
+    Json v;
+    for (auto it = m.begin(); it != m.end(); ++it) {
+      if (it.key() == "tracker") {
+        v["tracker"] = TrackerBlock(sc.compare[k].tracker);
+      } else if (main_blocks.contains(it.key())) {
+        if (variant_blocks[k].contains(it.key())) v[it.key()] = variant_blocks[k][it.key()];
+      } else if (it.key() != "comparison" && it.key() != "expect") {
+        v[it.key()] = *it;
+      }
+    }
+    for (auto it = variant_blocks[k].begin(); it != variant_blocks[k].end(); ++it)
+      if (!v.contains(it.key())) v[it.key()] = *it;
+    run.variant_metrics.push_back(std::move(v));
+  }
   return run;
 }
 

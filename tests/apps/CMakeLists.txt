@@ -69,3 +69,9 @@ set_tests_properties(apps.broad_excerpt_euler PROPERTIES TIMEOUT 120 LABELS "cli
 armsim_test(apps_imu_csv_test SOURCES imu_csv_test.cc ${PROJECT_SOURCE_DIR}/apps/imu_csv.cc
             LIBS armsim::tracker)
 target_include_directories(apps_imu_csv_test PRIVATE ${PROJECT_SOURCE_DIR}/apps)
+
+# armsim sweep (docs/sweeps.md): -j1 = -j2, SIGKILL + --resume, shards + merge, the Slurm scripts
+# run locally, failed runs, bad sweep files.
+add_test(NAME apps.sweep_cli
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/sweep_cli_test.sh $<TARGET_FILE:armsim> ${PROJECT_SOURCE_DIR})
+set_tests_properties(apps.sweep_cli PROPERTIES TIMEOUT 300 LABELS cli)

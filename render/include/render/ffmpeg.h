@@ -82,7 +82,7 @@ class VideoEncoder {
   bool done_ = false;
 };
 
-/// Writes an RGB image (top row first) as PNG through ffmpeg's PNG encoder. Throws OutputError.
+/// Writes an RGB image (top row first) as PNG (zlib; render/src/png_writer.cc). Throws OutputError.
 void WritePng(const std::string& path, const std::uint8_t* rgb_top_down, int width, int height);
 
 /// Creates the folder that will hold `path`; throws OutputError naming it.

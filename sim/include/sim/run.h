@@ -22,9 +22,23 @@ struct RunResult {
   std::vector<TruthSample> truth;
   std::vector<tracker::ArmEstimate> estimate;
   Json metrics;                       ///< the whole metrics.json
+  /// with RunOptions::variant_metrics: per `compare:` entry, the whole metrics object as that
+  /// tracker would have written it as the scenario's own (scenario-level blocks shared)
+  std::vector<Json> variant_metrics;
   std::vector<std::string> failures;  ///< missed expectations, one line each
   std::size_t steps = 0;              ///< internal steps played
 };
+
+struct RunOptions {
+  std::optional<std::uint64_t> seed;  ///< replaces the scenario's seed
+  /// the compiled scenario.model, shared read-only between threads (sweeps compile it once); the
+  /// run copies it (mj_copyModel) to place its IMU sites. Null: the run loads the model itself.
+  const mjModel* model = nullptr;
+  /// also the full metrics of every compare: entry (RunResult::variant_metrics)
+  bool variant_metrics = false;
+};
+
+RunResult RunScenario(const Scenario& scenario, const RunOptions& options);
 
 /// Runs a loaded scenario. `seed` replaces the scenario's seed when given. Bad input that only
 /// shows when the motion is built (an unreachable wrist path) throws ScenarioError pointing at the

@@ -1,0 +1,324 @@
+#include "render/sweep_plot.h"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstdint>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <limits>
+#include <string>
+#include <vector>
+
+#include "render/ffmpeg.h"
+#include "render/renderer.h"
+#include "test_util.h"
+
+namespace armsim::render {
+namespace {
+
+namespace fs = std::filesystem;
+
+constexpr int kColorTol = 6;  // 8-bit levels: line centres and markers are drawn unblended
+// LightTheme's pane, 8-bit: the band is blended over it
+constexpr std::array<double, 3> kPane255{0.975 * 255, 0.975 * 255, 0.98 * 255};
+
+struct Image {
+  int width = 0, height = 0;
+  std::vector<std::uint8_t> rgb;  // top row first
+};
+
+/// The PNG's size from its IHDR chunk and its pixels decoded by ffmpeg (which wrote it).
+Image ReadPng(const std::string& path) {
+  Image img;
+  std::ifstream in(path, std::ios::binary);
+  unsigned char head[24] = {};
+  in.read(reinterpret_cast<char*>(head), sizeof head);
+  const unsigned char sig[8] = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n'};
+  if (!in || !std::equal(sig, sig + 8, head)) return img;
+  const auto be32 = [&](int at) {
+    return static_cast<int>(head[at] << 24 | head[at + 1] << 16 | head[at + 2] << 8 | head[at + 3]);
+  };
+  img.width = be32(16);
+  img.height = be32(20);
+  const std::string cmd = "'" + FindFfmpeg() + "' -v error -nostdin -i '" + path +
+                          "' -f rawvideo -pix_fmt rgb24 - 2>/dev/null";
+  FILE* pipe = ::popen(cmd.c_str(), "r");
+  if (pipe == nullptr) return img;
+  img.rgb.resize(static_cast<std::size_t>(img.width) * img.height * 3);
+  const std::size_t n = std::fread(img.rgb.data(), 1, img.rgb.size(), pipe);
+  ::pclose(pipe);
+  if (n != img.rgb.size()) img.rgb.clear();
+  return img;
+}
+
+int Level(float c) { return static_cast<int>(std::lround(255.0f * c)); }
+
+/// Pixels within kColorTol of `rgb` in every channel.
+int CountColor(const Image& img, const Rgb& rgb) {
+  int n = 0;
+  for (std::size_t i = 0; i + 2 < img.rgb.size(); i += 3) {
+    bool near = true;
+    for (int ch = 0; ch < 3; ++ch)
+      near = near && std::abs(img.rgb[i + ch] - Level(rgb[ch])) <= kColorTol;
+    n += near;
+  }
+  return n;
+}
+
+/// Pixels that are a light tint of `rgb`: on the way from the pane to `rgb` by the same fraction
+/// (12 … 50 %) in every channel — a translucent fill of that colour over the pane, whatever its
+/// exact opacity.
+int CountTint(const Image& img, const Rgb& rgb) {
+  int n = 0;
+  for (std::size_t i = 0; i + 2 < img.rgb.size(); i += 3) {
+    double t_min = 1.0, t_max = 0.0;
+    bool ok = true;
+    for (int ch = 0; ch < 3 && ok; ++ch) {
+      const double d = 255.0 * rgb[ch] - kPane255[ch];
+      const double v = img.rgb[i + ch] - kPane255[ch];
+      if (std::abs(d) < 60.0) {
+        ok = std::abs(v) <= 0.5 * std::abs(d) + 4.0;  // a channel that hardly changes
+        continue;
+      }
+      const double t = v / d;
+      t_min = std::min(t_min, t), t_max = std::max(t_max, t);
+    }
+    n += ok && t_min >= 0.12 && t_max <= 0.5 && t_max - t_min <= 0.06;
+  }
+  return n;
+}
+
+/// A variant: centre a + b·u over u = 0 … 1 (u = i / (n − 1)), band ± half_band around it.
+SweepSeries Variant(const std::string& name, int k, const std::vector<double>& x, double a,
+                    double b, double half_band) {
+  SweepSeries s;
+  s.name = name;
+  s.rgb = SweepColor(k);
+  s.x = x;
+  for (std::size_t i = 0; i < x.size(); ++i) {
+    const double u = x.size() > 1 ? static_cast<double>(i) / (x.size() - 1) : 0.0;
+    const double c = a + b * u;
+    s.center.push_back(c);
+    s.lo.push_back(c - half_band);
+    s.hi.push_back(c + half_band);
+  }
+  return s;
+}
+
+SweepFigure TwoPanelsTwoVariants() {
+  const std::vector<double> x{0.0, 0.5, 1.0, 1.5, 2.0};
+  SweepFigure f;
+  f.title = "position.wrist.rmse_3d_cm against imu.upper.accel.noise_density";
+  f.x_label = "imu.upper.accel.noise_density";
+  f.y_label = "position.wrist.rmse_3d_cm";
+  for (const char* title : {"imu.fore.gyro.bias = 0", "imu.fore.gyro.bias = 0.01"}) {
+    SweepPanel p;
+    p.title = title;
+    // apart in y so that their bands do not overlap (overlaps mix the tints)
+    p.series.push_back(Variant("ekf", 0, x, 1.0, 1.0, 0.4));
+    p.series.push_back(Variant("complementary", 1, x, 5.0, 1.5, 0.5));
+    f.panels.push_back(p);
+  }
+  return f;
+}
+
+/// Writes `f` into the scratch folder and reads it back.
+Image WriteAndRead(const SweepFigure& f, const std::string& name, int width, int height) {
+  const std::string path = (testing::ScratchDir() / name).string();
+  WriteSweepPlot(path, f, width, height);
+  EXPECT_TRUE(fs::exists(path)) << path;
+  return ReadPng(path);
+}
+
+/// A filled band covers far more pixels than a line: this many line widths across the page.
+constexpr int kLineWidthsForFill = 6;
+
+TEST(SweepPlotTest, LinearPanelsShowLinesAndFilledBands) {
+  constexpr int kW = 900, kH = 600;
+  const SweepFigure f = TwoPanelsTwoVariants();
+  const Image img = WriteAndRead(f, "linear.png", kW, kH);
+  EXPECT_EQ(img.width, kW);
+  EXPECT_EQ(img.height, kH);
+  ASSERT_EQ(img.rgb.size(), static_cast<std::size_t>(kW) * kH * 3) << "ffmpeg could not decode";
+  // the control: without a spread there is no band, only line edges and legend swatches tinted
+  SweepFigure no_spread = f;
+  for (SweepPanel& p : no_spread.panels)
+    for (SweepSeries& s : p.series) s.lo = s.hi = s.center;
+  const Image flat = WriteAndRead(no_spread, "no_spread.png", kW, kH);
+  ASSERT_FALSE(flat.rgb.empty());
+  for (int k = 0; k < 2; ++k) {
+    const Rgb rgb = SweepColor(k);
+    // lines and markers over two panels (the legend's swatches hold ~200 such pixels), drawn
+    // over the band: it covers none of them
+    const int line = CountColor(img, rgb), line_alone = CountColor(flat, rgb);
+    EXPECT_GT(line_alone, 800) << "variant " << k;
+    EXPECT_GE(line, line_alone * 95 / 100) << "variant " << k;
+    // a 1–2 px line across the page would tint a few thousand at most
+    const int band = CountTint(img, rgb), none = CountTint(flat, rgb);
+    EXPECT_GT(band, kLineWidthsForFill * 2 * kW) << "variant " << k;
+    EXPECT_LT(none, 2 * kW) << "variant " << k;
+    EXPECT_GT(band, 10 * none) << "variant " << k;
+  }
+}
+
+TEST(SweepPlotTest, BandsStayUnderEveryLine) {
+  constexpr int kW = 900, kH = 600;
+  // the second variant's wide band lies across the first variant's line; a third line holds the
+  // y range where it is with the band or without
+  SweepFigure f = TwoPanelsTwoVariants();
+  for (SweepPanel& p : f.panels) {
+    p.series[1] = Variant("wide", 1, p.series[0].x, 1.5, 0.0, 1.5);
+    p.series.push_back(Variant("range", 2, {0.0, 2.0}, 0.0, 3.0, 0.0));
+  }
+  SweepFigure no_spread = f;
+  for (SweepPanel& p : no_spread.panels)
+    for (SweepSeries& s : p.series) s.lo = s.hi = s.center;
+  const Image img = WriteAndRead(f, "overlap.png", kW, kH);
+  const Image flat = WriteAndRead(no_spread, "overlap_flat.png", kW, kH);
+  ASSERT_FALSE(img.rgb.empty());
+  ASSERT_FALSE(flat.rgb.empty());
+  const int line_alone = CountColor(flat, SweepColor(0));
+  EXPECT_GT(line_alone, 800);
+  EXPECT_GE(CountColor(img, SweepColor(0)), line_alone * 95 / 100);
+  EXPECT_GT(CountTint(img, SweepColor(1)), kLineWidthsForFill * 2 * kW);
+}
+
+/// Like Variant, with a band from centre / factor to centre · factor (even on a log axis).
+SweepSeries RelativeVariant(const std::string& name, int k, const std::vector<double>& x, double a,
+                            double b, double factor) {
+  SweepSeries s = Variant(name, k, x, a, b, 0.0);
+  for (std::size_t i = 0; i < x.size(); ++i) {
+    s.lo[i] = s.center[i] / factor;
+    s.hi[i] = s.center[i] * factor;
+  }
+  return s;
+}
+
+TEST(SweepPlotTest, LogAxesShowLinesAndFilledBands) {
+  constexpr int kW = 1000, kH = 700;
+  const std::vector<double> x{1e-4, 3e-4, 1e-3, 3e-3, 1e-2};
+  SweepFigure f;
+  f.title = "wrist error against accelerometer noise density";
+  f.x_label = "imu.upper.accel.noise_density";
+  f.y_label = "rmse (cm)";
+  f.log_x = true;
+  SweepPanel p;
+  p.title = "imu.fore.gyro.bias = 0";
+  p.series.push_back(Variant("ekf", 0, x, 1.0, 2.0, 0.5));
+  p.series.push_back(Variant("vqf", 1, x, 6.0, 4.0, 0.8));
+  f.panels.push_back(p);
+  Image img = WriteAndRead(f, "log_x.png", kW, kH);
+  ASSERT_EQ(img.width, kW);
+  ASSERT_EQ(img.height, kH);
+  ASSERT_FALSE(img.rgb.empty());
+  for (int k = 0; k < 2; ++k) {
+    EXPECT_GT(CountColor(img, SweepColor(k)), 600) << "variant " << k;
+    EXPECT_GT(CountTint(img, SweepColor(k)), kLineWidthsForFill * 2 * kW) << "variant " << k;
+  }
+  // log y as well, bands a factor wide (as wide on a log axis at any height); a non-positive lower
+  // edge only drops the band at that point
+  f.log_y = true;
+  f.panels[0].series = {RelativeVariant("ekf", 0, x, 0.1, 0.2, 1.6),
+                        RelativeVariant("vqf", 1, x, 3.0, 5.0, 1.6)};
+  f.panels[0].series[1].lo[0] = 0.0;
+  img = WriteAndRead(f, "log_xy.png", kW, kH);
+  ASSERT_FALSE(img.rgb.empty());
+  for (int k = 0; k < 2; ++k) {
+    EXPECT_GT(CountColor(img, SweepColor(k)), 600) << "variant " << k;
+    EXPECT_GT(CountTint(img, SweepColor(k)), kLineWidthsForFill * kW) << "variant " << k;
+  }
+}
+
+TEST(SweepPlotTest, TwelvePanelsFit) {
+  SweepFigure f = TwoPanelsTwoVariants();
+  while (f.panels.size() < 12) f.panels.push_back(f.panels.front());
+  const Image img = WriteAndRead(f, "twelve.png", 1400, 900);
+  EXPECT_EQ(img.width, 1400);
+  ASSERT_FALSE(img.rgb.empty());
+  EXPECT_GT(CountTint(img, SweepColor(0)), kLineWidthsForFill * 1400);
+  // the smallest page leaves no room for plot areas at all: still a PNG, no crash
+  const Image tiny = WriteAndRead(f, "twelve_tiny.png", 200, 200);
+  EXPECT_EQ(tiny.width, 200);
+  EXPECT_EQ(tiny.height, 200);
+  EXPECT_FALSE(tiny.rgb.empty());
+}
+
+TEST(SweepPlotTest, NothingFiniteStillWritesAPng) {
+  constexpr double kNan = std::numeric_limits<double>::quiet_NaN();
+  SweepFigure f;
+  f.title = "nothing converged";
+  f.log_x = true;
+  f.log_y = true;
+  SweepPanel p;
+  p.title = "all NaN";
+  SweepSeries s;
+  s.name = "ekf";
+  s.rgb = SweepColor(0);
+  s.x = {kNan, 1.0, -1.0};
+  s.center = {kNan, kNan, 3.0};
+  s.lo = {kNan, std::numeric_limits<double>::infinity(), 1.0};
+  s.hi = {kNan, kNan, 4.0};
+  p.series.push_back(s);
+  f.panels.push_back(p);
+  f.panels.push_back(SweepPanel{"no series at all", {}});
+  const Image img = WriteAndRead(f, "nan.png", 400, 300);
+  EXPECT_EQ(img.width, 400);
+  EXPECT_EQ(img.height, 300);
+  ASSERT_FALSE(img.rgb.empty());
+  // on linear axes one point is usable: drawn as a marker (≥ 5 × 5 px) on a bar, not lost
+  f.log_x = false;
+  f.log_y = false;
+  const Image one = WriteAndRead(f, "one_point.png", 400, 300);
+  ASSERT_FALSE(one.rgb.empty());
+  EXPECT_GE(CountColor(one, SweepColor(0)), CountColor(img, SweepColor(0)) + 25);
+}
+
+/// Expects OptionError whose message names `field`.
+void ExpectRefused(const SweepFigure& f, int width, int height, const std::string& field) {
+  try {
+    WriteSweepPlot((testing::ScratchDir() / "refused.png").string(), f, width, height);
+    ADD_FAILURE() << "expected OptionError naming " << field;
+  } catch (const OptionError& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find(field), std::string::npos) << what;
+    EXPECT_EQ(what.find('\n'), std::string::npos) << what;
+  }
+}
+
+TEST(SweepPlotTest, BadOptionsAreRefusedByName) {
+  const SweepFigure good = TwoPanelsTwoVariants();
+  ExpectRefused(good, 199, 600, "width");
+  ExpectRefused(good, 4097, 600, "width");
+  ExpectRefused(good, 900, 100, "height");
+  ExpectRefused(SweepFigure{}, 900, 600, "panels");
+  SweepFigure many = good;
+  while (many.panels.size() < 13) many.panels.push_back(good.panels.front());
+  ExpectRefused(many, 900, 600, "panels");
+  SweepFigure bad = good;
+  bad.panels[1].series[0].lo.pop_back();
+  ExpectRefused(bad, 900, 600, "panels[1].series[0].lo");
+  bad = good;
+  bad.panels[0].series[1].center.push_back(1.0);
+  ExpectRefused(bad, 900, 600, "panels[0].series[1].center");
+  bad = good;
+  bad.panels[0].series[0].hi.clear();
+  ExpectRefused(bad, 900, 600, "panels[0].series[0].hi");
+  EXPECT_FALSE(fs::exists(testing::ScratchDir() / "refused.png"));
+}
+
+TEST(SweepPlotTest, PaletteIsFixedDistinctAndCycles) {
+  constexpr int kPaletteSize = 7;  // Okabe–Ito without yellow
+  for (int a = 0; a < kPaletteSize; ++a) {
+    for (int b = a + 1; b < kPaletteSize; ++b) EXPECT_NE(SweepColor(a), SweepColor(b)) << a << b;
+    EXPECT_EQ(SweepColor(a), SweepColor(a + kPaletteSize));
+  }
+  EXPECT_EQ(SweepColor(-1), SweepColor(kPaletteSize - 1));
+  EXPECT_EQ(SweepColor(0), (Rgb{0.000f, 0.447f, 0.698f}));  // Okabe–Ito blue comes first
+}
+
+}  // namespace
+}  // namespace armsim::render
