@@ -4,6 +4,7 @@
 
 #include <Eigen/Geometry>
 #include <cmath>
+#include <algorithm>
 #include <random>
 #include <stdexcept>
 #include <vector>
@@ -66,6 +67,9 @@ struct Recording {
   double tail_s = 4.0;
   double acc_noise_mps2 = kAccNoise_mps2;
   double gyr_noise_radps = kGyrNoise_radps;
+  /// skin on the sensor: a wobble of this amplitude (about a fixed axis, at wobble_hz) and a
+  /// linear acceleration of shake_mps2 (at 1.7·wobble_hz), all the time — never still
+  double wobble_deg = 0.0, wobble_hz = 2.3, shake_mps2 = 0.0;
   std::vector<ImuSample> Make(const Eigen::Quaterniond& q_segment_sensor,
                               std::uint64_t seed) const {
     std::mt19937_64 rng(seed);
@@ -74,10 +78,14 @@ struct Recording {
     std::vector<ImuSample> out;
     const double dt = 1.0 / kRate_hz;
     auto emit = [&](const Eigen::Quaterniond& q_world_segment, const Eigen::Vector3d& w_seg) {
-      const Eigen::Quaterniond q_world_sensor = q_world_segment * q_segment_sensor;
+      const double t = static_cast<double>(out.size()) * dt;
+      const Eigen::Quaterniond skin(Eigen::AngleAxisd(
+          wobble_deg * kRadPerDeg * std::sin(2.0 * kPi * wobble_hz * t), Eigen::Vector3d(1, 2, 3).normalized()));
+      const Eigen::Quaterniond q_world_sensor = q_world_segment * q_segment_sensor * skin;
       ImuSample s;
-      s.t_s = static_cast<double>(out.size()) * dt;
+      s.t_s = t;
       s.acc_mps2 = q_world_sensor.conjugate() * f_world +
+                   shake_mps2 * std::sin(2.0 * kPi * 1.7 * wobble_hz * t) * Eigen::Vector3d(0.6, -0.8, 0.0) +
                    acc_noise_mps2 * Eigen::Vector3d(n(rng), n(rng), n(rng));
       s.gyr_radps = q_segment_sensor.conjugate() * w_seg +
                     gyr_noise_radps * Eigen::Vector3d(n(rng), n(rng), n(rng));
@@ -348,6 +356,63 @@ TEST(EstimateMounting, OnlyTheSearchWindowIsLookedAt) {
   EXPECT_FALSE(est.valid);
   EXPECT_NE(est.message.find("only one pose"), std::string::npos) << est.message;
   EXPECT_FALSE(EstimateMounting({}, params).valid);
+}
+
+// A sensor on wobbling skin is never still (the variance detector finds no posture at 4× its
+// noise level; at 16× its holds bleed into the moves, 3.5° off), but its averaged "up" holds: the direction-hold fallback finds the posture, and
+// the wobble averages out over the holds to well under a degree.
+TEST(EstimateMounting, WobblingSkinFallsBackToDirectionHolds) {
+  std::mt19937_64 rng(24);
+  Recording rec;
+  rec.poses = {Hanging(0.4), Reference(0.4)};
+  rec.hold_s = {2.0, 2.0};
+  rec.wobble_deg = 4.0;
+  rec.shake_mps2 = 1.5;
+  const Eigen::Quaterniond q_true = RandomMounting(rng, 2.0, 20.0);
+  const std::vector<ImuSample> samples = rec.Make(q_true, 8);
+  StaticDetectorParams det;  // the variance detector at 4× the noise level finds no posture
+  det.acc_noise_mps2 = 4.0 * kAccNoise_mps2;
+  det.min_interval_s = 1.0;
+  EXPECT_LT(DetectStatic(samples, det).size(), 2u);
+  const MountingEstimate est = EstimateMounting(samples, ParamsFor(kAccNoise_mps2));
+  ASSERT_TRUE(est.valid) << est.message;
+  EXPECT_NE(est.message.find("direction holds"), std::string::npos) << est.message;
+  EXPECT_LT(AngleOf(est.q_segment_sensor, q_true), 1.0 * kRadPerDeg) << est.message;
+  const std::vector<StaticInterval> holds = DetectDirectionHolds(samples, ParamsFor(kAccNoise_mps2));
+  ASSERT_GE(holds.size(), 2u);
+  EXPECT_LT(holds[0].t_begin_s, 0.5);
+  EXPECT_GT(holds[1].t_begin_s, 2.0);
+}
+
+// A still moment later in the task is not the posture's second pose: with the arm only hanging
+// and then 8 s of motion before a pose that happens to be 90° away, no posture.
+TEST(EstimateMounting, ASecondPoseLongAfterTheFirstIsNotThePosture) {
+  Recording rec;
+  rec.poses = {Hanging(0.0), Hanging(0.0) * Eigen::Quaterniond(Eigen::AngleAxisd(0.3, Eigen::Vector3d::UnitX())),
+               Reference(0.0)};
+  rec.hold_s = {2.0, 0.0, 2.0};
+  rec.tail_s = 1.0;
+  std::vector<ImuSample> samples = rec.Make(Eigen::Quaterniond::Identity(), 9);
+  // stretch the way from the first pose to the last: 8 s of tumbling inserted after the hanging
+  Recording tumble;
+  tumble.poses = {Hanging(0.0)};
+  tumble.hold_s = {2.0};
+  tumble.tail_s = 8.0;
+  std::vector<ImuSample> head = tumble.Make(Eigen::Quaterniond::Identity(), 10);
+  const double shift = head.back().t_s + 1.0 / kRate_hz;
+  const auto first_reference = std::find_if(samples.begin(), samples.end(), [](const ImuSample& x) {
+    return x.t_s >= 2.0 + 2.0 * kMove_s;
+  });
+  for (auto it = first_reference; it != samples.end(); ++it) {
+    ImuSample x = *it;
+    x.t_s += shift - (2.0 + 2.0 * kMove_s);
+    head.push_back(x);
+  }
+  const MountingEstimate est = EstimateMounting(head, ParamsFor(kAccNoise_mps2));
+  EXPECT_FALSE(est.valid) << est.message;
+  AlignmentParams late = ParamsFor(kAccNoise_mps2);
+  late.max_gap_s = 12.0;  // allowed that late, it is taken
+  EXPECT_TRUE(EstimateMounting(head, late).valid);
 }
 
 TEST(AlignmentParams, ValidateNamesTheField) {

@@ -68,6 +68,11 @@ void AlignmentParams::Validate() const {
     throw std::invalid_argument("AlignmentParams.min_separation_rad must be in (0, pi]" +
                                 Got(min_separation_rad));
   }
+  RequirePositive("max_gap_s", max_gap_s);
+  if (!(direction_tol_rad > 0.0) || !(direction_tol_rad < 0.5 * kPi)) {
+    throw std::invalid_argument("AlignmentParams.direction_tol_rad must be in (0, pi/2)" +
+                                Got(direction_tol_rad));
+  }
   RequirePositive("acc_noise_mps2", acc_noise_mps2);
   RequirePositive("threshold_factor", threshold_factor);
   if (std::isnan(gyr_noise_radps)) {
@@ -106,6 +111,93 @@ Eigen::Quaterniond SolveTwoVectorAlignment(const Eigen::Vector3d& up_segment_1,
   return q;
 }
 
+std::vector<StaticInterval> DetectDirectionHolds(const std::vector<ImuSample>& samples,
+                                                 const AlignmentParams& params) {
+  params.Validate();
+  std::vector<StaticInterval> out;
+  const std::size_t n = samples.size();
+  if (n < 3) return out;
+  // prefix sums of the specific force (non-finite samples count as breaks)
+  std::vector<Eigen::Vector3d> sum(n + 1, Eigen::Vector3d::Zero());
+  std::vector<int> bad(n + 1, 0);
+  for (std::size_t i = 0; i < n; ++i) {
+    const bool ok = samples[i].acc_mps2.allFinite();
+    sum[i + 1] = sum[i] + (ok ? samples[i].acc_mps2 : Eigen::Vector3d::Zero());
+    bad[i + 1] = bad[i] + (ok ? 0 : 1);
+  }
+  // the centred window in samples, from the median step
+  std::vector<double> steps;
+  for (std::size_t i = 1; i < n; ++i) steps.push_back(samples[i].t_s - samples[i - 1].t_s);
+  std::nth_element(steps.begin(), steps.begin() + steps.size() / 2, steps.end());
+  const double dt = steps[steps.size() / 2];
+  if (!(dt > 0.0)) return out;
+  const auto half = static_cast<std::size_t>(std::max(1.0, std::round(0.5 * params.window_s / dt)));
+  std::vector<Eigen::Vector3d> dir(n, Eigen::Vector3d::Zero());
+  std::vector<char> usable(n, 0);
+  for (std::size_t i = 0; i < n; ++i) {
+    const std::size_t a = i >= half ? i - half : 0, b = std::min(n, i + half + 1);
+    if (bad[b] - bad[a] > 0) continue;
+    const Eigen::Vector3d m = sum[b] - sum[a];
+    if (!(m.norm() > kMinNorm)) continue;
+    dir[i] = m.normalized();
+    usable[i] = 1;
+  }
+  const double cos_tol = std::cos(params.direction_tol_rad);
+  std::size_t i = 0;
+  while (i < n) {
+    if (!usable[i]) {
+      ++i;
+      continue;
+    }
+    // grow while every averaged direction stays near the running mean direction
+    Eigen::Vector3d acc_dir = dir[i];
+    std::size_t j = i + 1;
+    while (j < n && usable[j] && dir[j].dot(acc_dir.normalized()) >= cos_tol) acc_dir += dir[j++];
+    // the centred average smears each end of a hold by window_s / 2 into the moves around it
+    const double length_s = samples[j - 1].t_s - samples[i].t_s - params.window_s;
+    if (length_s >= params.min_static_s && j - i >= 2) {
+      StaticInterval h;
+      h.t_begin_s = samples[i].t_s;
+      h.t_end_s = samples[j - 1].t_s;
+      h.samples = static_cast<int>(j - i);
+      h.acc_mean_mps2 = (sum[j] - sum[i]) / static_cast<double>(j - i);
+      for (std::size_t k = i; k < j; ++k) h.gyr_mean_radps += samples[k].gyr_radps;
+      h.gyr_mean_radps /= static_cast<double>(j - i);
+      out.push_back(h);
+    }
+    i = j;
+  }
+  return out;
+}
+
+namespace {
+
+/// The posture in a list of holds: the first hold, then the first later one starting within
+/// max_gap_s of its end and at least min_separation_rad away. Null second when none.
+struct Posture {
+  const StaticInterval* first = nullptr;
+  const StaticInterval* second = nullptr;
+  double best_sep = 0.0;  ///< the largest separation seen from the first
+};
+Posture FindPosture(const std::vector<StaticInterval>& holds, const AlignmentParams& params) {
+  Posture p;
+  if (holds.empty()) return p;
+  p.first = &holds.front();
+  const Eigen::Vector3d up_1 = p.first->acc_mean_mps2.normalized();
+  for (std::size_t i = 1; i < holds.size(); ++i) {
+    if (holds[i].t_begin_s - p.first->t_end_s > params.max_gap_s) break;
+    const double sep = AngleBetween(up_1, holds[i].acc_mean_mps2);
+    p.best_sep = std::max(p.best_sep, sep);
+    if (sep >= params.min_separation_rad) {
+      p.second = &holds[i];
+      break;
+    }
+  }
+  return p;
+}
+
+}  // namespace
+
 MountingEstimate EstimateMounting(const std::vector<ImuSample>& samples,
                                   const AlignmentParams& params) {
   params.Validate();
@@ -127,47 +219,61 @@ MountingEstimate EstimateMounting(const std::vector<ImuSample>& samples,
   det.threshold_factor = params.threshold_factor;
   det.gyr_noise_radps = params.gyr_noise_radps;
   det.min_interval_s = params.min_static_s;
-  // the noise per sample grows with the output rate (a part's bandwidth follows it) and the skin
-  // never lets a sensor be perfectly still: when the configured level finds fewer than two held
-  // poses, the detector is retried with the level raised step by step, up to 16× — far below the
-  // variance of the moves between the poses, so a move is still not taken for a hold.
-  std::vector<StaticInterval> intervals;
-  for (double factor = 1.0; factor <= 16.0; factor *= 2.0) {
-    det.acc_noise_mps2 = params.acc_noise_mps2 * factor;
-    intervals = DetectStatic(head, det);
-    if (intervals.size() >= 2) break;
+  // the noise per sample grows with the output rate (a part's bandwidth follows it): when the
+  // configured level finds fewer than two holds, the detector is retried with the level raised,
+  // ×2 and ×4 — far below the variance of the moves between the poses. The skin never lets a
+  // sensor be still at all, and an elbow with laxity keeps the forearm moving: when that finds no
+  // posture, holds of the averaged direction (DetectDirectionHolds) are tried, and only then the
+  // variance detector at ×8 and ×16 (coarse: its holds bleed into the moves).
+  std::vector<StaticInterval> holds;
+  Posture posture;
+  const char* detector = "still";
+  auto still = [&](double lo, double hi) {
+    for (double factor = lo; factor <= hi; factor *= 2.0) {
+      det.acc_noise_mps2 = params.acc_noise_mps2 * factor;
+      holds = DetectStatic(head, det);
+      if (holds.size() >= 2) break;
+    }
+    posture = FindPosture(holds, params);
+  };
+  still(1.0, 4.0);
+  if (posture.second == nullptr) {
+    std::vector<StaticInterval> direction_holds = DetectDirectionHolds(head, params);
+    if (FindPosture(direction_holds, params).second != nullptr) {
+      holds = std::move(direction_holds);
+      posture = FindPosture(holds, params);
+      detector = "direction";
+    } else if (holds.size() < 2) {
+      std::vector<StaticInterval> kept = holds;
+      still(8.0, 16.0);
+      if (posture.second == nullptr && holds.size() < kept.size()) {
+        holds = kept;
+        posture = FindPosture(holds, params);
+      }
+    }
   }
-  if (intervals.empty()) {
+  if (holds.empty()) {
     out.message = Fmt("no pose held still for %.2f s in the first %.1f s", params.min_static_s,
                       params.search_s);
     return out;
   }
-  const StaticInterval& first = intervals.front();
-  const Eigen::Vector3d up_1 = first.acc_mean_mps2.normalized();
-  const StaticInterval* second = nullptr;
-  double best_sep = 0.0;
-  for (std::size_t i = 1; i < intervals.size(); ++i) {
-    const double sep = AngleBetween(up_1, intervals[i].acc_mean_mps2);
-    best_sep = std::max(best_sep, sep);
-    if (sep >= params.min_separation_rad) {
-      second = &intervals[i];
-      break;
-    }
-  }
-  if (second == nullptr) {
-    if (intervals.size() == 1) {
+  const StaticInterval& first = *posture.first;
+  if (posture.second == nullptr) {
+    if (holds.size() == 1) {
       out.message = Fmt("only one pose held still (%.2f…%.2f s) in the first %.1f s: the "
                         "calibration posture needs two",
                         first.t_begin_s, first.t_end_s, params.search_s);
     } else {
-      out.message = Fmt("%.0f held poses, but none is %.1f° or more from the first (at most "
-                        "%.1f°): the two poses are too similar",
-                        static_cast<double>(intervals.size()), params.min_separation_rad * kDegPerRad,
-                        best_sep * kDegPerRad);
+      out.message = Fmt("%.0f held poses, but none within %.1f s after the first is %.1f° or more "
+                        "from it (at most %.1f°): the two poses are too similar or too far apart",
+                        static_cast<double>(holds.size()), params.max_gap_s,
+                        params.min_separation_rad * kDegPerRad, posture.best_sep * kDegPerRad);
     }
-    out.separation_rad = best_sep;
+    out.separation_rad = posture.best_sep;
     return out;
   }
+  const StaticInterval* second = posture.second;
+  const Eigen::Vector3d up_1 = first.acc_mean_mps2.normalized();
   const Eigen::Vector3d up_2 = second->acc_mean_mps2.normalized();
   out.q_segment_sensor =
       SolveTwoVectorAlignment(kUpSegmentHanging, up_1, kUpSegmentReference, up_2);
@@ -180,7 +286,8 @@ MountingEstimate EstimateMounting(const std::vector<ImuSample>& samples,
   out.message = Fmt("hanging %.2f…%.2f s, reference %.2f…%.2f s", first.t_begin_s,
                     first.t_end_s, second->t_begin_s, second->t_end_s) +
                 Fmt(", separation %.1f°, residual %.2f°", out.separation_rad * kDegPerRad,
-                    out.residual_rad * kDegPerRad);
+                    out.residual_rad * kDegPerRad) +
+                std::string(", ") + detector + " holds";
   return out;
 }
 

@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "tracker/imu_sample.h"
+#include "tracker/static_detector.h"
 
 /// Sensor-to-segment alignment from the calibration posture at the start of a recording.
 ///
@@ -27,6 +28,13 @@ struct AlignmentParams {
   double window_s = 0.5;           ///< static-detector window (tracker/static_detector.h)
   double min_static_s = 1.0;       ///< a pose must be held at least this long
   double min_separation_rad = 1.0; ///< the two poses' up directions must differ by ≥ this (57°)
+  /// the second pose must start within this long after the first ends: the posture is one raise
+  /// of the arm, and a still moment later in the task (a corner of a path) is not its second pose
+  double max_gap_s = 5.0;
+  /// the fallback hold detector (when the variance detector finds no posture, e.g. a sensor on
+  /// wobbling skin or an elbow with laxity): a hold is where the accelerometer averaged over
+  /// window_s keeps its direction within this angle of the hold's mean direction
+  double direction_tol_rad = 0.105;  // 6°
   /// passed on to DetectStatic (its StaticDetectorParams fields of the same names): σ of one
   /// accelerometer axis per sample, the variance threshold factor, and the gyro σ (≤ 0: the
   /// gyro is not used). Defaults as there: 0.03 m/s², 2, gyro off.
@@ -47,13 +55,22 @@ struct MountingEstimate {
   double residual_rad = 0.0;
 };
 
-/// Finds the two poses (the first static interval, then the first later one whose up direction is
-/// at least min_separation_rad away) and solves for q_segment_sensor. When the static detector
-/// finds fewer than two held poses at acc_noise_mps2, it is retried at 2, 4, 8 and 16 times that
-/// level (the per-sample noise grows with the output rate). Not valid (with a message) when fewer
-/// than two such intervals exist in the search window.
+/// Finds the two poses (the first held interval, then the first later one that starts within
+/// max_gap_s of its end and whose up direction is at least min_separation_rad away) and solves for
+/// q_segment_sensor. Holds come from the static detector at acc_noise_mps2, retried at 2, 4, 8 and
+/// 16 times that level (the per-sample noise grows with the output rate); when no level gives a
+/// posture, from DetectDirectionHolds (skin wobble and elbow laxity keep a sensor from ever being
+/// still, but not its averaged "up" direction from holding). Not valid (with a message) when no
+/// posture is found in the search window.
 MountingEstimate EstimateMounting(const std::vector<ImuSample>& samples,
                                   const AlignmentParams& params = {});
+
+/// Holds of the accelerometer's direction: intervals of at least min_static_s + window_s (the
+/// average smears each end by half a window) where the specific force averaged over window_s
+/// (centred) stays within direction_tol_rad of the interval's mean direction. For sensors that are never still (soft tissue, laxity) yet hold a pose on average.
+/// Each interval's acc_mean_mps2 is the plain mean of its samples.
+std::vector<StaticInterval> DetectDirectionHolds(const std::vector<ImuSample>& samples,
+                                                 const AlignmentParams& params = {});
 
 /// The exact solution for two (segment axis, sensor measurement) pairs of unit "up" directions:
 /// the rotation R minimising Σ‖u_seg,i − R u_sensor,i‖² (SVD with det = +1).
