@@ -13,6 +13,13 @@ set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 option(ARMSIM_BUILD_TESTS "Build the GoogleTest suites and scenario regressions" ON)
 option(ARMSIM_BUILD_BENCH "Build the Google Benchmark programs" ON)
 option(ARMSIM_TRACKER_ONLY "Build only armsim::tracker (no MuJoCo needed)" OFF)
+# `make test-asan`: e.g. -DARMSIM_SANITIZE=address,undefined builds everything instrumented
+set(ARMSIM_SANITIZE "" CACHE STRING "Sanitizers for every target (-fsanitize=…), empty: none")
+if(ARMSIM_SANITIZE)
+  add_compile_options(-fsanitize=${ARMSIM_SANITIZE} -fno-omit-frame-pointer
+                      -fno-sanitize-recover=all)
+  add_link_options(-fsanitize=${ARMSIM_SANITIZE})
+endif()
 
 include(GNUInstallDirs)
 include(cmake/ArmsimWarnings.cmake)

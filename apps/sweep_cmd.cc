@@ -235,10 +235,10 @@ std::vector<std::string> WriteSweepPlots(const sim::SweepSpec& spec, const sim::
 /// status.
 int Finish(const sim::SweepSpec& spec, const std::vector<std::string>& dirs,
            const sim::Shard& shard, const std::string& out, bool plots, bool quiet,
-           const char* cmd) {
+           const char* cmd, bool merge = false) {
   sim::SweepTally tally;
   try {
-    tally = sim::WriteSweepTables(spec, dirs, shard, out);
+    tally = sim::WriteSweepTables(spec, dirs, shard, out, merge);
   } catch (const std::runtime_error& e) {
     std::fprintf(stderr, "armsim %s: error: %s\n", cmd, e.what());
     return kOutputFailed;
@@ -431,8 +431,8 @@ int Merge(const SweepCliState& st) {
                  st.merge_out.c_str(), e.what());
     return kOutputFailed;
   }
-  // the merged folder is the whole sweep's: its plan says so (shard 1/1), so that it can be
-  // merged again or resumed
+  // the merged folder is the whole sweep's: its plan says so (shard 1/1) and its journal holds
+  // every merged run once, so that it can be merged again or resumed (to run missing runs)
   sim::SweepPlan whole = plans[0];
   const std::string plan_path = (fs::path(st.merge_out) / "sweep.json").string();
   if (fs::exists(plan_path)) {
@@ -454,7 +454,7 @@ int Merge(const SweepCliState& st) {
     }
   }
   return Finish(whole.spec, st.merge_dirs, sim::Shard{}, st.merge_out, !st.no_plots, st.quiet,
-                "sweep merge");
+                "sweep merge", /*merge=*/true);
 }
 
 /// A word for bash, single-quoted.

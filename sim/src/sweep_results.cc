@@ -12,6 +12,7 @@
 #include <fstream>
 #include <limits>
 #include <map>
+#include <memory>
 #include <stdexcept>
 
 #include "sim/atomic_file.h"
@@ -282,7 +283,8 @@ RepeatStats StatsOf(std::vector<double> v) {
 }
 
 SweepTally WriteSweepTables(const SweepSpec& spec, const std::vector<std::string>& dirs,
-                            const Shard& expected, const std::string& out_dir) {
+                            const Shard& expected, const std::string& out_dir,
+                            bool write_journal) {
   const std::size_t total = spec.RunCount();
   const std::vector<std::string> names = spec.VariantNames();
   // pass 1: where each run's line is (the first journal holding it wins), and the metric columns
@@ -311,11 +313,11 @@ SweepTally WriteSweepTables(const SweepSpec& spec, const std::vector<std::string
   }
   std::vector<std::ifstream> in;
   for (const std::string& p : journals) in.emplace_back(p, std::ios::binary);
+  std::string line;  // the last line read
   auto read = [&](std::size_t k) {
     std::ifstream& f = in[loc[k].file];
     f.clear();
     f.seekg(static_cast<std::streamoff>(loc[k].offset));
-    std::string line;
     std::getline(f, line);
     return ParseLine(journals[loc[k].file], loc[k].offset, line);
   };
@@ -336,6 +338,8 @@ SweepTally WriteSweepTables(const SweepSpec& spec, const std::vector<std::string
   fs::create_directories(out_dir);
   AtomicFileWriter results((fs::path(out_dir) / "results.csv").string());
   AtomicFileWriter summary((fs::path(out_dir) / "summary.csv").string());
+  std::unique_ptr<AtomicFileWriter> journal;
+  if (write_journal) journal = std::make_unique<AtomicFileWriter>((fs::path(out_dir) / kJournal).string());
   std::string head = "run,point,repeat,seed";
   std::string shead = "point";
   for (const SweepAxis& a : spec.axes) Cell(head, CsvField(a.name)), Cell(shead, CsvField(a.name));
@@ -374,6 +378,7 @@ SweepTally WriteSweepTables(const SweepSpec& spec, const std::vector<std::string
       }
       ++n_present;
       const Json j = read(k);
+      if (journal) journal->Write(line + "\n");
       const bool ok = j.value("status", "") == "ok";
       ok ? ++n_ok : ++n_failed;
       const SweepRun run = ExpandRun(spec, k);
@@ -420,6 +425,7 @@ SweepTally WriteSweepTables(const SweepSpec& spec, const std::vector<std::string
   }
   results.Commit();
   summary.Commit();
+  if (journal) journal->Commit();
   return tally;
 }
 

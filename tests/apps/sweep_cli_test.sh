@@ -105,6 +105,11 @@ check "merge draws the plots" test -s "$tmp/merged/plots/position.wrist.rmse_3d_
 run "$armsim" sweep merge "$tmp/shard1" "$tmp/shard2" -o "$tmp/partial" -q
 check "merge of 2 of 3 shards: exit 4 (incomplete)" test "$rc" -eq 4
 check "  …says which runs are missing" grep -q 'runs missing (2, 5)' "$tmp/err"
+# the merged folder is a whole sweep's: --resume on it runs only the missing runs
+check "partial merge: journal of the 6 merged runs" test "$(wc -l <"$tmp/partial/journal.jsonl")" -eq 6
+run "$armsim" sweep "$smoke" -o "$tmp/partial" --resume -q
+check "resume of a partial merge: exit 0" test "$rc" -eq 0
+check "resume of a partial merge = unsharded" same "$tmp/partial" "$tmp/j1"
 run "$armsim" sweep merge "$tmp/shard1" "$tmp/long_ref" -o "$tmp/mixed" -q
 check "merge of two different sweeps: exit 2" test "$rc" -eq 2
 run "$armsim" sweep "$smoke" -o "$tmp/bad_shard" --shard 4/3 -q

@@ -110,7 +110,11 @@ struct SweepTally {
 /// finished in; `expected` says which runs the journals should hold (a run in two journals counts
 /// once). Throws std::runtime_error on a journal that is corrupt in its middle, or an output that
 /// cannot be written.
+/// With write_journal (merge), OUT/journal.jsonl is rewritten too, atomically, with every run's
+/// line once and in run order: the merged folder is then a whole sweep's folder that can itself
+/// be merged again or resumed.
 SweepTally WriteSweepTables(const SweepSpec& spec, const std::vector<std::string>& dirs,
-                            const Shard& expected, const std::string& out_dir);
+                            const Shard& expected, const std::string& out_dir,
+                            bool write_journal = false);
 
 }  // namespace armsim::sim
