@@ -345,6 +345,8 @@ int RunSweep(const SweepCliState& st) {
   std::mutex fatal_mutex;
   const std::vector<std::string> variant_names = spec.VariantNames();
   auto worker = [&] {
+    // this worker's own mjData, for every run on the shared model (RunOptions::data)
+    const sim::DataPtr data = sim::MakeData(shared.get());
     for (;;) {
       if (g_stop || fatal) return;
       const std::size_t i = next.fetch_add(1);
@@ -358,6 +360,7 @@ int RunSweep(const SweepCliState& st) {
         sim::RunOptions o;
         o.seed = run.seed;
         o.model = sc.model == shared_path ? shared.get() : nullptr;
+        o.data = data.get();
         o.variant_metrics = true;
         const sim::RunResult r = sim::RunScenario(sc, o);
         rec.status = "ok";

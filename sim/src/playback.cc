@@ -22,7 +22,7 @@ Eigen::Quaterniond QuatOfMat(const mjtNum* xmat) {
 
 PlaybackResult Play(const mjModel* m, const Motion& motion, double internal_rate_hz,
                     double truth_rate_hz, const SoftTissueParams& tissue_upper,
-                    const SoftTissueParams& tissue_fore) {
+                    const SoftTissueParams& tissue_fore, mjData* reuse) {
   const ArmModel arm(m);
   if (motion.dof() != kArmDof) throw std::invalid_argument("motion does not match the arm model");
   const double ratio = internal_rate_hz / truth_rate_hz;
@@ -30,8 +30,10 @@ PlaybackResult Play(const mjModel* m, const Motion& motion, double internal_rate
   if (every < 1 || std::abs(ratio - every) > 1e-9 * ratio)
     throw std::invalid_argument("internal rate must be an integer multiple of the truth rate");
 
-  DataPtr data = MakeData(m);
-  mjData* d = data.get();
+  DataPtr own;
+  if (reuse == nullptr) own = MakeData(m);
+  mjData* d = reuse != nullptr ? reuse : own.get();
+  if (reuse != nullptr) mj_resetData(m, d);
   PlaybackResult out;
   const auto n =
       static_cast<std::size_t>(std::floor(motion.duration_s() * internal_rate_hz + 1e-9)) + 1;

@@ -127,7 +127,7 @@ RunResult RunScenario(const Scenario& sc, const RunOptions& options) {
   SoftTissueParams tissue[2] = {sc.upper.soft_tissue, sc.fore.soft_tissue};
   for (int unit = 0; unit < 2; ++unit) tissue[unit].random_seed = DeriveSeed(run.seed, 500 + unit);
   PlaybackResult pb = Play(p.model.get(), *p.motion, sc.internal_rate_hz, sc.upper.rate_hz,
-                           tissue[0], tissue[1]);
+                           tissue[0], tissue[1], options.model != nullptr ? options.data : nullptr);
   run.steps = pb.steps;
   // one generator per sensor, derived from the run seed: adding a sensor error to one IMU does
   // not change the other's draws

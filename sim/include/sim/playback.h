@@ -37,8 +37,10 @@ struct PlaybackResult {
 /// truth_rate_hz). `m` may have been edited (e.g. an IMU site moved) after loading. With
 /// soft-tissue parameters the IMU moves on its site (sim/soft_tissue.h): its signals and its true
 /// orientation are then those of the displaced sensor.
+/// `data`: an mjData made for a model of m's sizes, reset and reused (a sweep worker keeps one);
+/// null: the playback makes its own.
 PlaybackResult Play(const mjModel* m, const Motion& motion, double internal_rate_hz,
                     double truth_rate_hz, const SoftTissueParams& tissue_upper = {},
-                    const SoftTissueParams& tissue_fore = {});
+                    const SoftTissueParams& tissue_fore = {}, mjData* data = nullptr);
 
 }  // namespace armsim::sim

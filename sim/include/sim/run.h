@@ -34,6 +34,9 @@ struct RunOptions {
   /// the compiled scenario.model, shared read-only between threads (sweeps compile it once); the
   /// run copies it (mj_copyModel) to place its IMU sites. Null: the run loads the model itself.
   const mjModel* model = nullptr;
+  /// an mjData made for `model` (same sizes), reset and reused by the playback: a sweep worker's
+  /// own. Null: the run makes one. Ignored without `model`.
+  mjData* data = nullptr;
   /// also the full metrics of every compare: entry (RunResult::variant_metrics)
   bool variant_metrics = false;
 };
