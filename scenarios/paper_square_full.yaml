@@ -51,12 +51,15 @@ compare:
   - {name: armsim constraints none, tracker: {variant: armsim, alignment: posture, constraints: {mode: none}}}
   - {name: armsim constraints reject, tracker: {variant: armsim, alignment: posture, constraints: {mode: reject}}}
   - {name: armsim constraints project, tracker: {variant: armsim, alignment: posture, constraints: {mode: project}}}
-# Issue 5 asks for wrist ≤ 0.85 cm and elbow ≤ 0.6 cm on 10 seeds; far from met (wrist median 5.1, worst 17.3 cm; elbow 4.0 / 8.3 cm; seed 1 5.3 / 3.9).
-# With soft tissue moving the sensors all the time, rest detection and the calibration posture's
-# static detector find no still interval (alignment invalid, bias learned only in motion) and the
-# magnetometer is judged disturbed most of the time. The pseudo-measurement still feeds part of the
-# tissue's apparent third rotation into both filters: `constraints: project` does better here
-# (wrist median 2.6 cm). The bounds below only guard against worse.
+# Issue 5 asks for wrist ≤ 0.85 cm and elbow ≤ 0.6 cm on 10 seeds; far from met: wrist median
+# 4.09, worst 17.5 cm; elbow 1.94 / 8.61 cm; seed 1 5.30 / 2.88 (armsim run --seeds 10, with the
+# bench's inter-sensor alignment and the posture's direction holds). The calibration posture is now
+# found on both segments (direction holds: the sensors are never still on the skin), but rest is
+# never detected and the magnetometer is judged disturbed most of the time (the estimated tilt is
+# off by several degrees: the filter trusts a gyro whose samples see ~77 °/s RMS of skin wobble,
+# measured at 25 Hz). The pseudo-measurement feeds part of the tissue's apparent third rotation into both
+# filters; the other constraint modes do better (wrist median / worst: none 1.88 / 5.92, reject 2.29 / 8.08, project 2.04 / 3.72 cm).
+# The bounds below only guard against worse.
 expect:
   - {metric: position.wrist.rmse_3d_cm, max: 7}
   - {metric: position.elbow.rmse_3d_cm, max: 5}

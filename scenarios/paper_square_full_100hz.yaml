@@ -51,12 +51,15 @@ compare:
   - {name: armsim constraints none, tracker: {variant: armsim, alignment: posture, constraints: {mode: none}}}
   - {name: armsim constraints reject, tracker: {variant: armsim, alignment: posture, constraints: {mode: reject}}}
   - {name: armsim constraints project, tracker: {variant: armsim, alignment: posture, constraints: {mode: project}}}
-# Issue 5 asks for wrist ≤ 0.7 cm and elbow ≤ 0.45 cm on 10 seeds; far from met (wrist median 5.9, worst 24.8 cm; elbow 5.2 / 8.8 cm; seed 1 15.7 / 5.3).
-# With soft tissue moving the sensors all the time, rest detection and the calibration posture's
-# static detector find no still interval (alignment invalid, bias learned only in motion) and the
-# magnetometer is judged disturbed most of the time. The pseudo-measurement still feeds part of the
-# tissue's apparent third rotation into both filters: `constraints: project` does better here
-# (wrist median 2.6 cm). The bounds below only guard against worse.
+# Issue 5 asks for wrist ≤ 0.7 cm and elbow ≤ 0.45 cm on 10 seeds; far from met: wrist median
+# 5.36, worst 15.8 cm; elbow 2.66 / 9.52 cm; seed 1 15.8 / 5.32 (armsim run --seeds 10, with the
+# bench's inter-sensor alignment and the posture's direction holds). The calibration posture is now
+# found on both segments (direction holds: the sensors are never still on the skin), but rest is
+# never detected and the magnetometer is judged disturbed most of the time (the estimated tilt is
+# off by several degrees: the filter trusts a gyro whose samples see ~77 °/s RMS of skin wobble,
+# measured at 25 Hz). The pseudo-measurement feeds part of the tissue's apparent third rotation into both
+# filters; the other constraint modes do better (wrist median / worst: none 2.53 / 8.32, reject 3.74 / 14.7, project 2.42 / 4.06 cm).
+# The bounds below only guard against worse.
 expect:
   - {metric: position.wrist.rmse_3d_cm, max: 19}
   - {metric: position.elbow.rmse_3d_cm, max: 7}

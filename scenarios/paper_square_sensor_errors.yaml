@@ -38,9 +38,10 @@ compare:
   - {name: armsim constraints none, tracker: {variant: armsim, alignment: posture, constraints: {mode: none}}}
   - {name: armsim constraints reject, tracker: {variant: armsim, alignment: posture, constraints: {mode: reject}}}
   - {name: armsim constraints project, tracker: {variant: armsim, alignment: posture, constraints: {mode: project}}}
-# Issue 5 asks for wrist ≤ 0.5 cm and elbow ≤ 0.35 cm on every one of 10 seeds; not met yet. Today
-# (armsim run --seeds 10): wrist median 0.505, worst 1.048 cm; elbow median 0.263, worst 0.439 cm;
-# seed 1 0.506 / 0.421. The bounds below are regression guards around seed 1, to be tightened.
+# Issue 5 asks for wrist ≤ 0.5 cm and elbow ≤ 0.35 cm on every one of 10 seeds. With the bench's
+# inter-sensor alignment (docs/calibration.md) `armsim run --seeds 10` gives wrist median 0.342,
+# worst 0.624 cm (seed 9; the other nine ≤ 0.5: not met on every seed yet), elbow median 0.159,
+# worst 0.254 cm (met on every seed); seed 1 0.292 / 0.117. Regression guards around seed 1:
 expect:
-  - {metric: position.wrist.rmse_3d_cm, max: 0.6}
-  - {metric: position.elbow.rmse_3d_cm, max: 0.5}
+  - {metric: position.wrist.rmse_3d_cm, max: 0.4}
+  - {metric: position.elbow.rmse_3d_cm, max: 0.2}

@@ -38,9 +38,10 @@ compare:
   - {name: armsim constraints none, tracker: {variant: armsim, alignment: posture, constraints: {mode: none}}}
   - {name: armsim constraints reject, tracker: {variant: armsim, alignment: posture, constraints: {mode: reject}}}
   - {name: armsim constraints project, tracker: {variant: armsim, alignment: posture, constraints: {mode: project}}}
-# Issue 5 asks for wrist ≤ 0.4 cm and elbow ≤ 0.3 cm on 10 seeds; not met yet: wrist median 0.468,
-# worst 0.926 cm; elbow median 0.252, worst 0.440 cm; seed 1 0.486 / 0.440. Regression guards
-# around seed 1.
+# Issue 5 asks for wrist ≤ 0.4 cm and elbow ≤ 0.3 cm on 10 seeds. With the bench's inter-sensor
+# alignment: wrist median 0.303, worst 0.533 cm (seeds 3, 5, 9, 10 above 0.4: not met yet); elbow
+# median 0.178, worst 0.267 cm (met on every seed); seed 1 0.235 / 0.133. Regression guards
+# around seed 1:
 expect:
-  - {metric: position.wrist.rmse_3d_cm, max: 0.6}
-  - {metric: position.elbow.rmse_3d_cm, max: 0.52}
+  - {metric: position.wrist.rmse_3d_cm, max: 0.32}
+  - {metric: position.elbow.rmse_3d_cm, max: 0.2}

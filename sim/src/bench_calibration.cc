@@ -9,6 +9,7 @@
 #include "sim/motion.h"
 #include "tracker/calib_solvers.h"
 #include "tracker/static_detector.h"
+#include "tracker/triad_alignment.h"
 
 namespace armsim::sim {
 
@@ -159,6 +160,39 @@ Json MagnitudeJson(const tracker::MagnitudeStats& s, double unit, const char* me
   return Json{{mean_key, s.mean * unit}, {std_key, s.std * unit}};
 }
 
+/// Heading induced by the corrected magnetometer in the frame the tracker takes for the sensor's:
+/// the accelerometer's corrected frame A (v_A = Q_A·v_sensor). At each orientation q (sensor →
+/// world) the unit's noise-free reading K·S·q⁻¹B + h + b, corrected by cal and turned by R_A_M,
+/// goes into the world with q·Q_Aᵀ; the angle about the vertical between its horizontal part and
+/// the field's. What a tracker that levels with the accelerometer sees of the magnetometer.
+AngleStats HeadingErrorInAccelFrame(const TriadErrors& unit_mag, const AccelCalibration& cal,
+                                    double field_norm_uT, const Eigen::Matrix3d& R_A_M,
+                                    const Eigen::Matrix3d& Q_A,
+                                    const std::vector<Eigen::Quaterniond>& q_world_sensor,
+                                    const Eigen::Vector3d& gravity, const Eigen::Vector3d& field) {
+  const Eigen::Matrix3d K = unit_mag.Matrix() * unit_mag.soft_iron;
+  const Eigen::Vector3d offset = unit_mag.hard_iron + unit_mag.bias, down = gravity.normalized();
+  const Eigen::Vector3d h_true = field - field.dot(down) * down;
+  std::vector<double> err;
+  for (const Eigen::Quaterniond& q : q_world_sensor) {
+    const Eigen::Vector3d m = K * (q.inverse() * field) + offset;
+    const Eigen::Vector3d d = R_A_M * cal.Correct(m / field_norm_uT);
+    const Eigen::Vector3d w = q.toRotationMatrix() * Q_A.transpose() * d;
+    const Eigen::Vector3d h = w - w.dot(down) * down;
+    err.push_back(std::atan2(h_true.cross(h).dot(down), h_true.dot(h)));
+  }
+  return Stats(err);
+}
+
+/// A gyro's residual error E (ω_out = E·ω_A, ω_A the true rate in the accelerometer's frame):
+/// ‖E − I‖_F, the angle of the rotation nearest E, and the largest |σ_i(E) − 1|.
+Json GyroErrorJson(const Eigen::Matrix3d& E) {
+  const Eigen::Vector3d sv = Eigen::JacobiSVD<Eigen::Matrix3d>(E).singularValues();
+  return Json{{"frobenius", (E - Eigen::Matrix3d::Identity()).norm()},
+              {"rotation_deg", RotationAngleDeg(NearestRotation(E))},
+              {"scale_max", (sv.array() - 1.0).abs().maxCoeff()}};
+}
+
 }  // namespace
 
 std::vector<Eigen::Quaterniond> BenchOrientations(int poses, const Eigen::Vector3d& gravity,
@@ -286,8 +320,12 @@ std::vector<tracker::ImuSample> ApplyBenchCalibration(const BenchCalibrationResu
     for (auto& s : samples)
       s.acc_mps2 = r.gravity_mps2 * r.accel->Correct(s.acc_mps2 / r.gravity_mps2);
   if (r.mag) samples = ApplyMagCalibration(*r.mag, std::move(samples), r.mag_norm_uT);
+  if (r.mag && r.R_A_M)
+    for (auto& s : samples) s.mag_uT = *r.R_A_M * s.mag_uT;
   if (r.gyro_bias_radps)
     for (auto& s : samples) s.gyr_radps -= *r.gyro_bias_radps;
+  if (r.gyro_T)
+    for (auto& s : samples) s.gyr_radps = *r.gyro_T * s.gyr_radps;
   return samples;
 }
 
@@ -429,25 +467,122 @@ BenchCalibrationResult RunBenchCalibration(const BenchCalibrationConfig& cfg,
     j["mag"] = m;
   }
 
+  // at rest the gyro reads its offset (plus g-sensitivity·a, which averages out over a sphere of
+  // poses, and noise): the sample-weighted mean over the holds
+  Eigen::Vector3d gyro_sum = Eigen::Vector3d::Zero();
+  long gyro_n = 0;
+  for (const tracker::StaticInterval& iv : intervals)
+    gyro_sum += iv.samples * iv.gyr_mean_radps, gyro_n += iv.samples;
+  const std::optional<Eigen::Vector3d> hold_mean_radps =
+      gyro_n > 0 ? std::optional<Eigen::Vector3d>(gyro_sum / static_cast<double>(gyro_n))
+                 : std::nullopt;
   if (cfg.gyro) {
-    // at rest the gyro reads its offset (plus g-sensitivity·a, which averages out over a sphere
-    // of poses, and noise): the sample-weighted mean over the holds
     Json w;
     w["poses"] = intervals.size();
     w["true_bias_radps"] = VectorJson(res.unit.gyr.bias);
-    Eigen::Vector3d sum = Eigen::Vector3d::Zero();
-    long n = 0;
-    for (const tracker::StaticInterval& iv : intervals)
-      sum += iv.samples * iv.gyr_mean_radps, n += iv.samples;
-    if (n > 0) {
-      res.gyro_bias_radps = sum / static_cast<double>(n);
+    if (hold_mean_radps) {
+      res.gyro_bias_radps = hold_mean_radps;
       w["bias_radps"] = VectorJson(*res.gyro_bias_radps);
       w["bias_norm_radps"] = res.gyro_bias_radps->norm();
       w["bias_error_radps"] = (*res.gyro_bias_radps - res.unit.gyr.bias).norm();
     }
-    w["samples"] = n;
+    w["samples"] = gyro_n;
     w["applied"] = res.gyro_bias_radps.has_value();
     j["gyro"] = w;
+  }
+
+  // --- inter-sensor alignment: the magnetometer and the gyro into the accelerometer's frame A,
+  // the frame of the accelerometer as corrected (raw without its fit), which the tracker levels
+  // with and aligns the mounting by. Its true orientation against the sensor's axes, in the
+  // identifiable form: v_A = Q_A·v, Q_A the rotation nearest C_a·K_a.
+  std::vector<Eigen::Vector3d> acc_rest;  // the accelerometer at each hold, frame A, g
+  for (const Eigen::Vector3d& v : means.acc_g)
+    acc_rest.push_back(res.accel ? res.accel->Correct(v) : v);
+  const Eigen::Matrix3d Q_A = NearestRotation(
+      res.accel ? Eigen::Matrix3d(res.accel->C * res.unit.acc.Matrix()) : res.unit.acc.Matrix());
+
+  if (cfg.mag && cfg.align_mag) {
+    Json a;
+    if (!res.mag) {
+      a["status"] = tracker::ToString(CalibStatus::kIllConditioned);
+      a["message"] = "no magnetometer calibration to align (its fit failed)";
+    } else {
+      std::vector<Eigen::Vector3d> mag_rest;  // the corrected field at each hold, normalised
+      for (const Eigen::Vector3d& v : means.mag_uT)
+        mag_rest.push_back(res.mag->Correct(v / res.mag_norm_uT));
+      const tracker::MagAccelAlignmentResult fit =
+          tracker::FitMagToAccelRotation(acc_rest, mag_rest);
+      const TriadErrors& um = res.unit.mag;
+      // the truth: the corrected field lies along Q_M·B (Q_M nearest C_m·K·S), so
+      // R_A_M = Q_A·Q_Mᵀ takes it into frame A
+      const Eigen::Matrix3d Q_M = NearestRotation(res.mag->C * um.Matrix() * um.soft_iron);
+      const Eigen::Matrix3d R_true = Q_A * Q_M.transpose();
+      a["status"] = tracker::ToString(fit.status);
+      a["message"] = fit.message;
+      a["iterations"] = fit.iterations;
+      a["poses"] = fit.poses;
+      a["true_R"] = MatrixJson(R_true);
+      a["true_mag_to_accel_deg"] = RotationAngleDeg(R_true);
+      a["true_cos_angle"] = (-gravity.normalized()).dot(field.normalized());
+      a["initial_rms_residual"] = fit.initial_rms_residual;
+      const tracker::Observability& o = fit.observability;
+      a["observability"] = Json{{"ratio", o.ratio},
+                                {"eigenvalues", VectorJson(o.eigenvalues)},
+                                {"weakest_axis", VectorJson(o.weakest_axis)},
+                                {"weakest_sigma_deg", o.weakest_sigma_rad * kDeg},
+                                {"strongest_sigma_deg", o.strongest_sigma_rad * kDeg}};
+      a["heading_error_vs_accel"]["before"] = StatsJson(HeadingErrorInAccelFrame(
+          um, *res.mag, res.mag_norm_uT, Eigen::Matrix3d::Identity(), Q_A, eval, gravity, field));
+      if (IsResult(fit.status)) {
+        res.R_A_M = fit.R_A_M;
+        a["R"] = MatrixJson(fit.R_A_M);
+        a["mag_to_accel_deg"] = RotationAngleDeg(fit.R_A_M);
+        a["error_deg"] = RotationAngleDeg(fit.R_A_M * R_true.transpose());
+        a["cos_angle"] = fit.cos_angle;
+        a["rms_residual"] = fit.rms_residual;
+        a["heading_error_vs_accel"]["after"] = StatsJson(HeadingErrorInAccelFrame(
+            um, *res.mag, res.mag_norm_uT, fit.R_A_M, Q_A, eval, gravity, field));
+      }
+    }
+    a["applied"] = res.R_A_M.has_value();
+    j["mag_alignment"] = a;
+  }
+
+  if (cfg.gyro_misalignment) {
+    Json a;
+    // the truth: ω_m = K_g·ω + b, and frame A is Q_A·(sensor), so T = Q_A·K_g⁻¹
+    const Eigen::Matrix3d T_true = Q_A * res.unit.gyr.Matrix().inverse();
+    a["true_T"] = MatrixJson(T_true);
+    a["before"] = GyroErrorJson(T_true.inverse());  // the raw gyro: ω_m − b = T_true⁻¹·ω_A
+    if (!hold_mean_radps) {
+      a["status"] = tracker::ToString(CalibStatus::kIllConditioned);
+      a["message"] = "no static holds detected";
+    } else {
+      tracker::GyroAlignmentParams gp;
+      // a clipped rate integrates wrong: a sample within one LSB of the range drops its move
+      const TriadErrors& ug = res.unit.gyr;
+      if (ug.range > 0.0) gp.saturation_radps = std::max(0.5 * ug.range, ug.range - ug.resolution);
+      const tracker::GyroAlignmentResult fit = tracker::FitGyroToAccel(
+          tracker::MovesBetweenIntervals(res.samples, intervals, acc_rest), *hold_mean_radps, gp);
+      a["status"] = tracker::ToString(fit.status);
+      a["message"] = fit.message;
+      a["iterations"] = fit.iterations;
+      a["evaluations"] = fit.evaluations;
+      a["moves_used"] = fit.moves_used;
+      a["moves_saturated"] = fit.moves_saturated;
+      a["rcond"] = fit.rcond;
+      a["initial_rms_residual_rad"] = fit.initial_rms_residual_rad;
+      if (IsResult(fit.status)) {
+        res.gyro_T = fit.T;
+        a["T"] = MatrixJson(fit.T);
+        a["rms_residual_rad"] = fit.rms_residual_rad;
+        a["T_error_frobenius"] = (fit.T - T_true).norm();
+        a["T_sigma_frobenius"] = fit.T_sigma.norm();
+        a["after"] = GyroErrorJson(fit.T * T_true.inverse());
+      }
+    }
+    a["applied"] = res.gyro_T.has_value();
+    j["gyro_alignment"] = a;
   }
   return res;
 }
@@ -471,6 +606,21 @@ const std::vector<std::string>& BenchCalibrationMetricPaths() {
         out.push_back(p + "mag." + k);
       for (const char* k : {"poses", "bias_norm_radps", "bias_error_radps"})
         out.push_back(p + "gyro." + k);
+      for (const char* k :
+           {"poses", "iterations", "true_mag_to_accel_deg", "mag_to_accel_deg", "error_deg",
+            "cos_angle", "rms_residual", "initial_rms_residual", "observability.ratio",
+            "observability.weakest_sigma_deg", "observability.strongest_sigma_deg"})
+        out.push_back(p + "mag_alignment." + k);
+      for (const char* k :
+           {"moves_used", "moves_saturated", "iterations", "rcond", "rms_residual_rad",
+            "initial_rms_residual_rad", "T_error_frobenius", "T_sigma_frobenius"})
+        out.push_back(p + "gyro_alignment." + k);
+      for (const char* s : {"before", "after"}) {
+        for (const char* k : {"max_deg", "rms_deg"})
+          out.push_back(p + "mag_alignment.heading_error_vs_accel." + s + "." + k);
+        for (const char* k : {"frobenius", "rotation_deg", "scale_max"})
+          out.push_back(p + "gyro_alignment." + s + "." + k);
+      }
       for (const char* s : {"raw", "corrected", "fit"})
         for (const char* k : {"max_deg", "rms_deg"}) {
           out.push_back(p + "accel.tilt_error." + s + "." + k);

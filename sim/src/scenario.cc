@@ -274,6 +274,8 @@ void ReadBenchCalibration(MapReader& r, BenchCalibrationConfig& b) {
     m.Get("accel", b.accel);
     m.Get("mag", b.mag);
     m.Get("gyro", b.gyro);
+    m.Get("align_mag", b.align_mag);
+    m.Get("gyro_misalignment", b.gyro_misalignment);
     m.Get("poses", b.poses);
     m.Get("hold_s", b.hold_s);
     m.Get("move_s", b.move_s);

@@ -3,8 +3,8 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/Eigenvalues>
-
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 
@@ -237,6 +237,121 @@ TEST(BenchCalibration, RecoversTheGyroZeroRateOffset) {
   }
 }
 
+TEST(BenchCalibration, AlignsTheMagnetometerToTheAccelerometer) {
+  // the unseen rotations of the two magnitude fits differ by 0.3–1.2° per unit; the constant-dip
+  // fit recovers their difference to a few hundredths of a degree
+  constexpr double kErrorSigmas = 5.0;        // the error's norm, in σ of the weakest axis
+  constexpr double kHeadingAfter_deg = 0.35;  // fit share (< 0.22°, above) + the residual rotation
+  const ImuErrors e = PaperParts();
+  for (std::uint64_t s = 1; s <= 10; ++s) {
+    const BenchCalibrationResult r = RunBenchCalibration(
+        BenchCalibrationConfig{}, e, DeriveSeed(s, 101), DeriveSeed(s, 501), 25.0);
+    ASSERT_TRUE(r.R_A_M.has_value()) << s;
+    const Json& m = r.metrics;
+    EXPECT_EQ(m["mag_alignment"]["status"], "converged") << s;
+    const double truth = At(m, "mag_alignment.true_mag_to_accel_deg");
+    const double err = At(m, "mag_alignment.error_deg");
+    EXPECT_GT(truth, 0.1) << s;  // the units do have a rotation to recover
+    EXPECT_LT(err, kErrorSigmas * At(m, "mag_alignment.observability.weakest_sigma_deg")) << s;
+    EXPECT_LT(err, 0.2 * truth) << s;
+    EXPECT_NEAR(At(m, "mag_alignment.mag_to_accel_deg"), truth, err + 1e-9) << s;
+    // the bench's poses determine every axis of it (docs/calibration.md: observability)
+    EXPECT_GT(At(m, "mag_alignment.observability.ratio"), 0.5) << s;
+    EXPECT_NEAR(At(m, "mag_alignment.cos_angle"), At(m, "mag_alignment.true_cos_angle"), 1e-3);
+    EXPECT_LT(At(m, "mag_alignment.rms_residual"),
+              0.5 * At(m, "mag_alignment.initial_rms_residual"));
+    // what a tracker levelling with the accelerometer sees of the field's heading
+    EXPECT_LT(At(m, "mag_alignment.heading_error_vs_accel.after.max_deg"), kHeadingAfter_deg) << s;
+    EXPECT_LT(At(m, "mag_alignment.heading_error_vs_accel.after.max_deg"),
+              At(m, "mag_alignment.heading_error_vs_accel.before.max_deg"))
+        << s;
+  }
+}
+
+TEST(BenchCalibration, CorrectsTheGyrosScaleAndMisalignmentAgainstTheAccelerometer) {
+  // L3G4200D: ±2 % scale, ±0.5° cross-axis; the accelerometer's frame itself is 0.2–0.8° off
+  // ‖T − T_true‖_F against the fit's own σ (√Σσ² of the 9 entries, from the residual scatter:
+  // the integrated rate noise and the holds' gravity directions). That σ treats the moves as
+  // independent, but each hold's direction enters the move before and after it: over these 10
+  // units err/σ reaches 2.5 (noise-free, the error is 1.4e-6: no bias). Bound at 3.
+  constexpr double kTErrorSigmas = 3.0;
+  constexpr double kTError = 4e-3;  // and in absolute terms: σ is 1e-3 here
+  constexpr double kRotationAfter_deg = 0.1;
+  constexpr double kScaleAfter = 3e-3;
+  const ImuErrors e = PaperParts();
+  for (std::uint64_t s = 1; s <= 10; ++s) {
+    BenchCalibrationConfig cfg;
+    cfg.gyro = false;  // as the acceptance scenarios: the offset is for the fit only
+    const BenchCalibrationResult r =
+        RunBenchCalibration(cfg, e, DeriveSeed(s, 100), DeriveSeed(s, 500), 25.0);
+    ASSERT_TRUE(r.gyro_T.has_value()) << s;
+    EXPECT_FALSE(r.gyro_bias_radps.has_value());
+    const Json& m = r.metrics;
+    EXPECT_EQ(m["gyro_alignment"]["status"], "converged") << s;
+    EXPECT_LT(At(m, "gyro_alignment.T_error_frobenius"),
+              kTErrorSigmas * At(m, "gyro_alignment.T_sigma_frobenius"))
+        << s;
+    EXPECT_LT(At(m, "gyro_alignment.T_error_frobenius"), kTError) << s;
+    std::printf(
+        "seed %d: T error %.2e (σ %.2e; before %.2e), rotation %.3f -> %.3f deg, scale %.4f -> "
+        "%.4f, "
+        "moves %g (+%g clipped)\n",
+        static_cast<int>(s), At(m, "gyro_alignment.T_error_frobenius"),
+        At(m, "gyro_alignment.T_sigma_frobenius"), At(m, "gyro_alignment.before.frobenius"),
+        At(m, "gyro_alignment.before.rotation_deg"), At(m, "gyro_alignment.after.rotation_deg"),
+        At(m, "gyro_alignment.before.scale_max"), At(m, "gyro_alignment.after.scale_max"),
+        At(m, "gyro_alignment.moves_used"), At(m, "gyro_alignment.moves_saturated"));
+    EXPECT_LT(At(m, "gyro_alignment.after.frobenius"),
+              0.3 * At(m, "gyro_alignment.before.frobenius"))
+        << s;
+    EXPECT_LT(At(m, "gyro_alignment.after.rotation_deg"), kRotationAfter_deg) << s;
+    EXPECT_LT(At(m, "gyro_alignment.after.scale_max"), kScaleAfter) << s;
+    EXPECT_GT(At(m, "gyro_alignment.before.scale_max"), kScaleAfter) << s;
+    // the bench's fastest turns pass ±250 °/s: those moves are dropped, enough remain
+    EXPECT_GE(At(m, "gyro_alignment.moves_used"), 15.0) << s;
+    EXPECT_EQ(At(m, "gyro_alignment.moves_used") + At(m, "gyro_alignment.moves_saturated"), 25.0);
+    EXPECT_GT(At(m, "gyro_alignment.rcond"), 0.05) << s;
+    EXPECT_LT(At(m, "gyro_alignment.rms_residual_rad"),
+              0.2 * At(m, "gyro_alignment.initial_rms_residual_rad"))
+        << s;
+    // gyro: false — T reaches the recording, the offset does not: ω = T·ω_m exactly
+    std::vector<tracker::ImuSample> x(1);
+    x[0].gyr_radps = Eigen::Vector3d(0.3, -0.2, 0.1);
+    EXPECT_LT((ApplyBenchCalibration(r, x)[0].gyr_radps - *r.gyro_T * x[0].gyr_radps).norm(),
+              1e-15);
+  }
+}
+
+TEST(BenchCalibration, TheAlignmentsCanBeTurnedOff) {
+  BenchCalibrationConfig off;
+  off.align_mag = off.gyro_misalignment = false;
+  const ImuErrors e = PaperParts();
+  const BenchCalibrationResult a = RunBenchCalibration(off, e, 5, 6, 25.0);
+  const BenchCalibrationResult b = RunBenchCalibration(BenchCalibrationConfig{}, e, 5, 6, 25.0);
+  EXPECT_FALSE(a.R_A_M || a.gyro_T);
+  EXPECT_FALSE(a.metrics.contains("mag_alignment") || a.metrics.contains("gyro_alignment"));
+  ASSERT_TRUE(b.R_A_M && b.gyro_T && b.gyro_bias_radps);
+  // the magnitude fits are the same either way; only the rotation and T come on top
+  EXPECT_EQ(a.metrics["accel"], b.metrics["accel"]);
+  EXPECT_EQ(a.metrics["mag"], b.metrics["mag"]);
+  std::vector<tracker::ImuSample> x(1);
+  x[0].acc_mps2 = Eigen::Vector3d(1, -2, 9);
+  x[0].gyr_radps = Eigen::Vector3d(0.3, -0.2, 0.1);
+  x[0].mag_uT = Eigen::Vector3d(20, 5, 40);
+  const auto ya = ApplyBenchCalibration(a, x), yb = ApplyBenchCalibration(b, x);
+  EXPECT_EQ(ya[0].acc_mps2, yb[0].acc_mps2);
+  EXPECT_LT((yb[0].mag_uT - *b.R_A_M * ya[0].mag_uT).norm(), 1e-12);
+  EXPECT_LT((yb[0].gyr_radps - *b.gyro_T * ya[0].gyr_radps).norm(), 1e-15);
+  EXPECT_LT((ya[0].gyr_radps - (x[0].gyr_radps - *a.gyro_bias_radps)).norm(), 1e-15);
+  // without the magnetometer there is nothing to align
+  BenchCalibrationConfig no_mag;
+  no_mag.mag = false;
+  const BenchCalibrationResult c = RunBenchCalibration(no_mag, e, 5, 6, 25.0);
+  EXPECT_FALSE(c.R_A_M.has_value());
+  EXPECT_FALSE(c.metrics.contains("mag_alignment"));
+  EXPECT_TRUE(c.gyro_T.has_value());
+}
+
 TEST(BenchCalibration, AnIdealImuCalibratesToTheIdentity) {
   const BenchCalibrationResult r =
       RunBenchCalibration(BenchCalibrationConfig{}, ImuErrors{}, 1, 2, 25.0);
@@ -249,6 +364,10 @@ TEST(BenchCalibration, AnIdealImuCalibratesToTheIdentity) {
   EXPECT_LT(At(r.metrics, "accel.tilt_error.corrected.max_deg"), 0.01);
   EXPECT_LT(At(r.metrics, "mag.heading_error.corrected.max_deg"), 0.01);
   EXPECT_LT(r.gyro_bias_radps->norm(), 1e-8);  // the decimator's leak from the moves only
+  // the inter-sensor alignments find nothing to turn: identity to the integration at 25 Hz
+  ASSERT_TRUE(r.R_A_M && r.gyro_T);
+  EXPECT_LT(At(r.metrics, "mag_alignment.mag_to_accel_deg"), 1e-3);
+  EXPECT_LT((*r.gyro_T - Eigen::Matrix3d::Identity()).cwiseAbs().maxCoeff(), 1e-4);
   // and the correction leaves an ideal recording (practically) as it was
   std::vector<tracker::ImuSample> x(1);
   x[0].acc_mps2 = Eigen::Vector3d(1, -2, 9);
@@ -256,6 +375,8 @@ TEST(BenchCalibration, AnIdealImuCalibratesToTheIdentity) {
   const auto y = ApplyBenchCalibration(r, x);
   EXPECT_LT((y[0].acc_mps2 - x[0].acc_mps2).norm(), 2e-3);
   EXPECT_LT((y[0].mag_uT - x[0].mag_uT).norm(), 1e-2);
+  x[0].gyr_radps = Eigen::Vector3d(0.5, -1.0, 2.0);
+  EXPECT_LT((ApplyBenchCalibration(r, x)[0].gyr_radps - x[0].gyr_radps).norm(), 5e-4);
 }
 
 TEST(BenchCalibration, AccelOrMagAloneAndBadConfigs) {
@@ -301,9 +422,13 @@ TEST(BenchCalibrationScenario, TrueOrAMappingOfKeys) {
   EXPECT_FALSE(sc.upper.bench_calibration.enabled);
   EXPECT_EQ(sc.fore.bench_calibration.poses, 26);
   sc = LoadScenario(TempScenario(
-      "map", "    bench_calibration: {mag: false, poses: 30, hold_s: 3, move_s: 1.5, solver: acor}\n"));
+      "map",
+      "    bench_calibration: {mag: false, poses: 30, hold_s: 3, move_s: 1.5, solver: acor, "
+      "align_mag: false, gyro_misalignment: false}\n"));
   const BenchCalibrationConfig& b = sc.fore.bench_calibration;
   EXPECT_TRUE(b.enabled && b.accel && !b.mag);
+  EXPECT_FALSE(b.align_mag || b.gyro_misalignment);
+  EXPECT_TRUE(sc.upper.bench_calibration.align_mag && sc.upper.bench_calibration.gyro_misalignment);
   EXPECT_EQ(b.poses, 30);
   EXPECT_EQ(b.hold_s, 3.0);
   EXPECT_EQ(b.move_s, 1.5);

@@ -15,8 +15,9 @@
 
 /// The bench calibration session (docs/calibration.md "Bench calibration"): before a unit is
 /// strapped on, the user turns it by hand through static orientations on a bench; its
-/// accelerometer and magnetometer outputs are fitted, and the corrections are applied to that
-/// unit's arm recording before the tracker sees it.
+/// accelerometer and magnetometer outputs are fitted (magnitudes), the magnetometer and the gyro
+/// are aligned to the accelerometer (tracker/triad_alignment.h), and the corrections are applied
+/// to that unit's arm recording before the tracker sees it.
 ///
 /// The unit on the bench is the very instance on the arm: ErrorSensorModel(errors, unit_seed) with
 /// the arm's unit seed draws the same tolerances (sim/run.cc: DeriveSeed(seed, 100 + unit)); only
@@ -37,9 +38,17 @@ struct BenchCalibrationConfig {
   bool enabled = false;  ///< the key is present (and not `false`)
   bool accel = true;     ///< fit and correct the accelerometer
   bool mag = true;       ///< fit and correct the magnetometer
-  /// remove the gyroscope's zero-rate offset: the mean rate over the holds (its scale and
-  /// misalignment need a rate table, and are left)
+  /// remove the gyroscope's zero-rate offset: the mean rate over the holds
   bool gyro = true;
+  /// turn the corrected magnetometer into the accelerometer's frame: the rotation R_A_M that makes
+  /// the angle between gravity and the field the same in every pose (tracker/triad_alignment.h);
+  /// needs `mag` (ignored without it)
+  bool align_mag = true;
+  /// correct the gyro's scale, cross-axis coupling and rotation against the accelerometer: the
+  /// 3×3 T that makes the integrated rate of each move carry one hold's gravity direction onto
+  /// the next one's (tracker/triad_alignment.h). The fit removes the mean rate over the holds
+  /// (the bench's zero-rate offset); the arm recording gets ω = T·ω_m, or T·(ω_m − b) with `gyro`
+  bool gyro_misalignment = true;
   int poses = 26;        ///< held orientations, in [12, 500]
   double hold_s = 2.0;   ///< each held this long, s, in [1, 60]
   double move_s = 1.0;   ///< minimum-jerk slerp between holds, s, in [0.2, 30]
@@ -85,6 +94,11 @@ struct BenchCalibrationResult {
   std::optional<tracker::AccelCalibration> mag;
   /// the gyroscope's zero-rate offset, rad/s: ω = ω_m − b
   std::optional<Eigen::Vector3d> gyro_bias_radps;
+  /// the magnetometer → accelerometer rotation (align_mag): m_A = R_A_M·m, after `mag`
+  std::optional<Eigen::Matrix3d> R_A_M;
+  /// the gyro correction into the accelerometer frame (gyro_misalignment): ω = T·ω_m, or
+  /// T·(ω_m − b) with gyro_bias_radps
+  std::optional<Eigen::Matrix3d> gyro_T;
   /// |B| used: the mean raw field magnitude over the poses. The fit cannot know the local field's
   /// strength (and heading does not need it): the corrected field has this magnitude.
   double mag_norm_uT = 0.0;
@@ -99,9 +113,13 @@ struct BenchCalibrationResult {
 /// Rng(noise_seed), detects the holds (DetectStatic on the accelerometer; window 0.2·hold_s ≤ 1 s,
 /// shortest interval 0.3·hold_s, noise max(0.02 m/s², 2σ of the unit's accelerometer)), fits
 /// the accelerometer's pose averages in g and the magnetometer's normalised by their mean
-/// magnitude, and takes the gyro's mean over the holds as its offset. `rate_hz`: the IMU's output rate (used unless cfg.rate_hz > 0). `gravity`, `field`:
-/// the world's, any frame. Never throws on bad data: a failed fit shows as its status and leaves
-/// its correction unset. Throws std::invalid_argument for an invalid cfg.
+/// magnitude, and takes the gyro's mean over the holds as its offset; then (align_mag) the
+/// magnetometer → accelerometer rotation from the corrected pose averages, and
+/// (gyro_misalignment) the gyro's T from the moves between consecutive holds (offset: the mean
+/// over the holds; moves with a sample at the gyro's range are dropped). `rate_hz`: the IMU's
+/// output rate (used unless cfg.rate_hz > 0). `gravity`, `field`: the world's, any frame. Never
+/// throws on bad data: a failed fit shows as its status and leaves its correction unset. Throws
+/// std::invalid_argument for an invalid cfg.
 BenchCalibrationResult RunBenchCalibration(const BenchCalibrationConfig& cfg,
                                            const ImuErrors& errors, std::uint64_t unit_seed,
                                            std::uint64_t noise_seed, double rate_hz,
@@ -114,7 +132,8 @@ std::vector<tracker::ImuSample> ApplyMagCalibration(const tracker::AccelCalibrat
                                                     std::vector<tracker::ImuSample> samples,
                                                     double field_norm_uT);
 
-/// Every correction of a result that was fitted (accelerometer, magnetometer, gyro offset).
+/// Every correction of a result that was fitted: a = g·C_a(a_m/g − b_a); m = |B|·R_A_M·C_m(m_m/|B|
+/// − b_m) (R_A_M = I when not fitted); ω = T·(ω_m − b) (T = I, b = 0 when not fitted).
 std::vector<tracker::ImuSample> ApplyBenchCalibration(const BenchCalibrationResult& result,
                                                       std::vector<tracker::ImuSample> samples);
 

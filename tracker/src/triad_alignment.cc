@@ -1,0 +1,474 @@
+#include "tracker/triad_alignment.h"
+
+#include <Eigen/Cholesky>
+#include <Eigen/Eigenvalues>
+#include <Eigen/SVD>
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+#include <stdexcept>
+
+#include "tracker/rotation.h"
+
+namespace armsim::tracker {
+
+namespace {
+
+bool AllFinite(const Eigen::Vector3d& v) { return v.allFinite(); }
+
+std::string Num(double x) {
+  std::ostringstream s;
+  s.precision(3);
+  s << x;
+  return s.str();
+}
+
+/// (JᵀJ + λ·diag(JᵀJ)) Δ = −Jᵀr, the diagonal floored so that a zero column still damps.
+Eigen::VectorXd DampedStep(const Eigen::MatrixXd& A, const Eigen::VectorXd& g, double lambda) {
+  const Eigen::VectorXd diag =
+      A.diagonal().cwiseMax(1e-12 * std::max(A.diagonal().maxCoeff(), 1e-300));
+  Eigen::MatrixXd damped = A;
+  damped.diagonal() += lambda * diag;
+  return damped.ldlt().solve(-g);
+}
+
+// --- magnetometer → accelerometer -------------------------------------------------------------
+
+/// r_i = â_i·R m̂_i − c and, if J, ∂r/∂(δ, c) with R ← Exp(δ)·R: ∂r_i/∂δ = (R m̂_i × â_i)ᵀ.
+void MagResiduals(const Eigen::Matrix3Xd& a, const Eigen::Matrix3Xd& m, const Eigen::Matrix3d& R,
+                  double c, Eigen::VectorXd* r, Eigen::MatrixXd* J) {
+  const Eigen::Index n = a.cols();
+  r->resize(n);
+  if (J) J->resize(n, 4);
+  for (Eigen::Index i = 0; i < n; ++i) {
+    const Eigen::Vector3d v = R * m.col(i);
+    (*r)[i] = a.col(i).dot(v) - c;
+    if (J) {
+      J->block<1, 3>(i, 0) = v.cross(a.col(i)).transpose();
+      (*J)(i, 3) = -1.0;
+    }
+  }
+}
+
+/// The rotation block's information with c eliminated: Σ (e_i − ē)(e_i − ē)ᵀ, e_i = ∂r_i/∂δ.
+Observability MagObservability(const Eigen::MatrixXd& J, double sigma) {
+  Observability o;
+  const Eigen::MatrixXd e = J.leftCols(3);
+  const Eigen::RowVector3d mean = e.colwise().mean();
+  const Eigen::MatrixXd centred = e.rowwise() - mean;
+  const Eigen::Matrix3d F = centred.transpose() * centred;
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es(F);
+  o.eigenvalues = es.eigenvalues().cwiseMax(0.0);
+  o.weakest_axis = es.eigenvectors().col(0);
+  o.ratio = o.eigenvalues[2] > 0.0 ? std::sqrt(o.eigenvalues[0] / o.eigenvalues[2]) : 0.0;
+  o.weakest_sigma_rad = o.eigenvalues[0] > 0.0 ? sigma / std::sqrt(o.eigenvalues[0]) : INFINITY;
+  o.strongest_sigma_rad = o.eigenvalues[2] > 0.0 ? sigma / std::sqrt(o.eigenvalues[2]) : INFINITY;
+  return o;
+}
+
+// --- gyroscope → accelerometer ------------------------------------------------------------------
+
+/// q̇ = ½ q ⊗ (0, ω) as a 4-vector (w, x, y, z).
+Eigen::Vector4d QuatRate(const Eigen::Vector4d& q, const Eigen::Vector3d& w) {
+  // q ⊗ (0, w): scalar −q_v·w, vector q_w·w + q_v × w
+  const Eigen::Vector3d qv = q.tail<3>();
+  Eigen::Vector4d out;
+  out[0] = -qv.dot(w);
+  out.tail<3>() = q[0] * w + qv.cross(w);
+  return 0.5 * out;
+}
+
+struct PreparedMove {
+  const GyroMove* move = nullptr;
+  Eigen::Vector3d up_begin, up_end;  // unit
+};
+
+/// r (3 per move) = q_begin_end(T)·â_end − â_begin.
+void GyroResiduals(const std::vector<PreparedMove>& moves, const Eigen::Matrix3d& T,
+                   const Eigen::Vector3d& b, Eigen::VectorXd* r) {
+  r->resize(3 * static_cast<Eigen::Index>(moves.size()));
+  for (std::size_t k = 0; k < moves.size(); ++k) {
+    const PreparedMove& p = moves[k];
+    const Eigen::Quaterniond q = IntegrateRates(p.move->t_s, p.move->gyr_radps, T, b);
+    r->segment<3>(3 * static_cast<Eigen::Index>(k)) = q * p.up_end - p.up_begin;
+  }
+}
+
+Eigen::Matrix3d FromVec(const Eigen::VectorXd& x) {
+  Eigen::Matrix3d T;
+  for (int i = 0; i < 3; ++i)
+    for (int j = 0; j < 3; ++j) T(i, j) = x[3 * i + j];
+  return T;
+}
+
+Eigen::VectorXd ToVec(const Eigen::Matrix3d& T) {
+  Eigen::VectorXd x(9);
+  for (int i = 0; i < 3; ++i)
+    for (int j = 0; j < 3; ++j) x[3 * i + j] = T(i, j);
+  return x;
+}
+
+/// Central differences on the 9 entries of T (row-major).
+void GyroJacobian(const std::vector<PreparedMove>& moves, const Eigen::VectorXd& x,
+                  const Eigen::Vector3d& b, double h, Eigen::MatrixXd* J, long* evaluations) {
+  J->resize(3 * static_cast<Eigen::Index>(moves.size()), 9);
+  Eigen::VectorXd rp, rm;
+  for (int j = 0; j < 9; ++j) {
+    Eigen::VectorXd xp = x, xm = x;
+    xp[j] += h, xm[j] -= h;
+    GyroResiduals(moves, FromVec(xp), b, &rp);
+    GyroResiduals(moves, FromVec(xm), b, &rm);
+    J->col(j) = (rp - rm) / (2.0 * h);
+  }
+  *evaluations += 18;
+}
+
+double Rcond(const Eigen::MatrixXd& J) {
+  const Eigen::JacobiSVD<Eigen::MatrixXd> svd(J);
+  const Eigen::VectorXd s = svd.singularValues();
+  return s.size() > 0 && s[0] > 0.0 ? s[s.size() - 1] / s[0] : 0.0;
+}
+
+}  // namespace
+
+// ---------------------------------------------------------------------------------------------
+
+void MagAccelAlignmentParams::Validate() const {
+  if (max_iterations < 1)
+    throw std::invalid_argument("MagAccelAlignmentParams.max_iterations must be >= 1");
+  if (!(initial_lambda > 0.0))
+    throw std::invalid_argument("MagAccelAlignmentParams.initial_lambda must be > 0");
+  if (!(step_tol >= 0.0))
+    throw std::invalid_argument("MagAccelAlignmentParams.step_tol must be >= 0");
+  if (!(cost_rel_tol >= 0.0))
+    throw std::invalid_argument("MagAccelAlignmentParams.cost_rel_tol must be >= 0");
+  if (min_poses < 5)
+    throw std::invalid_argument("MagAccelAlignmentParams.min_poses must be >= 5 (4 unknowns)");
+  if (!(distinct_angle_rad >= 0.0) || !(distinct_angle_rad < 1.0))
+    throw std::invalid_argument("MagAccelAlignmentParams.distinct_angle_rad must be in [0, 1) rad");
+  if (!(min_observability >= 0.0) || !(min_observability < 1.0))
+    throw std::invalid_argument("MagAccelAlignmentParams.min_observability must be in [0, 1)");
+}
+
+MagAccelAlignmentResult FitMagToAccelRotation(const std::vector<Eigen::Vector3d>& acc,
+                                              const std::vector<Eigen::Vector3d>& mag,
+                                              const MagAccelAlignmentParams& params) {
+  params.Validate();
+  MagAccelAlignmentResult res;
+  if (acc.size() != mag.size()) {
+    res.message = "accelerometer and magnetometer pose counts differ (" +
+                  std::to_string(acc.size()) + " vs " + std::to_string(mag.size()) + ")";
+    return res;
+  }
+  const auto n = static_cast<Eigen::Index>(acc.size());
+  res.poses = static_cast<int>(n);
+  Eigen::Matrix3Xd a(3, n), m(3, n);
+  for (Eigen::Index i = 0; i < n; ++i) {
+    const auto k = static_cast<std::size_t>(i);
+    if (!AllFinite(acc[k]) || !AllFinite(mag[k]) || !(acc[k].norm() > 0.0) ||
+        !(mag[k].norm() > 0.0)) {
+      res.message = "pose " + std::to_string(i) + " is zero or not finite";
+      return res;
+    }
+    a.col(i) = acc[k].normalized(), m.col(i) = mag[k].normalized();
+  }
+  // distinct poses: by their up direction (a turn about up alone changes nothing the fit sees
+  // only if the field turns with it; counting ups is the conservative test)
+  int distinct = 0;
+  for (Eigen::Index i = 0; i < n; ++i) {
+    bool seen = false;
+    for (Eigen::Index j = 0; j < i && !seen; ++j)
+      seen = std::atan2(a.col(i).cross(a.col(j)).norm(), a.col(i).dot(a.col(j))) <
+             params.distinct_angle_rad;
+    distinct += seen ? 0 : 1;
+  }
+  if (distinct < params.min_poses) {
+    res.message = std::to_string(distinct) + " distinct poses, fewer than min_poses (" +
+                  std::to_string(params.min_poses) + ")";
+    return res;
+  }
+
+  Eigen::Matrix3d R = Eigen::Matrix3d::Identity();
+  double c = 0.0;
+  for (Eigen::Index i = 0; i < n; ++i) c += a.col(i).dot(m.col(i));
+  c /= static_cast<double>(n);
+  Eigen::VectorXd r, r_new;
+  Eigen::MatrixXd J;
+  MagResiduals(a, m, R, c, &r, &J);
+  res.initial_rms_residual = std::sqrt(r.squaredNorm() / static_cast<double>(n));
+  const double dof = std::max(1.0, static_cast<double>(n - 4));
+  // refuse a pose set whose rotation is not determined before fitting it (the observability of a
+  // small rotation barely changes along the way: it is checked again at the result)
+  {
+    const Observability o = MagObservability(J, 1.0);
+    if (!(o.ratio >= params.min_observability)) {
+      res.observability = o;
+      res.message = "the poses do not determine the rotation about the axis (" +
+                    Num(o.weakest_axis.x()) + ", " + Num(o.weakest_axis.y()) + ", " +
+                    Num(o.weakest_axis.z()) + "): observability " + Num(o.ratio) +
+                    " < min_observability " + Num(params.min_observability) +
+                    " (all poses turned about one axis?)";
+      return res;
+    }
+  }
+
+  double cost = 0.5 * r.squaredNorm();
+  double lambda = params.initial_lambda;
+  CalibStatus status = CalibStatus::kIterationCap;
+  std::string why = "iteration cap reached";
+  int iter = 0;
+  for (; iter < params.max_iterations; ++iter) {
+    const Eigen::MatrixXd A = J.transpose() * J;
+    const Eigen::VectorXd g = J.transpose() * r;
+    bool accepted = false;
+    while (lambda < 1e16) {
+      const Eigen::VectorXd dx = DampedStep(A, g, lambda);
+      const Eigen::Matrix3d R_new = QuatFromRotationVector(dx.head<3>()).toRotationMatrix() * R;
+      const double c_new = c + dx[3];
+      MagResiduals(a, m, R_new, c_new, &r_new, nullptr);
+      const double cost_new = 0.5 * r_new.squaredNorm();
+      if (std::isfinite(cost_new) && cost_new <= cost) {
+        const double drop = cost > 0.0 ? (cost - cost_new) / cost : 0.0;
+        R = R_new, c = c_new, cost = cost_new;
+        lambda = std::max(lambda / 10.0, 1e-12);
+        MagResiduals(a, m, R, c, &r, &J);
+        accepted = true;
+        if (dx.norm() <= params.step_tol) {
+          status = CalibStatus::kConverged;
+          why = "step below step_tol";
+        } else if (drop <= params.cost_rel_tol) {
+          status = CalibStatus::kConverged;
+          why = "relative cost decrease below cost_rel_tol";
+        }
+        break;
+      }
+      lambda *= 10.0;
+    }
+    if (!accepted) {
+      status = CalibStatus::kConverged;
+      why = "no descent step at any damping (minimum to rounding)";
+      break;
+    }
+    if (status == CalibStatus::kConverged) {
+      ++iter;
+      break;
+    }
+  }
+  // re-orthonormalise against rounding over the products
+  const Eigen::JacobiSVD<Eigen::Matrix3d> svd(R, Eigen::ComputeFullU | Eigen::ComputeFullV);
+  R = svd.matrixU() * svd.matrixV().transpose();
+  res.R_A_M = R;
+  res.cos_angle = c;
+  res.iterations = iter;
+  res.rms_residual = std::sqrt(r.squaredNorm() / static_cast<double>(n));
+  res.observability = MagObservability(J, std::sqrt(r.squaredNorm() / dof));
+  if (!std::isfinite(cost)) {
+    res.status = CalibStatus::kDiverged;
+    res.message = "the residuals are not finite";
+  } else if (!(res.observability.ratio >= params.min_observability)) {
+    res.status = CalibStatus::kIllConditioned;
+    res.message = "at the result the rotation's observability " + Num(res.observability.ratio) +
+                  " < min_observability " + Num(params.min_observability);
+  } else {
+    res.status = status;
+    res.message = why + " after " + std::to_string(iter) + " iterations";
+  }
+  return res;
+}
+
+// ---------------------------------------------------------------------------------------------
+
+std::vector<GyroMove> MovesBetweenIntervals(const std::vector<ImuSample>& samples,
+                                            const std::vector<StaticInterval>& intervals,
+                                            const std::vector<Eigen::Vector3d>& acc_at_rest) {
+  if (acc_at_rest.size() != intervals.size())
+    throw std::invalid_argument("acc_at_rest must have one entry per interval");
+  std::vector<GyroMove> moves;
+  std::size_t j = 0;
+  for (std::size_t k = 0; k + 1 < intervals.size(); ++k) {
+    const double t0 = intervals[k].t_end_s, t1 = intervals[k + 1].t_begin_s;
+    if (!(t1 > t0)) throw std::invalid_argument("intervals must be in time order");
+    GyroMove mv;
+    mv.acc_begin = acc_at_rest[k];
+    mv.acc_end = acc_at_rest[k + 1];
+    while (j < samples.size() && samples[j].t_s < t0 - 1e-9) ++j;
+    for (std::size_t i = j; i < samples.size() && samples[i].t_s <= t1 + 1e-9; ++i) {
+      mv.t_s.push_back(samples[i].t_s);
+      mv.gyr_radps.push_back(samples[i].gyr_radps);
+    }
+    moves.push_back(std::move(mv));
+  }
+  return moves;
+}
+
+Eigen::Quaterniond IntegrateRates(const std::vector<double>& t_s,
+                                  const std::vector<Eigen::Vector3d>& gyr_radps,
+                                  const Eigen::Matrix3d& T, const Eigen::Vector3d& bias_radps) {
+  Eigen::Vector4d q(1.0, 0.0, 0.0, 0.0);  // (w, x, y, z)
+  const std::size_t n = std::min(t_s.size(), gyr_radps.size());
+  for (std::size_t i = 0; i + 1 < n; ++i) {
+    const double h = t_s[i + 1] - t_s[i];
+    const Eigen::Vector3d w0 = T * (gyr_radps[i] - bias_radps);
+    const Eigen::Vector3d w1 = T * (gyr_radps[i + 1] - bias_radps);
+    const Eigen::Vector3d wm = 0.5 * (w0 + w1);  // the rate is linear between samples
+    const Eigen::Vector4d k1 = QuatRate(q, w0);
+    const Eigen::Vector4d k2 = QuatRate(q + 0.5 * h * k1, wm);
+    const Eigen::Vector4d k3 = QuatRate(q + 0.5 * h * k2, wm);
+    const Eigen::Vector4d k4 = QuatRate(q + h * k3, w1);
+    q += (h / 6.0) * (k1 + 2.0 * k2 + 2.0 * k3 + k4);
+    q.normalize();
+  }
+  return Eigen::Quaterniond(q[0], q[1], q[2], q[3]);
+}
+
+void GyroAlignmentParams::Validate() const {
+  if (max_iterations < 1)
+    throw std::invalid_argument("GyroAlignmentParams.max_iterations must be >= 1");
+  if (!(initial_lambda > 0.0))
+    throw std::invalid_argument("GyroAlignmentParams.initial_lambda must be > 0");
+  if (!(step_tol >= 0.0)) throw std::invalid_argument("GyroAlignmentParams.step_tol must be >= 0");
+  if (!(cost_rel_tol >= 0.0))
+    throw std::invalid_argument("GyroAlignmentParams.cost_rel_tol must be >= 0");
+  if (!(jacobian_step > 0.0) || !(jacobian_step < 0.1))
+    throw std::invalid_argument("GyroAlignmentParams.jacobian_step must be in (0, 0.1)");
+  if (min_moves < 5)
+    throw std::invalid_argument(
+        "GyroAlignmentParams.min_moves must be >= 5 (9 unknowns, 2 per move)");
+  if (!(min_move_angle_rad >= 0.0) || !(min_move_angle_rad < 3.14159265358979323846))
+    throw std::invalid_argument("GyroAlignmentParams.min_move_angle_rad must be in [0, π)");
+  if (!(saturation_radps >= 0.0) || !std::isfinite(saturation_radps))
+    throw std::invalid_argument("GyroAlignmentParams.saturation_radps must be >= 0");
+  if (!(min_rcond >= 0.0) || !(min_rcond < 1.0))
+    throw std::invalid_argument("GyroAlignmentParams.min_rcond must be in [0, 1)");
+}
+
+GyroAlignmentResult FitGyroToAccel(const std::vector<GyroMove>& moves,
+                                   const Eigen::Vector3d& bias_radps,
+                                   const GyroAlignmentParams& params) {
+  params.Validate();
+  GyroAlignmentResult res;
+  if (!bias_radps.allFinite()) {
+    res.message = "the gyro offset is not finite";
+    return res;
+  }
+  std::vector<PreparedMove> used;
+  int counted = 0;
+  for (const GyroMove& mv : moves) {
+    if (mv.t_s.size() != mv.gyr_radps.size() || mv.t_s.size() < 2) continue;
+    if (!AllFinite(mv.acc_begin) || !AllFinite(mv.acc_end) || !(mv.acc_begin.norm() > 0.0) ||
+        !(mv.acc_end.norm() > 0.0))
+      continue;
+    bool ok = true, clipped = false;
+    for (std::size_t i = 0; i < mv.t_s.size() && ok; ++i) {
+      ok = std::isfinite(mv.t_s[i]) && mv.gyr_radps[i].allFinite() &&
+           (i == 0 || mv.t_s[i] > mv.t_s[i - 1]);
+      if (ok && params.saturation_radps > 0.0 &&
+          mv.gyr_radps[i].cwiseAbs().maxCoeff() >= params.saturation_radps)
+        clipped = true;
+    }
+    if (!ok) continue;
+    if (clipped) {
+      ++res.moves_saturated;
+      continue;
+    }
+    PreparedMove p{&mv, mv.acc_begin.normalized(), mv.acc_end.normalized()};
+    const double angle = std::atan2(p.up_begin.cross(p.up_end).norm(), p.up_begin.dot(p.up_end));
+    if (angle >= params.min_move_angle_rad) ++counted;
+    used.push_back(p);
+  }
+  res.moves_used = static_cast<int>(used.size());
+  if (counted < params.min_moves) {
+    res.message = std::to_string(counted) + " usable moves that turn \"up\" by at least " +
+                  Num(params.min_move_angle_rad * kDegPerRad) + "°, fewer than min_moves (" +
+                  std::to_string(params.min_moves) + ")" +
+                  (res.moves_saturated > 0
+                       ? "; " + std::to_string(res.moves_saturated) + " dropped as clipped"
+                       : std::string());
+    return res;
+  }
+  const double m = static_cast<double>(used.size());
+  Eigen::VectorXd x = ToVec(Eigen::Matrix3d::Identity());
+  Eigen::VectorXd r, r_new;
+  Eigen::MatrixXd J;
+  GyroResiduals(used, FromVec(x), bias_radps, &r);
+  long evaluations = 1;
+  GyroJacobian(used, x, bias_radps, params.jacobian_step, &J, &evaluations);
+  res.initial_rms_residual_rad = std::sqrt(r.squaredNorm() / m);
+  const double rcond0 = Rcond(J);
+  if (!(rcond0 >= params.min_rcond)) {
+    res.rcond = rcond0;
+    res.message = "the moves do not determine T: rcond " + Num(rcond0) + " < min_rcond " +
+                  Num(params.min_rcond) + " (all moves about one axis?)";
+    return res;
+  }
+  double cost = 0.5 * r.squaredNorm();
+  double lambda = params.initial_lambda;
+  CalibStatus status = CalibStatus::kIterationCap;
+  std::string why = "iteration cap reached";
+  int iter = 0;
+  for (; iter < params.max_iterations; ++iter) {
+    const Eigen::MatrixXd A = J.transpose() * J;
+    const Eigen::VectorXd g = J.transpose() * r;
+    bool accepted = false;
+    while (lambda < 1e16) {
+      const Eigen::VectorXd dx = DampedStep(A, g, lambda);
+      const Eigen::VectorXd x_new = x + dx;
+      GyroResiduals(used, FromVec(x_new), bias_radps, &r_new);
+      ++evaluations;
+      const double cost_new = 0.5 * r_new.squaredNorm();
+      if (std::isfinite(cost_new) && cost_new <= cost) {
+        const double drop = cost > 0.0 ? (cost - cost_new) / cost : 0.0;
+        x = x_new, r = r_new, cost = cost_new;
+        lambda = std::max(lambda / 10.0, 1e-12);
+        GyroJacobian(used, x, bias_radps, params.jacobian_step, &J, &evaluations);
+        accepted = true;
+        if (dx.norm() <= params.step_tol) {
+          status = CalibStatus::kConverged;
+          why = "step below step_tol";
+        } else if (drop <= params.cost_rel_tol) {
+          status = CalibStatus::kConverged;
+          why = "relative cost decrease below cost_rel_tol";
+        }
+        break;
+      }
+      lambda *= 10.0;
+    }
+    if (!accepted) {
+      status = CalibStatus::kConverged;
+      why = "no descent step at any damping (minimum to rounding)";
+      break;
+    }
+    if (status == CalibStatus::kConverged) {
+      ++iter;
+      break;
+    }
+  }
+  res.T = FromVec(x);
+  res.iterations = iter;
+  res.evaluations = evaluations;
+  res.rms_residual_rad = std::sqrt(r.squaredNorm() / m);
+  res.rcond = std::min(rcond0, Rcond(J));
+  {
+    const double s2 = r.squaredNorm() / std::max(1.0, 2.0 * m - 9.0);
+    const Eigen::VectorXd var =
+        (J.transpose() * J).ldlt().solve(Eigen::MatrixXd::Identity(9, 9)).diagonal() * s2;
+    res.T_sigma = FromVec(var.cwiseMax(0.0).cwiseSqrt());
+  }
+  if (!std::isfinite(cost) || !res.T.allFinite()) {
+    res.status = CalibStatus::kDiverged;
+    res.message = "the residuals are not finite";
+  } else if (std::abs(res.T.determinant()) < 0.5 || std::abs(res.T.determinant()) > 2.0) {
+    res.status = CalibStatus::kDiverged;
+    res.message = "det T = " + Num(res.T.determinant()) + ": not a gyro correction";
+  } else if (!(res.rcond >= params.min_rcond)) {
+    res.status = CalibStatus::kIllConditioned;
+    res.message = "at the result rcond " + Num(res.rcond) + " < min_rcond " + Num(params.min_rcond);
+  } else {
+    res.status = status;
+    res.message = why + " after " + std::to_string(iter) + " iterations, " +
+                  std::to_string(used.size()) + " moves";
+  }
+  return res;
+}
+
+}  // namespace armsim::tracker
