@@ -600,8 +600,10 @@ void WriteSweepPlots(const std::vector<std::pair<std::string, SweepFigure>>& plo
                      int height) {
   for (const auto& [path, figure] : plots) Validate(figure, width, height);
   if (plots.empty()) return;
-  // one canvas for all: making the OSMesa and MuJoCo contexts costs ~0.5 s, a figure ~10 ms
-  Canvas c(width, height);
+  // one canvas for all: making the OSMesa and MuJoCo contexts costs ~0.4 s, a page ~40 ms. No
+  // multisampling: a sweep draws dozens of pages, and it halves the cost (measured 1.10 → 0.61 s
+  // for 8 pages); lines and bands stay clean at 1400 × 900
+  Canvas c(width, height, /*samples=*/0);
   for (const auto& [path, figure] : plots) {
     DrawFigure(c, figure);
     c.Save(path);

@@ -27,13 +27,18 @@ inline constexpr Rgb kInk{0.12f, 0.12f, 0.14f};
 /// A light 2-D canvas: OSMesa + a model-less MuJoCo render context (fonts only).
 class Canvas {
  public:
-  Canvas(int width, int height) : width_(width), height_(height), gl_(width, height) {
+  /// `samples`: multisampling of the off-screen buffer (MuJoCo's default 4 smooths the lines;
+  /// 0 makes the context ~0.15 s faster to create and each page's readout cheaper, for callers
+  /// that draw many pages and whose lines are one colour over flat fills).
+  Canvas(int width, int height, int samples = 4)
+      : width_(width), height_(height), gl_(width, height) {
     sim::InstallMujocoErrorHandlers();
     // mjr_makeContext wants a model: the smallest one, with an off-screen buffer of our size
-    char xml[256];
+    char xml[320];
     std::snprintf(xml, sizeof xml,
-                  "<mujoco><visual><global offwidth=\"%d\" offheight=\"%d\"/></visual></mujoco>",
-                  width, height);
+                  "<mujoco><visual><global offwidth=\"%d\" offheight=\"%d\"/><quality "
+                  "offsamples=\"%d\"/></visual></mujoco>",
+                  width, height, samples);
     auto vfs = std::make_unique<mjVFS>();
     mj_defaultVFS(vfs.get());
     const std::size_t n = std::char_traits<char>::length(xml);
