@@ -284,6 +284,19 @@ int RunSweep(const SweepCliState& st) {
   if (!st.resume && (fs::exists(journal_path) || fs::exists(fs::path(dir) / "sweep.json")))
     throw sim::ScenarioError(
         dir + ": already holds a sweep; --resume continues it, or choose another folder");
+  // the base model, compiled once and shared read-only by the workers — loaded before anything is
+  // written, so that a model that does not compile leaves no folder behind (each run copies it to
+  // place its IMU sites: sim/run.h, RunOptions::model)
+  sim::ModelPtr shared;
+  std::string shared_path;
+  try {
+    const sim::Scenario sc0 = sim::LoadScenario(spec.base, spec.set);
+    shared = sim::LoadModel(sc0.model);
+    shared_path = sc0.model;
+  } catch (const std::runtime_error& e) {
+    throw sim::ScenarioError(spec.base + ": model: " + e.what());
+  }
+
   try {
     fs::create_directories(dir);
   } catch (const fs::filesystem_error& e) {
@@ -321,18 +334,6 @@ int RunSweep(const SweepCliState& st) {
             ? (" (" + std::to_string(in_shard - todo.size()) + " already journalled)").c_str()
             : "",
         jobs, jobs == 1 ? "" : "s");
-  }
-
-  // the base model, compiled once and shared read-only by the workers (each run copies it to
-  // place its IMU sites: sim/run.h, RunOptions::model)
-  sim::ModelPtr shared;
-  std::string shared_path;
-  try {
-    const sim::Scenario sc0 = sim::LoadScenario(spec.base, spec.set);
-    shared = sim::LoadModel(sc0.model);
-    shared_path = sc0.model;
-  } catch (const std::runtime_error& e) {
-    throw sim::ScenarioError(spec.base + ": model: " + e.what());
   }
 
   g_stop = 0;
