@@ -749,13 +749,7 @@ Scenario LoadScenario(const std::string& path, const std::vector<std::string>& o
   MapReader top(ctx, root, "");
   top.Get("name", sc.name);
   top.Get("description", sc.description);
-  if (top.Has("seed")) {
-    const YAML::Node n = top.Node("seed");
-    const double v = top.Number(n, "seed");
-    if (v < 0 || v != std::floor(v) || v > 9.007199254740992e15)
-      ctx.Fail(n, "seed", "expected a non-negative integer");
-    sc.seed = static_cast<std::uint64_t>(v);
-  }
+  top.GetSeed("seed", sc.seed);
   sc.model = DefaultModelPath();
   if (top.Has("model")) {
     std::string m;

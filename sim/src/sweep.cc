@@ -274,13 +274,7 @@ SweepSpec LoadSweep(const std::string& path) {
                        std::to_string(spec.axes[i].values.size()) + ")");
     top.Get("repeats", spec.repeats);
     top.Check(spec.repeats >= 1 && spec.repeats <= 1000000, "repeats", "must be in [1, 1000000]");
-    if (top.Has("seed")) {
-      const YAML::Node n = top.Node("seed");
-      const double v = top.Number(n, "seed");
-      if (v < 0 || v != std::floor(v) || v > 9.007199254740992e15)
-        ctx.Fail(n, "seed", "expected a non-negative integer");
-      spec.seed = static_cast<std::uint64_t>(v);
-    }
+    top.GetSeed("seed", spec.seed);
     top.Check(spec.RunCount() <= 100000000, "axes", "more than 10^8 runs");
     if (top.Has("variants")) {
       const YAML::Node list = top.Node("variants");

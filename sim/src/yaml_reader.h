@@ -7,6 +7,7 @@
 
 #include <Eigen/Core>
 #include <cmath>
+#include <cstdint>
 #include <cstdlib>
 #include <exception>
 #include <set>
@@ -101,6 +102,14 @@ class MapReader {
       out = false;
     else
       ctx_.Fail(n, Key(key), "expected true or false, got '" + s + "'");
+  }
+  /// A seed: a non-negative integer that a double holds exactly (≤ 2^53).
+  void GetSeed(const char* key, std::uint64_t& out) {
+    if (!Has(key)) return;
+    const double v = Number(At(key), Key(key));
+    if (v < 0 || v != std::floor(v) || v > 9.007199254740992e15)
+      ctx_.Fail(At(key), Key(key), "expected a non-negative integer");
+    out = static_cast<std::uint64_t>(v);
   }
   void Get(const char* key, std::string& out) {
     if (!Has(key)) return;
