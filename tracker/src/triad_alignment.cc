@@ -32,6 +32,65 @@ Eigen::VectorXd DampedStep(const Eigen::MatrixXd& A, const Eigen::VectorXd& g, d
   return damped.ldlt().solve(-g);
 }
 
+/// What the damped Gauss–Newton loop shared by both fits ended with.
+struct LoopEnd {
+  CalibStatus status = CalibStatus::kIterationCap;
+  std::string why = "iteration cap reached";
+  int iterations = 0;
+  double cost = 0.0;  ///< ½‖r‖² at the accepted point
+};
+
+/// Levenberg–Marquardt iterations on the caller's residuals r and Jacobian J (read through the
+/// references at every iteration). try_step(Δ) evaluates the candidate Δ from the current point
+/// and returns its cost ½‖r‖²; accept() makes the last tried candidate the current point and
+/// refreshes r and J. A candidate is taken when its cost is finite and not higher; λ then drops
+/// tenfold (floor 1e-12), else it rises tenfold until 1e16. Ends on a step below step_tol, a
+/// relative cost decrease below cost_rel_tol, no descent at any damping, or max_iterations.
+template <class Params, class TryStep, class Accept>
+LoopEnd DampedGaussNewton(const Eigen::VectorXd& r, const Eigen::MatrixXd& J, const Params& params,
+                          TryStep&& try_step, Accept&& accept) {
+  LoopEnd end;
+  end.cost = 0.5 * r.squaredNorm();
+  double lambda = params.initial_lambda;
+  int iter = 0;
+  for (; iter < params.max_iterations; ++iter) {
+    const Eigen::MatrixXd A = J.transpose() * J;
+    const Eigen::VectorXd g = J.transpose() * r;
+    bool accepted = false;
+    while (lambda < 1e16) {
+      const Eigen::VectorXd dx = DampedStep(A, g, lambda);
+      const double cost_new = try_step(dx);
+      if (std::isfinite(cost_new) && cost_new <= end.cost) {
+        const double drop = end.cost > 0.0 ? (end.cost - cost_new) / end.cost : 0.0;
+        end.cost = cost_new;
+        lambda = std::max(lambda / 10.0, 1e-12);
+        accept();
+        accepted = true;
+        if (dx.norm() <= params.step_tol) {
+          end.status = CalibStatus::kConverged;
+          end.why = "step below step_tol";
+        } else if (drop <= params.cost_rel_tol) {
+          end.status = CalibStatus::kConverged;
+          end.why = "relative cost decrease below cost_rel_tol";
+        }
+        break;
+      }
+      lambda *= 10.0;
+    }
+    if (!accepted) {
+      end.status = CalibStatus::kConverged;
+      end.why = "no descent step at any damping (minimum to rounding)";
+      break;
+    }
+    if (end.status == CalibStatus::kConverged) {
+      ++iter;
+      break;
+    }
+  }
+  end.iterations = iter;
+  return end;
+}
+
 // --- magnetometer → accelerometer -------------------------------------------------------------
 
 /// r_i = â_i·R m̂_i − c and, if J, ∂r/∂(δ, c) with R ← Exp(δ)·R: ∂r_i/∂δ = (R m̂_i × â_i)ᵀ.
@@ -212,48 +271,24 @@ MagAccelAlignmentResult FitMagToAccelRotation(const std::vector<Eigen::Vector3d>
     }
   }
 
-  double cost = 0.5 * r.squaredNorm();
-  double lambda = params.initial_lambda;
-  CalibStatus status = CalibStatus::kIterationCap;
-  std::string why = "iteration cap reached";
-  int iter = 0;
-  for (; iter < params.max_iterations; ++iter) {
-    const Eigen::MatrixXd A = J.transpose() * J;
-    const Eigen::VectorXd g = J.transpose() * r;
-    bool accepted = false;
-    while (lambda < 1e16) {
-      const Eigen::VectorXd dx = DampedStep(A, g, lambda);
-      const Eigen::Matrix3d R_new = QuatFromRotationVector(dx.head<3>()).toRotationMatrix() * R;
-      const double c_new = c + dx[3];
-      MagResiduals(a, m, R_new, c_new, &r_new, nullptr);
-      const double cost_new = 0.5 * r_new.squaredNorm();
-      if (std::isfinite(cost_new) && cost_new <= cost) {
-        const double drop = cost > 0.0 ? (cost - cost_new) / cost : 0.0;
-        R = R_new, c = c_new, cost = cost_new;
-        lambda = std::max(lambda / 10.0, 1e-12);
+  Eigen::Matrix3d R_new;
+  double c_new = 0.0;
+  const LoopEnd end = DampedGaussNewton(
+      r, J, params,
+      [&](const Eigen::VectorXd& dx) {
+        R_new = QuatFromRotationVector(dx.head<3>()).toRotationMatrix() * R;
+        c_new = c + dx[3];
+        MagResiduals(a, m, R_new, c_new, &r_new, nullptr);
+        return 0.5 * r_new.squaredNorm();
+      },
+      [&] {
+        R = R_new, c = c_new;
         MagResiduals(a, m, R, c, &r, &J);
-        accepted = true;
-        if (dx.norm() <= params.step_tol) {
-          status = CalibStatus::kConverged;
-          why = "step below step_tol";
-        } else if (drop <= params.cost_rel_tol) {
-          status = CalibStatus::kConverged;
-          why = "relative cost decrease below cost_rel_tol";
-        }
-        break;
-      }
-      lambda *= 10.0;
-    }
-    if (!accepted) {
-      status = CalibStatus::kConverged;
-      why = "no descent step at any damping (minimum to rounding)";
-      break;
-    }
-    if (status == CalibStatus::kConverged) {
-      ++iter;
-      break;
-    }
-  }
+      });
+  const double cost = end.cost;
+  const CalibStatus status = end.status;
+  const std::string& why = end.why;
+  const int iter = end.iterations;
   // re-orthonormalise against rounding over the products
   const Eigen::JacobiSVD<Eigen::Matrix3d> svd(R, Eigen::ComputeFullU | Eigen::ComputeFullV);
   R = svd.matrixU() * svd.matrixV().transpose();
@@ -401,48 +436,23 @@ GyroAlignmentResult FitGyroToAccel(const std::vector<GyroMove>& moves,
                   Num(params.min_rcond) + " (all moves about one axis?)";
     return res;
   }
-  double cost = 0.5 * r.squaredNorm();
-  double lambda = params.initial_lambda;
-  CalibStatus status = CalibStatus::kIterationCap;
-  std::string why = "iteration cap reached";
-  int iter = 0;
-  for (; iter < params.max_iterations; ++iter) {
-    const Eigen::MatrixXd A = J.transpose() * J;
-    const Eigen::VectorXd g = J.transpose() * r;
-    bool accepted = false;
-    while (lambda < 1e16) {
-      const Eigen::VectorXd dx = DampedStep(A, g, lambda);
-      const Eigen::VectorXd x_new = x + dx;
-      GyroResiduals(used, FromVec(x_new), bias_radps, &r_new);
-      ++evaluations;
-      const double cost_new = 0.5 * r_new.squaredNorm();
-      if (std::isfinite(cost_new) && cost_new <= cost) {
-        const double drop = cost > 0.0 ? (cost - cost_new) / cost : 0.0;
-        x = x_new, r = r_new, cost = cost_new;
-        lambda = std::max(lambda / 10.0, 1e-12);
+  Eigen::VectorXd x_new;
+  const LoopEnd end = DampedGaussNewton(
+      r, J, params,
+      [&](const Eigen::VectorXd& dx) {
+        x_new = x + dx;
+        GyroResiduals(used, FromVec(x_new), bias_radps, &r_new);
+        ++evaluations;
+        return 0.5 * r_new.squaredNorm();
+      },
+      [&] {
+        x = x_new, r = r_new;
         GyroJacobian(used, x, bias_radps, params.jacobian_step, &J, &evaluations);
-        accepted = true;
-        if (dx.norm() <= params.step_tol) {
-          status = CalibStatus::kConverged;
-          why = "step below step_tol";
-        } else if (drop <= params.cost_rel_tol) {
-          status = CalibStatus::kConverged;
-          why = "relative cost decrease below cost_rel_tol";
-        }
-        break;
-      }
-      lambda *= 10.0;
-    }
-    if (!accepted) {
-      status = CalibStatus::kConverged;
-      why = "no descent step at any damping (minimum to rounding)";
-      break;
-    }
-    if (status == CalibStatus::kConverged) {
-      ++iter;
-      break;
-    }
-  }
+      });
+  const double cost = end.cost;
+  const CalibStatus status = end.status;
+  const std::string& why = end.why;
+  const int iter = end.iterations;
   res.T = FromVec(x);
   res.iterations = iter;
   res.evaluations = evaluations;
