@@ -11,6 +11,7 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <memory>
 #include <mutex>
 #include <thread>
 
@@ -147,7 +148,7 @@ std::string FileSafe(std::string s) {
 /// plots/<metric>-vs-<axis>.png for every plot metric and every numeric axis: a line per variant
 /// with its band over the repeats, a panel per combination of the other axes' values.
 std::vector<std::string> WriteSweepPlots(const sim::SweepSpec& spec, const sim::SweepTally& tally,
-                                         const std::string& dir) {
+                                         const std::string& dir, render::SweepPlotter* plotter) {
   std::vector<std::string> written;
   std::vector<std::pair<std::string, render::SweepFigure>> figures;
   if (tally.plot.empty()) return written;
@@ -227,15 +228,25 @@ std::vector<std::string> WriteSweepPlots(const sim::SweepSpec& spec, const sim::
       written.push_back(out.string());
     }
   }
-  render::WriteSweepPlots(figures);
+  if (plotter != nullptr) {
+    plotter->Write(figures);
+  } else {
+    render::WriteSweepPlots(figures);
+  }
   return written;
 }
 
+/// The plot canvas made early (SweepPlotter), or why it could not be made.
+struct EarlyPlotter {
+  std::unique_ptr<render::SweepPlotter> plotter;
+  std::string error;
+};
+
 /// Tables (and plots) from the journals of `dirs` into `out`; prints the tally. Returns the exit
-/// status.
+/// status. `early`: a canvas made while the runs went (null: one is made here).
 int Finish(const sim::SweepSpec& spec, const std::vector<std::string>& dirs,
-           const sim::Shard& shard, const std::string& out, bool plots, bool quiet,
-           const char* cmd, bool merge = false) {
+           const sim::Shard& shard, const std::string& out, bool plots, bool quiet, const char* cmd,
+           bool merge = false, EarlyPlotter* early = nullptr) {
   sim::SweepTally tally;
   try {
     tally = sim::WriteSweepTables(spec, dirs, shard, out, merge);
@@ -246,7 +257,9 @@ int Finish(const sim::SweepSpec& spec, const std::vector<std::string>& dirs,
   std::vector<std::string> written;
   if (plots && tally.missing_count == 0) {
     try {
-      written = WriteSweepPlots(spec, tally, out);
+      if (early != nullptr && !early->error.empty()) throw std::runtime_error(early->error);
+      written =
+          WriteSweepPlots(spec, tally, out, early != nullptr ? early->plotter.get() : nullptr);
     } catch (const std::exception& e) {
       std::fprintf(stderr,
                    "armsim %s: error: plots: %s (results.csv and summary.csv are written)\n", cmd,
@@ -390,6 +403,17 @@ int RunSweep(const SweepCliState& st) {
   const auto t0 = Clock::now();
   std::vector<std::thread> pool;
   for (int t = 0; t < jobs; ++t) pool.emplace_back(worker);
+  // the plots' off-screen canvas costs ~0.25 s to make and warm up: this thread makes it while
+  // the workers run (with -j below the core count it lands on an idle core)
+  const bool plots = !st.no_plots && shard.count == 1;
+  EarlyPlotter early;
+  if (plots && !spec.plot_metrics.empty() && !todo.empty()) {
+    try {
+      early.plotter = std::make_unique<render::SweepPlotter>();
+    } catch (const std::exception& e) {
+      early.error = e.what();
+    }
+  }
   for (std::thread& t : pool) t.join();
   std::signal(SIGINT, SIG_DFL);
   std::signal(SIGTERM, SIG_DFL);
@@ -415,7 +439,7 @@ int RunSweep(const SweepCliState& st) {
                  jobs == 1 ? "" : "s");
   journal.reset();
   // a shard's plots would show a share of the points: the merge draws them
-  return Finish(spec, {dir}, shard, dir, !st.no_plots && shard.count == 1, st.quiet, "sweep");
+  return Finish(spec, {dir}, shard, dir, plots, st.quiet, "sweep", /*merge=*/false, &early);
 }
 
 int Merge(const SweepCliState& st) {

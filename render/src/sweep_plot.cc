@@ -4,6 +4,7 @@
 #include <array>
 #include <cmath>
 #include <cstdio>
+#include <future>
 #include <limits>
 #include <string>
 #include <vector>
@@ -17,6 +18,8 @@ namespace {
 constexpr int kMinSizePx = 200, kMaxSizePx = 4096;
 constexpr int kMaxPanels = 12;
 constexpr int kMaxColumns = 4;
+// pages drawn and thrown away by SweepPlotter's warm-up
+constexpr int kWarmUpPages = 5;
 // each centre line is one mjvFigure line (the bands and markers are drawn outside it)
 constexpr int kMaxSeries = mjMAXLINE;
 // the band is the line colour at this opacity over the pane: light, and overlaps stay readable
@@ -48,9 +51,13 @@ std::string SizeMessage(const char* field, int v) {
          " … " + std::to_string(kMaxSizePx) + " px, not " + std::to_string(v);
 }
 
-void Validate(const SweepFigure& figure, int width, int height) {
+void ValidateSize(int width, int height) {
   if (width < kMinSizePx || width > kMaxSizePx) throw OptionError(SizeMessage("width", width));
   if (height < kMinSizePx || height > kMaxSizePx) throw OptionError(SizeMessage("height", height));
+}
+
+void Validate(const SweepFigure& figure, int width, int height) {
+  ValidateSize(width, height);
   if (figure.panels.empty()) throw OptionError("sweep plot: panels is empty: nothing to plot");
   if (figure.panels.size() > static_cast<std::size_t>(kMaxPanels)) {
     throw OptionError("sweep plot: panels has " + std::to_string(figure.panels.size()) +
@@ -600,14 +607,58 @@ void WriteSweepPlots(const std::vector<std::pair<std::string, SweepFigure>>& plo
                      int height) {
   for (const auto& [path, figure] : plots) Validate(figure, width, height);
   if (plots.empty()) return;
-  // one canvas for all: making the OSMesa and MuJoCo contexts costs ~0.4 s, a page ~40 ms. No
-  // multisampling: a sweep draws dozens of pages, and it halves the cost (measured 1.10 → 0.61 s
-  // for 8 pages); lines and bands stay clean at 1400 × 900
-  Canvas c(width, height, /*samples=*/0);
-  for (const auto& [path, figure] : plots) {
-    DrawFigure(c, figure);
-    c.Save(path);
+  // nothing to overlap the warm-up with here: the first real figure compiles the shaders
+  SweepPlotter(width, height, /*warm_up=*/false).Write(plots);
+}
+
+SweepPlotter::SweepPlotter(int width, int height, bool warm_up) {
+  ValidateSize(width, height);
+  // one canvas for all pages. No multisampling: a sweep draws dozens of pages, and it halves the
+  // cost (measured 1.10 -> 0.61 s for 8 pages); lines and bands stay clean at 1400 x 900
+  canvas_ = std::make_unique<Canvas>(width, height, /*samples=*/0);
+  if (warm_up) {
+    // a heavy page (every kind of mark: bands, lines, markers, legends, text, log ticks, six
+    // panels) drawn and read back a few times: llvmpipe compiles its shaders on first use and
+    // its per-context buffers grow over the first heavy pages (the first real page took 90 ms
+    // and the next 40 ms each without this, later pages 5-15 ms)
+    SweepFigure f;
+    f.title = f.x_label = f.y_label = "warm-up";
+    f.log_x = true;
+    SweepSeries a, b;
+    a.name = "a", b.name = "b";
+    for (int i = 0; i < 20; ++i) {
+      const double y = 1.0 + std::sin(0.7 * i);
+      for (SweepSeries* s : {&a, &b}) {
+        s->x.push_back(std::pow(10.0, -3.0 + 0.1 * i));
+        s->center.push_back(y);
+        s->lo.push_back(y - 0.3 - 0.02 * i);
+        s->hi.push_back(y + 0.3 + 0.03 * i);
+      }
+    }
+    for (int i = 0; i < 6; ++i) f.panels.push_back({"warm-up", {a, b}});
+    for (int r = 0; r < kWarmUpPages; ++r) {
+      DrawFigure(*canvas_, f);
+      canvas_->Read(rgb_[r % 2]);
+    }
   }
+}
+
+SweepPlotter::~SweepPlotter() = default;
+
+void SweepPlotter::Write(const std::vector<std::pair<std::string, SweepFigure>>& plots) {
+  for (const auto& [path, figure] : plots) Validate(figure, canvas_->width(), canvas_->height());
+  // page k is read back into buffer k % 2 while page k - 1's PNG is written from the other
+  auto& rgb = rgb_;
+  std::future<void> writing;
+  for (std::size_t k = 0; k < plots.size(); ++k) {
+    DrawFigure(*canvas_, plots[k].second);
+    canvas_->Read(rgb[k % 2]);
+    if (writing.valid()) writing.get();  // rethrows that page's OutputError
+    writing = std::async(std::launch::async, [&rgb, &plots, k, this] {
+      WritePng(plots[k].first, rgb[k % 2].data(), canvas_->width(), canvas_->height());
+    });
+  }
+  if (writing.valid()) writing.get();
 }
 
 }  // namespace armsim::render

@@ -9,8 +9,10 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <limits>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "render/ffmpeg.h"
@@ -308,6 +310,45 @@ TEST(SweepPlotTest, BadOptionsAreRefusedByName) {
   bad.panels[0].series[0].hi.clear();
   ExpectRefused(bad, 900, 600, "panels[0].series[0].hi");
   EXPECT_FALSE(fs::exists(testing::ScratchDir() / "refused.png"));
+}
+
+std::string FileBytes(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  return std::string(std::istreambuf_iterator<char>(in), {});
+}
+
+// The plotter's warm-up pages and its overlapped writing change nothing on the page: several
+// figures through one warmed-up SweepPlotter are byte for byte what WriteSweepPlot draws alone.
+TEST(SweepPlotTest, WarmedUpPlotterDrawsTheSamePages) {
+  SweepFigure log_page = TwoPanelsTwoVariants();
+  log_page.log_y = true;
+  const std::vector<std::pair<std::string, SweepFigure>> pages = {
+      {(testing::ScratchDir() / "plotter_a.png").string(), TwoPanelsTwoVariants()},
+      {(testing::ScratchDir() / "plotter_b.png").string(), log_page},
+      {(testing::ScratchDir() / "plotter_c.png").string(), TwoPanelsTwoVariants()}};
+  SweepPlotter plotter(900, 600, /*warm_up=*/true);
+  plotter.Write(pages);
+  for (std::size_t k = 0; k < pages.size(); ++k) {
+    const std::string alone =
+        (testing::ScratchDir() / ("alone_" + std::to_string(k) + ".png")).string();
+    WriteSweepPlot(alone, pages[k].second, 900, 600);
+    const std::string a = FileBytes(pages[k].first), b = FileBytes(alone);
+    EXPECT_FALSE(a.empty()) << pages[k].first;
+    EXPECT_EQ(a, b) << pages[k].first << " differs from " << alone;
+  }
+}
+
+// A page that cannot be written (its folder would be inside a file) is an OutputError from Write,
+// though the PNG is written in a second thread; the pages before it are written.
+TEST(SweepPlotTest, PlotterReportsAPageItCannotWrite) {
+  const std::string good = (testing::ScratchDir() / "plotter_ok.png").string();
+  const std::string bad = (testing::ScratchDir() / "plotter_ok.png" / "page.png").string();
+  SweepPlotter plotter(600, 400, /*warm_up=*/false);
+  EXPECT_THROW(plotter.Write({{good, TwoPanelsTwoVariants()}, {bad, TwoPanelsTwoVariants()}}),
+               OutputError);
+  EXPECT_TRUE(fs::exists(good));
+  EXPECT_FALSE(fs::exists(bad));
+  EXPECT_THROW(SweepPlotter(100, 400), OptionError);
 }
 
 TEST(SweepPlotTest, PaletteIsFixedDistinctAndCycles) {

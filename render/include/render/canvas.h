@@ -37,7 +37,7 @@ class Canvas {
     char xml[320];
     std::snprintf(xml, sizeof xml,
                   "<mujoco><visual><global offwidth=\"%d\" offheight=\"%d\"/><quality "
-                  "offsamples=\"%d\"/></visual></mujoco>",
+                  "offsamples=\"%d\" shadowsize=\"0\"/></visual></mujoco>",
                   width, height, samples);
     auto vfs = std::make_unique<mjVFS>();
     mj_defaultVFS(vfs.get());
@@ -76,9 +76,12 @@ class Canvas {
   }
 
   void Save(const std::string& path) {
-    ReadFrameTopDown(con_, full(), rgb_);
+    Read(rgb_);
     WritePng(path, rgb_.data(), width_, height_);
   }
+
+  /// The page as RGB rows from the top (as WritePng takes them).
+  void Read(std::vector<std::uint8_t>& rgb) { ReadFrameTopDown(con_, full(), rgb); }
 
  private:
   int width_, height_;

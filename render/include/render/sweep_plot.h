@@ -1,5 +1,6 @@
 #pragma once
 
+#include <memory>
 #include <string>
 #include <utility>
 #include <vector>
@@ -57,6 +58,29 @@ void WriteSweepPlot(const std::string& path, const SweepFigure& figure, int widt
 /// made once: it costs far more than a figure). Validates every figure before drawing any.
 void WriteSweepPlots(const std::vector<std::pair<std::string, SweepFigure>>& plots,
                      int width = 1400, int height = 900);
+
+/// A canvas for sweep plots made ahead of the figures, so that a sweep can pay for it while its
+/// runs still go (`armsim sweep` makes it in its main thread while the workers run). Making the
+/// OSMesa and MuJoCo contexts costs ~0.1 s, and llvmpipe compiles its shaders and grows its
+/// buffers over the first heavy pages (the first page took ~90 ms, the next few ~40 ms, later
+/// ones 5-15 ms): `warm_up` draws a few throwaway pages. Write overlaps drawing with writing: one
+/// page's PNG is compressed and written in a second thread while the next is drawn. Use it only
+/// on the thread that made it (its OpenGL context is current there). Throws RenderError, and
+/// OptionError for a size out of 200...4096 px.
+class SweepPlotter {
+ public:
+  SweepPlotter(int width = 1400, int height = 900, bool warm_up = true);
+  ~SweepPlotter();
+  SweepPlotter(const SweepPlotter&) = delete;
+  SweepPlotter& operator=(const SweepPlotter&) = delete;
+
+  /// Validates every figure (as WriteSweepPlots), then draws and writes each to its path.
+  void Write(const std::vector<std::pair<std::string, SweepFigure>>& plots);
+
+ private:
+  std::unique_ptr<Canvas> canvas_;
+  std::vector<std::uint8_t> rgb_[2];
+};
 
 /// The colour of variant k in every sweep plot: Okabe–Ito's colour-blind-safe palette without
 /// its yellow (blue, vermillion, bluish green, reddish purple, orange, sky blue, black), cycling
