@@ -21,6 +21,17 @@ if(ARMSIM_SANITIZE)
   add_link_options(-fsanitize=${ARMSIM_SANITIZE})
 endif()
 
+# `make fuzz` (docs/fuzzing.md): libFuzzer targets in fuzz/; needs clang. Coverage instrumentation
+# for every library, so that libFuzzer sees into the parsers it drives.
+option(ARMSIM_FUZZ "Build the libFuzzer targets in fuzz/ (clang only)" OFF)
+if(ARMSIM_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "ARMSIM_FUZZ needs clang (-DCMAKE_CXX_COMPILER=clang++), not "
+                        "${CMAKE_CXX_COMPILER_ID}")
+  endif()
+  add_compile_options(-fsanitize=fuzzer-no-link)
+endif()
+
 include(GNUInstallDirs)
 include(cmake/ArmsimWarnings.cmake)
 
@@ -42,6 +53,9 @@ if(ARMSIM_BUILD_TESTS)
   find_package(GTest REQUIRED)
   include(cmake/ArmsimTest.cmake)
   add_subdirectory(tests)
+endif()
+if(NOT ARMSIM_TRACKER_ONLY AND (ARMSIM_BUILD_TESTS OR ARMSIM_FUZZ))
+  add_subdirectory(fuzz)
 endif()
 if(ARMSIM_BUILD_BENCH AND NOT ARMSIM_TRACKER_ONLY)
   find_package(benchmark REQUIRED)

@@ -9,6 +9,8 @@ OUT_DIR       ?= out
 DEMO_SCENARIO ?= scenarios/paper_square.yaml
 DEMO_OUT      ?= $(OUT_DIR)/demo
 CLANG_FORMAT  ?= clang-format
+FUZZ_DIR      ?= build-fuzz
+FUZZ_SECONDS  ?= 600
 
 ARMSIM        := $(BUILD_DIR)/bin/armsim
 ARMSIM_BENCH  := $(BUILD_DIR)/bin/armsim_bench
@@ -17,13 +19,14 @@ FORMAT_FILES   = $(shell git ls-files --cached --others --exclude-standard -- '*
 
 .DEFAULT_GOAL := help
 MAKEFLAGS += --no-print-directory
-.PHONY: help deps configure build demo test test-slurm bench format format-check clean
+.PHONY: help deps configure build demo test test-slurm fuzz bench format format-check clean
 
 help:
 	@echo "armsim make targets:"
 	@echo "  make demo          build, run $(DEMO_SCENARIO) into $(DEMO_OUT)/, list the results"
 	@echo "  make test          build, run every CTest test (unit tests + scenario regressions)"
 	@echo "  make test-slurm    build, start a local 1-node Slurm (root), sweep through it, stop it"
+	@echo "  make fuzz          clang + libFuzzer build in $(FUZZ_DIR)/, fuzz each parser $(FUZZ_SECONDS) s"
 	@echo "  make bench         build, run the Google Benchmark programs"
 	@echo "  make build         install missing deps (if root), configure once, build ($(BUILD_TYPE))"
 	@echo "  make deps          check/install the Debian packages in tools/debian-packages.txt"
@@ -69,6 +72,19 @@ test-slurm: build
 	fi; \
 	tools/slurm-local.sh stop; exit $$st
 
+# libFuzzer targets for the scenario, sweep and IMU CSV readers (docs/fuzzing.md): a separate
+# clang build with AddressSanitizer and UndefinedBehaviorSanitizer, only the fuzz programs and
+# the libraries under them; each target fuzzed FUZZ_SECONDS (CI: 30) after replaying
+# fuzz/regressions/. Exit 1 on a finding.
+FUZZ_PACKAGES := clang libclang-rt-14-dev
+fuzz:
+	@ARMSIM_EXTRA_PACKAGES="$(FUZZ_PACKAGES)" tools/install-deps.sh
+	@test -f $(FUZZ_DIR)/CMakeCache.txt || cmake -S . -B $(FUZZ_DIR) -DCMAKE_BUILD_TYPE=RelWithDebInfo \
+	  -DCMAKE_C_COMPILER=clang -DCMAKE_CXX_COMPILER=clang++ -DARMSIM_FUZZ=ON \
+	  -DARMSIM_SANITIZE=address,undefined -DARMSIM_BUILD_TESTS=OFF -DARMSIM_BUILD_BENCH=OFF
+	cmake --build $(FUZZ_DIR) -j$(JOBS) --target fuzz_scenario fuzz_sweep fuzz_imu_csv
+	tools/fuzz.sh $(FUZZ_DIR)/bin $(FUZZ_SECONDS)
+
 bench: build
 	$(ARMSIM_BENCH) --benchmark_min_time=1
 
@@ -81,4 +97,4 @@ format-check:
 	$(CLANG_FORMAT) --dry-run --Werror $(FORMAT_FILES)
 
 clean:
-	rm -rf $(BUILD_DIR) $(OUT_DIR)
+	rm -rf $(BUILD_DIR) $(OUT_DIR) $(FUZZ_DIR)

@@ -21,6 +21,8 @@
 #include <stdexcept>
 #include <string_view>
 
+#include "sim/one_line.h"
+
 namespace armsim::apps {
 
 namespace {
@@ -59,7 +61,7 @@ std::vector<std::string_view> Split(std::string_view line) {
   if (line > 0) msg += ":" + std::to_string(line);
   msg += ": ";
   if (!column.empty()) msg += "column '" + column + "': ";
-  throw std::runtime_error(msg + what);
+  throw std::runtime_error(sim::OneLine(msg + what));
 }
 
 // The whole file in memory: a regular file is mapped (no copy), anything else (a pipe) read in

@@ -30,6 +30,9 @@ namespace {
 
 using yaml_reader::Context;
 using yaml_reader::Join;
+using yaml_reader::Exists;
+using yaml_reader::IsDirectory;
+using yaml_reader::IsFile;
 using yaml_reader::MapReader;
 
 /// Runs a `…Params::Validate()`-style check and turns its std::invalid_argument — whose message
@@ -162,9 +165,9 @@ void LoadPreset(const Context& ctx, const YAML::Node& at, const std::string& key
     return;
   }
   const fs::path file = fs::path(PresetDir()) / (name + ".yaml");
-  if (name.find('/') != std::string::npos || !fs::is_regular_file(file)) {
+  if (name.find('/') != std::string::npos || !IsFile(file)) {
     std::vector<std::string> names;
-    if (fs::is_directory(PresetDir()))
+    if (IsDirectory(PresetDir()))
       for (const auto& f : fs::directory_iterator(PresetDir()))
         if (f.path().extension() == ".yaml") names.push_back(f.path().stem().string());
     std::sort(names.begin(), names.end());
@@ -701,12 +704,12 @@ namespace {
 /// installed tree, wherever it was installed), else the configured install prefix.
 fs::path DataFile(const fs::path& in_source, const fs::path& installed) {
   const std::string src_dir = ARMSIM_SOURCE_DIR;
-  if (!src_dir.empty() && fs::exists(fs::path(src_dir) / in_source)) return fs::path(src_dir) / in_source;
+  if (!src_dir.empty() && Exists(fs::path(src_dir) / in_source)) return fs::path(src_dir) / in_source;
   std::error_code ec;
   const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
   if (!ec) {
     const fs::path rel = exe.parent_path().parent_path() / "share" / "armsim" / installed;
-    if (fs::exists(rel)) return rel;
+    if (Exists(rel)) return rel;
   }
   return fs::path(ARMSIM_INSTALL_DATADIR) / "armsim" / installed;
 }
@@ -726,7 +729,7 @@ Scenario LoadScenario(const std::string& path, const std::vector<std::string>& o
   Context ctx(path);
   YAML::Node root;
   {
-    if (fs::is_directory(path)) throw ScenarioError(path + ": is a folder, not a scenario file");
+    if (IsDirectory(path)) throw ScenarioError(path + ": is a folder, not a scenario file");
     std::ifstream in(path);
     if (!in) throw ScenarioError(path + ": cannot open scenario file");
     std::stringstream buf;
@@ -758,7 +761,7 @@ Scenario LoadScenario(const std::string& path, const std::vector<std::string>& o
     // relative to the scenario file, so a scenario folder can be moved as a whole
     sc.model = p.is_absolute() ? p.string()
                                : (fs::path(path).parent_path() / p).lexically_normal().string();
-    if (!fs::is_regular_file(sc.model))
+    if (!IsFile(sc.model))
       ctx.Fail(top.Node("model"), "model", "model file not found: " + sc.model);
   }
   if (top.Has("sim")) {

@@ -19,6 +19,9 @@ namespace fs = std::filesystem;
 namespace {
 
 using yaml_reader::Context;
+using yaml_reader::Exists;
+using yaml_reader::IsDirectory;
+using yaml_reader::IsFile;
 using yaml_reader::MapReader;
 
 /// A node as one line of YAML flow text: what `--set key=value` (ApplyOverride) parses back.
@@ -113,6 +116,7 @@ SweepAxis ReadAxis(const Context& ctx, const YAML::Node& node, const std::string
                     r.Key(a.log ? "logspace" : "linspace"));
     a.values = Range(range, a.log);
   }
+  r.Finish();  // before the return: see ~MapReader
   return a;
 }
 
@@ -216,8 +220,8 @@ SweepSpec LoadSweep(const std::string& path) {
   SweepSpec spec;
   spec.file = path;
   spec.name = fs::path(path).stem().string();
-  if (fs::is_directory(path)) throw ScenarioError(path + ": is a folder, not a sweep file");
-  if (!fs::is_regular_file(path)) throw ScenarioError(path + ": cannot open sweep file");
+  if (IsDirectory(path)) throw ScenarioError(path + ": is a folder, not a sweep file");
+  if (!IsFile(path)) throw ScenarioError(path + ": cannot open sweep file");
   const std::string text = ReadText(path);
   if (text.find_first_not_of(" \t\r\n") == std::string::npos)
     throw ScenarioError(path + ": sweep file is empty");
@@ -240,7 +244,7 @@ SweepSpec LoadSweep(const std::string& path) {
     const fs::path bp(base);
     spec.base = bp.is_absolute() ? bp.string()
                                  : (fs::path(path).parent_path() / bp).lexically_normal().string();
-    top.Check(fs::is_regular_file(spec.base), "base", "scenario file not found: " + spec.base);
+    top.Check(IsFile(spec.base), "base", "scenario file not found: " + spec.base);
     if (top.Has("set")) {
       const YAML::Node set = top.Node("set");
       if (!set.IsMap()) ctx.Fail(set, "set", "expected a mapping of scenario key paths to values");

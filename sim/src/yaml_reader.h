@@ -10,6 +10,7 @@
 #include <cstdint>
 #include <cstdlib>
 #include <exception>
+#include <filesystem>
 #include <set>
 #include <string>
 
@@ -52,6 +53,22 @@ inline std::string Join(const std::string& prefix, const std::string& key) {
   return prefix.empty() ? key : prefix + "." + key;
 }
 
+/// fs::is_regular_file / fs::is_directory without the throw: a path from the file (a model, a
+/// preset, a base scenario) may be anything, and a name too long for the system must read as
+/// "not found" with the file's location, not as a bare filesystem_error (found by fuzz_scenario).
+inline bool IsFile(const std::filesystem::path& p) {
+  std::error_code ec;
+  return std::filesystem::is_regular_file(p, ec);
+}
+inline bool IsDirectory(const std::filesystem::path& p) {
+  std::error_code ec;
+  return std::filesystem::is_directory(p, ec);
+}
+inline bool Exists(const std::filesystem::path& p) {
+  std::error_code ec;
+  return std::filesystem::exists(p, ec);
+}
+
 /// Reads one YAML mapping: typed getters that name the key on error, and a check that every key
 /// in the file was understood.
 class MapReader {
@@ -61,6 +78,9 @@ class MapReader {
     if (!node.IsMap())
       ctx_.Fail(node, path_.empty() ? "(top level)" : path_, "expected a mapping of keys");
   }
+  /// Checks the keys (Finish) unless an exception is already on its way. A function that
+  /// returns a value must call Finish() itself before returning: when a destructor throws after
+  /// the return value is built, clang never destroys that value (a leak fuzz_sweep found).
   ~MapReader() noexcept(false) {
     if (std::uncaught_exceptions() == 0) Finish();
   }

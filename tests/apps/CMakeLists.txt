@@ -67,7 +67,7 @@ set_tests_properties(apps.broad_excerpt_euler PROPERTIES TIMEOUT 120 LABELS "cli
 # The CSV edge itself (apps/imu_csv.cc, compiled in): numbers bit-identical to std::from_chars,
 # the streaming reader, strict errors, the reference reader.
 armsim_test(apps_imu_csv_test SOURCES imu_csv_test.cc ${PROJECT_SOURCE_DIR}/apps/imu_csv.cc
-            LIBS armsim::tracker)
+            LIBS armsim::sim)  # sim/one_line.h
 target_include_directories(apps_imu_csv_test PRIVATE ${PROJECT_SOURCE_DIR}/apps)
 
 # armsim sweep (docs/sweeps.md): -j1 = -j2, SIGKILL + --resume, shards + merge, the Slurm scripts

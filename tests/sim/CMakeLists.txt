@@ -1,5 +1,5 @@
 set(ARMSIM_TEST_DEFS ARMSIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-foreach(t frames motion motion_builder arm_ik decimator playback scenario scoring atomic_file run sensor_errors soft_tissue allan calibration_run calibration_posture bench_calibration sweep)
+foreach(t frames motion motion_builder arm_ik decimator playback scenario scoring atomic_file run sensor_errors soft_tissue allan calibration_run calibration_posture bench_calibration sweep one_line)
   armsim_test(sim_${t}_test SOURCES ${t}_test.cc LIBS armsim::sim)
   target_compile_definitions(sim_${t}_test PRIVATE ${ARMSIM_TEST_DEFS})
 endforeach()

@@ -141,11 +141,19 @@ TEST_F(ScenarioFile, StructuralErrors) {
             std::string::npos);
   EXPECT_NE(ErrorOf("").find("empty"), std::string::npos);
   EXPECT_NE(ErrorOf("name: [unclosed\n").find("YAML syntax error"), std::string::npos);
+  // a bad escape whose character is a control character (fuzz_scenario): still one line
+  const std::string escape = ErrorOf("name: \"a\\\x01\"\n");
+  EXPECT_NE(escape.find("YAML syntax error"), std::string::npos) << escape;
+  EXPECT_NE(escape.find("\\x01"), std::string::npos) << escape;
   EXPECT_NE(ErrorOf("- 1\n- 2\n").find("(top level)"), std::string::npos);
   EXPECT_NE(ErrorOf("name: x\n").find("motion: required"), std::string::npos);
   EXPECT_NE(
       ErrorOf("motion: {kind: teleport}\n").find("motion.kind: unknown motion kind 'teleport'"),
       std::string::npos);
+  // a name longer than the system allows (ENAMETOOLONG, fuzz_scenario) is not found either
+  EXPECT_NE(ErrorOf(std::string(kMinimal) + "model: " + std::string(5000, 'm') + ".xml\n")
+                .find("model: model file not found"),
+            std::string::npos);
   EXPECT_NE(
       ErrorOf(std::string(kMinimal) + "model: nowhere.xml\n").find("model: model file not found"),
       std::string::npos);

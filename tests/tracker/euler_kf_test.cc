@@ -296,6 +296,50 @@ TEST(EulerKfTest, NearGimbalLockOnlyPitchIsUpdated) {
   EXPECT_LE(AngleBetween(kf.q_world_sensor(), q_true), kClosedFormTol_rad * 100);
 }
 
+// Pitch through ±90° (docs/tracker.md, "gimbal guard"): a sensor turning about its own y axis
+// at 45°/s, two whole turns, so it passes pitch +90° and -90° twice each, with ideal signals.
+// Roll and yaw have no separate values at the poles, but the orientation does: the estimate
+// stays finite, unit and on the truth throughout — the prediction goes through a rotation, not
+// Euler rates, and above the guard only pitch is corrected — with no flip of the roll/yaw pair
+// (which would be 180° off) after a pole.
+TEST(EulerKfTest, PitchThroughPlusMinus90StaysFiniteAndRecovers) {
+  constexpr double kRate_radps = 45.0 * kRadPerDeg;
+  constexpr double kTurns = 2.0;
+  // measured 1.5e-8 rad near the poles and away from them (angle round trips near the poles);
+  // the bound leaves room for rounding, not for a wrong branch
+  constexpr double kNearPoleTol_rad = 1e-6;
+  constexpr double kAwayTol_rad = 1e-6;
+  const Eigen::Quaterniond q0 = Quat(0.0, 0.0, 30.0);
+  const Eigen::Vector3d w_radps(0.0, kRate_radps, 0.0);
+  EulerKf kf;
+  const int n = static_cast<int>(std::lround(kTurns * 2.0 * M_PI / kRate_radps / kDt_s));
+  double worst_near_rad = 0.0, worst_away_rad = 0.0;
+  int near_poles = 0;
+  for (int k = 0; k <= n; ++k) {
+    const double t = k * kDt_s;
+    const Eigen::Quaterniond q_true = q0 * QuatFromRotationVector(w_radps * t);
+    kf.Update(IdealSample(q_true, t, w_radps));
+    const Eigen::Quaterniond q_est = kf.q_world_sensor();
+    ASSERT_TRUE(q_est.coeffs().allFinite()) << "t " << t;
+    ASSERT_NEAR(q_est.norm(), 1.0, 1e-9) << "t " << t;
+    const double pitch = std::abs(EulerFromQuat(q_true).pitch_rad);
+    const double err = AngleBetween(q_est, q_true);
+    if (pitch > EulerKfParams{}.gimbal_guard_rad - 5.0 * kRadPerDeg) {
+      worst_near_rad = std::max(worst_near_rad, err);
+      ++near_poles;
+    } else {
+      worst_away_rad = std::max(worst_away_rad, err);
+    }
+  }
+  EXPECT_GT(near_poles, 4 * 5);  // four pole passages, several samples each
+  EXPECT_LE(worst_near_rad, kNearPoleTol_rad);
+  EXPECT_LE(worst_away_rad, kAwayTol_rad);
+  std::printf(
+      "pitch through +-90 deg: worst error %.3g deg near the poles (%d samples), %.3g deg "
+      "away\n",
+      worst_near_rad * kDegPerRad, near_poles, worst_away_rad * kDegPerRad);
+}
+
 TEST(EulerKfTest, RejectsNonFiniteAndTimeGoingBack) {
   const Eigen::Quaterniond q_true = Quat(10.0, 20.0, 30.0);
   EulerKf kf;

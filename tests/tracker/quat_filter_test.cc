@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <cstdlib>
 #include <limits>
 #include <new>
@@ -12,9 +13,8 @@
 #include <string>
 #include <vector>
 
-#include "tracker/rotation.h"
-
 #include "count_allocations.h"  // g_allocations
+#include "tracker/rotation.h"
 
 namespace armsim::tracker {
 namespace {
@@ -573,14 +573,18 @@ TEST(QuatFilterTest, StartingWithAMagnetOnTheSensorLearnsTheEarthFieldFromTheFit
   EXPECT_LE(worst_heading_rad, kHeadingTol_rad);
 }
 
-TEST(QuatFilterTest, UnitNormAfterAMillionUpdates) {
+// #8: unit norm over 10^7 updates (about 3 s in Release; the normalisation after every
+// rotation keeps it at rounding level, checked every 10^6 updates, not only at the end).
+TEST(QuatFilterTest, UnitNormOverTenMillionUpdates) {
   constexpr double kNormTol = 1e-12;
+  constexpr int kUpdates = 10000000;
   std::mt19937 rng(42);
   std::normal_distribution<double> n01(0.0, 1.0);
   QuatFilter f;
   Eigen::Vector3d w_radps = Eigen::Vector3d::Zero();
   ImuSample s;
-  for (int k = 0; k < 1000000; ++k) {
+  double worst_norm_error = 0.0;
+  for (int k = 0; k < kUpdates; ++k) {
     // a random-walk rate (≈ 3 rad/s rms), readings loosely tied to no particular pose
     w_radps = 0.999 * w_radps + 0.15 * Eigen::Vector3d(n01(rng), n01(rng), n01(rng));
     s.t_s = 1e-3 * k;
@@ -588,12 +592,14 @@ TEST(QuatFilterTest, UnitNormAfterAMillionUpdates) {
     s.acc_mps2 = Eigen::Vector3d(n01(rng), n01(rng), 9.8 + n01(rng));
     s.mag_uT = Eigen::Vector3d(20.0 + n01(rng), n01(rng), 40.0 + n01(rng));
     f.Update(s);
+    if ((k + 1) % 1000000 == 0)
+      worst_norm_error = std::max(worst_norm_error, std::abs(f.q_world_sensor().norm() - 1.0));
   }
-  EXPECT_NEAR(f.q_world_sensor().norm(), 1.0, kNormTol);
+  EXPECT_LE(worst_norm_error, kNormTol);
   EXPECT_TRUE(f.state().P.allFinite());
   EXPECT_EQ(f.state().P, f.state().P.transpose());
   EXPECT_GT(f.state().P.diagonal().minCoeff(), 0.0);
-  EXPECT_EQ(f.state().samples, 1000000u);
+  EXPECT_EQ(f.state().samples, static_cast<std::uint64_t>(kUpdates));
 }
 
 TEST(QuatFilterTest, UpdateDoesNotAllocate) {

@@ -10,6 +10,7 @@
 #include "sim/bench_calibration.h"
 #include "sim/calibration_run.h"
 #include "sim/motion_spec.h"
+#include "sim/one_line.h"
 #include "sim/sensor_errors.h"
 #include "sim/soft_tissue.h"
 #include "tracker/accel_calibration.h"
@@ -19,10 +20,11 @@
 /// Every key is documented in docs/scenarios.md; the keys are the C++ field names below.
 namespace armsim::sim {
 
-/// Bad input: what() is one line, "FILE:LINE:COLUMN: KEY: message" (or "--set KEY: message").
+/// Bad input: what() is one line, "FILE:LINE:COLUMN: KEY: message" (or "--set KEY: message");
+/// control characters quoted from the input are written out (OneLine).
 class ScenarioError : public std::runtime_error {
  public:
-  using std::runtime_error::runtime_error;
+  explicit ScenarioError(const std::string& what) : std::runtime_error(OneLine(what)) {}
 };
 
 struct ImuConfig {
@@ -30,8 +32,8 @@ struct ImuConfig {
   double rate_hz = 25.0;             ///< output data rate (the paper: 25 Hz)
   std::optional<double> position_m;  ///< distance along the segment from its proximal joint
   Eigen::Vector3d mounting_rad =
-      Eigen::Vector3d::Zero();   ///< mounting_deg: sensor rotation on
-                                 ///< the segment, about its x, y, z (R = Rx·Ry·Rz)
+      Eigen::Vector3d::Zero();  ///< mounting_deg: sensor rotation on
+                                ///< the segment, about its x, y, z (R = Rx·Ry·Rz)
   /// mounting_random_deg: a further rotation of this angle about an axis drawn from the run's
   /// seed (sim/run.cc), after mounting_deg: q_segment_sensor = Rx·Ry·Rz · Rot(axis, angle)
   double mounting_random_rad = 0.0;
@@ -64,7 +66,7 @@ struct TrackerConfig {
   /// paper (Euler KF, eq. 9 heading, reject) | tilt_compensated (Euler KF, levelled heading) |
   /// armsim (quaternion filter, pseudo-measurement); the keys beside it override its defaults
   std::string variant = "tilt_compensated";
-  tracker::ArmTrackerParams params;          ///< same filter parameters for both IMUs
+  tracker::ArmTrackerParams params;  ///< same filter parameters for both IMUs
   /// tracker.calibrate: the run's `calibration:` fit corrects that IMU's accelerometer samples
   /// before tracking (imu_*.csv keep the measured samples)
   bool calibrate = false;
@@ -115,14 +117,16 @@ struct Scenario {
   ImuConfig fore = ImuConfig::Named("imu_fore");
   TrackerConfig tracker;
   ArmConfig arm;
-  CalibrationConfig calibration;  ///< `calibration:` (sim/calibration_run.h)
+  CalibrationConfig calibration;         ///< `calibration:` (sim/calibration_run.h)
   std::vector<ComparisonEntry> compare;  ///< `compare:` — trackers run beside `tracker:`
   std::vector<Expectation> expect;
 };
 
 /// Time from which samples are scored: scoring.warmup_s counted from the start of the motion
 /// proper, i.e. after the calibration posture when there is one.
-inline double ScoredFrom(const Scenario& sc) { return sc.calibration_posture.duration_s() + sc.warmup_s; }
+inline double ScoredFrom(const Scenario& sc) {
+  return sc.calibration_posture.duration_s() + sc.warmup_s;
+}
 
 /// Reads and checks a scenario. `overrides` are "dotted.key=value" strings applied on top of the
 /// file before it is checked (value parsed as YAML). Throws ScenarioError.

@@ -1,0 +1,4 @@
+base: ../paper_square.yaml
+axes:
+  - key: "imu.fore.gyro.\"
+    values: []
