@@ -28,6 +28,7 @@
 #include "tracker/arm_pipeline.h"
 #include "tracker/euler_kf.h"
 #include "tracker/rotation.h"
+#include "tracker/sample_health.h"
 #if ARMSIM_HAVE_QUAT_FILTER
 #include "tracker/quat_filter.h"
 #endif
@@ -58,6 +59,9 @@ enum : unsigned {
   kFlagHeadingSkipped = 32u,  // magnetometer heading update skipped
   kFlagMagDisturbed = 64u,    // field judged disturbed (QuatFilter)
   kFlagAtRest = 128u,         // rest detected (QuatFilter)
+  kFlagSaturated = 256u,  // a gyro/accelerometer channel at full scale (tracker/sample_health.h)
+  kFlagFrozen = 512u,     // the input stopped changing: identical to the last 3 rows
+  kFlagAllZero = 1024u,   // every sensor channel reads exactly 0
 };
 
 struct BadInput : std::runtime_error {
@@ -278,6 +282,36 @@ class UnitsCheck {
 };
 
 // Gaps: steps longer than kGapFactor × the median step.
+/// Rows SampleHealth judged faulty, per fault: how many and the first (file line).
+struct FaultStats {
+  std::size_t count[3] = {0, 0, 0}, first_line[3] = {0, 0, 0};
+  /// `faults`: SampleHealth's bits; returns the output flag bits.
+  unsigned Add(std::uint32_t faults, std::size_t line) {
+    static constexpr unsigned kFlags[3] = {kFlagSaturated, kFlagFrozen, kFlagAllZero};
+    unsigned flags = 0u;
+    for (int i = 0; i < 3; ++i) {
+      if ((faults & (1u << i)) == 0u) continue;
+      if (count[i]++ == 0) first_line[i] = line;
+      flags |= kFlags[i];
+    }
+    return flags;
+  }
+};
+
+void WarnFaults(const std::string& path, const FaultStats& f) {
+  static const char* const kWhat[3] = {
+      "at full scale (saturated; judged against ±2000 °/s and ±16 g)",
+      "frozen (identical to the 3 rows before)", "all zero (a dead or unpowered sensor)"};
+  static constexpr unsigned kFlags[3] = {kFlagSaturated, kFlagFrozen, kFlagAllZero};
+  for (int i = 0; i < 3; ++i) {
+    if (f.count[i] == 0) continue;
+    Warn(path + ":" + std::to_string(f.first_line[i]) + ": " + std::to_string(f.count[i]) + " row" +
+         (f.count[i] == 1 ? "" : "s") + " " + kWhat[i] +
+         " (first here): the filter still uses them; their output rows carry flag " +
+         std::to_string(kFlags[i]));
+  }
+}
+
 struct GapStats {
   std::size_t count = 0, first_line = 0;
   double first_s = 0.0, largest_s = 0.0;
@@ -366,6 +400,10 @@ Recording LoadRecording(const std::string& path, const std::string& cal_path) {
   for (std::size_t i = 1; i < n; ++i)
     if (steps[i - 1] > kGapFactor * median) gaps.Add(steps[i - 1], r.report.lines[i]);
   WarnGaps(path, gaps, median);
+  tracker::SampleHealth health;
+  FaultStats faults;
+  for (std::size_t i = 0; i < n; ++i) faults.Add(health.Check(r.samples[i]), r.report.lines[i]);
+  WarnFaults(path, faults);
   if (const auto cal = LoadCalibration(cal_path))
     r.samples = sim::ApplyAccelCalibration(*cal, std::move(r.samples), kGravity_mps2);
   return r;
@@ -450,6 +488,7 @@ struct SingleResult {
   double median_step_s = 0.0;   // of the whole recording
   bool gaps_consistent = true;  // false: the early estimate of the median misjudged a step
   GapStats gaps;
+  FaultStats faults;
   ImuCsvReport report;
   Score score;
   std::size_t bytes = 0;
@@ -483,8 +522,9 @@ SingleResult TrackSingle(Filter& filter, const TrackCliState& st, const Referenc
   std::size_t row = 0;
   double prev_t = 0.0;
 
+  tracker::SampleHealth health;
   auto track = [&](ImuSample s, std::size_t line) {
-    unsigned flags = 0u;
+    unsigned flags = res.faults.Add(health.Check(s), line);
     if (row > 0 && s.t_s - prev_t > gap_limit_s) {
       flags |= kFlagGap;
       res.gaps.Add(s.t_s - prev_t, line);
@@ -667,6 +707,7 @@ int RunSingle(const TrackCliState& st) {
   }
   WarnNonFinite(st.imu_path, res.report);
   WarnGaps(st.imu_path, res.gaps, res.median_step_s);
+  WarnFaults(st.imu_path, res.faults);
   if (!st.quiet && res.rows >= kProgressRows) {
     const double s = Seconds(t0);
     std::fprintf(stderr, "armsim track: %zu rows read, tracked and written in %.2f s (%.2f M/s)\n",
@@ -789,7 +830,8 @@ void AddTrackCommand(CLI::App& app, TrackCliState& st) {
       "refused. Output flags (bits): 1 input not finite (row "
       "holds the last estimate), 2 gap before this row, 4 not initialised (q = nan), 8 "
       "(re)initialised, 16 accelerometer update skipped, 32 heading update skipped, 64 magnetic "
-      "disturbance, 128 at rest. Exit: 0 ok, 2 bad input, 3 output not written. See "
+      "disturbance, 128 at rest, 256 saturated, 512 frozen, 1024 all zero. Exit: 0 ok, 2 bad "
+      "input, 3 output not written. See "
       "docs/track.md.\n");
   const std::string one = "One IMU";
   const std::string arm = "Arm (two IMUs)";

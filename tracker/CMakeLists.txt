@@ -11,7 +11,8 @@ add_library(armsim_tracker
   src/calib_aco_paper.cc
   src/static_detector.cc
   src/mounting_alignment.cc
-  src/triad_alignment.cc)
+  src/triad_alignment.cc
+  src/sample_health.cc)
 add_library(armsim::tracker ALIAS armsim_tracker)
 set_target_properties(armsim_tracker PROPERTIES EXPORT_NAME tracker OUTPUT_NAME armsim_tracker
                       POSITION_INDEPENDENT_CODE ON)

@@ -2,11 +2,12 @@
 
 #include <cstdint>
 #include <filesystem>
-#include <fstream>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
 #include "render/ffmpeg.h"
+#include "sim/atomic_file.h"
 
 // PNG (ISO/IEC 15948) written here with zlib rather than through an ffmpeg process: a plot page
 // costs ~10 ms instead of the ~200 ms of starting ffmpeg, which matters for sweeps that draw
@@ -56,19 +57,12 @@ void WritePng(const std::string& path, const std::uint8_t* rgb_top_down, int wid
   Chunk(png, "IHDR", ihdr);
   Chunk(png, "IDAT", packed);
   Chunk(png, "IEND", "");
-  // a partial file, then a rename: a reader never sees half a PNG
-  const std::string partial = path + ".partial";
-  {
-    std::ofstream f(partial, std::ios::binary | std::ios::trunc);
-    f.write(png.data(), static_cast<std::streamsize>(png.size()));
-    f.close();
-    if (!f) {
-      std::error_code ec;
-      std::filesystem::remove(partial, ec);
-      throw OutputError(path + ": cannot write the PNG file");
-    }
+  // a temporary, fsynced, then renamed: a reader never sees half a PNG, and a full disk says so
+  try {
+    sim::WriteFileAtomic(path, png);
+  } catch (const std::runtime_error& e) {
+    throw OutputError(e.what());
   }
-  MoveIntoPlace(partial, path);
 }
 
 }  // namespace armsim::render

@@ -75,3 +75,15 @@ target_include_directories(apps_imu_csv_test PRIVATE ${PROJECT_SOURCE_DIR}/apps)
 add_test(NAME apps.sweep_cli
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/sweep_cli_test.sh $<TARGET_FILE:armsim> ${PROJECT_SOURCE_DIR})
 set_tests_properties(apps.sweep_cli PROPERTIES TIMEOUT 300 LABELS cli)
+
+# The bad-input catalogue (docs/errors.md): each input class × each kind of badness, its exit
+# status and one-line message, checked against the documented table.
+add_test(NAME apps.errors
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/errors_test.sh $<TARGET_FILE:armsim> ${PROJECT_SOURCE_DIR})
+set_tests_properties(apps.errors PROPERTIES TIMEOUT 300 LABELS cli)
+
+# Faults (docs/errors.md): an encoder killed mid-video; a full disk (a 200 KB tmpfs; skipped where
+# mounting is not allowed) under run, sweep and track. Exit 3, one line, nothing half-written.
+add_test(NAME apps.faults
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/faults_test.sh $<TARGET_FILE:armsim> ${PROJECT_SOURCE_DIR})
+set_tests_properties(apps.faults PROPERTIES TIMEOUT 300 LABELS cli)

@@ -81,7 +81,7 @@ TEST_F(ScenarioFile, WrongTypesAndRanges) {
   EXPECT_NE(
       ErrorOf(std::string(kMinimal) + "  period_s: .nan\n").find("motion.period_s: must be finite"),
       std::string::npos);
-  EXPECT_NE(ErrorOf(std::string(kMinimal) + "  count: 0\n").find("motion.count: must be ≥ 1"),
+  EXPECT_NE(ErrorOf(std::string(kMinimal) + "  count: 0\n").find("motion.count: must be in [1, 100000]"),
             std::string::npos);
   EXPECT_NE(
       ErrorOf(std::string(kMinimal) + "  count: 1.5\n").find("motion.count: expected an integer"),

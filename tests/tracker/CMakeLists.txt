@@ -9,3 +9,4 @@ armsim_test(tracker_static_detector_test SOURCES static_detector_test.cc LIBS ar
 armsim_test(tracker_elbow_constraints_test SOURCES elbow_constraints_test.cc LIBS armsim::tracker)
 armsim_test(tracker_mounting_alignment_test SOURCES mounting_alignment_test.cc LIBS armsim::tracker)
 armsim_test(tracker_triad_alignment_test SOURCES triad_alignment_test.cc LIBS armsim::tracker)
+armsim_test(tracker_sample_health_test SOURCES sample_health_test.cc LIBS armsim::tracker)
