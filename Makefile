@@ -9,6 +9,7 @@ OUT_DIR       ?= out
 DEMO_SCENARIO ?= scenarios/paper_square.yaml
 DEMO_OUT      ?= $(OUT_DIR)/demo
 CLANG_FORMAT  ?= clang-format
+ASAN_DIR      ?= build-asan
 FUZZ_DIR      ?= build-fuzz
 FUZZ_SECONDS  ?= 600
 
@@ -19,13 +20,14 @@ FORMAT_FILES   = $(shell git ls-files --cached --others --exclude-standard -- '*
 
 .DEFAULT_GOAL := help
 MAKEFLAGS += --no-print-directory
-.PHONY: help deps configure build demo test test-slurm fuzz bench format format-check clean
+.PHONY: help deps configure build demo test test-slurm test-asan fuzz bench format format-check clean
 
 help:
 	@echo "armsim make targets:"
 	@echo "  make demo          build, run $(DEMO_SCENARIO) into $(DEMO_OUT)/, list the results"
 	@echo "  make test          build, run every CTest test (unit tests + scenario regressions)"
 	@echo "  make test-slurm    build, start a local 1-node Slurm (root), sweep through it, stop it"
+	@echo "  make test-asan     every CTest test built with ASan + UBSan in $(ASAN_DIR)/"
 	@echo "  make fuzz          clang + libFuzzer build in $(FUZZ_DIR)/, fuzz each parser $(FUZZ_SECONDS) s"
 	@echo "  make bench         build, run the Google Benchmark programs"
 	@echo "  make build         install missing deps (if root), configure once, build ($(BUILD_TYPE))"
@@ -72,6 +74,17 @@ test-slurm: build
 	fi; \
 	tools/slurm-local.sh stop; exit $$st
 
+# The whole test suite under AddressSanitizer + UndefinedBehaviorSanitizer (docs/fuzzing.md): a
+# separate -O1 build in ASAN_DIR; any report fails the test it happens in. Mesa's llvmpipe (the
+# off-screen renderer) is not instrumented; tools/asan.supp lists the leaks it keeps by design.
+test-asan: deps
+	@test -f $(ASAN_DIR)/CMakeCache.txt || cmake -S . -B $(ASAN_DIR) -DCMAKE_BUILD_TYPE=Debug \
+	  -DCMAKE_CXX_FLAGS="-O1 -g" -DARMSIM_SANITIZE=address,undefined -DARMSIM_BUILD_BENCH=OFF
+	cmake --build $(ASAN_DIR) -j$(JOBS)
+	ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 LSAN_OPTIONS=suppressions=$(CURDIR)/tools/asan.supp:print_suppressions=0 \
+	  UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
+	  ctest --test-dir $(ASAN_DIR) --output-on-failure -j$(JOBS) --timeout 1800
+
 # libFuzzer targets for the scenario, sweep and IMU CSV readers (docs/fuzzing.md): a separate
 # clang build with AddressSanitizer and UndefinedBehaviorSanitizer, only the fuzz programs and
 # the libraries under them; each target fuzzed FUZZ_SECONDS (CI: 30) after replaying
@@ -97,4 +110,4 @@ format-check:
 	$(CLANG_FORMAT) --dry-run --Werror $(FORMAT_FILES)
 
 clean:
-	rm -rf $(BUILD_DIR) $(OUT_DIR) $(FUZZ_DIR)
+	rm -rf $(BUILD_DIR) $(OUT_DIR) $(FUZZ_DIR) $(ASAN_DIR)

@@ -9,6 +9,6 @@ if(NOT ARMSIM_TRACKER_ONLY)
   # stand-alone project tests/consumer against armsim::tracker from there (and check no MuJoCo).
   add_test(NAME install.consumer
            COMMAND bash ${PROJECT_SOURCE_DIR}/tests/consumer/run_consumer_test.sh
-                   ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR})
+                   ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR} "${ARMSIM_SANITIZE}")
   set_tests_properties(install.consumer PROPERTIES TIMEOUT 300 LABELS install)
 endif()

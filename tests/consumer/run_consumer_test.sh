@@ -1,18 +1,24 @@
 #!/usr/bin/env bash
 # Installed-package test (CTest: install.consumer).
-# Usage: run_consumer_test.sh SOURCE_DIR BUILD_DIR
+# Usage: run_consumer_test.sh SOURCE_DIR BUILD_DIR [SANITIZE]
 #   SOURCE_DIR  the armsim source tree (holds tests/consumer/)
 #   BUILD_DIR   an already built armsim build tree
+#   SANITIZE    the build's ARMSIM_SANITIZE (make test-asan): the consumer is linked with the same
+#               -fsanitize=…, as any program using an instrumented static library must be
 # Installs BUILD_DIR into a temporary prefix, checks that the exported targets do not depend on
 # MuJoCo, then configures, builds and runs tests/consumer against that prefix alone.
 set -euo pipefail
 
-if [[ $# -ne 2 ]]; then
-  echo "usage: $0 SOURCE_DIR BUILD_DIR" >&2
+if [[ $# -lt 2 || $# -gt 3 ]]; then
+  echo "usage: $0 SOURCE_DIR BUILD_DIR [SANITIZE]" >&2
   exit 2
 fi
 source_dir="$(cd "$1" && pwd)"
 build_dir="$(cd "$2" && pwd)"
+sanitize_flags=()
+if [[ -n "${3:-}" ]]; then
+  sanitize_flags=(-DCMAKE_CXX_FLAGS="-fsanitize=$3" -DCMAKE_EXE_LINKER_FLAGS="-fsanitize=$3")
+fi
 
 tmp="$(mktemp -d "${TMPDIR:-/tmp}/armsim-consumer.XXXXXX")"
 trap 'rm -rf "${tmp}"' EXIT
@@ -47,7 +53,7 @@ echo "-- installed package is MuJoCo-free: ${config_file#"${prefix}/"} ${target_
 echo "-- configuring the consumer project"
 cmake -S "${source_dir}/tests/consumer" -B "${tmp}/build" \
   -DCMAKE_PREFIX_PATH="${prefix}" \
-  -DCMAKE_FIND_USE_PACKAGE_REGISTRY=OFF \
+  -DCMAKE_FIND_USE_PACKAGE_REGISTRY=OFF "${sanitize_flags[@]}" \
   -DCMAKE_BUILD_TYPE=Release >"${tmp}/configure.log" 2>&1 || {
   cat "${tmp}/configure.log" >&2
   echo "FAIL: configuring tests/consumer against the installed package failed" >&2
