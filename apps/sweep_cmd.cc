@@ -403,8 +403,9 @@ int RunSweep(const SweepCliState& st) {
   const auto t0 = Clock::now();
   std::vector<std::thread> pool;
   for (int t = 0; t < jobs; ++t) pool.emplace_back(worker);
-  // the plots' off-screen canvas costs ~0.25 s to make and warm up: this thread makes it while
-  // the workers run (with -j below the core count it lands on an idle core)
+  // the plots' SweepPlotter loads its fonts and makes two page buffers (~30 ms, nearly all the
+  // buffers' first page faults; the plots are drawn on the CPU, with no OpenGL context to make):
+  // this thread makes it while the workers run, off the serial tail
   const bool plots = !st.no_plots && shard.count == 1;
   EarlyPlotter early;
   if (plots && !spec.plot_metrics.empty() && !todo.empty()) {

@@ -1,6 +1,8 @@
-# armsim::render — off-screen rendering of run folders: frames, MP4, PNG, plots (OSMesa + MuJoCo).
+# armsim::render — off-screen rendering of run folders: frames, MP4, PNG, plots (OSMesa + MuJoCo;
+# the sweep plots on the CPU with FreeType text, render/src/raster.cc).
 # OSMesa only: linking EGL or libGL beside it makes MuJoCo's GL loader pick the wrong library.
 find_package(ZLIB REQUIRED)  # PNG files (render/src/png_writer.cc)
+find_package(Freetype REQUIRED)  # sweep plot text: libfreetype-dev (tools/debian-packages.txt)
 find_library(OSMESA_LIBRARY OSMesa)
 find_path(OSMESA_INCLUDE_DIR GL/osmesa.h)
 if(NOT OSMESA_LIBRARY OR NOT OSMESA_INCLUDE_DIR)
@@ -17,6 +19,7 @@ add_library(armsim_render
   src/log_plot.cc
   src/plot.cc
   src/png_writer.cc
+  src/raster.cc
   src/renderer.cc
   src/run_folder.cc
   src/scene.cc
@@ -27,5 +30,5 @@ add_library(armsim::render ALIAS armsim_render)
 target_include_directories(armsim_render PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_include_directories(armsim_render PRIVATE ${OSMESA_INCLUDE_DIR})
 target_link_libraries(armsim_render PUBLIC armsim::sim mujoco::mujoco nlohmann_json::nlohmann_json
-                      PRIVATE ${OSMESA_LIBRARY} ZLIB::ZLIB)
+                      PRIVATE ${OSMESA_LIBRARY} ZLIB::ZLIB Freetype::Freetype)
 armsim_warnings(armsim_render)

@@ -9,7 +9,9 @@
 #include <string>
 #include <vector>
 
+#include "render/ffmpeg.h"
 #include "render/figure.h"
+#include "render/raster.h"
 #include "render/renderer.h"
 
 namespace armsim::render {
@@ -18,18 +20,18 @@ namespace {
 constexpr int kMinSizePx = 200, kMaxSizePx = 4096;
 constexpr int kMaxPanels = 12;
 constexpr int kMaxColumns = 4;
-// pages drawn and thrown away by SweepPlotter's warm-up
-constexpr int kWarmUpPages = 5;
-// each centre line is one mjvFigure line (the bands and markers are drawn outside it)
-constexpr int kMaxSeries = mjMAXLINE;
+// the limit mjr_figure's lines had (mjMAXLINE) when the plots were drawn with it, kept so that the
+// option does not change; a legend of more would not fit a panel anyway
+constexpr int kMaxSeries = 100;
 // the band is the line colour at this opacity over the pane: light, and overlaps stay readable
 constexpr float kBandAlpha = 0.28f;
-// mjr_figure widens its data range by this fraction on each side before mapping it onto the plot
-// area (MuJoCo's render_gl2.c, `offset`); bands and markers use the same mapping
-constexpr double kFigureRangePad = 0.001;
 
-constexpr std::array<float, 4> kPage{1.0f, 1.0f, 1.0f, 1.0f};
+constexpr Rgb kPage{1.0f, 1.0f, 1.0f};
+constexpr Rgb kInk{0.12f, 0.12f, 0.14f};  // render/canvas.h's, as `armsim plot` writes
 constexpr Rgb kNoteInk{0.45f, 0.45f, 0.48f};
+// render/canvas.h's LightTheme, as `armsim plot` draws its panes and grid
+constexpr Rgb kPane{0.975f, 0.975f, 0.98f};
+constexpr Rgb kGrid{0.80f, 0.80f, 0.80f};
 
 // Okabe & Ito (2008), "Color Universal Design", without its yellow (too light on a white page for a
 // line, and its band tint would vanish); the order puts the most distinct colours first.
@@ -98,11 +100,11 @@ std::string FormatForStep(double step) {
 }
 
 /// One axis as drawn, shared by all panels (small multiples compare by position): how values are
-/// mapped into mjvFigure's float coordinates, and the range and ticks handed to mjr_figure.
+/// mapped into plotted coordinates, the tick range and the tick labels' printf format.
 struct AxisMap {
   bool log = false;
-  int exponent = 0;  ///< linear: v · 10^-exponent is plotted, so mjr_figure's floats, its
-                     ///< 1e-5 minimum range and short tick labels all stay usable
+  int exponent = 0;  ///< linear: v · 10^-exponent is plotted, so tick labels stay short (the
+                     ///< exponent goes into the axis label)
   NiceAxis nice;
   std::string format;
 
@@ -121,7 +123,7 @@ AxisMap MakeAxis(bool log, bool any, double lo, double hi, int max_intervals) {
   a.log = log;
   max_intervals = std::max(1, max_intervals);
   if (log) {
-    // whole decades; labelled 1e-3 etc.: mjr_figure prints the exponent through the format
+    // whole decades; labelled 1e-3 etc.: the format prints the decade's exponent
     double d_lo = 0.0, d_hi = 1.0;
     if (any) {
       // (the 1e-9 keeps an exact power of ten, whose log10 may be off by an ulp, on its tick)
@@ -188,82 +190,87 @@ struct Extent {
 // ---------------------------------------------------------------------------------------------
 // drawing
 
-/// Where mjr_figure put the plot area and which data values its edges show.
+/// The text size for a page, px per em: it grows with the page up to 18 px (1400 × 900), as
+/// `armsim plot`'s MuJoCo font stops growing at 1.5×; never below 11 px, where it stops being
+/// readable.
+int FontPx(int width, int height) { return std::clamp(std::min(height / 50, width / 75), 11, 18); }
+
+/// The faces a page is drawn with, loaded once per plotter: normal text and the page title.
+struct PageFonts {
+  PageFonts(int width, int height)
+      : normal(FontPx(width, height)), big(FontPx(width, height) * 4 / 3) {}
+  Font normal, big;
+};
+
+/// Where the plot area lies on the page and which data values its edges show. The range's ends
+/// map onto the centres of the edge pixels, so a grid line or a band at an end lies inside it.
 struct PlotArea {
   bool ok = false;
   int left = 0, bottom = 0, width = 0, height = 0;
   double x0 = 0.0, x1 = 1.0, y0 = 0.0, y1 = 1.0;
 
-  double Px(double x) const { return left + (x - x0) / (x1 - x0) * width; }
-  double Py(double y) const { return bottom + (y - y0) / (y1 - y0) * height; }
-  double X(double px) const { return x0 + (px - left) / width * (x1 - x0); }
+  double Px(double x) const { return left + 0.5 + (x - x0) / (x1 - x0) * (width - 1); }
+  double Py(double y) const { return bottom + 0.5 + (y - y0) / (y1 - y0) * (height - 1); }
+  double X(double px) const { return x0 + (px - left - 0.5) / (width - 1) * (x1 - x0); }
   int top() const { return bottom + height; }
   int right() const { return left + width; }
 };
 
-PlotArea AreaOf(const mjvFigure& f) {
-  PlotArea a;
-  a.left = f.xaxispixel[0];
-  a.width = f.xaxispixel[1] - f.xaxispixel[0] + 1;
-  a.bottom = f.yaxispixel[0];
-  a.height = f.yaxispixel[1] - f.yaxispixel[0] + 1;
-  const double dx = f.xaxisdata[1] - f.xaxisdata[0], dy = f.yaxisdata[1] - f.yaxisdata[0];
-  a.x0 = f.xaxisdata[0] - dx * kFigureRangePad, a.x1 = f.xaxisdata[1] + dx * kFigureRangePad;
-  a.y0 = f.yaxisdata[0] - dy * kFigureRangePad, a.y1 = f.yaxisdata[1] + dy * kFigureRangePad;
-  a.ok = a.width > 2 && a.height > 2 && a.x1 > a.x0 && a.y1 > a.y0;
-  return a;
-}
-
-/// A rectangle clipped to the plot area (mjr_rectangle itself draws wherever it is told).
-void FillClipped(const PlotArea& a, int left, int bottom, int right, int top, const Rgb& rgb,
-                 float alpha) {
-  left = std::max(left, a.left), right = std::min(right, a.right());
-  bottom = std::max(bottom, a.bottom), top = std::min(top, a.top());
-  if (right > left && top > bottom)
-    mjr_rectangle({left, bottom, right - left, top - bottom}, rgb[0], rgb[1], rgb[2], alpha);
-}
-
-/// `text`, shortened with "..." until it fits max_px.
-std::string Fit(const mjrContext& con, int font, std::string text, int max_px) {
-  if (TextWidthPx(con, font, text) <= max_px) return text;
-  while (!text.empty() && TextWidthPx(con, font, text + "...") > max_px) text.pop_back();
+/// `text`, shortened with "..." until it fits max_px (whole UTF-8 characters are dropped).
+std::string Fit(const Font& font, std::string text, int max_px) {
+  if (font.TextWidth(text) <= max_px) return text;
+  while (!text.empty() && font.TextWidth(text + "...") > max_px) {
+    while (text.size() > 1 && (static_cast<unsigned char>(text.back()) & 0xC0) == 0x80)
+      text.pop_back();
+    text.pop_back();
+  }
   return text + "...";
 }
 
-/// Left-aligned text with its bottom-left corner at (left, bottom), on the page colour.
-void Text(Canvas& c, int left, int bottom, int height, const std::string& text,
+/// Left-aligned text from `left`, centred vertically in the row [bottom, bottom + height).
+void Text(Raster& r, const Font& font, int left, int bottom, int height, const std::string& text,
           const Rgb& ink = kInk) {
-  if (text.empty()) return;
-  const int w = TextWidthPx(c.con(), mjFONT_NORMAL, text) + 2;
-  c.Label({left, bottom, w, height}, text, kPage, ink);
+  font.Draw(r, left, bottom + (height - font.height()) / 2, text, ink);
+}
+
+/// Text centred in [left, left + width) × [bottom, bottom + height).
+void Centred(Raster& r, const Font& font, int left, int bottom, int width, int height,
+             const std::string& text, const Rgb& ink = kInk) {
+  Text(r, font, left + (width - font.TextWidth(text)) / 2, bottom, height, text, ink);
 }
 
 /// Sizes shared by the whole page, from the font.
 struct Metrics {
-  int ch = 0;         ///< normal font height
-  int pad = 0;        ///< small gap
-  int row_h = 0;      ///< a row of normal text
-  int swatch_w = 0;   ///< legend swatch
-  int entry_gap = 0;  ///< between legend entries
-  int line_px = 0;    ///< line width
-  int marker_px = 0;  ///< square marker side
-  /// mjr_figure's own height around the plot area: x label, x tick labels and padding
-  /// (render_gl2.c: PAD = charHeight / 2)
+  int ch = 0;          ///< normal text's line height
+  int pad = 0;         ///< small gap
+  int row_h = 0;       ///< a row of normal text
+  int swatch_w = 0;    ///< legend swatch
+  int entry_gap = 0;   ///< between legend entries
+  int line_px = 0;     ///< line width
+  int grid_px = 0;     ///< grid line width
+  int marker_px = 0;   ///< square marker side
+  int top_margin = 0;  ///< above the plot area: room for half the top y tick label
+  int tick_gap = 0;    ///< between the plot area and its tick labels
+  int label_h = 0;     ///< the x label's row under the x tick labels, with its gap
+  /// the height around the plot area within its rectangle: top margin, x tick labels, x label
   int chrome_h = 0;
 };
 
-Metrics MetricsOf(const mjrContext& con, int width, int height) {
+Metrics MetricsOf(const Font& font, int width, int height) {
   Metrics m;
-  m.ch = con.charHeight;
+  m.ch = font.height();
   m.pad = std::max(3, m.ch / 2);
   m.row_h = m.ch + m.pad / 2;
   m.swatch_w = m.ch * 5 / 4;
   m.entry_gap = m.pad * 3 / 2;
-  // the font stops growing at 1.5× (Canvas), lines and markers keep up with the page
+  // the font stops growing at 18 px, lines and markers keep up with the page
   m.line_px = std::max(2, std::min(width, height) / 700);
+  m.grid_px = std::max(1, m.line_px / 2);
   m.marker_px = std::max({5, m.ch / 4, 3 * m.line_px}) | 1;  // odd: centred on its point
-  const int figure_pad = m.ch / 2;
-  m.chrome_h = 2 * m.ch + 7 * figure_pad / 2;
+  m.top_margin = m.ch / 2 + 1;
+  m.tick_gap = m.pad * 3 / 4;
+  m.label_h = m.ch + m.pad / 4;
+  m.chrome_h = m.top_margin + m.tick_gap + m.ch + m.label_h + m.pad / 4;
   return m;
 }
 
@@ -274,7 +281,7 @@ struct LegendEntry {
 };
 
 /// Each variant once, in the order given; unnamed ones by their index.
-std::vector<LegendEntry> LegendOf(const mjrContext& con, const Metrics& m, const SweepPanel& panel,
+std::vector<LegendEntry> LegendOf(const Font& font, const Metrics& m, const SweepPanel& panel,
                                   int max_width_px) {
   std::vector<LegendEntry> entries;
   for (std::size_t k = 0; k < panel.series.size(); ++k) {
@@ -285,8 +292,8 @@ std::vector<LegendEntry> LegendOf(const mjrContext& con, const Metrics& m, const
     entries.push_back({name, s.rgb, 0});
   }
   for (LegendEntry& e : entries) {
-    e.name = Fit(con, mjFONT_NORMAL, e.name, max_width_px - m.swatch_w - m.pad);
-    e.width_px = m.swatch_w + m.pad / 2 + TextWidthPx(con, mjFONT_NORMAL, e.name) + 2;
+    e.name = Fit(font, e.name, max_width_px - m.swatch_w - m.pad);
+    e.width_px = m.swatch_w + m.pad / 2 + font.TextWidth(e.name) + 2;
   }
   return entries;
 }
@@ -321,22 +328,23 @@ int RowWidth(const std::vector<LegendEntry>& entries, const Metrics& m,
 }
 
 /// A legend swatch: the band tint, the line through it and a marker, as drawn in the plot.
-void DrawSwatch(const Metrics& m, int left, int bottom, const Rgb& rgb) {
+void DrawSwatch(Raster& r, const Metrics& m, int left, int bottom, const Rgb& rgb) {
   const int mid = bottom + m.row_h / 2;
   const int band_h = std::max(4, m.ch * 2 / 3);
-  mjr_rectangle({left, mid - band_h / 2, m.swatch_w, band_h}, rgb[0], rgb[1], rgb[2], kBandAlpha);
-  mjr_rectangle({left, mid - m.line_px / 2, m.swatch_w, m.line_px}, rgb[0], rgb[1], rgb[2], 1.0f);
-  mjr_rectangle(
-      {left + (m.swatch_w - m.marker_px) / 2, mid - m.marker_px / 2, m.marker_px, m.marker_px},
-      rgb[0], rgb[1], rgb[2], 1.0f);
+  const int band_b = mid - band_h / 2, line_b = mid - m.line_px / 2;
+  const int marker_l = left + (m.swatch_w - m.marker_px) / 2, marker_b = mid - m.marker_px / 2;
+  r.FillRect(left, band_b, left + m.swatch_w, band_b + band_h, rgb, kBandAlpha);
+  r.FillRect(left, line_b, left + m.swatch_w, line_b + m.line_px, rgb);
+  r.FillRect(marker_l, marker_b, marker_l + m.marker_px, marker_b + m.marker_px, rgb);
 }
 
 /// One legend row from `left`, bottom at `bottom`.
-void DrawLegendRow(Canvas& c, const Metrics& m, const std::vector<LegendEntry>& entries,
-                   const std::vector<std::size_t>& row, int left, int bottom) {
+void DrawLegendRow(Raster& r, const Font& font, const Metrics& m,
+                   const std::vector<LegendEntry>& entries, const std::vector<std::size_t>& row,
+                   int left, int bottom) {
   for (std::size_t i : row) {
-    DrawSwatch(m, left, bottom, entries[i].rgb);
-    Text(c, left + m.swatch_w + m.pad / 2, bottom, m.row_h, entries[i].name);
+    DrawSwatch(r, m, left, bottom, entries[i].rgb);
+    Text(r, font, left + m.swatch_w + m.pad / 2, bottom, m.row_h, entries[i].name);
     left += entries[i].width_px + m.entry_gap;
   }
 }
@@ -356,7 +364,7 @@ void ForBandRects(const PlotArea& a, const Prepared& s, int marker_px, Fn fn) {
     int y_lo = 0, y_hi = 0;
     extent(*std::min_element(s.band_lo.begin(), s.band_lo.end()),
            *std::max_element(s.band_hi.begin(), s.band_hi.end()), y_lo, y_hi);
-    const int cx = static_cast<int>(std::lround(a.Px(x.front()))), half = marker_px * 3 / 4;
+    const int cx = static_cast<int>(std::floor(a.Px(x.front()))), half = marker_px * 3 / 4;
     fn(cx - half, cx + half + 1, y_lo, y_hi);
     return;
   }
@@ -381,21 +389,93 @@ void ForBandRects(const PlotArea& a, const Prepared& s, int marker_px, Fn fn) {
   if (in_run) fn(run_start, c1 + 1, run_lo, run_hi);
 }
 
-/// The band as translucent rectangles. mjr_figure fills nothing but its panes, and legacy GL calls
-/// beside MuJoCo's own would depend on the GL state it leaves: mjr_rectangle is enough.
-void DrawBand(const PlotArea& a, const Prepared& s, const Rgb& rgb, int marker_px) {
-  ForBandRects(a, s, marker_px,
-               [&](int l, int r, int b, int t) { FillClipped(a, l, b, r, t, rgb, kBandAlpha); });
+/// The band as translucent rectangles (the caller clips to the plot area).
+void DrawBand(Raster& r, const PlotArea& a, const Prepared& s, const Rgb& rgb, int marker_px) {
+  ForBandRects(a, s, marker_px, [&](int left, int right, int bottom, int top) {
+    r.FillRect(left, bottom, right, top, rgb, kBandAlpha);
+  });
 }
 
-/// Square markers on the sweep's points (a sweep has few; the line alone hides where they are).
-void DrawMarkers(const PlotArea& a, const Prepared& s, const Rgb& rgb, int marker_px) {
+/// The centre line through the usable points.
+void DrawLine(Raster& r, const PlotArea& a, const Prepared& s, const Rgb& rgb, int line_px) {
+  std::vector<double> px(s.line_x.size()), py(s.line_y.size());
+  for (std::size_t i = 0; i < px.size(); ++i) px[i] = a.Px(s.line_x[i]), py[i] = a.Py(s.line_y[i]);
+  r.Polyline(px, py, line_px, rgb);
+}
+
+/// Square markers on the sweep's points (a sweep has few; the line alone hides where they are),
+/// each centred on the pixel its point falls in.
+void DrawMarkers(Raster& r, const PlotArea& a, const Prepared& s, const Rgb& rgb, int marker_px) {
   // too many to tell apart: the line alone
   if (s.line_x.size() * 2 * marker_px > static_cast<std::size_t>(a.width)) return;
   for (std::size_t i = 0; i < s.line_x.size(); ++i) {
-    const int l = static_cast<int>(std::lround(a.Px(s.line_x[i]))) - marker_px / 2;
-    const int b = static_cast<int>(std::lround(a.Py(s.line_y[i]))) - marker_px / 2;
-    FillClipped(a, l, b, l + marker_px, b + marker_px, rgb, 1.0f);
+    const int l = static_cast<int>(std::floor(a.Px(s.line_x[i]))) - marker_px / 2;
+    const int b = static_cast<int>(std::floor(a.Py(s.line_y[i]))) - marker_px / 2;
+    r.FillRect(l, b, l + marker_px, b + marker_px, rgb);
+  }
+}
+
+/// An axis' tick labels as drawn: the plotted value of each grid line and its text.
+struct Ticks {
+  std::vector<double> at;
+  std::vector<std::string> text;
+  std::vector<int> width_px;
+  int max_width_px = 0;
+};
+
+Ticks TicksOf(const AxisMap& a, const Font& font) {
+  Ticks t;
+  for (int i = 0; i < a.nice.gridsize; ++i) {
+    double v = a.nice.lo + i * a.nice.step;
+    if (std::abs(v) < 1e-9 * a.nice.step) v = 0.0;  // a rounding residue would print as "-0.0"
+    char text[64];
+    std::snprintf(text, sizeof text, a.format.c_str(), v);
+    t.at.push_back(v);
+    t.text.emplace_back(text);
+    t.width_px.push_back(font.TextWidth(text));
+    t.max_width_px = std::max(t.max_width_px, t.width_px.back());
+  }
+  return t;
+}
+
+/// Every how many ticks get a label, so that labels size_px long, spacing_px apart, keep gap_px
+/// between them (the ends are always labelled when the stride divides the intervals).
+int LabelStride(double spacing_px, int size_px, int gap_px, std::size_t n) {
+  int stride = 1;
+  while (static_cast<std::size_t>(stride) + 1 < n && spacing_px * stride < size_px + gap_px)
+    ++stride;
+  return stride;
+}
+
+/// The pane, its grid lines at the ticks, and the tick labels left of and under it.
+void DrawAxes(Raster& r, const Font& font, const Metrics& m, const PlotArea& a, const Ticks& xt,
+              const Ticks& yt) {
+  r.FillRect(a.left, a.bottom, a.right(), a.top(), kPane);
+  r.SetClip(a.left, a.bottom, a.right(), a.top());
+  for (double v : xt.at) {
+    const int c = static_cast<int>(std::floor(a.Px(v))) - m.grid_px / 2;
+    r.FillRect(c, a.bottom, c + m.grid_px, a.top(), kGrid);
+  }
+  for (double v : yt.at) {
+    const int row = static_cast<int>(std::floor(a.Py(v))) - m.grid_px / 2;
+    r.FillRect(a.left, row, a.right(), row + m.grid_px, kGrid);
+  }
+  r.ResetClip();
+  if (xt.at.size() > 1) {
+    const double spacing = static_cast<double>(a.width - 1) / (xt.at.size() - 1);
+    const int stride = LabelStride(spacing, xt.max_width_px, m.pad, xt.at.size());
+    for (std::size_t i = 0; i < xt.at.size(); i += stride) {
+      const int left = static_cast<int>(std::lround(a.Px(xt.at[i]) - 0.5 * xt.width_px[i]));
+      font.Draw(r, left, a.bottom - m.tick_gap - m.ch, xt.text[i], kInk);
+    }
+  }
+  if (yt.at.size() > 1) {
+    const double spacing = static_cast<double>(a.height - 1) / (yt.at.size() - 1);
+    const int stride = LabelStride(spacing, m.ch, 0, yt.at.size());
+    for (std::size_t i = 0; i < yt.at.size(); i += stride) {
+      const int bottom = static_cast<int>(std::lround(a.Py(yt.at[i]) - 0.5 * m.ch));
+      font.Draw(r, a.left - m.tick_gap - yt.width_px[i], bottom, yt.text[i], kInk);
+    }
   }
 }
 
@@ -423,22 +503,23 @@ Rgb SweepColor(int k) {
 
 namespace {
 
-/// Draws one figure onto the whole canvas (cleared first).
-void DrawFigure(Canvas& c, const SweepFigure& figure) {
-  const int width = c.width(), height = c.height();
-  c.Clear();
-  const mjrContext& con = c.con();
-  const Metrics m = MetricsOf(con, width, height);
-  const int digit_w = std::max(1, TextWidthPx(con, mjFONT_NORMAL, "0"));
+/// Draws one figure onto the whole page (cleared first).
+void DrawFigure(Raster& r, const PageFonts& fonts, const SweepFigure& figure) {
+  const int width = r.width(), height = r.height();
+  r.ResetClip();
+  r.Fill(kPage);
+  const Font& font = fonts.normal;
+  const Metrics m = MetricsOf(font, width, height);
+  const int digit_w = std::max(1, font.TextWidth("0"));
 
   // the overall title, in the big font when it fits
   int grid_top = height - m.pad / 2;
   if (!figure.title.empty()) {
-    const bool big = TextWidthPx(con, mjFONT_BIG, figure.title) <= width - 2 * m.pad;
-    const int font = big ? mjFONT_BIG : mjFONT_NORMAL;
-    const int h = (big ? con.charHeightBig : con.charHeight) + m.pad;
-    c.Label({0, height - h - m.pad / 2, width, h}, Fit(con, font, figure.title, width - 2 * m.pad),
-            kPage, kInk, font);
+    const bool big = fonts.big.TextWidth(figure.title) <= width - 2 * m.pad;
+    const Font& title_font = big ? fonts.big : font;
+    const int h = title_font.height() + m.pad;
+    Centred(r, title_font, 0, height - h - m.pad / 2, width, h,
+            Fit(title_font, figure.title, width - 2 * m.pad));
     grid_top = height - h - m.pad;
   }
 
@@ -482,9 +563,9 @@ void DrawFigure(Canvas& c, const SweepFigure& figure) {
   const bool titles = std::any_of(figure.panels.begin(), figure.panels.end(),
                                   [](const SweepPanel& p) { return !p.title.empty(); });
   std::vector<std::vector<LegendEntry>> legends;
-  for (const SweepPanel& panel : figure.panels) legends.push_back(LegendOf(con, m, panel, cell_w));
-  const std::string y_text = Fit(con, mjFONT_NORMAL, y_label, cell_w);
-  const int y_text_w = y_text.empty() ? 0 : TextWidthPx(con, mjFONT_NORMAL, y_text) + 2 * m.pad;
+  for (const SweepPanel& panel : figure.panels) legends.push_back(LegendOf(font, m, panel, cell_w));
+  const std::string y_text = Fit(font, y_label, cell_w);
+  const int y_text_w = y_text.empty() ? 0 : font.TextWidth(y_text) + 2 * m.pad;
   const auto y_reserve = [&](int p, bool panel_labels) {
     return panel_labels && p % cols == 0 ? y_text_w : 0;
   };
@@ -503,17 +584,16 @@ void DrawFigure(Canvas& c, const SweepFigure& figure) {
   int chrome_h = m.chrome_h;
   if (!panel_labels) {
     if (!y_label.empty()) {
-      Text(c, grid_left, grid_top - m.row_h, m.row_h,
-           Fit(con, mjFONT_NORMAL, "y: " + y_label, grid_w));
+      Text(r, font, grid_left, grid_top - m.row_h, m.row_h, Fit(font, "y: " + y_label, grid_w));
       grid_top -= m.row_h;
     }
     if (!x_label.empty()) {
-      c.Label({0, grid_bottom, width, m.row_h}, Fit(con, mjFONT_NORMAL, x_label, grid_w), kPage);
+      Centred(r, font, 0, grid_bottom, width, m.row_h, Fit(font, x_label, grid_w));
       grid_bottom += m.row_h;
     }
     cell_h = cell_height();
     header_rows = header_rows_for(false);
-    chrome_h -= m.ch + m.ch / 4;  // mjr_figure's x label row: charHeight + PAD / 2
+    chrome_h -= m.label_h;  // no x label row under the plots
   }
   const int plot_h = cell_h - header_rows * m.row_h - chrome_h;
 
@@ -521,9 +601,16 @@ void DrawFigure(Canvas& c, const SweepFigure& figure) {
   const int y_intervals = std::clamp(plot_h * 5 / (8 * m.ch), 2, 5);
   const AxisMap xa = MakeAxis(figure.log_x, ex.any, ex.lo, ex.hi, x_intervals);
   const AxisMap ya = MakeAxis(figure.log_y, ey.any, ey.lo, ey.hi, y_intervals);
-  const std::string panel_x_label = panel_labels ? Fit(con, mjFONT_NORMAL, x_label, cell_w) : "";
+  const std::string panel_x_label = panel_labels ? Fit(font, x_label, cell_w) : "";
 
-  auto f = MakeFigure();
+  // the plot area within a panel's rectangle: the y tick labels on its left, half the first and
+  // last x tick label on either side of it, the x tick labels and x label under it (the same for
+  // every panel: the ticks are shared)
+  const Ticks xt = TicksOf(xa, font), yt = TicksOf(ya, font);
+  const int margin_l = std::max(yt.max_width_px + m.tick_gap, xt.width_px.front() / 2 + 1);
+  const int margin_r = std::max(m.pad / 2, xt.width_px.back() / 2 + 1);
+  const int margin_b = m.pad / 4 + (panel_labels ? m.label_h : 0) + m.ch + m.tick_gap;
+
   for (int p = 0; p < n_panels; ++p) {
     const SweepPanel& panel = figure.panels[static_cast<std::size_t>(p)];
     const std::vector<LegendEntry>& legend = legends[static_cast<std::size_t>(p)];
@@ -533,37 +620,33 @@ void DrawFigure(Canvas& c, const SweepFigure& figure) {
 
     // the header: the values the other axes hold, then the legend (rows align across a row of
     // panels; the y label's row is the header's last)
-    if (!panel.title.empty()) {
-      c.Label({left, top - m.row_h, cell_w, m.row_h}, Fit(con, mjFONT_NORMAL, panel.title, cell_w),
-              kPage);
-    }
+    if (!panel.title.empty())
+      Centred(r, font, left, top - m.row_h, cell_w, m.row_h, Fit(font, panel.title, cell_w));
     int y = top - (titles ? m.row_h : 0);
     for (const auto& row : FlowLegend(legend, m, cell_w, y_reserve(p, panel_labels))) {
       y -= m.row_h;
-      DrawLegendRow(c, m, legend, row, left + cell_w - RowWidth(legend, m, row), y);
+      DrawLegendRow(r, font, m, legend, row, left + cell_w - RowWidth(legend, m, row), y);
     }
-    if (y_reserve(p, panel_labels) > 0) Text(c, left, plot_top, m.row_h, y_text);
+    if (y_reserve(p, panel_labels) > 0) Text(r, font, left, plot_top, m.row_h, y_text);
 
-    // the plot: a first mjr_figure draws the frame and says where the plot area is, the bands go
-    // onto its pane, and a second one with transparent backgrounds draws the grid, the lines and
-    // the tick labels over them
-    const mjrRect rect{left, top - cell_h, cell_w, std::max(0, plot_top - (top - cell_h))};
-    LightTheme(*f);
-    f->flg_legend = 0;  // ours is drawn outside mjr_figure
-    f->flg_extend = 0;  // the shared range holds the bands too
-    f->linewidth = static_cast<float>(m.line_px);
-    ApplyAxis(*f, 0, xa.nice);
-    ApplyAxis(*f, 1, ya.nice);
-    CopyLabel(f->xformat, xa.format);
-    CopyLabel(f->yformat, ya.format);
-    CopyLabel(f->title, "");
-    CopyLabel(f->xlabel, panel_x_label);
-    for (int i = 0; i < mjMAXLINE; ++i) f->linepnt[i] = 0, f->linename[i][0] = '\0';
-    // (stays so when the rectangle is too small for a plot area)
-    f->xaxispixel[0] = 0, f->xaxispixel[1] = -1;
-    f->yaxispixel[0] = 0, f->yaxispixel[1] = -1;
-    mjr_figure(rect, f.get(), &con);
-    const PlotArea area = AreaOf(*f);
+    const int rect_bottom = top - cell_h;
+    PlotArea area;
+    area.left = left + margin_l;
+    area.width = cell_w - margin_l - margin_r;
+    area.bottom = rect_bottom + margin_b;
+    area.height = plot_top - m.top_margin - area.bottom;
+    area.x0 = xa.nice.lo, area.x1 = xa.nice.hi;
+    area.y0 = ya.nice.lo, area.y1 = ya.nice.hi;
+    area.ok = area.width > 2 && area.height > 2 && area.x1 > area.x0 && area.y1 > area.y0;
+    if (!area.ok) continue;  // a page too small for plots: the headers alone
+
+    DrawAxes(r, font, m, area, xt, yt);
+    if (!panel_x_label.empty()) {
+      // centred under the plot, kept within the panel
+      const int w = font.TextWidth(panel_x_label);
+      const int l = std::clamp(area.left + (area.width - w) / 2, left, left + cell_w - w);
+      Text(r, font, l, rect_bottom + m.pad / 4, m.ch, panel_x_label);
+    }
 
     std::vector<Prepared> data;
     bool any = false;
@@ -571,28 +654,23 @@ void DrawFigure(Canvas& c, const SweepFigure& figure) {
       data.push_back(Prepare(s, xa, ya));
       any = any || !data.back().line_x.empty() || !data.back().band_x.empty();
     }
-    if (area.ok) {
-      for (std::size_t k = 0; k < data.size(); ++k)
-        DrawBand(area, data[k], panel.series[k].rgb, m.marker_px);
+    // the bands first, on the pane only, so that every line and marker lies over every band
+    r.SetClip(area.left, area.bottom, area.right(), area.top());
+    for (std::size_t k = 0; k < data.size(); ++k)
+      DrawBand(r, area, data[k], panel.series[k].rgb, m.marker_px);
+    // lines and markers may reach past the pane by half a marker: a point at the range's end
+    // keeps its whole marker. The first variant is drawn last, on top: it is the one never
+    // covered
+    const int grow = m.marker_px / 2 + 1;
+    r.SetClip(area.left - grow, area.bottom - grow, area.right() + grow, area.top() + grow);
+    for (std::size_t k = data.size(); k-- > 0;) {
+      DrawLine(r, area, data[k], panel.series[k].rgb, m.line_px);
+      DrawMarkers(r, area, data[k], panel.series[k].rgb, m.marker_px);
     }
-    f->figurergba[3] = 0.0f;
-    f->panergba[3] = 0.0f;
-    // line 0 is drawn last, on top: the first variant is the one never covered
-    for (std::size_t k = 0; k < data.size(); ++k) {
-      SetFigureLine(*f, static_cast<int>(k), data[k].line_x, data[k].line_y, "",
-                    panel.series[k].rgb);
-    }
-    mjr_figure(rect, f.get(), &con);
-    if (!area.ok) continue;
-    for (std::size_t k = data.size(); k-- > 0;)
-      DrawMarkers(area, data[k], panel.series[k].rgb, m.marker_px);
+    r.ResetClip();
     if (!any) {
       const std::string note = panel.series.empty() ? "no data" : "no finite values to plot";
-      const std::array<float, 4> pane{f->panergba[0], f->panergba[1], f->panergba[2], 1.0f};
-      const int w = TextWidthPx(con, mjFONT_NORMAL, note) + 2 * m.pad;
-      c.Label(
-          {area.left + (area.width - w) / 2, area.bottom + (area.height - m.row_h) / 2, w, m.row_h},
-          note, pane, kNoteInk);
+      Centred(r, font, area.left, area.bottom, area.width, area.height, note, kNoteInk);
     }
   }
 }
@@ -607,55 +685,38 @@ void WriteSweepPlots(const std::vector<std::pair<std::string, SweepFigure>>& plo
                      int height) {
   for (const auto& [path, figure] : plots) Validate(figure, width, height);
   if (plots.empty()) return;
-  // nothing to overlap the warm-up with here: the first real figure compiles the shaders
   SweepPlotter(width, height, /*warm_up=*/false).Write(plots);
 }
 
+/// The fonts and two pages: one drawn while the other's PNG is written.
+struct SweepPlotter::Impl {
+  Impl(int width, int height)
+      : fonts(width, height), pages{{Raster(width, height), Raster(width, height)}} {}
+  PageFonts fonts;
+  std::array<Raster, 2> pages;
+};
+
 SweepPlotter::SweepPlotter(int width, int height, bool warm_up) {
   ValidateSize(width, height);
-  // one canvas for all pages. No multisampling: a sweep draws dozens of pages, and it halves the
-  // cost (measured 1.10 -> 0.61 s for 8 pages); lines and bands stay clean at 1400 x 900
-  canvas_ = std::make_unique<Canvas>(width, height, /*samples=*/0);
-  if (warm_up) {
-    // a heavy page (every kind of mark: bands, lines, markers, legends, text, log ticks, six
-    // panels) drawn and read back a few times: llvmpipe compiles its shaders on first use and
-    // its per-context buffers grow over the first heavy pages (the first real page took 90 ms
-    // and the next 40 ms each without this, later pages 5-15 ms)
-    SweepFigure f;
-    f.title = f.x_label = f.y_label = "warm-up";
-    f.log_x = true;
-    SweepSeries a, b;
-    a.name = "a", b.name = "b";
-    for (int i = 0; i < 20; ++i) {
-      const double y = 1.0 + std::sin(0.7 * i);
-      for (SweepSeries* s : {&a, &b}) {
-        s->x.push_back(std::pow(10.0, -3.0 + 0.1 * i));
-        s->center.push_back(y);
-        s->lo.push_back(y - 0.3 - 0.02 * i);
-        s->hi.push_back(y + 0.3 + 0.03 * i);
-      }
-    }
-    for (int i = 0; i < 6; ++i) f.panels.push_back({"warm-up", {a, b}});
-    for (int r = 0; r < kWarmUpPages; ++r) {
-      DrawFigure(*canvas_, f);
-      canvas_->Read(rgb_[r % 2]);
-    }
-  }
+  // nothing to warm up any more: the fonts render their ASCII glyphs as they load, and a page
+  // costs the same from the first one on
+  static_cast<void>(warm_up);
+  impl_ = std::make_unique<Impl>(width, height);
 }
 
 SweepPlotter::~SweepPlotter() = default;
 
 void SweepPlotter::Write(const std::vector<std::pair<std::string, SweepFigure>>& plots) {
-  for (const auto& [path, figure] : plots) Validate(figure, canvas_->width(), canvas_->height());
-  // page k is read back into buffer k % 2 while page k - 1's PNG is written from the other
-  auto& rgb = rgb_;
+  std::array<Raster, 2>& pages = impl_->pages;
+  for (const auto& [path, figure] : plots) Validate(figure, pages[0].width(), pages[0].height());
+  // page k is drawn into pages[k % 2] while page k - 1's PNG is written from the other
   std::future<void> writing;
   for (std::size_t k = 0; k < plots.size(); ++k) {
-    DrawFigure(*canvas_, plots[k].second);
-    canvas_->Read(rgb[k % 2]);
+    Raster& page = pages[k % 2];
+    DrawFigure(page, impl_->fonts, plots[k].second);
     if (writing.valid()) writing.get();  // rethrows that page's OutputError
-    writing = std::async(std::launch::async, [&rgb, &plots, k, this] {
-      WritePng(plots[k].first, rgb[k % 2].data(), canvas_->width(), canvas_->height());
+    writing = std::async(std::launch::async, [&page, &plots, k] {
+      WritePng(plots[k].first, page.data(), page.width(), page.height());
     });
   }
   if (writing.valid()) writing.get();

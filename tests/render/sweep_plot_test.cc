@@ -16,6 +16,7 @@
 #include <vector>
 
 #include "render/ffmpeg.h"
+#include "render/raster.h"
 #include "render/renderer.h"
 #include "test_util.h"
 
@@ -279,6 +280,106 @@ TEST(SweepPlotTest, NothingFiniteStillWritesAPng) {
   EXPECT_GE(CountColor(one, SweepColor(0)), CountColor(img, SweepColor(0)) + 25);
 }
 
+/// The plots' text colour (render/canvas.h's kInk, as `armsim plot` writes).
+constexpr Rgb kTextInk{0.12f, 0.12f, 0.14f};
+
+/// Whether `text`, as DejaVu Sans at some size from 10 to 28 px draws it in the text colour on
+/// white (render/raster.h), appears pixel for pixel somewhere in the image: text that is really
+/// there, not just ink. (Glyphs sit at whole pixels, so the drawing does not depend on where.)
+bool FindText(const Image& img, const std::string& text) {
+  for (int size = 10; size <= 28; ++size) {
+    const Font font(size);
+    const int w = font.TextWidth(text), h = font.height();
+    Raster glyphs(std::max(1, w), h);
+    font.Draw(glyphs, 0, 0, text, kTextInk);
+    // the pixels of the ink's bounding box, top row first, inked ones first (they reject a
+    // position soonest on a white page)
+    struct Px {
+      int dx, dy;
+      std::array<std::uint8_t, 3> rgb;
+    };
+    std::vector<Px> inked, blank;
+    int x0 = w, x1 = -1, y0 = h, y1 = -1;
+    for (int j = 0; j < h; ++j) {
+      for (int i = 0; i < w; ++i) {
+        if (glyphs.At(i, j) == std::array<std::uint8_t, 3>{255, 255, 255}) continue;
+        x0 = std::min(x0, i), x1 = std::max(x1, i), y0 = std::min(y0, j), y1 = std::max(y1, j);
+      }
+    }
+    if (x1 < 0) return false;
+    for (int j = y1; j >= y0; --j) {
+      for (int i = x0; i <= x1; ++i) {
+        const Px px{i - x0, y1 - j, glyphs.At(i, j)};
+        (px.rgb == std::array<std::uint8_t, 3>{255, 255, 255} ? blank : inked).push_back(px);
+      }
+    }
+    inked.insert(inked.end(), blank.begin(), blank.end());
+    const int bw = x1 - x0 + 1, bh = y1 - y0 + 1;
+    for (int top = 0; top + bh <= img.height; ++top) {
+      for (int left = 0; left + bw <= img.width; ++left) {
+        const bool match = std::all_of(inked.begin(), inked.end(), [&](const Px& px) {
+          const std::size_t at =
+              (static_cast<std::size_t>(top + px.dy) * img.width + left + px.dx) * 3;
+          return img.rgb[at] == px.rgb[0] && img.rgb[at + 1] == px.rgb[1] &&
+                 img.rgb[at + 2] == px.rgb[2];
+        });
+        if (match) return true;
+      }
+    }
+  }
+  return false;
+}
+
+// Text is really drawn: the title, a panel title, the legend and the axis labels, each found
+// glyph for glyph.
+TEST(SweepPlotTest, TitlesLegendsAndLabelsAreDrawnAsText) {
+  constexpr int kW = 900, kH = 600;
+  SweepFigure f = TwoPanelsTwoVariants();
+  f.title = "wrist error";
+  const Image img = WriteAndRead(f, "text.png", kW, kH);
+  ASSERT_FALSE(img.rgb.empty());
+  for (const char* text : {"wrist error", "imu.fore.gyro.bias = 0.01", "ekf", "complementary",
+                           "imu.upper.accel.noise_density"})
+    EXPECT_TRUE(FindText(img, text)) << "\"" << text << "\" not found";
+  // the search can fail: no note on these panels, and no title on a page without one
+  EXPECT_FALSE(FindText(img, "no finite values to plot"));
+  SweepFigure untitled = f;
+  untitled.title.clear();
+  const Image plain = WriteAndRead(untitled, "untitled.png", kW, kH);
+  ASSERT_FALSE(plain.rgb.empty());
+  EXPECT_FALSE(FindText(plain, "wrist error"));
+  EXPECT_TRUE(FindText(plain, "imu.fore.gyro.bias = 0.01"));
+}
+
+// Tick labels: whole decades as 1e-3 etc. on log axes; on a linear axis of small values the
+// exponent moves into the axis label and the ticks keep few decimals.
+TEST(SweepPlotTest, TickLabelsShowDecadesAndExponents) {
+  constexpr int kW = 1000, kH = 700;
+  SweepFigure f;
+  f.title = "ticks";
+  f.x_label = "noise";
+  f.y_label = "rmse";
+  f.log_x = true;
+  f.log_y = true;
+  SweepPanel p;
+  p.title = "panel";
+  p.series.push_back(RelativeVariant("ekf", 0, {1e-4, 1e-3, 1e-2}, 0.02, 50.0, 1.5));
+  f.panels.push_back(p);
+  const Image log = WriteAndRead(f, "log_ticks.png", kW, kH);
+  ASSERT_FALSE(log.rgb.empty());
+  for (const char* tick : {"1e-4", "1e-3", "1e-2", "1e0", "1e1"})
+    EXPECT_TRUE(FindText(log, tick)) << tick;
+  EXPECT_TRUE(FindText(log, "noise (log scale)"));
+  // linear: x 0 … 2e-3 ticks at 0.5e-3: "0.0" … "2.0" with "(x 1e-3)" in the label
+  f.log_x = false;
+  f.log_y = false;
+  f.panels[0].series[0] = Variant("ekf", 0, {0.0, 1e-3, 2e-3}, 1.0, 2.0, 0.2);
+  const Image linear = WriteAndRead(f, "linear_ticks.png", kW, kH);
+  ASSERT_FALSE(linear.rgb.empty());
+  for (const char* tick : {"0.0", "1.0", "2.0"}) EXPECT_TRUE(FindText(linear, tick)) << tick;
+  EXPECT_TRUE(FindText(linear, "noise (x 1e-3)"));
+}
+
 /// Expects OptionError whose message names `field`.
 void ExpectRefused(const SweepFigure& f, int width, int height, const std::string& field) {
   try {
@@ -317,8 +418,9 @@ std::string FileBytes(const std::string& path) {
   return std::string(std::istreambuf_iterator<char>(in), {});
 }
 
-// The plotter's warm-up pages and its overlapped writing change nothing on the page: several
-// figures through one warmed-up SweepPlotter are byte for byte what WriteSweepPlot draws alone.
+// The plotter's reused page buffers and glyph caches and its overlapped writing change nothing on
+// the page: several figures through one SweepPlotter (warm_up, which now does nothing, set as
+// `armsim sweep` sets it) are byte for byte what WriteSweepPlot draws alone.
 TEST(SweepPlotTest, WarmedUpPlotterDrawsTheSamePages) {
   SweepFigure log_page = TwoPanelsTwoVariants();
   log_page.log_y = true;

@@ -5,13 +5,15 @@
 #include <utility>
 #include <vector>
 
-#include "render/canvas.h"
+#include "render/raster.h"
 
 /// `armsim sweep` plots: one metric against one sweep axis, a line per tracker variant with the
 /// spread over the repeats drawn as a shaded band, small multiples for the other axes' values.
-/// Drawn with mjr_figure off-screen like `armsim plot` (render/canvas.h); the bands and point
-/// markers are mjr_rectangle fills placed with the plot area's own data-to-pixel mapping, under
-/// the lines.
+/// Drawn on the CPU (render/raster.h: rectangles, antialiased lines, FreeType text in DejaVu
+/// Sans), with no OpenGL context: a sweep draws dozens of pages at the end of its runs, and a page
+/// costs about a millisecond this way (its PNG file costs more). The look follows `armsim plot`'s
+/// mjr_figure pages (render/canvas.h's light theme): a pane with grey grid lines at the ticks, tick
+/// labels left of and under it, bands under the lines.
 namespace armsim::render {
 
 /// One line of a panel: `center` (e.g. the median over repeats) with a band from `lo` to `hi`
@@ -19,8 +21,7 @@ namespace armsim::render {
 /// the same length, and need not be sorted by x. Points whose values are not finite (or not
 /// positive on a log axis) are skipped: the line where `center` is unusable, the band where `lo`
 /// or `hi` is; both are drawn straight across the gap. lo > hi is taken as hi…lo. Points are
-/// marked unless there are too many to tell apart; a line of more than mjMAXLINEPNT (1000)
-/// points is thinned to each bucket's extremes (SetFigureLine), its band is not.
+/// marked unless there are too many to tell apart; lines of any length are drawn whole.
 struct SweepSeries {
   std::string name;           ///< legend entry (the variant); "series k" when empty
   Rgb rgb{0.0f, 0.0f, 0.0f};  ///< line colour; the band is it at 28 % over the pane (SweepColor)
@@ -49,24 +50,24 @@ struct SweepFigure {
 /// panels on a small page), the axis labels are drawn once for the page instead. A panel without
 /// any usable value is drawn empty with a note. Throws OptionError naming the field for a size
 /// out of range, no panels or more than 12, more than 100 series in a panel, or a series whose
-/// center, lo or hi length differs from its x; RenderError / OutputError (render/renderer.h,
-/// render/ffmpeg.h) when drawing or writing fails.
+/// center, lo or hi length differs from its x (OptionError: render/renderer.h); RenderError
+/// (render/gl_context.h) when the font is missing, OutputError (render/ffmpeg.h) when writing
+/// fails.
 void WriteSweepPlot(const std::string& path, const SweepFigure& figure, int width = 1400,
                     int height = 900);
 
-/// Several figures of one size, each to its path, drawn on one canvas (the off-screen context is
-/// made once: it costs far more than a figure). Validates every figure before drawing any.
+/// Several figures of one size, each to its path, through one SweepPlotter (the fonts are loaded
+/// once). Validates every figure before drawing any.
 void WriteSweepPlots(const std::vector<std::pair<std::string, SweepFigure>>& plots,
                      int width = 1400, int height = 900);
 
-/// A canvas for sweep plots made ahead of the figures, so that a sweep can pay for it while its
-/// runs still go (`armsim sweep` makes it in its main thread while the workers run). Making the
-/// OSMesa and MuJoCo contexts costs ~0.1 s, and llvmpipe compiles its shaders and grows its
-/// buffers over the first heavy pages (the first page took ~90 ms, the next few ~40 ms, later
-/// ones 5-15 ms): `warm_up` draws a few throwaway pages. Write overlaps drawing with writing: one
-/// page's PNG is compressed and written in a second thread while the next is drawn. Use it only
-/// on the thread that made it (its OpenGL context is current there). Throws RenderError, and
-/// OptionError for a size out of 200...4096 px.
+/// Draws sweep plots of one size: the fonts (loaded once, their ASCII glyphs rendered then: ~2 ms)
+/// and two page buffers (~15 ms each at 1400 × 900, nearly all first page faults on a VM).
+/// `armsim sweep` makes it while its runs go. There is no context to make or warm up any more:
+/// `warm_up` does nothing (it is kept for callers). Write overlaps drawing with writing: one page's
+/// PNG is compressed and written in a second thread while the next is drawn. Use it from one thread
+/// at a time. Throws RenderError when the font is missing (render/raster.h: Font), and OptionError
+/// for a size out of 200...4096 px.
 class SweepPlotter {
  public:
   SweepPlotter(int width = 1400, int height = 900, bool warm_up = true);
@@ -78,8 +79,8 @@ class SweepPlotter {
   void Write(const std::vector<std::pair<std::string, SweepFigure>>& plots);
 
  private:
-  std::unique_ptr<Canvas> canvas_;
-  std::vector<std::uint8_t> rgb_[2];
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
 };
 
 /// The colour of variant k in every sweep plot: Okabe–Ito's colour-blind-safe palette without
