@@ -1,5 +1,6 @@
 #include "sim/decimator.h"
 
+#include <algorithm>
 #include <cmath>
 #include <complex>
 #include <stdexcept>
@@ -33,11 +34,20 @@ std::size_t Decimator::OutputCount(std::size_t n_in) const {
   return n_in == 0 ? 0 : (n_in - 1) / static_cast<std::size_t>(factor_) + 1;
 }
 
-Eigen::Vector3d Decimator::At(const std::vector<Eigen::Vector3d>& x, std::size_t k) const {
+void SlidingSeries::DropBefore(std::size_t i) {
+  if (i <= first_) return;
+  const std::size_t dead = std::min(i, received()) - first_;
+  // erase in large blocks only: amortised O(1) a sample, the buffer at most twice what is read
+  if (dead < 4096 || 2 * dead < held_.size()) return;
+  held_.erase(held_.begin(), held_.begin() + static_cast<std::ptrdiff_t>(dead));
+  first_ += dead;
+}
+
+Eigen::Vector3d Decimator::At(const SeriesView& x, std::size_t k) const {
   return AtInput(x, static_cast<long>(k) * factor_);
 }
 
-Eigen::Vector3d Decimator::AtTime(const std::vector<Eigen::Vector3d>& x, double t_s) const {
+Eigen::Vector3d Decimator::AtTime(const SeriesView& x, double t_s) const {
   const double u = t_s * input_rate_hz_;
   const double f = std::floor(u);
   const long c = static_cast<long>(f);
@@ -46,17 +56,21 @@ Eigen::Vector3d Decimator::AtTime(const std::vector<Eigen::Vector3d>& x, double 
   return (1.0 - w) * AtInput(x, c) + w * AtInput(x, c + 1);
 }
 
-Eigen::Vector3d Decimator::AtInput(const std::vector<Eigen::Vector3d>& x, long c) const {
-  const long n = static_cast<long>(x.size());
+Eigen::Vector3d Decimator::AtInput(const SeriesView& x, long c) const {
+  const long n = static_cast<long>(x.total), first = static_cast<long>(x.first);
+  // the window must hold every index the kernel reads (clamped to the record)
+  if (std::max(c - half_, 0L) < first ||
+      std::min(c + half_, n - 1) >= first + static_cast<long>(x.count))
+    throw std::logic_error("decimator: read outside the held window of the signal");
   Eigen::Vector3d acc = Eigen::Vector3d::Zero();
   if (c - half_ >= 0 && c + half_ < n) {  // interior: no clamping in the hot loop
-    const Eigen::Vector3d* p = x.data() + (c - half_);
+    const Eigen::Vector3d* p = x.data + (c - half_ - first);
     for (int i = 0; i <= 2 * half_; ++i) acc += taps_[i] * p[i];
     return acc;
   }
   for (int i = -half_; i <= half_; ++i) {
     const long j = std::min(std::max(c + i, 0L), n - 1);
-    acc += taps_[i + half_] * x[j];
+    acc += taps_[i + half_] * x.data[j - first];
   }
   return acc;
 }

@@ -20,9 +20,37 @@ Eigen::Quaterniond QuatOfMat(const mjtNum* xmat) {
 
 }  // namespace
 
+std::size_t PlaybackSteps(const Motion& motion, double internal_rate_hz) {
+  return static_cast<std::size_t>(std::floor(motion.duration_s() * internal_rate_hz + 1e-9)) + 1;
+}
+
 PlaybackResult Play(const mjModel* m, const Motion& motion, double internal_rate_hz,
                     double truth_rate_hz, const SoftTissueParams& tissue_upper,
                     const SoftTissueParams& tissue_fore, mjData* reuse) {
+  const std::size_t n = PlaybackSteps(motion, internal_rate_hz);
+  IdealImuSignal upper, fore;
+  for (IdealImuSignal* s : {&upper, &fore}) {
+    s->rate_hz = internal_rate_hz;
+    s->gyr_radps.reserve(n);
+    s->acc_mps2.reserve(n);
+    s->mag_uT.reserve(n);
+  }
+  PlaybackResult out = Play(m, motion, internal_rate_hz, truth_rate_hz, tissue_upper, tissue_fore,
+                            reuse, [&](const IdealImuPoint& u, const IdealImuPoint& f) {
+                              for (auto [s, x] : {std::pair{&upper, &u}, std::pair{&fore, &f}}) {
+                                s->gyr_radps.push_back(x->gyr_radps);
+                                s->acc_mps2.push_back(x->acc_mps2);
+                                s->mag_uT.push_back(x->mag_uT);
+                              }
+                            });
+  out.upper = std::move(upper);
+  out.fore = std::move(fore);
+  return out;
+}
+
+PlaybackResult Play(const mjModel* m, const Motion& motion, double internal_rate_hz,
+                    double truth_rate_hz, const SoftTissueParams& tissue_upper,
+                    const SoftTissueParams& tissue_fore, mjData* reuse, const PlaybackSink& sink) {
   const ArmModel arm(m);
   if (motion.dof() != kArmDof) throw std::invalid_argument("motion does not match the arm model");
   const double ratio = internal_rate_hz / truth_rate_hz;
@@ -35,16 +63,10 @@ PlaybackResult Play(const mjModel* m, const Motion& motion, double internal_rate
   mjData* d = reuse != nullptr ? reuse : own.get();
   if (reuse != nullptr) mj_resetData(m, d);
   PlaybackResult out;
-  const auto n =
-      static_cast<std::size_t>(std::floor(motion.duration_s() * internal_rate_hz + 1e-9)) + 1;
+  const std::size_t n = PlaybackSteps(motion, internal_rate_hz);
   out.steps = n;
   out.simulated_s = static_cast<double>(n - 1) / internal_rate_hz;
-  for (IdealImuSignal* s : {&out.upper, &out.fore}) {
-    s->rate_hz = internal_rate_hz;
-    s->gyr_radps.resize(n);
-    s->acc_mps2.resize(n);
-    s->mag_uT.resize(n);
-  }
+  out.upper.rate_hz = out.fore.rate_hz = internal_rate_hz;
   out.truth.reserve(n / every + 1);
 
   double q[kArmDof], qd[kArmDof], qdd[kArmDof];
@@ -52,12 +74,13 @@ PlaybackResult Play(const mjModel* m, const Motion& motion, double internal_rate
     bool on;
     SoftTissue model;
     int site;
-    IdealImuSignal* signal;
+    IdealImuPoint* signal;
     TissueOffset off;
   };
+  IdealImuPoint point[2];  // this step's signals: upper, fore
   Tissue tissues[2] = {
-      {!tissue_upper.IsOff(), SoftTissue(tissue_upper), arm.site_imu_upper, &out.upper, {}},
-      {!tissue_fore.IsOff(), SoftTissue(tissue_fore), arm.site_imu_fore, &out.fore, {}}};
+      {!tissue_upper.IsOff(), SoftTissue(tissue_upper), arm.site_imu_upper, &point[0], {}},
+      {!tissue_fore.IsOff(), SoftTissue(tissue_fore), arm.site_imu_fore, &point[1], {}}};
   const double dt_s = 1.0 / internal_rate_hz;
   for (std::size_t i = 0; i < n; ++i) {
     const double t = static_cast<double>(i) / internal_rate_hz;
@@ -70,12 +93,12 @@ PlaybackResult Play(const mjModel* m, const Motion& motion, double internal_rate
     // mj_inverse, not mj_forward: forward would overwrite qacc with the dynamics' own
     mj_inverse(m, d);
     const mjtNum* sd = d->sensordata;
-    out.upper.acc_mps2[i] = Vec(sd + arm.upper_acc);
-    out.upper.gyr_radps[i] = Vec(sd + arm.upper_gyr);
-    out.upper.mag_uT[i] = Vec(sd + arm.upper_mag);
-    out.fore.acc_mps2[i] = Vec(sd + arm.fore_acc);
-    out.fore.gyr_radps[i] = Vec(sd + arm.fore_gyr);
-    out.fore.mag_uT[i] = Vec(sd + arm.fore_mag);
+    point[0].acc_mps2 = Vec(sd + arm.upper_acc);
+    point[0].gyr_radps = Vec(sd + arm.upper_gyr);
+    point[0].mag_uT = Vec(sd + arm.upper_mag);
+    point[1].acc_mps2 = Vec(sd + arm.fore_acc);
+    point[1].gyr_radps = Vec(sd + arm.fore_gyr);
+    point[1].mag_uT = Vec(sd + arm.fore_mag);
     for (Tissue& ts : tissues) {
       if (!ts.on) continue;
       // the site's rate, angular acceleration and specific force, site frame
@@ -88,10 +111,10 @@ PlaybackResult Play(const mjModel* m, const Motion& motion, double internal_rate
       const Eigen::Vector3d a = f + R.transpose() * Vec(m->opt.gravity);  // f = a − g
       ts.off = ts.model.Step(i == 0 ? 0.0 : dt_s, a, q[kElbowFlexion], qd[kElbowFlexion],
                              qdd[kElbowFlexion]);
-      SensorSignalsWithOffset(ts.off, Vec(vel), Vec(acc), f, ts.signal->mag_uT[i],
-                              ts.signal->gyr_radps[i], ts.signal->acc_mps2[i],
-                              ts.signal->mag_uT[i]);
+      SensorSignalsWithOffset(ts.off, Vec(vel), Vec(acc), f, ts.signal->mag_uT,
+                              ts.signal->gyr_radps, ts.signal->acc_mps2, ts.signal->mag_uT);
     }
+    sink(point[0], point[1]);
 
     if (i % static_cast<std::size_t>(every) != 0) continue;
     TruthSample ts;

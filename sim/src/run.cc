@@ -126,9 +126,6 @@ RunResult RunScenario(const Scenario& sc, const RunOptions& options) {
   // --seed changes it and no other draw moves
   SoftTissueParams tissue[2] = {sc.upper.soft_tissue, sc.fore.soft_tissue};
   for (int unit = 0; unit < 2; ++unit) tissue[unit].random_seed = DeriveSeed(run.seed, 500 + unit);
-  PlaybackResult pb = Play(p.model.get(), *p.motion, sc.internal_rate_hz, sc.upper.rate_hz,
-                           tissue[0], tissue[1], options.model != nullptr ? options.data : nullptr);
-  run.steps = pb.steps;
   // one generator per sensor, derived from the run seed: adding a sensor error to one IMU does
   // not change the other's draws
   Rng rng_upper(DeriveSeed(run.seed, 0)), rng_fore(DeriveSeed(run.seed, 1));
@@ -140,8 +137,24 @@ RunResult RunScenario(const Scenario& sc, const RunOptions& options) {
     drawn[unit] = model->unit();
     return model;
   };
-  run.upper = make(sc.upper, 0)->Measure(pb.upper, sc.upper.rate_hz, rng_upper);
-  run.fore = make(sc.fore, 1)->Measure(pb.fore, sc.fore.rate_hz, rng_fore);
+  const std::unique_ptr<SensorModel> part_upper = make(sc.upper, 0), part_fore = make(sc.fore, 1);
+  // the sensors measure while the arm plays: the internal-rate signals are never held whole
+  // (an hour at 1 kHz would be ~0.5 GB), only the output-rate samples
+  const std::size_t steps = PlaybackSteps(*p.motion, sc.internal_rate_hz);
+  const std::unique_ptr<MeasureStream> measure_upper = part_upper->Start(
+      sc.internal_rate_hz, steps, sc.upper.rate_hz, rng_upper, run.upper);
+  const std::unique_ptr<MeasureStream> measure_fore =
+      part_fore->Start(sc.internal_rate_hz, steps, sc.fore.rate_hz, rng_fore, run.fore);
+  PlaybackResult pb =
+      Play(p.model.get(), *p.motion, sc.internal_rate_hz, sc.upper.rate_hz, tissue[0], tissue[1],
+           options.model != nullptr ? options.data : nullptr,
+           [&](const IdealImuPoint& upper, const IdealImuPoint& fore) {
+             measure_upper->Push(upper);
+             measure_fore->Push(fore);
+           });
+  measure_upper->Finish();
+  measure_fore->Finish();
+  run.steps = pb.steps;
 
   Json calibration;  // `calibration:` block (sim/calibration_run.h)
   const bool cal_fore = sc.calibration.imu == "fore";
@@ -151,13 +164,22 @@ RunResult RunScenario(const Scenario& sc, const RunOptions& options) {
                                  drawn[cal_fore ? 1 : 0].acc, DeriveSeed(run.seed, 300), &fitted);
   }
   // what the tracker sees: each IMU's samples, corrected by its calibration file if it has one,
-  // and by the run's own fit with tracker.calibrate
+  // and by the run's own fit with tracker.calibrate. Copies are made only where a correction
+  // applies: an hour of samples is tens of MB.
   const double g = 9.80665;  // the unit of the fits: g, as in PoseAveragesG
-  std::vector<tracker::ImuSample> upper_in = run.upper, fore_in = run.fore;
-  if (sc.upper.accel_calibration)
-    upper_in = ApplyAccelCalibration(*sc.upper.accel_calibration, std::move(upper_in), g);
-  if (sc.fore.accel_calibration)
-    fore_in = ApplyAccelCalibration(*sc.fore.accel_calibration, std::move(fore_in), g);
+  std::vector<tracker::ImuSample> corrected[2];
+  const std::vector<tracker::ImuSample>* in[2] = {&run.upper, &run.fore};
+  auto correct = [&](int unit, auto&& apply) {
+    corrected[unit] = apply(in[unit] == &corrected[unit] ? std::move(corrected[unit]) : *in[unit]);
+    in[unit] = &corrected[unit];
+  };
+  for (int unit = 0; unit < 2; ++unit) {
+    const ImuConfig& imu = unit == 0 ? sc.upper : sc.fore;
+    if (imu.accel_calibration)
+      correct(unit, [&](std::vector<tracker::ImuSample> x) {
+        return ApplyAccelCalibration(*imu.accel_calibration, std::move(x), g);
+      });
+  }
   // … and by its bench calibration: the same drawn unit (stream 100 + unit) turned on a bench,
   // with noise of its own (stream 500 + unit); sim/bench_calibration.h
   Json bench;
@@ -171,11 +193,14 @@ RunResult RunScenario(const Scenario& sc, const RunOptions& options) {
                                   p.model->opt.gravity[2])),
         NedFromMj(Eigen::Vector3d(p.model->opt.magnetic[0], p.model->opt.magnetic[1],
                                   p.model->opt.magnetic[2])));
-    std::vector<tracker::ImuSample>& in = unit == 0 ? upper_in : fore_in;
-    in = ApplyBenchCalibration(b, std::move(in));
+    correct(unit, [&](std::vector<tracker::ImuSample> x) {
+      return ApplyBenchCalibration(b, std::move(x));
+    });
     bench[unit == 0 ? "upper" : "fore"] = b.metrics;
   }
-  std::vector<tracker::ImuSample> upper_cal, fore_cal;  // … and with the run's own fit
+  // … and with the run's own fit (a copy of the fitted unit's samples only)
+  std::vector<tracker::ImuSample> fit_corrected;
+  const std::vector<tracker::ImuSample>* cal[2] = {in[0], in[1]};
   const bool any_calibrate =
       sc.tracker.calibrate ||
       std::any_of(sc.compare.begin(), sc.compare.end(),
@@ -184,26 +209,29 @@ RunResult RunScenario(const Scenario& sc, const RunOptions& options) {
     // a fit to those same samples; without a fit (status ill_conditioned or diverged) the tracker
     // sees them uncorrected, and metrics say so
     calibration["applied"] = fitted.has_value();
-    upper_cal = upper_in, fore_cal = fore_in;
     if (fitted) {
-      std::vector<tracker::ImuSample>& in = cal_fore ? fore_cal : upper_cal;
-      in = ApplyAccelCalibration(*fitted, std::move(in), g);
+      const int unit = cal_fore ? 1 : 0;
+      fit_corrected = ApplyAccelCalibration(*fitted, *in[unit], g);
+      cal[unit] = &fit_corrected;
     }
   }
   auto track = [&](const TrackerConfig& cfg) {
-    return cfg.calibrate ? tracker::RunArmTracker(upper_cal, fore_cal, cfg.params)
-                         : tracker::RunArmTracker(upper_in, fore_in, cfg.params);
+    return cfg.calibrate ? tracker::RunArmTracker(*cal[0], *cal[1], cfg.params)
+                         : tracker::RunArmTracker(*in[0], *in[1], cfg.params);
   };
-  const tracker::ArmTrack main_track = track(sc.tracker);
-  run.estimate = main_track.estimates;
+  tracker::ArmTrack main_track = track(sc.tracker);
+  const std::vector<tracker::ArmEstimate>& estimates = main_track.estimates;
   // pair each estimate (at an upper-arm timestamp) with the truth at that time: a dropped sample
-  // has no estimate, and a unit's clock error shows as the error it causes
-  run.truth.reserve(run.estimate.size());
-  for (const auto& e : run.estimate) {
-    const auto i = static_cast<std::size_t>(std::llround(e.t_s * sc.upper.rate_hz));
+  // has no estimate, and a unit's clock error shows as the error it causes. The estimates come
+  // in time order, one per tick at most, so tick i ≥ k and the truth is paired in place.
+  for (std::size_t k = 0; k < estimates.size(); ++k) {
+    const auto i = static_cast<std::size_t>(std::llround(estimates[k].t_s * sc.upper.rate_hz));
     if (i >= pb.truth.size()) throw std::runtime_error("estimate time outside the recording");
-    run.truth.push_back(pb.truth[i]);
+    if (i < k) throw std::logic_error("tracker estimates out of time order");
+    if (i != k) pb.truth[k] = pb.truth[i];
   }
+  pb.truth.resize(estimates.size());
+  run.truth = std::move(pb.truth);
 
   const double wall_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -236,6 +264,7 @@ RunResult RunScenario(const Scenario& sc, const RunOptions& options) {
     return b;
   };
   const Json main_blocks = tracker_blocks(main_track, run.truth);
+  run.estimate = std::move(main_track.estimates);  // not copied: an hour is ~16 MB at 25 Hz
   for (auto it = main_blocks.begin(); it != main_blocks.end(); ++it) m[it.key()] = *it;
   std::vector<Json> variant_blocks;  // with options.variant_metrics, one per compare: entry
   if (!sc.compare.empty()) {
@@ -317,21 +346,17 @@ void AppendQuat(std::string& s, const Eigen::Quaterniond& q) {
 }
 }  // namespace
 
-std::string ImuCsv(const std::vector<tracker::ImuSample>& samples) {
-  std::string s = kImuCsvHeader;
+namespace {
+
+void AppendImuRow(std::string& s, const tracker::ImuSample& x) {
+  Append(s, x.t_s);
+  AppendVec(s, x.gyr_radps);
+  AppendVec(s, x.acc_mps2);
+  AppendVec(s, x.mag_uT);
   s += '\n';
-  s.reserve(samples.size() * 200);
-  for (const auto& x : samples) {
-    Append(s, x.t_s);
-    AppendVec(s, x.gyr_radps);
-    AppendVec(s, x.acc_mps2);
-    AppendVec(s, x.mag_uT);
-    s += '\n';
-  }
-  return s;
 }
 
-std::string TimeseriesCsv(const RunResult& run) {
+std::string TimeseriesHeader() {
   std::string s = "t_s";
   for (const char* who : {"true", "est"}) {
     for (const char* seg : {"upper", "fore"})
@@ -346,33 +371,66 @@ std::string TimeseriesCsv(const RunResult& run) {
   s += ",err_upper_deg,err_fore_deg,err_elbow_cm,err_wrist_cm";
   for (const char* joint : kArmJointNames) s += std::string(",true_") + joint + "_deg";
   s += '\n';
-  s.reserve(run.truth.size() * 700);
+  return s;
+}
+
+void AppendTimeseriesRow(std::string& s, const TruthSample& t, const tracker::ArmEstimate& e) {
   using tracker::kDegPerRad;
-  for (std::size_t i = 0; i < run.truth.size(); ++i) {
-    const TruthSample& t = run.truth[i];
-    const tracker::ArmEstimate& e = run.estimate[i];
-    Append(s, t.t_s);
-    AppendQuat(s, t.q_world_upper);
-    AppendQuat(s, t.q_world_fore);
-    AppendVec(s, t.elbow_m);
-    AppendVec(s, t.wrist_m);
-    for (double a : {t.flexion_rad, t.carrying_rad, t.pronation_rad})
-      s += ',', Append(s, a * kDegPerRad);
-    AppendQuat(s, e.q_world_upper);
-    AppendQuat(s, e.q_world_fore);
-    AppendVec(s, e.pose.elbow_m);
-    AppendVec(s, e.pose.wrist_m);
-    for (double a : {e.angles.flexion_rad, e.angles.carrying_rad, e.angles.pronation_rad})
-      s += ',', Append(s, a * kDegPerRad);
-    s += ',', Append(s, tracker::ErrorBetween(e.q_world_upper, t.q_world_upper).total_rad *
-                            kDegPerRad);
-    s += ',',
-        Append(s, tracker::ErrorBetween(e.q_world_fore, t.q_world_fore).total_rad * kDegPerRad);
-    s += ',', Append(s, 100.0 * (e.pose.elbow_m - t.elbow_m).norm());
-    s += ',', Append(s, 100.0 * (e.pose.wrist_m - t.wrist_m).norm());
-    for (double q : t.q_rad) s += ',', Append(s, q * kDegPerRad);
-    s += '\n';
+  Append(s, t.t_s);
+  AppendQuat(s, t.q_world_upper);
+  AppendQuat(s, t.q_world_fore);
+  AppendVec(s, t.elbow_m);
+  AppendVec(s, t.wrist_m);
+  for (double a : {t.flexion_rad, t.carrying_rad, t.pronation_rad})
+    s += ',', Append(s, a * kDegPerRad);
+  AppendQuat(s, e.q_world_upper);
+  AppendQuat(s, e.q_world_fore);
+  AppendVec(s, e.pose.elbow_m);
+  AppendVec(s, e.pose.wrist_m);
+  for (double a : {e.angles.flexion_rad, e.angles.carrying_rad, e.angles.pronation_rad})
+    s += ',', Append(s, a * kDegPerRad);
+  s += ',',
+      Append(s, tracker::ErrorBetween(e.q_world_upper, t.q_world_upper).total_rad * kDegPerRad);
+  s += ',', Append(s, tracker::ErrorBetween(e.q_world_fore, t.q_world_fore).total_rad * kDegPerRad);
+  s += ',', Append(s, 100.0 * (e.pose.elbow_m - t.elbow_m).norm());
+  s += ',', Append(s, 100.0 * (e.pose.wrist_m - t.wrist_m).norm());
+  for (double q : t.q_rad) s += ',', Append(s, q * kDegPerRad);
+  s += '\n';
+}
+
+/// Writes `rows` rows through `append(text, i)` into `path` atomically, a block of rows at a
+/// time: a long run's CSV is never held whole in memory (an hour at 25 Hz is ~60 MB of text).
+template <typename AppendRow>
+void WriteCsvAtomic(const std::string& path, const std::string& header, std::size_t rows,
+                    AppendRow&& append) {
+  AtomicFileWriter w(path);
+  std::string block = header;
+  for (std::size_t i = 0; i < rows; ++i) {
+    append(block, i);
+    if (block.size() >= (1u << 16)) {
+      w.Write(block);
+      block.clear();
+    }
   }
+  w.Write(block);
+  w.Commit();
+}
+
+}  // namespace
+
+std::string ImuCsv(const std::vector<tracker::ImuSample>& samples) {
+  std::string s = kImuCsvHeader;
+  s += '\n';
+  s.reserve(samples.size() * 200);
+  for (const auto& x : samples) AppendImuRow(s, x);
+  return s;
+}
+
+std::string TimeseriesCsv(const RunResult& run) {
+  std::string s = TimeseriesHeader();
+  s.reserve(run.truth.size() * 700);
+  for (std::size_t i = 0; i < run.truth.size(); ++i)
+    AppendTimeseriesRow(s, run.truth[i], run.estimate[i]);
   return s;
 }
 
@@ -380,13 +438,18 @@ void WriteRunOutputs(const RunResult& run, const std::string& dir) {
   std::error_code ec;
   fs::create_directories(dir, ec);
   if (ec) throw std::runtime_error(dir + ": cannot create output folder: " + ec.message());
-  // metrics last: its presence marks a complete run folder
-  WriteFileAtomic((fs::path(dir) / "imu_upper.csv").string(), ImuCsv(run.upper));
-  WriteFileAtomic((fs::path(dir) / "imu_fore.csv").string(), ImuCsv(run.fore));
-  WriteFileAtomic((fs::path(dir) / "timeseries.csv").string(), TimeseriesCsv(run));
+  const std::string imu_header = std::string(kImuCsvHeader) + "\n";
+  for (auto [name, samples] : {std::pair{"imu_upper.csv", &run.upper}, std::pair{"imu_fore.csv", &run.fore}})
+    WriteCsvAtomic((fs::path(dir) / name).string(), imu_header, samples->size(),
+                   [&](std::string& s, std::size_t i) { AppendImuRow(s, (*samples)[i]); });
+  WriteCsvAtomic((fs::path(dir) / "timeseries.csv").string(), TimeseriesHeader(), run.truth.size(),
+                 [&](std::string& s, std::size_t i) {
+                   AppendTimeseriesRow(s, run.truth[i], run.estimate[i]);
+                 });
   if (run.metrics.contains("comparison"))
     WriteFileAtomic((fs::path(dir) / "comparison.md").string(),
                     ComparisonMarkdown(run.scenario.name, run.metrics["comparison"]));
+  // metrics last: its presence marks a complete run folder
   WriteFileAtomic((fs::path(dir) / "metrics.json").string(), run.metrics.dump(2) + "\n");
 }
 

@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <optional>
 #include <sstream>
 #include <stdexcept>
 
@@ -111,31 +112,50 @@ double DisturbanceWeight(const TriadErrors::Disturbance& d, double t) {
 /// y[n] = y[n−1] + α·(x[n] − y[n−1]) with α = 1 − exp(−2π·f_c/f_int), started at rest on x[0].
 /// Noise is added to the true quantity (K and the offsets are applied after; they commute with
 /// the linear filter except for their noise, which is what a real part's noise does).
-std::vector<Eigen::Vector3d> PartFilter(const std::vector<Eigen::Vector3d>& x, double rate_hz,
-                                        double bandwidth_hz, const Eigen::Vector3d& density,
-                                        Rng& rng) {
-  std::normal_distribution<double> normal(0.0, 1.0);
-  const double alpha = 1.0 - std::exp(-2.0 * 3.14159265358979323846 * bandwidth_hz / rate_hz);
-  // K acts on x, so noise in the sensor's output unit is referred to its input by K ≈ I here
-  const Eigen::Vector3d sigma = density * std::sqrt(rate_hz);
-  std::vector<Eigen::Vector3d> y(x.size());
-  Eigen::Vector3d state = x.empty() ? Eigen::Vector3d::Zero() : x[0];
-  for (std::size_t i = 0; i < x.size(); ++i) {
-    Eigen::Vector3d in = x[i];
-    for (int a = 0; a < 3; ++a)
-      if (sigma[a] > 0.0) in[a] += sigma[a] * normal(rng);
-    state += alpha * (in - state);
-    y[i] = state;
+/// It runs as the samples arrive, on a generator of its own: a copy of the run's generator taken
+/// where the whole-record filter began drawing, so the draws are those of filtering the whole
+/// record first (the order the samples have always been made in).
+class PartFilter {
+ public:
+  PartFilter(double rate_hz, double bandwidth_hz, const Eigen::Vector3d& density,
+             std::size_t n, Rng& rng)
+      : alpha_(1.0 - std::exp(-2.0 * 3.14159265358979323846 * bandwidth_hz / rate_hz)),
+        // K acts on x, so noise in the sensor's output unit is referred to its input by K ≈ I
+        sigma_(density * std::sqrt(rate_hz)), rng_(rng), y_(n) {
+    // the run's generator goes on past this filter's draws, as if it had filtered the record
+    std::normal_distribution<double> skip(0.0, 1.0);
+    for (std::size_t i = 0; i < n; ++i)
+      for (int a = 0; a < 3; ++a)
+        if (sigma_[a] > 0.0) skip(rng);
   }
-  return y;
-}
+  void Push(const Eigen::Vector3d& x) {
+    if (y_.received() == 0) state_ = x;
+    Eigen::Vector3d in = x;
+    for (int a = 0; a < 3; ++a)
+      if (sigma_[a] > 0.0) in[a] += sigma_[a] * normal_(rng_);
+    state_ += alpha_ * (in - state_);
+    y_.Push(state_);
+  }
+  SlidingSeries& output() { return y_; }
+
+ private:
+  double alpha_;
+  Eigen::Vector3d sigma_, state_ = Eigen::Vector3d::Zero();
+  Rng rng_;
+  std::normal_distribution<double> normal_{0.0, 1.0};
+  SlidingSeries y_;
+};
 
 /// Linear interpolation of an internal-rate series at time t (clamped to the record).
-Eigen::Vector3d SampleAt(const std::vector<Eigen::Vector3d>& y, double rate_hz, double t) {
-  const double u = std::clamp(t * rate_hz, 0.0, static_cast<double>(y.size() - 1));
+Eigen::Vector3d SampleAt(const SeriesView& y, double rate_hz, double t) {
+  const double u = std::clamp(t * rate_hz, 0.0, static_cast<double>(y.total - 1));
   const auto i = static_cast<std::size_t>(std::floor(u));
   const double w = u - static_cast<double>(i);
-  return (i + 1 < y.size()) ? Eigen::Vector3d((1.0 - w) * y[i] + w * y[i + 1]) : y[i];
+  const std::size_t last = i + 1 < y.total ? i + 1 : i;
+  if (i < y.first || last >= y.first + y.count)
+    throw std::logic_error("part filter: read outside the held window of the signal");
+  const Eigen::Vector3d* p = y.data - y.first;
+  return (i + 1 < y.total) ? Eigen::Vector3d((1.0 - w) * p[i] + w * p[i + 1]) : p[i];
 }
 
 void DrawTolerances(TriadErrors& e, Rng& rng) {
@@ -252,59 +272,128 @@ ErrorSensorModel::ErrorSensorModel(ImuErrors errors, std::uint64_t unit_seed)
   DrawTolerances(unit_.mag, rng);
 }
 
-std::vector<tracker::ImuSample> ErrorSensorModel::Measure(const IdealImuSignal& ideal,
-                                                          double output_rate_hz, Rng& rng) const {
-  const Decimator dec(ideal.rate_hz, output_rate_hz);
-  const std::size_t n = dec.OutputCount(ideal.size());
-  const double duration_s = static_cast<double>(ideal.size() - 1) / ideal.rate_hz;
-  const TimingErrors& tm = unit_.timing;
-  const bool timing_ideal = tm.IsIdeal();
-  TriadPath acc(unit_.acc, output_rate_hz, rng), gyr(unit_.gyr, output_rate_hz, rng),
-      mag(unit_.mag, output_rate_hz, rng);
-  // parts with their own filter: filtered internal-rate series, sampled without the FIR
-  std::vector<Eigen::Vector3d> part_acc, part_gyr, part_mag;
-  const double bw_acc = unit_.acc.BandwidthAt(output_rate_hz),
-               bw_gyr = unit_.gyr.BandwidthAt(output_rate_hz),
-               bw_mag = unit_.mag.BandwidthAt(output_rate_hz);
-  if (bw_acc > 0.0)
-    part_acc = PartFilter(ideal.acc_mps2, ideal.rate_hz, bw_acc, unit_.acc.noise_density, rng);
-  if (bw_gyr > 0.0)
-    part_gyr = PartFilter(ideal.gyr_radps, ideal.rate_hz, bw_gyr, unit_.gyr.noise_density, rng);
-  if (bw_mag > 0.0)
-    part_mag = PartFilter(ideal.mag_uT, ideal.rate_hz, bw_mag, unit_.mag.noise_density, rng);
-  std::normal_distribution<double> normal(0.0, 1.0);
-  std::uniform_real_distribution<double> uniform(0.0, 1.0);
-  std::vector<tracker::ImuSample> out;
-  out.reserve(n);
-  for (std::size_t k = 0; k < n; ++k) {
-    tracker::ImuSample s;
-    s.t_s = static_cast<double>(k) / output_rate_hz;  // the unit's own clock tick
-    Eigen::Vector3d a, w, b;
-    double t = s.t_s;  // true time of the sampling instant
-    if (timing_ideal) {
-      a = dec.At(ideal.acc_mps2, k), w = dec.At(ideal.gyr_radps, k), b = dec.At(ideal.mag_uT, k);
-    } else {
-      // the tick happens at true time t with (1 + drift)·t + offset = tick; jitter moves it
-      t = (s.t_s - tm.clock_offset_s) / (1.0 + 1e-6 * tm.clock_drift_ppm);
-      if (tm.jitter_s > 0.0) t += tm.jitter_s * normal(rng);
-      t = std::clamp(t, 0.0, duration_s);
-      a = dec.AtTime(ideal.acc_mps2, t), w = dec.AtTime(ideal.gyr_radps, t),
-      b = dec.AtTime(ideal.mag_uT, t);
+namespace {
+
+/// ErrorSensorModel's signal path, sample by sample as the internal-rate signal arrives. Output
+/// sample k is made once the input reaches its sampling instant plus the filter's half width;
+/// the generator is drawn in the order of the whole-record computation (the jitter, then the
+/// accelerometer, gyroscope and magnetometer noise, then the drop), so a streamed run and a
+/// whole-signal Measure give the same samples.
+class ErrorStream final : public MeasureStream {
+ public:
+  ErrorStream(const ImuErrors& unit, double input_rate_hz, std::size_t n, double output_rate_hz,
+              Rng& rng, std::vector<tracker::ImuSample>& out)
+      : unit_(unit), dec_(input_rate_hz, output_rate_hz), input_rate_hz_(input_rate_hz),
+        output_rate_hz_(output_rate_hz), n_(n), n_out_(dec_.OutputCount(n)),
+        duration_s_(n == 0 ? 0.0 : static_cast<double>(n - 1) / input_rate_hz),
+        acc_(unit_.acc, output_rate_hz, rng), gyr_(unit_.gyr, output_rate_hz, rng),
+        mag_(unit_.mag, output_rate_hz, rng), rng_(rng), out_(out),
+        raw_{SlidingSeries(n), SlidingSeries(n), SlidingSeries(n)} {
+    const TriadErrors* triads[3] = {&unit_.acc, &unit_.gyr, &unit_.mag};
+    for (int j = 0; j < 3; ++j) {  // parts with their own filter: sampled without the FIR
+      const double bw = triads[j]->BandwidthAt(output_rate_hz);
+      if (bw > 0.0)
+        part_[j].emplace(input_rate_hz, bw, triads[j]->noise_density, n, rng);
     }
-    if (bw_acc > 0.0) a = SampleAt(part_acc, ideal.rate_hz, t);
-    if (bw_gyr > 0.0) w = SampleAt(part_gyr, ideal.rate_hz, t);
-    if (bw_mag > 0.0) b = SampleAt(part_mag, ideal.rate_hz, t);
-    Eigen::Vector3d disturbance = Eigen::Vector3d::Zero();
-    for (const auto& d : unit_.mag.disturbances) disturbance += DisturbanceWeight(d, t) * d.field;
-    s.acc_mps2 = acc.Measure(a, Eigen::Vector3d::Zero(), rng);
-    s.gyr_radps = gyr.Measure(w, unit_.gyr.g_sensitivity * a, rng);
-    // soft iron acts on the field first, then the sensor's own K: m = K·(S·B) + h + b
-    s.mag_uT = mag.Measure(unit_.mag.soft_iron * b, unit_.mag.hard_iron + disturbance, rng);
-    // a dropped sample is still measured (the noise processes run on), just never delivered
-    if (tm.drop_probability > 0.0 && uniform(rng) < tm.drop_probability) continue;
-    out.push_back(s);
+    // how far before its nominal instant a jittered sample may read (12 σ: never, in practice;
+    // a read further back throws rather than use a dropped sample)
+    back_s_ = 12.0 * unit_.timing.jitter_s;
+    out_.reserve(out_.size() + n_out_);
   }
-  return out;
+
+  void Push(const IdealImuPoint& x) override {
+    if (raw_[0].received() == n_) throw std::logic_error("sensor stream: more samples than declared");
+    raw_[0].Push(x.acc_mps2), raw_[1].Push(x.gyr_radps), raw_[2].Push(x.mag_uT);
+    const Eigen::Vector3d* in[3] = {&x.acc_mps2, &x.gyr_radps, &x.mag_uT};
+    for (int j = 0; j < 3; ++j)
+      if (part_[j]) part_[j]->Push(*in[j]);
+    Drain();
+  }
+  void Finish() override {
+    if (raw_[0].received() != n_) throw std::logic_error("sensor stream: fewer samples than declared");
+    Drain();
+  }
+
+ private:
+  /// the unit's clock tick k happens at true time t with (1 + drift)·t + offset = tick
+  double Nominal(std::size_t k) const {
+    const TimingErrors& tm = unit_.timing;
+    const double tick = static_cast<double>(k) / output_rate_hz_;
+    return tm.IsIdeal() ? tick : (tick - tm.clock_offset_s) / (1.0 + 1e-6 * tm.clock_drift_ppm);
+  }
+  /// the input index at or before time t: a sample reads Centre ± (half width + 2) at most
+  long Centre(double t) const { return static_cast<long>(std::floor(t * input_rate_hz_)); }
+
+  void Drain() {
+    const TimingErrors& tm = unit_.timing;
+    const long half = dec_.half_width();
+    while (k_ < n_out_) {
+      if (!pending_) {  // the sampling instant, jitter drawn once
+        t_ = Nominal(k_);
+        if (!tm.IsIdeal()) {
+          if (tm.jitter_s > 0.0) t_ += tm.jitter_s * normal_(rng_);
+          t_ = std::clamp(t_, 0.0, duration_s_);
+        }
+        pending_ = true;
+      }
+      const long hi = std::min(Centre(t_) + half + 2, static_cast<long>(n_) - 1);
+      if (hi >= static_cast<long>(raw_[0].received())) return;
+      Emit();
+      pending_ = false;
+      ++k_;
+      const long keep = Centre(Nominal(k_) - back_s_) - half - 2;
+      if (keep > 0)
+        for (int j = 0; j < 3; ++j) {
+          raw_[j].DropBefore(static_cast<std::size_t>(keep));
+          if (part_[j]) part_[j]->output().DropBefore(static_cast<std::size_t>(keep));
+        }
+    }
+  }
+
+  void Emit() {
+    const TimingErrors& tm = unit_.timing;
+    tracker::ImuSample s;
+    s.t_s = static_cast<double>(k_) / output_rate_hz_;  // the unit's own clock tick
+    Eigen::Vector3d v[3];                               // acc, gyr, mag at the instant
+    for (int j = 0; j < 3; ++j) {
+      v[j] = tm.IsIdeal() ? dec_.At(raw_[j].view(), k_) : dec_.AtTime(raw_[j].view(), t_);
+      if (part_[j]) v[j] = SampleAt(part_[j]->output().view(), input_rate_hz_, t_);
+    }
+    const Eigen::Vector3d &a = v[0], &w = v[1], &b = v[2];
+    Eigen::Vector3d disturbance = Eigen::Vector3d::Zero();
+    for (const auto& d : unit_.mag.disturbances) disturbance += DisturbanceWeight(d, t_) * d.field;
+    s.acc_mps2 = acc_.Measure(a, Eigen::Vector3d::Zero(), rng_);
+    s.gyr_radps = gyr_.Measure(w, unit_.gyr.g_sensitivity * a, rng_);
+    // soft iron acts on the field first, then the sensor's own K: m = K·(S·B) + h + b
+    s.mag_uT = mag_.Measure(unit_.mag.soft_iron * b, unit_.mag.hard_iron + disturbance, rng_);
+    // a dropped sample is still measured (the noise processes run on), just never delivered
+    if (tm.drop_probability > 0.0 && uniform_(rng_) < tm.drop_probability) return;
+    out_.push_back(s);
+  }
+
+  ImuErrors unit_;  // a copy: the triad paths refer to it
+  Decimator dec_;
+  double input_rate_hz_, output_rate_hz_;
+  std::size_t n_, n_out_;
+  double duration_s_, back_s_ = 0.0;
+  TriadPath acc_, gyr_, mag_;  // constructed in this order: their first draws
+  Rng& rng_;
+  std::vector<tracker::ImuSample>& out_;
+  SlidingSeries raw_[3];  // acc, gyr, mag
+  std::optional<PartFilter> part_[3];
+  std::normal_distribution<double> normal_{0.0, 1.0};
+  std::uniform_real_distribution<double> uniform_{0.0, 1.0};
+  std::size_t k_ = 0;
+  bool pending_ = false;
+  double t_ = 0.0;
+};
+
+}  // namespace
+
+std::unique_ptr<MeasureStream> ErrorSensorModel::Start(double input_rate_hz, std::size_t n,
+                                                       double output_rate_hz, Rng& rng,
+                                                       std::vector<tracker::ImuSample>& out) const {
+  return std::make_unique<ErrorStream>(unit_, input_rate_hz, n, output_rate_hz, rng, out);
 }
 
 }  // namespace armsim::sim

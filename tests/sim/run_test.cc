@@ -33,6 +33,38 @@ TEST(RunScenario, PaperSquareIdealIsAlmostExact) {
   EXPECT_EQ(csv.substr(0, csv.find('\n')), kImuCsvHeader);
 }
 
+// The sensors measure while the arm plays (sim/sensor_model.h, MeasureStream). These rows were
+// written by the earlier implementation, which held the whole internal-rate record and measured
+// it afterwards: the streamed samples must be the same numbers, bit for bit, with every part of
+// the signal path that reads the record out of order — the parts' own filters (ADXL345,
+// L3G4200D presets), jitter, clock offset and drift, and dropped samples.
+TEST(RunScenario, StreamedSensorsGiveTheWholeRecordSamples) {
+  const std::string t = "imu.fore.timing.";
+  const Scenario sc = LoadScenario(
+      testing::SourcePath("scenarios/paper_square_sensor_errors.yaml"),
+      {t + "jitter_s=0.003", t + "clock_drift_ppm=500", t + "clock_offset_s=0.02",
+       t + "drop_probability=0.05", "imu.upper.timing.jitter_s=0.01"});
+  const RunResult run = RunScenario(sc);
+  ASSERT_EQ(run.upper.size(), 751u);
+  ASSERT_EQ(run.fore.size(), 719u);  // 5 % dropped
+  auto row = [](const tracker::ImuSample& x) { return ImuCsv({x}).substr(ImuCsv({}).size()); };
+  EXPECT_EQ(row(run.upper.front()),
+            "0,0.0755964,-0.040470799999999994,-0.15699616,-10.249928,0.458952,2.371252,"
+            "43.761411,29.174274,-1.284402\n");
+  EXPECT_EQ(row(run.upper.back()),
+            "30,0.07666543999999999,-0.04016536,-0.15562167999999998,-9.637992,3.212664,0.114738,"
+            "49.082505000000005,14.220165000000001,9.633015\n");
+  EXPECT_EQ(row(run.fore.front()),
+            "0,0.13576807999999999,0.14676392,0.01588288,-11.129586,-1.797562,1.415102,42.20178,"
+            "28.440330000000003,0.275229\n");
+  EXPECT_EQ(row(run.fore[298]),
+            "12.56,0.13790616,-0.038485439999999996,-0.11820528,-0.57369,-10.632388,-1.9123,"
+            "-26.238498,43.669668,10.825674000000001\n");
+  EXPECT_EQ(row(run.fore.back()),
+            "30,0.14065512,0.14645848,0.019242719999999998,1.032642,-10.823618,-0.95615,"
+            "-32.018307,38.715546,11.467875000000001\n");
+}
+
 TEST(RunScenario, PaperHeadingIsMeasurablyWorse) {
   // eq. (9) without tilt compensation on a pitched arm: a finding, reported in docs/results.md
   const Scenario sc =

@@ -179,6 +179,52 @@ TEST(SensorErrors, ClockOffsetDriftJitterAndDrops) {
   EXPECT_NEAR(std::sqrt(sq / (jit.size() - 50)), 0.002, 0.0003);
 }
 
+// Measuring while the signal arrives (MeasureStream): an output sample comes out as soon as the
+// input reaches its instant plus the anti-alias filter's half width (+ 2 samples of margin), so a
+// run holds a few hundred internal samples, not the record; a stream fed the wrong number of
+// samples says so.
+TEST(SensorErrors, StreamEmitsEachSampleOnceItsInputHasArrived) {
+  const IdealImuSignal s = Signal(20.0, Eigen::Vector3d(0, 0, -9.8), Eigen::Vector3d(0.01, 0, 0),
+                                  Eigen::Vector3d(20, 0, 40));
+  ImuErrors parts;  // a part filter, jitter and drops: every path through the stream
+  parts.acc.bandwidth_odr_ratio = 0.5;
+  parts.acc.noise_density = Eigen::Vector3d::Constant(1e-3);
+  parts.gyr.noise_density = Eigen::Vector3d::Constant(1e-4);
+  parts.timing.jitter_s = 1e-3;
+  const ErrorSensorModel errors(parts, 7);
+  const IdealSensorModel ideal;
+  for (const SensorModel* model : {static_cast<const SensorModel*>(&ideal),
+                                   static_cast<const SensorModel*>(&errors)}) {
+    const double rate = 25.0;
+    const long half = 8 * 40, jitter_reach = model == &ideal ? 0 : 12;  // samples at 1 kHz
+    Rng rng(3), rng_whole(3);
+    std::vector<tracker::ImuSample> out;
+    const auto stream = model->Start(s.rate_hz, s.size(), rate, rng, out);
+    for (std::size_t i = 0; i < s.size(); ++i) {
+      stream->Push({s.gyr_radps[i], s.acc_mps2[i], s.mag_uT[i]});
+      // every tick whose input (at most half + 2 + the jitter's 12 σ past it) is in was measured
+      const long ready = (static_cast<long>(i) - half - 2 - jitter_reach) / 40 + 1;
+      ASSERT_GE(static_cast<long>(out.size()), std::min<long>(ready, 501) - 1) << model->name() << i;
+    }
+    stream->Finish();
+    const auto whole = model->Measure(s, rate, rng_whole);
+    ASSERT_EQ(out.size(), whole.size());
+    for (std::size_t k = 0; k < out.size(); ++k) {
+      ASSERT_EQ(out[k].t_s, whole[k].t_s);
+      ASSERT_EQ(out[k].acc_mps2, whole[k].acc_mps2);
+      ASSERT_EQ(out[k].gyr_radps, whole[k].gyr_radps);
+    }
+    EXPECT_EQ(rng(), rng_whole());  // the generator left where Measure leaves it
+    std::vector<tracker::ImuSample> more;
+    const auto short_stream = model->Start(s.rate_hz, 10, rate, rng, more);
+    for (int i = 0; i < 9; ++i) short_stream->Push({s.gyr_radps[i], s.acc_mps2[i], s.mag_uT[i]});
+    EXPECT_THROW(short_stream->Finish(), std::logic_error);
+    short_stream->Push({s.gyr_radps[9], s.acc_mps2[9], s.mag_uT[9]});
+    EXPECT_THROW(short_stream->Push({s.gyr_radps[9], s.acc_mps2[9], s.mag_uT[9]}),
+                 std::logic_error);
+  }
+}
+
 TEST(SensorErrors, ValidateNamesTheField) {
   TriadErrors t;
   t.noise_density = Eigen::Vector3d(-1, 0, 0);

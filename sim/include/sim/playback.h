@@ -3,6 +3,7 @@
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 #include <array>
+#include <functional>
 #include <vector>
 
 #include "sim/arm_model.h"
@@ -27,7 +28,7 @@ struct TruthSample {
 };
 
 struct PlaybackResult {
-  IdealImuSignal upper, fore;      ///< internal-rate exact signals
+  IdealImuSignal upper, fore;      ///< internal-rate exact signals (empty when streamed to a sink)
   std::vector<TruthSample> truth;  ///< at t = k / truth_rate_hz
   double simulated_s = 0.0;
   std::size_t steps = 0;  ///< mj_inverse calls
@@ -42,5 +43,18 @@ struct PlaybackResult {
 PlaybackResult Play(const mjModel* m, const Motion& motion, double internal_rate_hz,
                     double truth_rate_hz, const SoftTissueParams& tissue_upper = {},
                     const SoftTissueParams& tissue_fore = {}, mjData* data = nullptr);
+
+/// Receives one internal step's exact signals: the upper-arm IMU's, then the forearm IMU's.
+using PlaybackSink = std::function<void(const IdealImuPoint& upper, const IdealImuPoint& fore)>;
+
+/// The streaming form: every internal step goes to `sink` as it is computed and is not kept
+/// (the result's upper and fore signals stay empty), so a run's memory does not grow with the
+/// internal rate (sim/run.cc feeds the sensor models' MeasureStreams).
+PlaybackResult Play(const mjModel* m, const Motion& motion, double internal_rate_hz,
+                    double truth_rate_hz, const SoftTissueParams& tissue_upper,
+                    const SoftTissueParams& tissue_fore, mjData* data, const PlaybackSink& sink);
+
+/// How many internal steps Play makes of `motion`: t = 0 to its end inclusive.
+std::size_t PlaybackSteps(const Motion& motion, double internal_rate_hz);
 
 }  // namespace armsim::sim

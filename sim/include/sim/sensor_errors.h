@@ -95,8 +95,9 @@ class ErrorSensorModel final : public SensorModel {
  public:
   ErrorSensorModel(ImuErrors errors, std::uint64_t unit_seed);
   std::string name() const override { return "errors"; }
-  std::vector<tracker::ImuSample> Measure(const IdealImuSignal& ideal, double output_rate_hz,
-                                          Rng& rng) const override;
+  std::unique_ptr<MeasureStream> Start(double input_rate_hz, std::size_t input_count,
+                                       double output_rate_hz, Rng& rng,
+                                       std::vector<tracker::ImuSample>& out) const override;
   /// The unit's drawn instance (tolerances applied): what a calibration should recover.
   const ImuErrors& unit() const { return unit_; }
 
