@@ -30,5 +30,7 @@ add_library(armsim::render ALIAS armsim_render)
 target_include_directories(armsim_render PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_include_directories(armsim_render PRIVATE ${OSMESA_INCLUDE_DIR})
 target_link_libraries(armsim_render PUBLIC armsim::sim mujoco::mujoco nlohmann_json::nlohmann_json
-                      PRIVATE ${OSMESA_LIBRARY} ZLIB::ZLIB Freetype::Freetype)
+                      PRIVATE ZLIB::ZLIB Freetype::Freetype ${CMAKE_DL_LIBS})
+# libOSMesa is not linked: render/src/gl_context.cc opens it on the first context (dlopen), so a
+# command that never renders does not load Mesa, LLVM and Z3 (~45 MB of resident pages)
 armsim_warnings(armsim_render)
