@@ -227,7 +227,10 @@ int RunAllan(const AllanCliState& state) {
     }
     ImuCsvOptions csv_options;
     csv_options.require_mag = false;  // only the inertial axes are analysed
-    const std::vector<tracker::ImuSample> samples = ReadImuCsv(state.csv_path, csv_options);
+    ImuCsvReport report;
+    const std::vector<tracker::ImuSample> samples =
+        ReadImuCsv(state.csv_path, csv_options, &report);
+    CheckImuUnits(state.csv_path, samples, report);  // a recording in g or deg/s is refused
     if (samples.size() < kMinSamples) {
       throw std::runtime_error(state.csv_path + ": only " + std::to_string(samples.size()) +
                                " samples; the Allan analysis needs at least " +

@@ -12,6 +12,7 @@
 #include "regress.h"
 #include "render_cmd.h"  // armsim render / plot / run --video
 #include "seed_study.h"  // armsim run --seeds
+#include "sim/one_line.h"
 #include "sim/run.h"
 #include "sweep_cmd.h"  // armsim sweep
 #include "track_cmd.h"  // armsim track
@@ -158,6 +159,20 @@ int main(int argc, char** argv) {
   armsim::apps::RenderCliState render_cli;
   armsim::apps::AddRenderCommands(app, render_cli);
 
+  // an unknown first word: CLI11 would say only "A subcommand is required"; name the word
+  if (argc > 1 && argv[1][0] != '-') {
+    std::string names;
+    bool known = false;
+    for (CLI::App* sub : app.get_subcommands([](CLI::App*) { return true; })) {
+      known = known || sub->check_name(argv[1]);
+      names += (names.empty() ? "" : ", ") + sub->get_name();
+    }
+    if (!known) {
+      std::fprintf(stderr, "armsim: error: unknown command '%s' (commands: %s; see armsim --help)\n",
+                   armsim::sim::OneLine(argv[1]).c_str(), names.c_str());
+      return kBadInput;
+    }
+  }
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

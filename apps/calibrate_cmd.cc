@@ -47,7 +47,9 @@ int RunCalibrate(const CalibrateCliState& st) {
   try {
     ImuCsvOptions opt;
     opt.require_mag = false;
-    samples = ReadImuCsv(st.csv_path, opt);
+    ImuCsvReport report;
+    samples = ReadImuCsv(st.csv_path, opt, &report);
+    CheckImuUnits(st.csv_path, samples, report);  // a recording in g or deg/s is refused
     cfg.enabled = true;
     cfg.solver = st.solver;
     cfg.folds = st.folds;

@@ -14,6 +14,7 @@
 #include <cerrno>
 #include <charconv>
 #include <cmath>
+#include <cstdio>
 #include <cstring>
 #include <filesystem>
 #include <functional>
@@ -584,6 +585,68 @@ double MedianRateHz(const std::vector<tracker::ImuSample>& samples) {
   const auto mid = dt.begin() + static_cast<std::ptrdiff_t>(dt.size() / 2);
   std::nth_element(dt.begin(), mid, dt.end());
   return *mid > 0.0 ? 1.0 / *mid : 0.0;
+}
+
+namespace {
+constexpr double kDegPerSecondLimit_radps = 35.0;  // ≈ 2000°/s: no arm sustains it
+constexpr double kSustained_s = 0.1;               // … for this long (and ≥ 3 samples)
+constexpr double kAccMedianMin_mps2 = 5.0, kAccMedianMax_mps2 = 20.0;  // median |a| plausible
+
+std::string Num(double v, const char* fmt = "%.4g") {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, fmt, v);
+  return buf;
+}
+}  // namespace
+
+void ImuUnitsCheck::Reserve(std::size_t rows) {
+  norms2_.reserve(rows);
+  AdviseHugePages(norms2_.data(), rows * sizeof(float));
+}
+
+void ImuUnitsCheck::Add(const tracker::ImuSample& s, std::size_t line) {
+  const double w = s.gyr_radps.norm();
+  if (std::isfinite(w) && w > kDegPerSecondLimit_radps) {
+    if (run_ == 0) run_line_ = line, run_t_ = s.t_s, peak_ = 0.0;
+    ++run_;
+    peak_ = std::max(peak_, w);
+    if (run_ >= 3 && s.t_s - run_t_ >= kSustained_s) {
+      throw ImuUnitsError(path_ + ":" + std::to_string(run_line_) + ": columns " +
+                          (*short_ ? "gx,gy,gz" : "gyr_x_radps,gyr_y_radps,gyr_z_radps") +
+                          ": |angular rate| stays above " + Num(kDegPerSecondLimit_radps) +
+                          " for " + Num(s.t_s - run_t_, "%.2f") + " s from this line (up to " +
+                          Num(peak_) + "): expected rad/s; these look like deg/s (multiply by pi/180)");
+    }
+  } else {
+    run_ = 0;
+  }
+  const double a2 = s.acc_mps2.squaredNorm();  // the median of |a|² is the median |a|, squared
+  if (std::isfinite(a2)) norms2_.push_back(static_cast<float>(a2));
+}
+
+void ImuUnitsCheck::Finish() {
+  if (norms2_.empty()) return;
+  const auto mid = norms2_.begin() + static_cast<std::ptrdiff_t>(norms2_.size() / 2);
+  std::nth_element(norms2_.begin(), mid, norms2_.end());
+  const double median = std::sqrt(static_cast<double>(*mid));
+  if (median >= kAccMedianMin_mps2 && median <= kAccMedianMax_mps2) return;
+  std::string hint;
+  if (median >= 0.5 && median <= 2.0) hint = "; these look like g (multiply by 9.80665)";
+  if (median >= 500.0 && median <= 2000.0) hint = "; these look like mg (multiply by 0.00980665)";
+  throw ImuUnitsError(path_ + ": columns " +
+                      (*short_ ? "ax,ay,az" : "acc_x_mps2,acc_y_mps2,acc_z_mps2") +
+                      ": the median |specific force| is " + Num(median) +
+                      ", expected m/s² (about 9.81 at rest; plausible " + Num(kAccMedianMin_mps2) +
+                      "–" + Num(kAccMedianMax_mps2) + ")" + hint);
+}
+
+void CheckImuUnits(const std::string& path, const std::vector<tracker::ImuSample>& samples,
+                   const ImuCsvReport& report) {
+  ImuUnitsCheck units(path, &report.short_names);
+  units.Reserve(samples.size());
+  for (std::size_t i = 0; i < samples.size(); ++i)
+    units.Add(samples[i], i < report.lines.size() ? report.lines[i] : i + 2);
+  units.Finish();
 }
 
 }  // namespace armsim::apps

@@ -2,6 +2,7 @@
 
 #include <cstdint>
 #include <functional>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -79,6 +80,39 @@ ReferenceCsv ReadReferenceCsv(const std::string& path);
 /// large buffer then costs a few hundred page faults instead of tens of thousands). A hint: no
 /// effect on small buffers, other systems or when refused.
 void AdviseHugePages(const void* data, std::size_t bytes);
+
+/// A unit the values cannot be in (docs/errors.md, "wrong units"): the reader checks syntax, this
+/// checks plausibility.
+struct ImuUnitsError : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+/// Plausibility of a recording's units, sample by sample: a gyro in deg/s or an accelerometer in
+/// g (or mg) cannot be tracked or calibrated, and both are refused. Add() sees every sample in
+/// order and throws at the first |ω| above 35 "rad/s" (≈ 2000°/s, which no arm sustains) held
+/// for 0.1 s and 3 samples; Finish() throws when the median |a| over the recording is outside
+/// 5…20 m/s², naming g or mg where the median fits them. Messages name the file, the line (for
+/// the gyro) and the columns, in the header's own names.
+class ImuUnitsCheck {
+ public:
+  /// `short_names` is read when a message is made: ForEachImuSample sets it on the first row.
+  ImuUnitsCheck(std::string path, const bool* short_names)
+      : path_(std::move(path)), short_(short_names) {}
+  void Reserve(std::size_t rows);
+  void Add(const tracker::ImuSample& s, std::size_t line);
+  void Finish();
+
+ private:
+  std::string path_;
+  const bool* short_;
+  std::size_t run_ = 0, run_line_ = 0;
+  double run_t_ = 0.0, peak_ = 0.0;
+  std::vector<float> norms2_;  // |a|² of every finite sample, for the median
+};
+
+/// ImuUnitsCheck over a recording ReadImuCsv read whole (`report` gives the file lines).
+void CheckImuUnits(const std::string& path, const std::vector<tracker::ImuSample>& samples,
+                   const ImuCsvReport& report);
 
 /// Sample rate, Hz, from the median time step of `samples` (robust to a few dropped samples or
 /// stamps off the grid). Requires at least two samples with increasing time (as ReadImuCsv

@@ -43,9 +43,6 @@ using tracker::ImuSample;
 constexpr int kOk = 0, kBadInput = 2, kOutputFailed = 3;
 constexpr double kGravity_mps2 = 9.80665;
 constexpr double kGapFactor = 5.0;                 // a step > 5 × the median step is a gap
-constexpr double kDegPerSecondLimit_radps = 35.0;  // ≈ 2000°/s: no hand sustains it
-constexpr double kSustained_s = 0.1;               // … for this long (and ≥ 3 samples)
-constexpr double kAccMedianMin_mps2 = 5.0, kAccMedianMax_mps2 = 20.0;  // median |a| plausible
 constexpr double kReferenceTimeTol_s = 1e-6;    // reference and IMU rows pair at equal times
 constexpr std::size_t kProgressRows = 1000000;  // a progress line for files this long
 
@@ -223,64 +220,6 @@ char* WriteQuat(char* p, const Eigen::Quaterniond& q) {
 
 // ---- checks on a recording, sample by sample ----------------------------------------------------
 
-std::string ColumnNames(bool short_names, const char* longs, const char* shorts) {
-  return short_names ? shorts : longs;
-}
-
-// Units: a gyro in deg/s or an accelerometer in g cannot be tracked; both are refused. Add()
-// sees every sample in order (and throws at the first sustained deg/s-looking rate), Finish()
-// judges the accelerometer's median |a| over the recording.
-class UnitsCheck {
- public:
-  UnitsCheck(std::string path, const bool* short_names)
-      : path_(std::move(path)), short_(short_names) {}
-  void Add(const ImuSample& s, std::size_t line) {
-    const double w = s.gyr_radps.norm();
-    if (std::isfinite(w) && w > kDegPerSecondLimit_radps) {
-      if (run_ == 0) run_line_ = line, run_t_ = s.t_s, peak_ = 0.0;
-      ++run_;
-      peak_ = std::max(peak_, w);
-      if (run_ >= 3 && s.t_s - run_t_ >= kSustained_s) {
-        throw BadInput(path_ + ":" + std::to_string(run_line_) + ": columns " +
-                       ColumnNames(*short_, "gyr_x_radps,gyr_y_radps,gyr_z_radps", "gx,gy,gz") +
-                       ": |angular rate| stays above " + Num(kDegPerSecondLimit_radps) + " for " +
-                       Num(s.t_s - run_t_, "%.2f") + " s from this line (up to " + Num(peak_) +
-                       "): expected rad/s; these look like deg/s (multiply by pi/180)");
-      }
-    } else {
-      run_ = 0;
-    }
-    const double a2 = s.acc_mps2.squaredNorm();  // the median of |a|² is the median |a|, squared
-    if (std::isfinite(a2)) norms2_.push_back(static_cast<float>(a2));
-  }
-  void Reserve(std::size_t rows) {
-    norms2_.reserve(rows);
-    AdviseHugePages(norms2_.data(), rows * sizeof(float));
-  }
-  void Finish() {
-    if (norms2_.empty()) return;
-    const auto mid = norms2_.begin() + static_cast<std::ptrdiff_t>(norms2_.size() / 2);
-    std::nth_element(norms2_.begin(), mid, norms2_.end());
-    const double median = std::sqrt(static_cast<double>(*mid));
-    if (median >= kAccMedianMin_mps2 && median <= kAccMedianMax_mps2) return;
-    std::string hint;
-    if (median >= 0.5 && median <= 2.0) hint = "; these look like g (multiply by 9.80665)";
-    if (median >= 500.0 && median <= 2000.0) hint = "; these look like mg (multiply by 0.00980665)";
-    throw BadInput(path_ + ": columns " +
-                   ColumnNames(*short_, "acc_x_mps2,acc_y_mps2,acc_z_mps2", "ax,ay,az") +
-                   ": the median |specific force| is " + Num(median) +
-                   ", expected m/s² (about 9.81 at rest; plausible " + Num(kAccMedianMin_mps2) +
-                   "–" + Num(kAccMedianMax_mps2) + ")" + hint);
-  }
-
- private:
-  std::string path_;
-  const bool* short_;
-  std::size_t run_ = 0, run_line_ = 0;
-  double run_t_ = 0.0, peak_ = 0.0;
-  std::vector<float> norms2_;
-};
-
 // Gaps: steps longer than kGapFactor × the median step.
 /// Rows SampleHealth judged faulty, per fault: how many and the first (file line).
 struct FaultStats {
@@ -386,10 +325,11 @@ Recording LoadRecording(const std::string& path, const std::string& cal_path) {
     throw BadInput(e.what());
   }
   const std::size_t n = r.samples.size();
-  UnitsCheck units(path, &r.report.short_names);
-  units.Reserve(n);
-  for (std::size_t i = 0; i < n; ++i) units.Add(r.samples[i], r.report.lines[i]);
-  units.Finish();
+  try {
+    CheckImuUnits(path, r.samples, r.report);
+  } catch (const ImuUnitsError& e) {
+    throw BadInput(e.what());
+  }
   CheckSomeFinite(path, r.report, n);
   WarnNonFinite(path, r.report);
   std::vector<double> steps;
@@ -585,7 +525,7 @@ SingleResult TrackSingle(Filter& filter, const TrackCliState& st, const Referenc
     ++row;
   };
 
-  UnitsCheck units(st.imu_path, &res.report.short_names);
+  ImuUnitsCheck units(st.imu_path, &res.report.short_names);
   std::vector<double> steps;  // every time step, for the median
   // rows are parsed a block at a time, then tracked: two tight loops run faster than one that
   // interleaves parser, filter and formatter (and the first block waits for the gap limit)
@@ -635,7 +575,11 @@ SingleResult TrackSingle(Filter& filter, const TrackCliState& st, const Referenc
   }
   release_block();
   res.t_last_s = last_t;
-  units.Finish();
+  try {
+    units.Finish();
+  } catch (const ImuUnitsError& e) {
+    throw BadInput(e.what());
+  }
   CheckSomeFinite(st.imu_path, res.report, res.rows);
   if (ref != nullptr && ref->csv.rows.size() != res.rows)
     ReferenceLengthMismatch(*ref, st.imu_path, res.rows);

@@ -84,6 +84,12 @@ set_tests_properties(apps.errors PROPERTIES TIMEOUT 300 LABELS cli)
 
 # Faults (docs/errors.md): an encoder killed mid-video; a full disk (a 200 KB tmpfs; skipped where
 # mounting is not allowed) under run, sweep and track. Exit 3, one line, nothing half-written.
+# A 1-hour scenario within 200 MB of resident memory (issue #8; docs/performance.md)
+add_test(NAME apps.long_run
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/long_run_test.sh $<TARGET_FILE:armsim>
+                 ${PROJECT_SOURCE_DIR} "${ARMSIM_SANITIZE}")
+set_tests_properties(apps.long_run PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 600 LABELS "cli;long")
+
 add_test(NAME apps.faults
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/faults_test.sh $<TARGET_FILE:armsim> ${PROJECT_SOURCE_DIR})
 set_tests_properties(apps.faults PROPERTIES TIMEOUT 300 LABELS cli)

@@ -125,6 +125,9 @@ case_ "$C" "time going backwards" 2 imu_backwards.csv -- "$armsim" track --imu i
 case_ "$C" "duplicated time" 2 imu_duplicate.csv -- "$armsim" track --imu imu_duplicate.csv -o o.csv -q
 case_ "$C" "wrong units (deg/s)" 2 imu_degps.csv -- "$armsim" track --imu imu_degps.csv -o o.csv -q
 case_ "$C" "wrong units (g)" 2 imu_g.csv -- "$armsim" track --imu imu_g.csv -o o.csv -q
+case_ "$C" "wrong units (g), calibrate" 2 imu_g.csv -- "$armsim" calibrate imu_g.csv -o cal_g.json
+case_ "$C" "wrong units (deg/s), calibrate" 2 imu_degps.csv -- "$armsim" calibrate imu_degps.csv -o cal_d.json
+case_ "$C" "wrong units (g), allan" 2 imu_g.csv -- "$armsim" allan imu_g.csv -o allan_g
 case_ "$C" "NaN in a row (recoverable)" 0 "" -- "$armsim" track --imu imu_nan.csv -o o_nan.csv
 case_ "$C" "gap (recoverable)" 0 "" -- "$armsim" track --imu imu_gap.csv -o o_gap.csv
 case_ "$C" "saturated gyro (flagged)" 0 "" -- "$armsim" track --imu imu_saturated.csv -o o_sat.csv
@@ -152,7 +155,7 @@ case_ "$C" "truncated timeseries.csv" 2 run_cut -- "$armsim" plot run_cut
 C="command line"
 case_ "$C" "unknown option" 2 "--frobnicate" -- "$armsim" run "$sq" --frobnicate
 case_ "$C" "bad option value" 2 "--jobs" -- "$armsim" regress "$sq" --jobs zero
-case_ "$C" "unknown subcommand" 2 "" -- "$armsim" fly
+case_ "$C" "unknown subcommand" 2 "'fly'" -- "$armsim" fly
 case_ "$C" "bad --set" 2 "--set" -- "$armsim" validate "$sq" --set imu.fore.gyro.no_such=1
 
 if [ "$mode" = --markdown ]; then
