@@ -112,27 +112,37 @@ double DisturbanceWeight(const TriadErrors::Disturbance& d, double t) {
 /// y[n] = y[n−1] + α·(x[n] − y[n−1]) with α = 1 − exp(−2π·f_c/f_int), started at rest on x[0].
 /// Noise is added to the true quantity (K and the offsets are applied after; they commute with
 /// the linear filter except for their noise, which is what a real part's noise does).
-/// It runs as the samples arrive, on a generator of its own: a copy of the run's generator taken
-/// where the whole-record filter began drawing, so the draws are those of filtering the whole
-/// record first (the order the samples have always been made in).
+/// It runs as the samples arrive. Its noise must be the draws the whole-record filter made,
+/// taken from the run's generator before any per-sample draw: for a record of at most
+/// `buffer_limit` samples the noise is drawn up front and held (3 doubles a sample); for a longer
+/// one, the filter draws from a copy of the generator as it goes and the run's generator skips
+/// the same draws now, which costs each draw twice but holds nothing.
 class PartFilter {
  public:
   PartFilter(double rate_hz, double bandwidth_hz, const Eigen::Vector3d& density,
-             std::size_t n, Rng& rng)
+             std::size_t n, std::size_t buffer_limit, Rng& rng)
       : alpha_(1.0 - std::exp(-2.0 * 3.14159265358979323846 * bandwidth_hz / rate_hz)),
         // K acts on x, so noise in the sensor's output unit is referred to its input by K ≈ I
-        sigma_(density * std::sqrt(rate_hz)), rng_(rng), y_(n) {
-    // the run's generator goes on past this filter's draws, as if it had filtered the record
-    std::normal_distribution<double> skip(0.0, 1.0);
-    for (std::size_t i = 0; i < n; ++i)
+        sigma_(density * std::sqrt(rate_hz)), y_(n) {
+    std::normal_distribution<double> normal(0.0, 1.0);
+    if (n <= buffer_limit) {
+      noise_.resize(n, Eigen::Vector3d::Zero());
+      for (std::size_t i = 0; i < n; ++i)
+        for (int a = 0; a < 3; ++a)
+          if (sigma_[a] > 0.0) noise_[i][a] = sigma_[a] * normal(rng);
+      return;
+    }
+    rng_ = rng;
+    for (std::size_t i = 0; i < n; ++i)  // the run's generator goes on past these draws
       for (int a = 0; a < 3; ++a)
-        if (sigma_[a] > 0.0) skip(rng);
+        if (sigma_[a] > 0.0) normal(rng);
   }
   void Push(const Eigen::Vector3d& x) {
-    if (y_.received() == 0) state_ = x;
+    const std::size_t i = y_.received();
+    if (i == 0) state_ = x;
     Eigen::Vector3d in = x;
     for (int a = 0; a < 3; ++a)
-      if (sigma_[a] > 0.0) in[a] += sigma_[a] * normal_(rng_);
+      if (sigma_[a] > 0.0) in[a] += noise_.empty() ? sigma_[a] * normal_(rng_) : noise_[i][a];
     state_ += alpha_ * (in - state_);
     y_.Push(state_);
   }
@@ -141,7 +151,8 @@ class PartFilter {
  private:
   double alpha_;
   Eigen::Vector3d sigma_, state_ = Eigen::Vector3d::Zero();
-  Rng rng_;
+  std::vector<Eigen::Vector3d> noise_;  // the record's noise, drawn up front (short records)
+  Rng rng_;                             // … or a generator of its own (long ones)
   std::normal_distribution<double> normal_{0.0, 1.0};
   SlidingSeries y_;
 };
@@ -282,7 +293,7 @@ namespace {
 class ErrorStream final : public MeasureStream {
  public:
   ErrorStream(const ImuErrors& unit, double input_rate_hz, std::size_t n, double output_rate_hz,
-              Rng& rng, std::vector<tracker::ImuSample>& out)
+              std::size_t noise_buffer_limit, Rng& rng, std::vector<tracker::ImuSample>& out)
       : unit_(unit), dec_(input_rate_hz, output_rate_hz), input_rate_hz_(input_rate_hz),
         output_rate_hz_(output_rate_hz), n_(n), n_out_(dec_.OutputCount(n)),
         duration_s_(n == 0 ? 0.0 : static_cast<double>(n - 1) / input_rate_hz),
@@ -293,7 +304,7 @@ class ErrorStream final : public MeasureStream {
     for (int j = 0; j < 3; ++j) {  // parts with their own filter: sampled without the FIR
       const double bw = triads[j]->BandwidthAt(output_rate_hz);
       if (bw > 0.0)
-        part_[j].emplace(input_rate_hz, bw, triads[j]->noise_density, n, rng);
+        part_[j].emplace(input_rate_hz, bw, triads[j]->noise_density, n, noise_buffer_limit, rng);
     }
     // how far before its nominal instant a jittered sample may read (12 σ: never, in practice;
     // a read further back throws rather than use a dropped sample)
@@ -393,7 +404,8 @@ class ErrorStream final : public MeasureStream {
 std::unique_ptr<MeasureStream> ErrorSensorModel::Start(double input_rate_hz, std::size_t n,
                                                        double output_rate_hz, Rng& rng,
                                                        std::vector<tracker::ImuSample>& out) const {
-  return std::make_unique<ErrorStream>(unit_, input_rate_hz, n, output_rate_hz, rng, out);
+  return std::make_unique<ErrorStream>(unit_, input_rate_hz, n, output_rate_hz,
+                                       noise_buffer_limit_, rng, out);
 }
 
 }  // namespace armsim::sim

@@ -225,6 +225,33 @@ TEST(SensorErrors, StreamEmitsEachSampleOnceItsInputHasArrived) {
   }
 }
 
+// A part filter's noise, held for a short record or drawn twice for a long one (ErrorSensorModel::
+// set_noise_buffer_limit): the same samples, and the generator left in the same state.
+TEST(SensorErrors, PartFilterNoiseHeldOrRedrawnGivesTheSameSamples) {
+  const IdealImuSignal s = Signal(10.0, Eigen::Vector3d(0, 0, -9.8), Eigen::Vector3d(0.01, 0, 0),
+                                  Eigen::Vector3d(20, 0, 40));
+  ImuErrors parts;
+  parts.acc.bandwidth_odr_ratio = 0.5;
+  parts.acc.noise_density = Eigen::Vector3d(1e-3, 0.0, 2e-3);  // one axis without noise
+  parts.gyr.bandwidth_hz = 12.5;
+  parts.gyr.noise_density = Eigen::Vector3d::Constant(1e-4);
+  parts.gyr.bias_instability = Eigen::Vector3d::Constant(1e-4);  // per-sample draws after them
+  parts.timing.jitter_s = 1e-3;
+  const ErrorSensorModel held(parts, 11);
+  ErrorSensorModel redrawn(parts, 11);
+  redrawn.set_noise_buffer_limit(0);
+  Rng rng_held(5), rng_redrawn(5);
+  const auto a = held.Measure(s, 25.0, rng_held), b = redrawn.Measure(s, 25.0, rng_redrawn);
+  ASSERT_EQ(a.size(), b.size());
+  for (std::size_t k = 0; k < a.size(); ++k) {
+    ASSERT_EQ(a[k].acc_mps2, b[k].acc_mps2) << k;
+    ASSERT_EQ(a[k].gyr_radps, b[k].gyr_radps) << k;
+    ASSERT_EQ(a[k].mag_uT, b[k].mag_uT) << k;
+  }
+  EXPECT_NE(a[100].acc_mps2, a[101].acc_mps2);  // the noise is there
+  EXPECT_EQ(rng_held(), rng_redrawn());
+}
+
 TEST(SensorErrors, ValidateNamesTheField) {
   TriadErrors t;
   t.noise_density = Eigen::Vector3d(-1, 0, 0);

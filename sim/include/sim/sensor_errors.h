@@ -100,9 +100,15 @@ class ErrorSensorModel final : public SensorModel {
                                        std::vector<tracker::ImuSample>& out) const override;
   /// The unit's drawn instance (tolerances applied): what a calibration should recover.
   const ImuErrors& unit() const { return unit_; }
+  /// A part with its own filter (`bandwidth_*`) draws its internal-rate noise up front and holds
+  /// it for records of at most this many internal samples (24 bytes a sample); a longer record
+  /// draws it twice instead, holding nothing. Both give the same samples. Default 2¹⁷ (131 s at
+  /// 1 kHz, 3 MB a sensor).
+  void set_noise_buffer_limit(std::size_t samples) { noise_buffer_limit_ = samples; }
 
  private:
   ImuErrors unit_;
+  std::size_t noise_buffer_limit_ = std::size_t{1} << 17;
 };
 
 /// σ of the first-order Gauss–Markov bias whose Allan deviation peak equals 0.664·B.
