@@ -55,57 +55,59 @@ void MinimumJerkMotion::Evaluate(double t_s, double* q, double* qd, double* qdd)
 
 SplineMotion::SplineMotion(std::vector<Eigen::VectorXd> knots, double knot_dt_s,
                            double hold_start_s, double hold_end_s)
-    : knots_(std::move(knots)),
-      dt_s_(knot_dt_s),
-      hold_start_s_(hold_start_s),
-      hold_end_s_(hold_end_s) {
-  const std::size_t n = knots_.size();
+    : dt_s_(knot_dt_s), hold_start_s_(hold_start_s), hold_end_s_(hold_end_s) {
+  const std::size_t n = knots.size();
   if (n < 2) throw std::invalid_argument("spline needs at least two knots");
   if (!(knot_dt_s > 0.0)) throw std::invalid_argument("knot spacing must be > 0");
-  const Eigen::Index dof = knots_[0].size();
+  const Eigen::Index dof = knots[0].size();
+  // one column a knot: an hour of 100 Hz knots is 25 MB here, not 36 MB of small heap blocks
+  knots_.resize(dof, static_cast<Eigen::Index>(n));
+  for (std::size_t i = 0; i < n; ++i) knots_.col(static_cast<Eigen::Index>(i)) = knots[i];
+  knots = {};
+  auto y = [&](std::size_t i) { return knots_.col(static_cast<Eigen::Index>(i)); };
   // clamped spline (zero end slopes), uniform spacing h: tridiagonal system for the second
   // derivatives M_i, solved by the Thomas algorithm for all joints at once.
   const double h = dt_s_;
-  std::vector<Eigen::VectorXd> rhs(n, Eigen::VectorXd::Zero(dof));
+  second_.resize(dof, static_cast<Eigen::Index>(n));  // holds the right-hand side, then M
+  auto m = [&](std::size_t i) { return second_.col(static_cast<Eigen::Index>(i)); };
   std::vector<double> diag(n, 4.0 * h), upper(n, h);
   diag[0] = diag[n - 1] = 2.0 * h;
-  rhs[0] = 6.0 * ((knots_[1] - knots_[0]) / h);
-  rhs[n - 1] = -6.0 * ((knots_[n - 1] - knots_[n - 2]) / h);
+  m(0) = 6.0 * ((y(1) - y(0)) / h);
+  m(n - 1) = -6.0 * ((y(n - 1) - y(n - 2)) / h);
   for (std::size_t i = 1; i + 1 < n; ++i)
-    rhs[i] = 6.0 * ((knots_[i + 1] - knots_[i]) / h - (knots_[i] - knots_[i - 1]) / h);
+    m(i) = 6.0 * ((y(i + 1) - y(i)) / h - (y(i) - y(i - 1)) / h);
   // forward sweep (sub-diagonal = h everywhere)
   for (std::size_t i = 1; i < n; ++i) {
     const double w = h / diag[i - 1];
     diag[i] -= w * upper[i - 1];
-    rhs[i] -= w * rhs[i - 1];
+    m(i) -= w * m(i - 1);
   }
-  second_.assign(n, Eigen::VectorXd::Zero(dof));
-  second_[n - 1] = rhs[n - 1] / diag[n - 1];
-  for (std::size_t i = n - 1; i-- > 0;) second_[i] = (rhs[i] - upper[i] * second_[i + 1]) / diag[i];
+  m(n - 1) = m(n - 1) / diag[n - 1];
+  for (std::size_t i = n - 1; i-- > 0;) m(i) = (m(i) - upper[i] * m(i + 1)) / diag[i];
 }
 
-int SplineMotion::dof() const { return static_cast<int>(knots_[0].size()); }
+int SplineMotion::dof() const { return static_cast<int>(knots_.rows()); }
 
 double SplineMotion::duration_s() const {
-  return hold_start_s_ + dt_s_ * static_cast<double>(knots_.size() - 1) + hold_end_s_;
+  return hold_start_s_ + dt_s_ * static_cast<double>(knots_.cols() - 1) + hold_end_s_;
 }
 
 void SplineMotion::Evaluate(double t_s, double* q, double* qd, double* qdd) const {
   const int n = dof();
   const double u = (t_s - hold_start_s_) / dt_s_;
-  const double last = static_cast<double>(knots_.size() - 1);
+  const double last = static_cast<double>(knots_.cols() - 1);
   if (u <= 0.0 || u >= last) {
-    const Eigen::VectorXd& k = (u <= 0.0) ? knots_.front() : knots_.back();
-    for (int j = 0; j < n; ++j) q[j] = k[j], qd[j] = 0.0, qdd[j] = 0.0;
+    const Eigen::Index k = (u <= 0.0) ? 0 : knots_.cols() - 1;
+    for (int j = 0; j < n; ++j) q[j] = knots_(j, k), qd[j] = 0.0, qdd[j] = 0.0;
     return;
   }
-  const auto i = static_cast<std::size_t>(std::floor(u));
+  const auto i = static_cast<Eigen::Index>(std::floor(u));
   const double h = dt_s_;
   const double b = (u - static_cast<double>(i));  // fraction into [i, i+1]
   const double a = 1.0 - b;
   for (int j = 0; j < n; ++j) {
-    const double y0 = knots_[i][j], y1 = knots_[i + 1][j];
-    const double m0 = second_[i][j], m1 = second_[i + 1][j];
+    const double y0 = knots_(j, i), y1 = knots_(j, i + 1);
+    const double m0 = second_(j, i), m1 = second_(j, i + 1);
     q[j] = a * y0 + b * y1 + ((a * a * a - a) * m0 + (b * b * b - b) * m1) * h * h / 6.0;
     qd[j] = (y1 - y0) / h + ((1.0 - 3.0 * a * a) * m0 + (3.0 * b * b - 1.0) * m1) * h / 6.0;
     qdd[j] = a * m0 + b * m1;

@@ -54,8 +54,8 @@ class SplineMotion final : public Motion {
   void Evaluate(double t_s, double* q, double* qd, double* qdd) const override;
 
  private:
-  std::vector<Eigen::VectorXd> knots_;
-  std::vector<Eigen::VectorXd> second_;  // spline second derivatives at the knots
+  Eigen::MatrixXd knots_;   // dof × n: knot i in column i
+  Eigen::MatrixXd second_;  // dof × n: the spline's second derivatives at the knots
   double dt_s_;
   double hold_start_s_;
   double hold_end_s_;
