@@ -155,6 +155,7 @@ RunResult RunScenario(const Scenario& sc, const RunOptions& options) {
   measure_upper->Finish();
   measure_fore->Finish();
   run.steps = pb.steps;
+  p.motion.reset();  // a long square's IK knots are tens of MB, and nothing after this plays
 
   Json calibration;  // `calibration:` block (sim/calibration_run.h)
   const bool cal_fore = sc.calibration.imu == "fore";
