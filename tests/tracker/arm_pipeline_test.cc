@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <stdexcept>
@@ -254,6 +255,130 @@ TEST(RunArmTrackerTest, AlignmentRemovesAKnownMounting) {
   EXPECT_LT(track.upper.mounting.q_segment_sensor.angularDistance(q_seg_sensor), 1e-6);
   // the output is the segment: forward, palm down
   EXPECT_LT(track.estimates.back().q_world_upper.angularDistance(q_forward), 1e-3);
+}
+
+// A moving arm: both segments turn at constant rates from the posture's pose; upper at 25 Hz,
+// forearm at 100 Hz with its clock 3 ms late, so the forearm is slerped between its samples.
+std::vector<ImuSample> TurningStream(const Eigen::Vector3d& rate_radps, double dt_s, double t0_s,
+                                     int n) {
+  std::vector<ImuSample> stream;
+  const Eigen::Quaterniond q0 = QuatFromEuler({0.3, -0.2, 1.0});
+  for (int k = 0; k < n; ++k) {
+    const double t = t0_s + k * dt_s;
+    stream.push_back(IdealSample(q0 * QuatFromRotationVector(rate_radps * t), t, rate_radps));
+  }
+  return stream;
+}
+
+void ExpectSameEstimates(const std::vector<ArmEstimate>& a, const std::vector<ArmEstimate>& b) {
+  ASSERT_EQ(a.size(), b.size());
+  for (std::size_t k = 0; k < a.size(); ++k) {
+    EXPECT_EQ(a[k].t_s, b[k].t_s) << k;
+    EXPECT_EQ(a[k].q_world_upper.coeffs(), b[k].q_world_upper.coeffs()) << k;
+    EXPECT_EQ(a[k].q_world_fore.coeffs(), b[k].q_world_fore.coeffs()) << k;
+    EXPECT_EQ(a[k].pose.wrist_m, b[k].pose.wrist_m) << k;
+    EXPECT_EQ(a[k].violation_before_rad, b[k].violation_before_rad) << k;
+    EXPECT_EQ(a[k].held, b[k].held) << k;
+  }
+}
+
+TEST(ArmTrackerTest, StreamingGivesTheBatchEstimatesWithABoundedBacklog) {
+  const std::vector<ImuSample> upper = TurningStream({0.0, 0.2, 0.1}, 0.04, 0.0, 1500);
+  const std::vector<ImuSample> fore = TurningStream({0.1, -0.3, 0.2}, 0.01, 0.003, 6000);
+  ArmTrackerParams none, reject, project, pseudo;
+  reject.constraint = ConstraintMode::kReject;
+  project.constraint = ConstraintMode::kProject;
+  project.filter = pseudo.filter = FilterKind::kQuatFilter;
+  pseudo.constraint = ConstraintMode::kPseudoMeasurement;
+  pseudo.alignment = AlignmentMode::kPosture;  // no posture in these streams: held, then replayed
+  for (const ArmTrackerParams& params : {none, reject, project, pseudo}) {
+    SCOPED_TRACE(ToString(params.constraint));
+    const ArmTrack batch = RunArmTracker(upper, fore, params);
+    ASSERT_EQ(batch.estimates.size(), upper.size());
+
+    // every forearm sample given first (they wait for the upper arm's time)
+    std::vector<ArmEstimate> early;
+    ArmTracker t1(params, [&](const ArmEstimate& e) { early.push_back(e); });
+    for (const ImuSample& f : fore) t1.AddFore(f);
+    for (const ImuSample& u : upper) t1.AddUpper(u);
+    t1.Finish();
+    ExpectSameEstimates(early, batch.estimates);
+    EXPECT_EQ(t1.summary().infeasible, batch.infeasible);
+    EXPECT_EQ(t1.summary().upper.samples, batch.upper.samples);
+
+    // interleaved as a recording arrives: estimates come out a sample or two behind the input
+    std::vector<ArmEstimate> live;
+    ArmTracker t2(params, [&](const ArmEstimate& e) { live.push_back(e); });
+    std::size_t next = 0, worst_backlog = 0;
+    for (const ImuSample& u : upper) {
+      while (next < fore.size() && fore[next].t_s <= u.t_s) t2.AddFore(fore[next++]);
+      t2.AddUpper(u);
+      if (u.t_s > 16.0) worst_backlog = std::max(worst_backlog, t2.pending());  // past the head
+    }
+    while (next < fore.size()) t2.AddFore(fore[next++]);
+    EXPECT_LE(worst_backlog, 2u);
+    t2.Finish();
+    ExpectSameEstimates(live, batch.estimates);
+    EXPECT_THROW(t2.AddUpper(upper[0]), std::logic_error);
+  }
+}
+
+TEST(ArmTrackerTest, MatchesTheTwoPassTrackerWhenTheUpperArmIsFaster) {
+  // The upper arm at 100 Hz, the forearm at 25 Hz 13 ms late: pseudo_measurement rewrites the
+  // newest forearm output at each of the four upper samples between two forearm samples, so an
+  // estimate may use a forearm output only once a later one exists. The sums were recorded from
+  // the two-pass RunArmTracker (all filter outputs first, then the pairs) of commit 2ab7679;
+  // emitting one forearm sample too early moves the pseudo_measurement sum by 1.8.
+  const std::vector<ImuSample> upper = TurningStream({0.0, 0.2, 0.1}, 0.01, 0.0, 6000);
+  const std::vector<ImuSample> fore = TurningStream({0.1, -0.3, 0.2}, 0.04, 0.013, 1500);
+  constexpr double kSumTol = 1e-9;  // 6000 terms of unit size, compiler rounding only
+  struct Golden {
+    ConstraintMode mode;
+    std::size_t updates, infeasible;
+    double sum_fore_w, sum_fore_x, sum_wrist;
+  };
+  for (const Golden& g :
+       {Golden{ConstraintMode::kPseudoMeasurement, 5998, 5733, 681.90230560886812,
+               -62.779161403675843, 1097.1559458635054},
+        Golden{ConstraintMode::kProject, 5961, 5961, -388.49930082856224, 366.2531504344999,
+               254.13293100581501}}) {
+    SCOPED_TRACE(ToString(g.mode));
+    ArmTrackerParams params;
+    params.filter = FilterKind::kQuatFilter;
+    params.constraint = g.mode;
+    const ArmTrack t = RunArmTracker(upper, fore, params);
+    ASSERT_EQ(t.estimates.size(), 6000u);
+    EXPECT_EQ(g.mode == ConstraintMode::kProject ? t.projected : t.pseudo_updates, g.updates);
+    EXPECT_EQ(t.infeasible, g.infeasible);
+    double w = 0.0, x = 0.0, wrist = 0.0;
+    for (const ArmEstimate& e : t.estimates)
+      w += e.q_world_fore.w(), x += e.q_world_fore.x(), wrist += e.pose.wrist_m.sum();
+    EXPECT_NEAR(w, g.sum_fore_w, kSumTol);
+    EXPECT_NEAR(x, g.sum_fore_x, kSumTol);
+    EXPECT_NEAR(wrist, g.sum_wrist, kSumTol);
+  }
+}
+
+TEST(ArmTrackerTest, PostureHeadIsHeldUntilBothStreamsPassIt) {
+  ArmTrackerParams params;
+  params.alignment = AlignmentMode::kPosture;
+  params.alignment_params.search_s = 2.0;
+  std::size_t emitted = 0;
+  ArmTracker t(params, [&](const ArmEstimate&) { ++emitted; });
+  const std::vector<ImuSample> s = StaticStream(Eigen::Quaterniond::Identity(), 100);  // 4 s
+  for (int k = 0; k < 60; ++k) t.AddUpper(s[k]);  // the upper arm alone is past 2 s
+  EXPECT_EQ(emitted, 0u);
+  int first_out = -1;  // the forearm sample after which estimates start to come
+  for (int k = 0; k < 60; ++k) {
+    t.AddFore(s[k]);
+    if (emitted > 0 && first_out < 0) first_out = k;
+  }
+  EXPECT_NEAR(first_out, 51, 1);  // the first forearm sample past 2 s (t = 2.04 s)
+  EXPECT_GE(emitted, 50u);        // the held upper samples up to the forearm's newest time
+  for (int k = 60; k < 100; ++k) t.AddFore(s[k]), t.AddUpper(s[k]);
+  t.Finish();
+  EXPECT_EQ(emitted, 100u);
+  EXPECT_FALSE(t.summary().upper.mounting.valid);  // a still arm takes no second pose
 }
 
 TEST(FilterKindTest, NamesRoundTrip) {

@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cstddef>
 #include <cstdint>
+#include <deque>
+#include <utility>
 #include <stdexcept>
 #include <string>
 #include <variant>
@@ -74,42 +76,38 @@ class SegmentFilter {
   std::variant<EulerKf, QuatFilter> filter_{std::in_place_type<EulerKf>};
 };
 
-// The filter output of one stream: accepted sample times and sensor orientations.
-struct Track {
-  std::vector<double> t_s;
-  std::vector<Eigen::Quaterniond> q_world_sensor;
-  std::vector<char> mag_disturbed;
-  std::vector<double> attitude_variance;  ///< rad², trace of the attitude covariance
-  std::vector<double> violation_before;   ///< upper track, pseudo_measurement: before the update
+// One filter output: an accepted sample's time and the filter's state after it.
+struct Output {
+  double t_s = 0.0;
+  Eigen::Quaterniond q_world_sensor = Eigen::Quaterniond::Identity();
+  bool mag_disturbed = false;
+  double attitude_variance = 0.0;  ///< rad², trace of the attitude covariance
+  double violation_before = -1.0;  ///< upper, pseudo_measurement: before the update (< 0: none)
 };
 
-// the stream at `t_s`: slerp between the bracketing outputs, held before the first and after the
-// last. `times_s` is strictly increasing (the filter rejects anything else) and not empty.
-std::size_t Bracket(double t_s, const std::vector<double>& times_s, double& s) {
+Output Record(const SegmentFilter& f) {
+  Output o;
+  o.t_s = f.t_s();
+  o.q_world_sensor = f.q_world_sensor();
+  o.mag_disturbed = f.mag_disturbed();
+  o.attitude_variance = f.attitude_variance();
+  return o;
+}
+
+// the forearm output at `t_s`: the bracketing pair (i0, i0 + 1) and the slerp fraction s, held
+// at outputs[0] before the first and at the last after it. Times strictly increase (the filter
+// rejects anything else); `outputs` is not empty.
+std::size_t Bracket(double t_s, const std::deque<Output>& outputs, double& s) {
   s = 0.0;
-  const auto after = std::upper_bound(times_s.begin(), times_s.end(), t_s);
-  if (after == times_s.begin()) return 0;
-  if (after == times_s.end()) return times_s.size() - 1;
-  const std::size_t i1 = static_cast<std::size_t>(after - times_s.begin());
+  const auto after = std::upper_bound(outputs.begin(), outputs.end(), t_s,
+                                      [](double t, const Output& o) { return t < o.t_s; });
+  if (after == outputs.begin()) return 0;
+  if (after == outputs.end()) return outputs.size() - 1;
+  const std::size_t i1 = static_cast<std::size_t>(after - outputs.begin());
   const std::size_t i0 = i1 - 1;
   // equal timestamps pair exactly, not through slerp's rounding.
-  if (t_s != times_s[i0]) s = (t_s - times_s[i0]) / (times_s[i1] - times_s[i0]);
+  if (t_s != outputs[i0].t_s) s = (t_s - outputs[i0].t_s) / (outputs[i1].t_s - outputs[i0].t_s);
   return i0;
-}
-
-Eigen::Quaterniond At(const Track& track, double t_s, bool* disturbed) {
-  double s = 0.0;
-  const std::size_t i0 = Bracket(t_s, track.t_s, s);
-  if (disturbed != nullptr) *disturbed = track.mag_disturbed[i0] != 0;
-  if (s == 0.0) return track.q_world_sensor[i0];
-  return track.q_world_sensor[i0].slerp(s, track.q_world_sensor[i0 + 1]);
-}
-
-void Record(Track& track, const SegmentFilter& f) {
-  track.t_s.push_back(f.t_s());
-  track.q_world_sensor.push_back(f.q_world_sensor());
-  track.mag_disturbed.push_back(f.mag_disturbed() ? 1 : 0);
-  track.attitude_variance.push_back(f.attitude_variance());
 }
 
 }  // namespace
@@ -154,46 +152,90 @@ void ArmTrackerParams::Validate() const {
   if (alignment == AlignmentMode::kPosture) ValidateField("alignment_params.", alignment_params);
 }
 
-ArmTrack RunArmTracker(const std::vector<ImuSample>& upper, const std::vector<ImuSample>& fore,
-                       const ArmTrackerParams& params) {
-  params.Validate();
-  if (fore.empty()) throw std::invalid_argument("fore stream is empty");
-  ArmTrack out;
-  if (upper.empty()) return out;  // nothing to estimate at
+struct ArmTracker::Impl {
+  Impl(const ArmTrackerParams& p, Sink s)
+      : params(p),
+        sink(std::move(s)),
+        upper_f(p.filter, p.upper, p.upper_q),
+        fore_f(p.filter, p.fore, p.fore_q),
+        aligned(p.alignment != AlignmentMode::kPosture) {}
 
-  // segment ← sensor for each IMU: estimated from the posture, or identity (sensor = segment).
+  ArmTrackerParams params;
+  Sink sink;
+  SegmentFilter upper_f, fore_f;
+  ArmTrack out;
+  std::uint64_t upper_given = 0, fore_given = 0;
+  bool finished = false;
+  // alignment = posture: the head of each stream, held until the mountings are estimated
+  bool aligned;
+  std::vector<ImuSample> head_upper, head_fore;
+  // segment ← sensor for each IMU: estimated from the posture, or identity (sensor = segment)
   Eigen::Quaterniond q_upper_sensor = Eigen::Quaterniond::Identity();
   Eigen::Quaterniond q_fore_sensor = Eigen::Quaterniond::Identity();
-  if (params.alignment == AlignmentMode::kPosture) {
-    out.upper.mounting = EstimateMounting(upper, params.alignment_params);
-    out.fore.mounting = EstimateMounting(fore, params.alignment_params);
-    if (out.upper.mounting.valid) q_upper_sensor = out.upper.mounting.q_segment_sensor;
-    if (out.fore.mounting.valid) q_fore_sensor = out.fore.mounting.q_segment_sensor;
+  std::deque<ImuSample> fore_waiting;  // given, later than the newest upper sample processed
+  std::deque<Output> fore_track;       // from the oldest output a pending estimate may need
+  Output last_upper;                   // the newest upper output (a rejected sample repeats it)
+  bool have_upper = false;
+  struct Pending {
+    double t_s;    // the upper sample's time
+    Output upper;  // the upper output behind it
+  };
+  std::deque<Pending> pending;
+  SegmentPair last_feasible;
+  bool have_feasible = false;
+
+  void Given(const ImuSample& sample, bool upper) {
+    if (finished) throw std::logic_error("ArmTracker: a sample after Finish");
+    ++(upper ? upper_given : fore_given);
+    if (!aligned) {
+      (upper ? head_upper : head_fore).push_back(sample);
+      // EstimateMounting reads t ≤ first + search_s only: once both streams are past it, the
+      // head is all it will see
+      const double search_s = params.alignment_params.search_s;
+      auto past = [&](const std::vector<ImuSample>& h) {
+        return !h.empty() && h.back().t_s > h.front().t_s + search_s;
+      };
+      if (past(head_upper) && past(head_fore)) Align();
+      return;
+    }
+    if (upper) {
+      Step(sample);
+    } else {
+      fore_waiting.push_back(sample);
+    }
   }
 
-  // Both filters step in time order: before each upper-arm sample, every forearm sample up to
-  // its time. The pseudo-measurement then couples the two current states.
-  SegmentFilter upper_f(params.filter, params.upper, params.upper_q);
-  SegmentFilter fore_f(params.filter, params.fore, params.fore_q);
-  Track upper_track, fore_track;
-  upper_track.t_s.reserve(upper.size());
-  fore_track.t_s.reserve(fore.size());
-  std::vector<std::size_t> upper_of_sample;  // upper_track index behind each upper sample
-  upper_of_sample.reserve(upper.size());
-  std::size_t next_fore = 0;
-  auto advance_fore = [&](double until_s, bool all) {
-    while (next_fore < fore.size() && (all || fore[next_fore].t_s <= until_s)) {
-      if (fore_f.Update(fore[next_fore])) Record(fore_track, fore_f);
-      ++next_fore;
+  // estimates both mountings from the held heads, then feeds them through in order.
+  void Align() {
+    aligned = true;
+    if (!head_upper.empty()) {  // an empty upper stream gives no estimate at all
+      out.upper.mounting = EstimateMounting(head_upper, params.alignment_params);
+      out.fore.mounting = EstimateMounting(head_fore, params.alignment_params);
+      if (out.upper.mounting.valid) q_upper_sensor = out.upper.mounting.q_segment_sensor;
+      if (out.fore.mounting.valid) q_fore_sensor = out.fore.mounting.q_segment_sensor;
     }
-  };
-  double pseudo_before = 0.0;
-  for (const ImuSample& sample : upper) {
-    advance_fore(sample.t_s, false);
-    pseudo_before = -1.0;  // no update at this sample
+    std::vector<ImuSample> upper = std::move(head_upper), fore = std::move(head_fore);
+    head_upper.clear(), head_fore.clear();
+    fore_waiting.insert(fore_waiting.end(), fore.begin(), fore.end());
+    for (const ImuSample& u : upper) Step(u);
+  }
+
+  // every waiting forearm sample up to until_s (all of them when `all`) through its filter
+  void AdvanceFore(double until_s, bool all) {
+    while (!fore_waiting.empty() && (all || fore_waiting.front().t_s <= until_s)) {
+      if (fore_f.Update(fore_waiting.front())) fore_track.push_back(Record(fore_f));
+      fore_waiting.pop_front();
+    }
+  }
+
+  // Both filters step in time order: before each upper-arm sample, every forearm sample up to its
+  // time. The pseudo-measurement then couples the two current states.
+  void Step(const ImuSample& sample) {
+    AdvanceFore(sample.t_s, false);
+    double pseudo_before = -1.0;  // no update at this sample
     const bool accepted = upper_f.Update(sample);
     if (accepted && params.constraint == ConstraintMode::kPseudoMeasurement &&
-        upper_f.initialised() && fore_f.initialised() && !fore_track.t_s.empty()) {
+        upper_f.initialised() && fore_f.initialised() && !fore_track.empty()) {
       QuatFilterState su = upper_f.quat()->state(), sf = fore_f.quat()->state();
       pseudo_before = CheckElbow(su.q_world_sensor * q_upper_sensor.conjugate(),
                                  sf.q_world_sensor * q_fore_sensor.conjugate(), params.ranges)
@@ -203,45 +245,61 @@ ArmTrack RunArmTracker(const std::vector<ImuSample>& upper, const std::vector<Im
                                                         params.ranges, params.pseudo);
       upper_f.quat()->set_state(su);
       fore_f.quat()->set_state(sf);
-      fore_track.q_world_sensor.back() = sf.q_world_sensor;  // the corrected forearm output
+      fore_track.back().q_world_sensor = sf.q_world_sensor;  // the corrected forearm output
       if (innovation != 0.0) ++out.pseudo_updates;
     }
-    if (accepted || upper_track.t_s.empty()) {
-      Record(upper_track, upper_f);
-      upper_track.violation_before.push_back(pseudo_before);
+    if (accepted || !have_upper) {
+      last_upper = Record(upper_f);
+      last_upper.violation_before = pseudo_before;
+      have_upper = true;
     }
-    upper_of_sample.push_back(upper_track.t_s.size() - 1);
+    pending.push_back({sample.t_s, last_upper});
+    EmitReady(false);
   }
-  advance_fore(0.0, true);
-  upper_f.Report(out.upper);
-  fore_f.Report(out.fore);
-  if (fore_track.t_s.empty()) throw std::invalid_argument("fore stream has no valid sample");
 
-  const Eigen::Quaterniond q_sensor_upper = q_upper_sensor.conjugate();
-  const Eigen::Quaterniond q_sensor_fore = q_fore_sensor.conjugate();
-  out.estimates.reserve(upper.size());
-  SegmentPair last_feasible;
-  bool have_feasible = false;
-  for (std::size_t k = 0; k < upper.size(); ++k) {
-    const std::size_t iu = upper_of_sample[k];
+  // emits the pending estimates whose forearm bracket is final: a forearm output later than the
+  // pairing time exists and, with pseudo_measurement (which rewrites the newest forearm output),
+  // one after that too. `all`: the streams have ended, every bracket is final.
+  void EmitReady(bool all) {
+    const std::size_t need_after = params.constraint == ConstraintMode::kPseudoMeasurement ? 2 : 1;
+    while (!pending.empty() && !fore_track.empty()) {
+      const Pending& p = pending.front();
+      if (!all) {
+        const auto after =
+            std::upper_bound(fore_track.begin(), fore_track.end(), p.upper.t_s,
+                             [](double t, const Output& o) { return t < o.t_s; });
+        if (static_cast<std::size_t>(fore_track.end() - after) < need_after) return;
+      }
+      Emit(p);
+      pending.pop_front();
+    }
+  }
+
+  void Emit(const Pending& p) {
     ArmEstimate e;
-    e.t_s = upper[k].t_s;
-    e.upper_mag_disturbed = upper_track.mag_disturbed[iu] != 0;
+    e.t_s = p.t_s;
+    e.upper_mag_disturbed = p.upper.mag_disturbed;
     // a rejected upper sample repeats the last accepted estimate, paired at that estimate's time.
+    double s = 0.0;
+    const std::size_t i0 = Bracket(p.upper.t_s, fore_track, s);
+    // later estimates pair at the same time or later: nothing before i0 is needed again
+    fore_track.erase(fore_track.begin(), fore_track.begin() + static_cast<std::ptrdiff_t>(i0));
+    const Output& f0 = fore_track.front();
+    e.fore_mag_disturbed = f0.mag_disturbed;
     SegmentPair pair;
-    pair.q_world_upper = upper_track.q_world_sensor[iu];
-    pair.q_world_fore = At(fore_track, upper_track.t_s[iu], &e.fore_mag_disturbed);
+    pair.q_world_upper = p.upper.q_world_sensor;
+    pair.q_world_fore =
+        s == 0.0 ? f0.q_world_sensor : f0.q_world_sensor.slerp(s, fore_track[1].q_world_sensor);
     // sensor → segment only where a mounting was estimated (identity stays bit-exact)
     if (out.upper.mounting.valid)
-      pair.q_world_upper = (pair.q_world_upper * q_sensor_upper).normalized();
+      pair.q_world_upper = (pair.q_world_upper * q_upper_sensor.conjugate()).normalized();
     if (out.fore.mounting.valid)
-      pair.q_world_fore = (pair.q_world_fore * q_sensor_fore).normalized();
+      pair.q_world_fore = (pair.q_world_fore * q_fore_sensor.conjugate()).normalized();
     const ConstraintCheck before = CheckElbow(pair.q_world_upper, pair.q_world_fore, params.ranges);
     e.violation_before_rad = before.violation_rad;
     // pseudo_measurement: "before" is the filters' pair before the joint update moved it
-    if (params.constraint == ConstraintMode::kPseudoMeasurement &&
-        upper_track.violation_before[iu] >= 0.0)
-      e.violation_before_rad = upper_track.violation_before[iu];
+    if (params.constraint == ConstraintMode::kPseudoMeasurement && p.upper.violation_before >= 0.0)
+      e.violation_before_rad = p.upper.violation_before;
     if (e.violation_before_rad > 0.0) ++out.infeasible;
     switch (params.constraint) {
       case ConstraintMode::kReject:
@@ -254,10 +312,9 @@ ArmTrack RunArmTracker(const std::vector<ImuSample>& upper, const std::vector<Im
         break;
       case ConstraintMode::kProject:
         if (!before.feasible()) {
-          double s_fore = 0.0;
-          const std::size_t jf = Bracket(upper_track.t_s[iu], fore_track.t_s, s_fore);
-          const double vu = upper_track.attitude_variance[iu];
-          const double vf = fore_track.attitude_variance[jf];
+          // each segment takes a share of the move in proportion to its attitude variance
+          // (the variance of the bracket's earlier forearm output)
+          const double vu = p.upper.attitude_variance, vf = f0.attitude_variance;
           const double share = vu + vf > 0.0 ? vu / (vu + vf) : 0.5;
           pair = ProjectElbow(pair, params.ranges, share);
           ++out.projected;
@@ -277,8 +334,50 @@ ArmTrack RunArmTracker(const std::vector<ImuSample>& upper, const std::vector<Im
     e.violation_after_rad = after.violation_rad;
     e.pose = ForwardKinematics(e.q_world_upper, e.q_world_fore, params.geometry);
     e.angles = after.angles;  // ElbowAnglesFrom of the output pair (CheckElbow computes it)
-    out.estimates.push_back(e);
+    sink(e);
   }
+
+  void Finish() {
+    if (finished) throw std::logic_error("ArmTracker: Finish called twice");
+    finished = true;
+    if (fore_given == 0) throw std::invalid_argument("fore stream is empty");
+    if (upper_given == 0) return;  // nothing to estimate at
+    if (!aligned) Align();
+    AdvanceFore(0.0, true);
+    upper_f.Report(out.upper);
+    fore_f.Report(out.fore);
+    if (fore_track.empty()) throw std::invalid_argument("fore stream has no valid sample");
+    EmitReady(true);
+  }
+};
+
+ArmTracker::ArmTracker(const ArmTrackerParams& params, Sink sink) {
+  params.Validate();
+  impl_ = std::make_unique<Impl>(params, std::move(sink));
+}
+ArmTracker::~ArmTracker() = default;
+void ArmTracker::AddUpper(const ImuSample& sample) { impl_->Given(sample, true); }
+void ArmTracker::AddFore(const ImuSample& sample) { impl_->Given(sample, false); }
+void ArmTracker::Finish() { impl_->Finish(); }
+const ArmTrack& ArmTracker::summary() const { return impl_->out; }
+std::size_t ArmTracker::pending() const {
+  return impl_->pending.size() + impl_->head_upper.size();
+}
+
+ArmTrack RunArmTracker(const std::vector<ImuSample>& upper, const std::vector<ImuSample>& fore,
+                       const ArmTrackerParams& params) {
+  std::vector<ArmEstimate> estimates;
+  estimates.reserve(upper.size());
+  ArmTracker tracker(params, [&](const ArmEstimate& e) { estimates.push_back(e); });
+  std::size_t next_fore = 0;
+  for (const ImuSample& u : upper) {
+    while (next_fore < fore.size() && fore[next_fore].t_s <= u.t_s) tracker.AddFore(fore[next_fore++]);
+    tracker.AddUpper(u);
+  }
+  while (next_fore < fore.size()) tracker.AddFore(fore[next_fore++]);
+  tracker.Finish();
+  ArmTrack out = tracker.summary();
+  out.estimates = std::move(estimates);
   return out;
 }
 

@@ -2,6 +2,8 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <functional>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -79,6 +81,39 @@ struct ArmTrack {
   std::size_t held = 0;            ///< reject: estimates holding the last feasible pair
   std::size_t projected = 0;       ///< project: estimates moved onto the feasible set
   std::size_t pseudo_updates = 0;  ///< pseudo_measurement: joint filter updates applied
+};
+
+/// The arm tracker fed as the samples arrive: RunArmTracker's estimates, bit for bit, with memory
+/// bounded by how far the two streams' timestamps interleave rather than by their length (an
+/// hour at 100 Hz is 360 000 estimates). Feed each stream in time order; before AddUpper(u),
+/// every forearm sample with t ≤ u.t_s must have been given (later forearm samples may come
+/// early: they wait). Estimates reach the sink in time order, each once the forearm outputs that
+/// bracket it are final (one or two forearm samples later), the rest at Finish. With alignment =
+/// posture the first search_s seconds of both streams are held until the mountings are
+/// estimated from them (tracker/mounting_alignment.h reads no further), then replayed.
+class ArmTracker {
+ public:
+  using Sink = std::function<void(const ArmEstimate&)>;
+  /// Validates params (std::invalid_argument naming the field).
+  ArmTracker(const ArmTrackerParams& params, Sink sink);
+  ~ArmTracker();
+  ArmTracker(const ArmTracker&) = delete;
+  ArmTracker& operator=(const ArmTracker&) = delete;
+
+  void AddUpper(const ImuSample& sample);
+  void AddFore(const ImuSample& sample);
+  /// Processes what waits and emits the remaining estimates. Throws std::invalid_argument when
+  /// the forearm stream had no sample, or none valid while the upper arm had some. Call once.
+  void Finish();
+  /// Counters and segment reports so far (estimates stay empty: they went to the sink); the
+  /// segment reports are filled in by Finish. Empty when the upper stream had no sample.
+  const ArmTrack& summary() const;
+  /// Estimates not yet emitted (bounded by the interleave; a test of the streaming).
+  std::size_t pending() const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
 };
 
 /// Runs both filters over their streams (each sorted by time) in time order, applies the
