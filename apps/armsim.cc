@@ -31,10 +31,16 @@ int CmdRun(const std::string& file, std::string out_dir, std::optional<std::uint
   if (compare && sc.compare.empty()) sc.compare = armsim::sim::DefaultComparison(sc.tracker);
   if (out_dir.empty()) out_dir = (fs::path("out") / sc.name).string();
   if (!quiet) std::fprintf(stderr, "armsim: running %s (%s) ...\n", sc.name.c_str(), file.c_str());
-  const armsim::sim::RunResult run = armsim::sim::RunScenario(sc, seed);
+  // the CSVs are written as the run goes, and its series are not held (an hour stays flat)
+  armsim::sim::RunOptions options;
+  options.seed = seed;
+  options.stream_dir = out_dir;
+  options.keep_series = false;
+  armsim::sim::RunResult run;
   try {
+    run = armsim::sim::RunScenario(sc, options);
     armsim::sim::WriteRunOutputs(run, out_dir);
-  } catch (const std::runtime_error& e) {
+  } catch (const armsim::sim::OutputError& e) {
     std::fprintf(stderr, "armsim run: error: %s\n", e.what());
     return kOutputFailed;
   }

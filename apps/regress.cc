@@ -70,8 +70,11 @@ Outcome RunOne(const std::string& file, const RegressOptions& opt) {
   try {
     const sim::Scenario sc = sim::LoadScenario(file, opt.overrides);
     o.name = sc.name;
-    const sim::RunResult run = sim::RunScenario(sc);
-    if (!opt.out_dir.empty()) sim::WriteRunOutputs(run, (fs::path(opt.out_dir) / sc.name).string());
+    sim::RunOptions options;
+    options.keep_series = false;  // the CSVs are written as the run goes, or not at all
+    if (!opt.out_dir.empty()) options.stream_dir = (fs::path(opt.out_dir) / sc.name).string();
+    const sim::RunResult run = sim::RunScenario(sc, options);
+    if (!opt.out_dir.empty()) sim::WriteRunOutputs(run, options.stream_dir);
     const sim::Json& m = run.metrics;
     o.failures = run.failures;
     o.wrist_cm = m["position"]["wrist"]["rmse_3d_cm"].get<double>();

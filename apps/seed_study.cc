@@ -69,7 +69,10 @@ int RunSeedStudy(const SeedStudyOptions& o) {
     if (!o.quiet)
       std::fprintf(stderr, "armsim: %s seed %llu (%d/%d) ...\n", sc.name.c_str(),
                    static_cast<unsigned long long>(seed), k + 1, o.count);
-    const sim::RunResult run = sim::RunScenario(sc, seed);
+    sim::RunOptions options;
+    options.seed = seed;
+    options.keep_series = false;  // only the metrics are kept
+    const sim::RunResult run = sim::RunScenario(sc, options);
     for (const std::string& path : sim::MetricPaths())
       if (const Json* v = sim::FindMetric(run.metrics, path)) metrics[path].push_back(v->get<double>());
     if (run.metrics.contains("comparison")) {

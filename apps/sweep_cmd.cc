@@ -376,6 +376,7 @@ int RunSweep(const SweepCliState& st) {
         o.model = sc.model == shared_path ? shared.get() : nullptr;
         o.data = data.get();
         o.variant_metrics = true;
+        o.keep_series = false;  // only the metrics are kept
         const sim::RunResult r = sim::RunScenario(sc, o);
         rec.status = "ok";
         rec.variants.emplace_back(variant_names[0], sim::FlattenMetrics(r.metrics));

@@ -314,18 +314,17 @@ std::vector<tracker::ImuSample> ApplyMagCalibration(const tracker::AccelCalibrat
   return samples;
 }
 
+void CorrectBenchSample(const BenchCalibrationResult& r, tracker::ImuSample& s) {
+  if (r.accel) s.acc_mps2 = r.gravity_mps2 * r.accel->Correct(s.acc_mps2 / r.gravity_mps2);
+  if (r.mag) s.mag_uT = r.mag_norm_uT * r.mag->Correct(s.mag_uT / r.mag_norm_uT);
+  if (r.mag && r.R_A_M) s.mag_uT = *r.R_A_M * s.mag_uT;
+  if (r.gyro_bias_radps) s.gyr_radps -= *r.gyro_bias_radps;
+  if (r.gyro_T) s.gyr_radps = *r.gyro_T * s.gyr_radps;
+}
+
 std::vector<tracker::ImuSample> ApplyBenchCalibration(const BenchCalibrationResult& r,
                                                       std::vector<tracker::ImuSample> samples) {
-  if (r.accel)
-    for (auto& s : samples)
-      s.acc_mps2 = r.gravity_mps2 * r.accel->Correct(s.acc_mps2 / r.gravity_mps2);
-  if (r.mag) samples = ApplyMagCalibration(*r.mag, std::move(samples), r.mag_norm_uT);
-  if (r.mag && r.R_A_M)
-    for (auto& s : samples) s.mag_uT = *r.R_A_M * s.mag_uT;
-  if (r.gyro_bias_radps)
-    for (auto& s : samples) s.gyr_radps -= *r.gyro_bias_radps;
-  if (r.gyro_T)
-    for (auto& s : samples) s.gyr_radps = *r.gyro_T * s.gyr_radps;
+  for (auto& s : samples) CorrectBenchSample(r, s);
   return samples;
 }
 

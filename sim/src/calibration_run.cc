@@ -156,8 +156,13 @@ Json RunCalibration(const CalibrationConfig& cfg, const std::vector<tracker::Imu
 std::vector<tracker::ImuSample> ApplyAccelCalibration(const tracker::AccelCalibration& cal,
                                                       std::vector<tracker::ImuSample> samples,
                                                       double gravity_mps2) {
-  for (auto& s : samples) s.acc_mps2 = gravity_mps2 * cal.Correct(s.acc_mps2 / gravity_mps2);
+  for (auto& s : samples) CorrectAccelSample(cal, s, gravity_mps2);
   return samples;
+}
+
+void CorrectAccelSample(const tracker::AccelCalibration& cal, tracker::ImuSample& s,
+                        double gravity_mps2) {
+  s.acc_mps2 = gravity_mps2 * cal.Correct(s.acc_mps2 / gravity_mps2);
 }
 
 tracker::AccelCalibration LoadAccelCalibrationJson(const std::string& path) {

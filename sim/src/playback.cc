@@ -50,7 +50,8 @@ PlaybackResult Play(const mjModel* m, const Motion& motion, double internal_rate
 
 PlaybackResult Play(const mjModel* m, const Motion& motion, double internal_rate_hz,
                     double truth_rate_hz, const SoftTissueParams& tissue_upper,
-                    const SoftTissueParams& tissue_fore, mjData* reuse, const PlaybackSink& sink) {
+                    const SoftTissueParams& tissue_fore, mjData* reuse, const PlaybackSink& sink,
+                    const TruthSink& truth_sink) {
   const ArmModel arm(m);
   if (motion.dof() != kArmDof) throw std::invalid_argument("motion does not match the arm model");
   const double ratio = internal_rate_hz / truth_rate_hz;
@@ -67,7 +68,7 @@ PlaybackResult Play(const mjModel* m, const Motion& motion, double internal_rate
   out.steps = n;
   out.simulated_s = static_cast<double>(n - 1) / internal_rate_hz;
   out.upper.rate_hz = out.fore.rate_hz = internal_rate_hz;
-  out.truth.reserve(n / every + 1);
+  if (!truth_sink) out.truth.reserve(n / every + 1);
 
   double q[kArmDof], qd[kArmDof], qdd[kArmDof];
   struct Tissue {
@@ -134,7 +135,10 @@ PlaybackResult Play(const mjModel* m, const Motion& motion, double internal_rate
     ts.carrying_rad = q[kElbowCarrying];
     ts.pronation_rad = q[kForearmPronation];
     for (int j = 0; j < kArmDof; ++j) ts.q_rad[j] = q[j];
-    out.truth.push_back(ts);
+    if (truth_sink)
+      truth_sink(ts);
+    else
+      out.truth.push_back(ts);
   }
   return out;
 }

@@ -4,7 +4,11 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <deque>
 #include <filesystem>
+#include <functional>
+#include <limits>
+#include <memory>
 
 #include "sim/arm_model.h"
 #include "sim/atomic_file.h"
@@ -115,12 +119,179 @@ RunResult RunScenario(const Scenario& sc, std::optional<std::uint64_t> seed) {
   return RunScenario(sc, o);
 }
 
+const char* const kImuCsvHeader =
+    "t_s,gyr_x_radps,gyr_y_radps,gyr_z_radps,acc_x_mps2,acc_y_mps2,acc_z_mps2,mag_x_uT,mag_y_uT,"
+    "mag_z_uT";
+
+namespace {
+
+void Append(std::string& s, double v) { s += FormatDouble(v); }
+void AppendVec(std::string& s, const Eigen::Vector3d& v) {
+  for (int i = 0; i < 3; ++i) s += ',', Append(s, v[i]);
+}
+void AppendQuat(std::string& s, const Eigen::Quaterniond& q) {
+  double wxyz[4];
+  tracker::QuatToWxyz(q, wxyz);
+  for (double c : wxyz) s += ',', Append(s, c);
+}
+
+void AppendImuRow(std::string& s, const tracker::ImuSample& x) {
+  Append(s, x.t_s);
+  AppendVec(s, x.gyr_radps);
+  AppendVec(s, x.acc_mps2);
+  AppendVec(s, x.mag_uT);
+  s += '\n';
+}
+
+std::string TimeseriesHeader() {
+  std::string s = "t_s";
+  for (const char* who : {"true", "est"}) {
+    for (const char* seg : {"upper", "fore"})
+      for (const char* c : {"w", "x", "y", "z"})
+        s += std::string(",") + who + "_q_world_" + seg + "_" + c;
+    for (const char* joint : {"elbow", "wrist"})
+      for (const char* c : {"x", "y", "z"})
+        s += std::string(",") + who + "_" + joint + "_" + c + "_m";
+    for (const char* a : {"flexion", "carrying", "pronation"})
+      s += std::string(",") + who + "_" + a + "_deg";
+  }
+  s += ",err_upper_deg,err_fore_deg,err_elbow_cm,err_wrist_cm";
+  for (const char* joint : kArmJointNames) s += std::string(",true_") + joint + "_deg";
+  s += '\n';
+  return s;
+}
+
+void AppendTimeseriesRow(std::string& s, const TruthSample& t, const tracker::ArmEstimate& e) {
+  using tracker::kDegPerRad;
+  Append(s, t.t_s);
+  AppendQuat(s, t.q_world_upper);
+  AppendQuat(s, t.q_world_fore);
+  AppendVec(s, t.elbow_m);
+  AppendVec(s, t.wrist_m);
+  for (double a : {t.flexion_rad, t.carrying_rad, t.pronation_rad})
+    s += ',', Append(s, a * kDegPerRad);
+  AppendQuat(s, e.q_world_upper);
+  AppendQuat(s, e.q_world_fore);
+  AppendVec(s, e.pose.elbow_m);
+  AppendVec(s, e.pose.wrist_m);
+  for (double a : {e.angles.flexion_rad, e.angles.carrying_rad, e.angles.pronation_rad})
+    s += ',', Append(s, a * kDegPerRad);
+  s += ',',
+      Append(s, tracker::ErrorBetween(e.q_world_upper, t.q_world_upper).total_rad * kDegPerRad);
+  s += ',', Append(s, tracker::ErrorBetween(e.q_world_fore, t.q_world_fore).total_rad * kDegPerRad);
+  s += ',', Append(s, 100.0 * (e.pose.elbow_m - t.elbow_m).norm());
+  s += ',', Append(s, 100.0 * (e.pose.wrist_m - t.wrist_m).norm());
+  for (double q : t.q_rad) s += ',', Append(s, q * kDegPerRad);
+  s += '\n';
+}
+
+/// A CSV written a block of rows at a time into an AtomicFileWriter: a long run's CSV is never
+/// held whole in memory (an hour at 25 Hz is ~60 MB of text), and one that is not committed
+/// leaves no file. Failures throw OutputError naming the file.
+class CsvStream {
+ public:
+  CsvStream(const std::string& path, std::string header) try : w_(path), block_(std::move(header)) {
+  } catch (const std::runtime_error& e) {
+    throw OutputError(e.what());
+  }
+  std::string& text() { return block_; }  ///< append a row, then call RowDone
+  void RowDone() {
+    if (block_.size() >= (1u << 16)) Flush();
+  }
+  void Commit() {
+    Flush();
+    try {
+      w_.Commit();
+    } catch (const std::runtime_error& e) {
+      throw OutputError(e.what());
+    }
+  }
+
+ private:
+  void Flush() {
+    try {
+      w_.Write(block_);
+    } catch (const std::runtime_error& e) {
+      throw OutputError(e.what());
+    }
+    block_.clear();
+  }
+  AtomicFileWriter w_;
+  std::string block_;
+};
+
+/// Writes `rows` rows through `append(text, i)` into `path` atomically.
+template <typename AppendRow>
+void WriteCsvAtomic(const std::string& path, const std::string& header, std::size_t rows,
+                    AppendRow&& append) {
+  CsvStream csv(path, header);
+  for (std::size_t i = 0; i < rows; ++i) append(csv.text(), i), csv.RowDone();
+  csv.Commit();
+}
+
+void CreateOutputFolder(const std::string& dir) {
+  std::error_code ec;
+  fs::create_directories(dir, ec);
+  if (ec) throw OutputError(dir + ": cannot create output folder: " + ec.message());
+}
+
+// The truth samples from the oldest one an estimate may still pair with (all of them when
+// nothing is dropped): tick i is the truth at t = i / rate.
+class TruthWindow {
+ public:
+  void Push(const TruthSample& t) { q_.push_back(t); }
+  std::size_t end() const { return base_ + q_.size(); }
+  const TruthSample& At(std::size_t i) const { return q_[i - base_]; }
+  void DropBefore(std::size_t i) {
+    while (base_ < i && !q_.empty()) q_.pop_front(), ++base_;
+  }
+  std::vector<TruthSample> Take() { return {q_.begin(), q_.end()}; }
+
+ private:
+  std::deque<TruthSample> q_;
+  std::size_t base_ = 0;
+};
+
+// One tracker of the run (the scenario's own or a compare: entry): its ArmTracker, its
+// estimates waiting for the truth at their time, and its scorer.
+struct TrackerRun {
+  TrackerRun(const TrackerConfig& c, const Scenario& sc) : cfg(&c), scorer(sc, ScoredFrom(sc)) {}
+  const TrackerConfig* cfg;
+  std::unique_ptr<tracker::ArmTracker> tracker;
+  std::deque<tracker::ArmEstimate> waiting;
+  TrackScorer scorer;
+  std::size_t paired = 0;  // estimates paired so far: the next one's truth tick is ≥ this
+  std::function<void(const TruthSample&, const tracker::ArmEstimate&)> on_pair;  // the main one
+  tracker::ArmTrack summary;
+
+  // pairs each waiting estimate whose truth has been played: a dropped sample has no estimate,
+  // and a unit's clock error shows as the error it causes. `ended`: the playback is over.
+  void Pair(const TruthWindow& truth, double rate_hz, bool ended) {
+    while (!waiting.empty()) {
+      const tracker::ArmEstimate& e = waiting.front();
+      const auto i = static_cast<std::size_t>(std::llround(e.t_s * rate_hz));
+      if (i < paired) throw std::logic_error("tracker estimates out of time order");
+      if (i >= truth.end()) {
+        if (ended) throw std::runtime_error("estimate time outside the recording");
+        return;
+      }
+      scorer.Add(truth.At(i), e);
+      if (on_pair) on_pair(truth.At(i), e);
+      ++paired;
+      waiting.pop_front();
+    }
+  }
+};
+
+}  // namespace
+
 RunResult RunScenario(const Scenario& sc, const RunOptions& options) {
   const auto t0 = std::chrono::steady_clock::now();
   RunResult run;
   run.scenario = sc;
   run.seed = options.seed.value_or(sc.seed);
   Prepared p = Prepare(sc, run.seed, options.model);
+  const double rate_hz = sc.upper.rate_hz;  // the truth's and the estimates' rate
 
   // the soft tissue's random motion: a stream of its own per IMU (500 upper, 501 fore), so
   // --seed changes it and no other draw moves
@@ -138,25 +309,134 @@ RunResult RunScenario(const Scenario& sc, const RunOptions& options) {
     return model;
   };
   const std::unique_ptr<SensorModel> part_upper = make(sc.upper, 0), part_fore = make(sc.fore, 1);
+
+  // each IMU's bench calibration: the same drawn unit (stream 100 + unit) turned on a bench,
+  // with noise of its own (stream 500 + unit); sim/bench_calibration.h. Done first, so that the
+  // samples are corrected as they come.
+  Json bench;
+  std::optional<BenchCalibrationResult> bench_cal[2];
+  for (int unit = 0; unit < 2; ++unit) {
+    const ImuConfig& imu = unit == 0 ? sc.upper : sc.fore;
+    if (!imu.bench_calibration.enabled) continue;
+    bench_cal[unit] = RunBenchCalibration(
+        imu.bench_calibration, imu.errors, DeriveSeed(run.seed, 100 + unit),
+        DeriveSeed(run.seed, 500 + unit), imu.rate_hz,
+        NedFromMj(Eigen::Vector3d(p.model->opt.gravity[0], p.model->opt.gravity[1],
+                                  p.model->opt.gravity[2])),
+        NedFromMj(Eigen::Vector3d(p.model->opt.magnetic[0], p.model->opt.magnetic[1],
+                                  p.model->opt.magnetic[2])));
+    bench[unit == 0 ? "upper" : "fore"] = bench_cal[unit]->metrics;
+  }
+  const double g = 9.80665;  // the unit of the fits: g, as in PoseAveragesG
+
+  // The trackers: every one that needs no fit to the run's own samples runs while the arm plays;
+  // those with tracker.calibrate run after it, on the samples corrected by that fit, which needs
+  // the whole recording (and then so does the truth they are paired with).
+  std::vector<std::unique_ptr<TrackerRun>> trackers;  // the scenario's own first, then compare:
+  trackers.push_back(std::make_unique<TrackerRun>(sc.tracker, sc));
+  for (const ComparisonEntry& c : sc.compare) trackers.push_back(std::make_unique<TrackerRun>(c.tracker, sc));
+  bool any_calibrate = false;
+  for (auto& t : trackers) {
+    any_calibrate |= t->cfg->calibrate;
+    TrackerRun* r = t.get();
+    if (!r->cfg->calibrate)
+      r->tracker = std::make_unique<tracker::ArmTracker>(
+          r->cfg->params, [r](const tracker::ArmEstimate& e) { r->waiting.push_back(e); });
+  }
+  // the measured samples whole: for RunResult, or for the `calibration:` fit; the corrected ones
+  // and the truth whole: for the trackers that use the fit
+  const bool keep_raw = options.keep_series || sc.calibration.enabled;
+  const bool keep_for_fit = any_calibrate;
+
+  // outputs written as the run goes
+  std::optional<CsvStream> csv_imu[2], csv_timeseries;
+  if (!options.stream_dir.empty()) {
+    CreateOutputFolder(options.stream_dir);
+    std::error_code ec;  // the folder's old results are being replaced: it no longer looks complete
+    fs::remove(fs::path(options.stream_dir) / "metrics.json", ec);
+    const std::string header = std::string(kImuCsvHeader) + "\n";
+    csv_imu[0].emplace((fs::path(options.stream_dir) / "imu_upper.csv").string(), header);
+    csv_imu[1].emplace((fs::path(options.stream_dir) / "imu_fore.csv").string(), header);
+    csv_timeseries.emplace((fs::path(options.stream_dir) / "timeseries.csv").string(),
+                           TimeseriesHeader());
+    run.streamed_to = options.stream_dir;
+  }
+  trackers.front()->on_pair = [&](const TruthSample& t, const tracker::ArmEstimate& e) {
+    if (csv_timeseries) AppendTimeseriesRow(csv_timeseries->text(), t, e), csv_timeseries->RowDone();
+    if (options.keep_series) run.truth.push_back(t), run.estimate.push_back(e);
+  };
+
   // the sensors measure while the arm plays: the internal-rate signals are never held whole
-  // (an hour at 1 kHz would be ~0.5 GB), only the output-rate samples
+  // (an hour at 1 kHz would be ~0.5 GB), and with keep_series false nor are the samples
   const std::size_t steps = PlaybackSteps(*p.motion, sc.internal_rate_hz);
-  const std::unique_ptr<MeasureStream> measure_upper = part_upper->Start(
-      sc.internal_rate_hz, steps, sc.upper.rate_hz, rng_upper, run.upper);
-  const std::unique_ptr<MeasureStream> measure_fore =
-      part_fore->Start(sc.internal_rate_hz, steps, sc.fore.rate_hz, rng_fore, run.fore);
-  PlaybackResult pb =
-      Play(p.model.get(), *p.motion, sc.internal_rate_hz, sc.upper.rate_hz, tissue[0], tissue[1],
-           options.model != nullptr ? options.data : nullptr,
-           [&](const IdealImuPoint& upper, const IdealImuPoint& fore) {
-             measure_upper->Push(upper);
-             measure_fore->Push(fore);
-           });
-  measure_upper->Finish();
-  measure_fore->Finish();
+  std::vector<tracker::ImuSample> fresh[2];  // each stream's newest samples, not yet taken
+  const std::unique_ptr<MeasureStream> measure[2] = {
+      part_upper->Start(sc.internal_rate_hz, steps, sc.upper.rate_hz, rng_upper, fresh[0]),
+      part_fore->Start(sc.internal_rate_hz, steps, sc.fore.rate_hz, rng_fore, fresh[1])};
+  std::vector<tracker::ImuSample> corrected[2];  // keep_for_fit: what the trackers saw
+  std::deque<tracker::ImuSample> upper_waiting;  // until the forearm has passed its time
+  double fore_newest_s = -std::numeric_limits<double>::infinity();
+  std::size_t samples[2] = {0, 0};
+  TruthWindow truth;
+  auto live = [&](auto&& f) {  // the trackers that run during the playback
+    for (auto& t : trackers)
+      if (t->tracker) f(*t);
+  };
+  auto pair_live = [&](bool ended) {
+    std::size_t keep_from = std::numeric_limits<std::size_t>::max();
+    live([&](TrackerRun& t) {
+      t.Pair(truth, rate_hz, ended);
+      keep_from = std::min(keep_from, t.paired);
+    });
+    if (!keep_for_fit) truth.DropBefore(keep_from);
+  };
+  // the new samples: written, corrected (calibration file, bench calibration), given to the
+  // live trackers — an upper-arm sample once every forearm sample up to its time has been
+  auto take = [&](bool ended) {
+    for (int unit : {1, 0}) {
+      const ImuConfig& imu = unit == 0 ? sc.upper : sc.fore;
+      for (const tracker::ImuSample& raw : fresh[unit]) {
+        ++samples[unit];
+        if (csv_imu[unit]) AppendImuRow(csv_imu[unit]->text(), raw), csv_imu[unit]->RowDone();
+        if (keep_raw) (unit == 0 ? run.upper : run.fore).push_back(raw);
+        tracker::ImuSample x = raw;
+        if (imu.accel_calibration) CorrectAccelSample(*imu.accel_calibration, x, g);
+        if (bench_cal[unit]) CorrectBenchSample(*bench_cal[unit], x);
+        if (keep_for_fit) corrected[unit].push_back(x);
+        if (unit == 1) {
+          fore_newest_s = std::max(fore_newest_s, x.t_s);
+          live([&](TrackerRun& t) { t.tracker->AddFore(x); });
+        } else {
+          upper_waiting.push_back(x);
+        }
+      }
+      fresh[unit].clear();
+    }
+    while (!upper_waiting.empty() && (ended || upper_waiting.front().t_s < fore_newest_s)) {
+      live([&](TrackerRun& t) { t.tracker->AddUpper(upper_waiting.front()); });
+      upper_waiting.pop_front();
+    }
+    pair_live(false);
+  };
+  PlaybackResult pb = Play(
+      p.model.get(), *p.motion, sc.internal_rate_hz, rate_hz, tissue[0], tissue[1],
+      options.model != nullptr ? options.data : nullptr,
+      [&](const IdealImuPoint& upper, const IdealImuPoint& fore) {
+        measure[0]->Push(upper);
+        measure[1]->Push(fore);
+        if (!fresh[0].empty() || !fresh[1].empty()) take(false);
+      },
+      [&](const TruthSample& t) { truth.Push(t); });
+  measure[0]->Finish();
+  measure[1]->Finish();
+  take(true);
+  live([&](TrackerRun& t) { t.tracker->Finish(); });
+  pair_live(true);
   run.steps = pb.steps;
   p.motion.reset();  // a long square's IK knots are tens of MB, and nothing after this plays
 
+  // the run's own fit (the `calibration:` block) to the whole recording, and the trackers that
+  // use it (tracker.calibrate), on the fitted unit's samples corrected by it
   Json calibration;  // `calibration:` block (sim/calibration_run.h)
   const bool cal_fore = sc.calibration.imu == "fore";
   std::optional<tracker::AccelCalibration> fitted;
@@ -164,75 +444,25 @@ RunResult RunScenario(const Scenario& sc, const RunOptions& options) {
     calibration = RunCalibration(sc.calibration, cal_fore ? run.fore : run.upper,
                                  drawn[cal_fore ? 1 : 0].acc, DeriveSeed(run.seed, 300), &fitted);
   }
-  // what the tracker sees: each IMU's samples, corrected by its calibration file if it has one,
-  // and by the run's own fit with tracker.calibrate. Copies are made only where a correction
-  // applies: an hour of samples is tens of MB.
-  const double g = 9.80665;  // the unit of the fits: g, as in PoseAveragesG
-  std::vector<tracker::ImuSample> corrected[2];
-  const std::vector<tracker::ImuSample>* in[2] = {&run.upper, &run.fore};
-  auto correct = [&](int unit, auto&& apply) {
-    corrected[unit] = apply(in[unit] == &corrected[unit] ? std::move(corrected[unit]) : *in[unit]);
-    in[unit] = &corrected[unit];
-  };
-  for (int unit = 0; unit < 2; ++unit) {
-    const ImuConfig& imu = unit == 0 ? sc.upper : sc.fore;
-    if (imu.accel_calibration)
-      correct(unit, [&](std::vector<tracker::ImuSample> x) {
-        return ApplyAccelCalibration(*imu.accel_calibration, std::move(x), g);
-      });
-  }
-  // … and by its bench calibration: the same drawn unit (stream 100 + unit) turned on a bench,
-  // with noise of its own (stream 500 + unit); sim/bench_calibration.h
-  Json bench;
-  for (int unit = 0; unit < 2; ++unit) {
-    const ImuConfig& imu = unit == 0 ? sc.upper : sc.fore;
-    if (!imu.bench_calibration.enabled) continue;
-    const BenchCalibrationResult b = RunBenchCalibration(
-        imu.bench_calibration, imu.errors, DeriveSeed(run.seed, 100 + unit),
-        DeriveSeed(run.seed, 500 + unit), imu.rate_hz,
-        NedFromMj(Eigen::Vector3d(p.model->opt.gravity[0], p.model->opt.gravity[1],
-                                  p.model->opt.gravity[2])),
-        NedFromMj(Eigen::Vector3d(p.model->opt.magnetic[0], p.model->opt.magnetic[1],
-                                  p.model->opt.magnetic[2])));
-    correct(unit, [&](std::vector<tracker::ImuSample> x) {
-      return ApplyBenchCalibration(b, std::move(x));
-    });
-    bench[unit == 0 ? "upper" : "fore"] = b.metrics;
-  }
-  // … and with the run's own fit (a copy of the fitted unit's samples only)
-  std::vector<tracker::ImuSample> fit_corrected;
-  const std::vector<tracker::ImuSample>* cal[2] = {in[0], in[1]};
-  const bool any_calibrate =
-      sc.tracker.calibrate ||
-      std::any_of(sc.compare.begin(), sc.compare.end(),
-                  [](const ComparisonEntry& c) { return c.tracker.calibrate; });
   if (any_calibrate) {
-    // a fit to those same samples; without a fit (status ill_conditioned or diverged) the tracker
-    // sees them uncorrected, and metrics say so
+    // without a fit (status ill_conditioned or diverged) the tracker sees the samples
+    // uncorrected, and metrics say so
     calibration["applied"] = fitted.has_value();
-    if (fitted) {
-      const int unit = cal_fore ? 1 : 0;
-      fit_corrected = ApplyAccelCalibration(*fitted, *in[unit], g);
-      cal[unit] = &fit_corrected;
+    if (fitted)
+      for (tracker::ImuSample& x : corrected[cal_fore ? 1 : 0]) CorrectAccelSample(*fitted, x, g);
+    for (auto& t : trackers) {
+      if (!t->cfg->calibrate) continue;
+      tracker::ArmTrack track = tracker::RunArmTracker(corrected[0], corrected[1], t->cfg->params);
+      t->waiting.assign(track.estimates.begin(), track.estimates.end());
+      track.estimates = {};
+      t->Pair(truth, rate_hz, true);
+      t->summary = std::move(track);
     }
   }
-  auto track = [&](const TrackerConfig& cfg) {
-    return cfg.calibrate ? tracker::RunArmTracker(*cal[0], *cal[1], cfg.params)
-                         : tracker::RunArmTracker(*in[0], *in[1], cfg.params);
-  };
-  tracker::ArmTrack main_track = track(sc.tracker);
-  const std::vector<tracker::ArmEstimate>& estimates = main_track.estimates;
-  // pair each estimate (at an upper-arm timestamp) with the truth at that time: a dropped sample
-  // has no estimate, and a unit's clock error shows as the error it causes. The estimates come
-  // in time order, one per tick at most, so tick i ≥ k and the truth is paired in place.
-  for (std::size_t k = 0; k < estimates.size(); ++k) {
-    const auto i = static_cast<std::size_t>(std::llround(estimates[k].t_s * sc.upper.rate_hz));
-    if (i >= pb.truth.size()) throw std::runtime_error("estimate time outside the recording");
-    if (i < k) throw std::logic_error("tracker estimates out of time order");
-    if (i != k) pb.truth[k] = pb.truth[i];
-  }
-  pb.truth.resize(estimates.size());
-  run.truth = std::move(pb.truth);
+  for (auto& t : trackers)
+    if (t->tracker) t->summary = t->tracker->summary();
+  if (!options.keep_series) run.upper.clear(), run.upper.shrink_to_fit(), run.fore.clear(), run.fore.shrink_to_fit();
+  if (csv_imu[0]) csv_imu[0]->Commit(), csv_imu[1]->Commit(), csv_timeseries->Commit();
 
   const double wall_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -244,10 +474,10 @@ RunResult RunScenario(const Scenario& sc, const RunOptions& options) {
   m["tracker"] = TrackerBlock(sc.tracker);
   m["imu"] = Json{{"upper",
                    {{"rate_hz", sc.upper.rate_hz}, {"sensors", sc.upper.Description()},
-                    {"samples", run.upper.size()}}},
+                    {"samples", samples[0]}}},
                   {"fore",
                    {{"rate_hz", sc.fore.rate_hz}, {"sensors", sc.fore.Description()},
-                    {"samples", run.fore.size()}}}};
+                    {"samples", samples[1]}}}};
   for (auto [name, imu] : {std::pair{"upper", &sc.upper}, std::pair{"fore", &sc.fore}})
     if (!imu->calibration_file.empty()) m["imu"][name]["calibration_file"] = imu->calibration_file;
   for (int unit = 0; unit < 2; ++unit) {  // the injected mounting, segment ← sensor, w ≥ 0
@@ -257,24 +487,19 @@ RunResult RunScenario(const Scenario& sc, const RunOptions& options) {
   }
   // the tracker's own blocks: score (the calibration posture is not scored: warmup_s counts from
   // the motion's own start), then the constraint, alignment, filter and magnetic blocks
-  auto tracker_blocks = [&](const tracker::ArmTrack& t, const std::vector<TruthSample>& truth) {
-    Json b = Score(truth, t.estimates, ScoredFrom(sc));
-    const Json stages = TrackBlocks(sc, t, truth, ScoredFrom(sc), p.q_segment_sensor[0],
-                                    p.q_segment_sensor[1]);
-    for (auto it = stages.begin(); it != stages.end(); ++it) b[it.key()] = *it;
-    return b;
+  auto blocks = [&](const TrackerRun& t) {
+    return t.scorer.Blocks(t.summary, p.q_segment_sensor[0], p.q_segment_sensor[1]);
   };
-  const Json main_blocks = tracker_blocks(main_track, run.truth);
-  run.estimate = std::move(main_track.estimates);  // not copied: an hour is ~16 MB at 25 Hz
+  const Json main_blocks = blocks(*trackers.front());
   for (auto it = main_blocks.begin(); it != main_blocks.end(); ++it) m[it.key()] = *it;
   std::vector<Json> variant_blocks;  // with options.variant_metrics, one per compare: entry
   if (!sc.compare.empty()) {
     // every variant on the very same measured signals (sim/scenario.h, ComparisonEntry)
     Json rows = Json::array();
-    for (const ComparisonEntry& c : sc.compare) {
-      const tracker::ArmTrack t = track(c.tracker);
-      rows.push_back(ComparisonRow(c, t, run.truth, ScoredFrom(sc)));
-      if (options.variant_metrics) variant_blocks.push_back(tracker_blocks(t, run.truth));
+    for (std::size_t k = 0; k < sc.compare.size(); ++k) {
+      const TrackerRun& t = *trackers[k + 1];
+      rows.push_back(t.scorer.Row(sc.compare[k], t.summary));
+      if (options.variant_metrics) variant_blocks.push_back(blocks(t));
     }
     m["comparison"] = rows;
   }
@@ -331,94 +556,6 @@ std::vector<std::string> CheckExpectations(const std::vector<Expectation>& expec
   return out;
 }
 
-const char* const kImuCsvHeader =
-    "t_s,gyr_x_radps,gyr_y_radps,gyr_z_radps,acc_x_mps2,acc_y_mps2,acc_z_mps2,mag_x_uT,mag_y_uT,"
-    "mag_z_uT";
-
-namespace {
-void Append(std::string& s, double v) { s += FormatDouble(v); }
-void AppendVec(std::string& s, const Eigen::Vector3d& v) {
-  for (int i = 0; i < 3; ++i) s += ',', Append(s, v[i]);
-}
-void AppendQuat(std::string& s, const Eigen::Quaterniond& q) {
-  double wxyz[4];
-  tracker::QuatToWxyz(q, wxyz);
-  for (double c : wxyz) s += ',', Append(s, c);
-}
-}  // namespace
-
-namespace {
-
-void AppendImuRow(std::string& s, const tracker::ImuSample& x) {
-  Append(s, x.t_s);
-  AppendVec(s, x.gyr_radps);
-  AppendVec(s, x.acc_mps2);
-  AppendVec(s, x.mag_uT);
-  s += '\n';
-}
-
-std::string TimeseriesHeader() {
-  std::string s = "t_s";
-  for (const char* who : {"true", "est"}) {
-    for (const char* seg : {"upper", "fore"})
-      for (const char* c : {"w", "x", "y", "z"})
-        s += std::string(",") + who + "_q_world_" + seg + "_" + c;
-    for (const char* joint : {"elbow", "wrist"})
-      for (const char* c : {"x", "y", "z"})
-        s += std::string(",") + who + "_" + joint + "_" + c + "_m";
-    for (const char* a : {"flexion", "carrying", "pronation"})
-      s += std::string(",") + who + "_" + a + "_deg";
-  }
-  s += ",err_upper_deg,err_fore_deg,err_elbow_cm,err_wrist_cm";
-  for (const char* joint : kArmJointNames) s += std::string(",true_") + joint + "_deg";
-  s += '\n';
-  return s;
-}
-
-void AppendTimeseriesRow(std::string& s, const TruthSample& t, const tracker::ArmEstimate& e) {
-  using tracker::kDegPerRad;
-  Append(s, t.t_s);
-  AppendQuat(s, t.q_world_upper);
-  AppendQuat(s, t.q_world_fore);
-  AppendVec(s, t.elbow_m);
-  AppendVec(s, t.wrist_m);
-  for (double a : {t.flexion_rad, t.carrying_rad, t.pronation_rad})
-    s += ',', Append(s, a * kDegPerRad);
-  AppendQuat(s, e.q_world_upper);
-  AppendQuat(s, e.q_world_fore);
-  AppendVec(s, e.pose.elbow_m);
-  AppendVec(s, e.pose.wrist_m);
-  for (double a : {e.angles.flexion_rad, e.angles.carrying_rad, e.angles.pronation_rad})
-    s += ',', Append(s, a * kDegPerRad);
-  s += ',',
-      Append(s, tracker::ErrorBetween(e.q_world_upper, t.q_world_upper).total_rad * kDegPerRad);
-  s += ',', Append(s, tracker::ErrorBetween(e.q_world_fore, t.q_world_fore).total_rad * kDegPerRad);
-  s += ',', Append(s, 100.0 * (e.pose.elbow_m - t.elbow_m).norm());
-  s += ',', Append(s, 100.0 * (e.pose.wrist_m - t.wrist_m).norm());
-  for (double q : t.q_rad) s += ',', Append(s, q * kDegPerRad);
-  s += '\n';
-}
-
-/// Writes `rows` rows through `append(text, i)` into `path` atomically, a block of rows at a
-/// time: a long run's CSV is never held whole in memory (an hour at 25 Hz is ~60 MB of text).
-template <typename AppendRow>
-void WriteCsvAtomic(const std::string& path, const std::string& header, std::size_t rows,
-                    AppendRow&& append) {
-  AtomicFileWriter w(path);
-  std::string block = header;
-  for (std::size_t i = 0; i < rows; ++i) {
-    append(block, i);
-    if (block.size() >= (1u << 16)) {
-      w.Write(block);
-      block.clear();
-    }
-  }
-  w.Write(block);
-  w.Commit();
-}
-
-}  // namespace
-
 std::string ImuCsv(const std::vector<tracker::ImuSample>& samples) {
   std::string s = kImuCsvHeader;
   s += '\n';
@@ -436,22 +573,29 @@ std::string TimeseriesCsv(const RunResult& run) {
 }
 
 void WriteRunOutputs(const RunResult& run, const std::string& dir) {
+  CreateOutputFolder(dir);
   std::error_code ec;
-  fs::create_directories(dir, ec);
-  if (ec) throw std::runtime_error(dir + ": cannot create output folder: " + ec.message());
-  const std::string imu_header = std::string(kImuCsvHeader) + "\n";
-  for (auto [name, samples] : {std::pair{"imu_upper.csv", &run.upper}, std::pair{"imu_fore.csv", &run.fore}})
-    WriteCsvAtomic((fs::path(dir) / name).string(), imu_header, samples->size(),
-                   [&](std::string& s, std::size_t i) { AppendImuRow(s, (*samples)[i]); });
-  WriteCsvAtomic((fs::path(dir) / "timeseries.csv").string(), TimeseriesHeader(), run.truth.size(),
-                 [&](std::string& s, std::size_t i) {
-                   AppendTimeseriesRow(s, run.truth[i], run.estimate[i]);
-                 });
-  if (run.metrics.contains("comparison"))
-    WriteFileAtomic((fs::path(dir) / "comparison.md").string(),
-                    ComparisonMarkdown(run.scenario.name, run.metrics["comparison"]));
-  // metrics last: its presence marks a complete run folder
-  WriteFileAtomic((fs::path(dir) / "metrics.json").string(), run.metrics.dump(2) + "\n");
+  const bool streamed = !run.streamed_to.empty() && fs::equivalent(run.streamed_to, dir, ec);
+  if (!streamed) {
+    const std::string imu_header = std::string(kImuCsvHeader) + "\n";
+    for (auto [name, samples] :
+         {std::pair{"imu_upper.csv", &run.upper}, std::pair{"imu_fore.csv", &run.fore}})
+      WriteCsvAtomic((fs::path(dir) / name).string(), imu_header, samples->size(),
+                     [&](std::string& s, std::size_t i) { AppendImuRow(s, (*samples)[i]); });
+    WriteCsvAtomic((fs::path(dir) / "timeseries.csv").string(), TimeseriesHeader(),
+                   run.truth.size(), [&](std::string& s, std::size_t i) {
+                     AppendTimeseriesRow(s, run.truth[i], run.estimate[i]);
+                   });
+  }
+  try {
+    if (run.metrics.contains("comparison"))
+      WriteFileAtomic((fs::path(dir) / "comparison.md").string(),
+                      ComparisonMarkdown(run.scenario.name, run.metrics["comparison"]));
+    // metrics last: its presence marks a complete run folder
+    WriteFileAtomic((fs::path(dir) / "metrics.json").string(), run.metrics.dump(2) + "\n");
+  } catch (const std::runtime_error& e) {
+    throw OutputError(e.what());
+  }
 }
 
 }  // namespace armsim::sim

@@ -4,6 +4,8 @@
 #include <cmath>
 #include <sstream>
 #include <stdexcept>
+#include <tuple>
+#include <utility>
 
 #include "sim/bench_calibration.h"
 #include "sim/calibration_run.h"
@@ -15,122 +17,117 @@ namespace {
 
 using tracker::kDegPerRad;
 
-struct AngleSeries {
-  std::vector<double> total, heading, inclination;
-};
-
-// least-squares slope of y over t, per minute (0 for fewer than two samples).
-double SlopePerMin(const std::vector<double>& t_s, const std::vector<double>& y) {
-  const double n = static_cast<double>(y.size());
-  double st = 0, sy = 0, stt = 0, sty = 0;
-  for (std::size_t i = 0; i < y.size(); ++i)
-    st += t_s[i], sy += y[i], stt += t_s[i] * t_s[i], sty += t_s[i] * y[i];
-  const double den = n * stt - st * st;
-  return (y.size() > 1 && den > 0.0) ? 60.0 * (n * sty - st * sy) / den : 0.0;
-}
-
-Json OrientationBlock(const AngleSeries& s, const std::vector<double>& t_s) {
-  auto rms = [](const std::vector<double>& v) {
-    double sum = 0.0;
-    for (double x : v) sum += x * x;
-    return v.empty() ? 0.0 : std::sqrt(sum / static_cast<double>(v.size()));
-  };
-  const double mx = s.total.empty() ? 0.0 : *std::max_element(s.total.begin(), s.total.end());
-  return Json{{"rmse_deg", rms(s.total) * kDegPerRad},
-              {"heading_rmse_deg", rms(s.heading) * kDegPerRad},
-              {"inclination_rmse_deg", rms(s.inclination) * kDegPerRad},
-              {"max_deg", mx * kDegPerRad},
-              // drift: least-squares slope of the total error over time
-              {"drift_deg_per_min", SlopePerMin(t_s, s.total) * kDegPerRad}};
-}
-
-Json PositionBlock(const std::vector<Eigen::Vector3d>& err_m, const std::vector<double>& t_s) {
-  Json block;
-  const char* axes[3] = {"x", "y", "z"};
-  for (int a = 0; a < 3; ++a) {
-    std::vector<double> e(err_m.size());
-    for (std::size_t i = 0; i < err_m.size(); ++i) e[i] = 100.0 * err_m[i][a];
-    const AxisStats st = AxisStatsOf(e);
-    block[axes[a]] =
-        Json{{"mean_abs_cm", st.mean_abs_cm}, {"std_cm", st.std_cm}, {"rms_cm", st.rms_cm}};
-  }
-  double sum = 0.0, mx = 0.0;
-  for (const auto& e : err_m) {
-    sum += e.squaredNorm();
-    mx = std::max(mx, e.norm());
-  }
-  const double n = static_cast<double>(std::max<std::size_t>(1, err_m.size()));
-  block["rmse_3d_cm"] = 100.0 * std::sqrt(sum / n);
-  block["max_3d_cm"] = 100.0 * mx;
-  // drift: least-squares slope of the 3-D error over time
-  std::vector<double> e3(err_m.size());
-  for (std::size_t i = 0; i < err_m.size(); ++i) e3[i] = 100.0 * err_m[i].norm();
-  block["drift_cm_per_min"] = SlopePerMin(t_s, e3);
-  return block;
-}
-
-double Rmse(const std::vector<double>& v) {
-  double s = 0.0;
-  for (double x : v) s += x * x;
-  return v.empty() ? 0.0 : std::sqrt(s / static_cast<double>(v.size()));
+double RmsOf(double sum_sq, std::size_t n) {
+  return n == 0 ? 0.0 : std::sqrt(sum_sq / static_cast<double>(n));
 }
 
 }  // namespace
 
-AxisStats AxisStatsOf(const std::vector<double>& e) {
+void AxisAccumulator::Add(double e) {
+  ++n_;
+  sum_abs_ += std::abs(e);
+  sum_sq_ += e * e;
+  const double d = e - mean_;
+  mean_ += d / static_cast<double>(n_);
+  m2_ += d * (e - mean_);
+}
+
+AxisStats AxisAccumulator::Stats() const {
   AxisStats st;
-  if (e.empty()) return st;
-  const double n = static_cast<double>(e.size());
-  double sum = 0.0, sum_abs = 0.0, sum_sq = 0.0;
-  for (double x : e) sum += x, sum_abs += std::abs(x), sum_sq += x * x;
-  const double mean = sum / n;
-  double var = 0.0;
-  for (double x : e) var += (x - mean) * (x - mean);
-  st.mean_abs_cm = sum_abs / n;
-  st.std_cm = std::sqrt(var / n);
-  st.rms_cm = std::sqrt(sum_sq / n);
+  if (n_ == 0) return st;
+  const double n = static_cast<double>(n_);
+  st.mean_abs_cm = sum_abs_ / n;
+  st.std_cm = std::sqrt(std::max(0.0, m2_) / n);  // population
+  st.rms_cm = std::sqrt(sum_sq_ / n);
   return st;
+}
+
+AxisStats AxisStatsOf(const std::vector<double>& e) {
+  AxisAccumulator a;
+  for (double x : e) a.Add(x);
+  return a.Stats();
+}
+
+void SlopeAccumulator::Add(double t, double y) {
+  ++n_;
+  st_ += t, sy_ += y, stt_ += t * t, sty_ += t * y;
+}
+
+double SlopeAccumulator::PerMinute() const {
+  const double n = static_cast<double>(n_);
+  const double den = n * stt_ - st_ * st_;
+  return (n_ > 1 && den > 0.0) ? 60.0 * (n * sty_ - st_ * sy_) / den : 0.0;
+}
+
+void ScoreAccumulator::Add(const TruthSample& tr, const tracker::ArmEstimate& es) {
+  if (std::abs(tr.t_s - es.t_s) > 1e-9)
+    throw std::invalid_argument("truth and estimate times differ");
+  ++total_;
+  if (tr.t_s < warmup_s_) return;
+  ++scored_;
+  // segment orientations: the tracker's (sensor = segment unless it estimates the mounting)
+  // against the true segment's, so an unestimated mounting rotation counts as error
+  for (auto [a, q_est, q_true] : {std::tuple{&upper_, es.q_world_upper, tr.q_world_upper},
+                                  std::tuple{&fore_, es.q_world_fore, tr.q_world_fore}}) {
+    const tracker::OrientationError oe = tracker::ErrorBetween(q_est, q_true);
+    a->sum_total += oe.total_rad * oe.total_rad;
+    a->sum_heading += oe.heading_rad * oe.heading_rad;
+    a->sum_inclination += oe.inclination_rad * oe.inclination_rad;
+    a->max = std::max(a->max, oe.total_rad);
+    a->drift.Add(tr.t_s, oe.total_rad);  // drift: the total error's least-squares slope
+  }
+  for (auto [p, err] : {std::pair{&elbow_, Eigen::Vector3d(es.pose.elbow_m - tr.elbow_m)},
+                        std::pair{&wrist_, Eigen::Vector3d(es.pose.wrist_m - tr.wrist_m)}}) {
+    for (int k = 0; k < 3; ++k) p->axis[k].Add(100.0 * err[k]);
+    p->sum_sq += err.squaredNorm();
+    p->max = std::max(p->max, err.norm());
+    p->drift.Add(tr.t_s, 100.0 * err.norm());  // drift: the 3-D error's least-squares slope
+  }
+  auto sq = [](double x) { return x * x; };
+  sum_flexion_ += sq(tracker::WrapAngle(es.angles.flexion_rad - tr.flexion_rad));
+  sum_pronation_ += sq(tracker::WrapAngle(es.angles.pronation_rad - tr.pronation_rad));
+  sum_carrying_ += sq(tracker::WrapAngle(es.angles.carrying_rad - tr.carrying_rad));
+}
+
+Json ScoreAccumulator::Result() const {
+  auto orientation = [&](const Angle& a) {
+    return Json{{"rmse_deg", RmsOf(a.sum_total, scored_) * kDegPerRad},
+                {"heading_rmse_deg", RmsOf(a.sum_heading, scored_) * kDegPerRad},
+                {"inclination_rmse_deg", RmsOf(a.sum_inclination, scored_) * kDegPerRad},
+                {"max_deg", a.max * kDegPerRad},
+                {"drift_deg_per_min", a.drift.PerMinute() * kDegPerRad}};
+  };
+  auto position = [&](const Position& p) {
+    Json block;
+    const char* axes[3] = {"x", "y", "z"};
+    for (int k = 0; k < 3; ++k) {
+      const AxisStats st = p.axis[k].Stats();
+      block[axes[k]] =
+          Json{{"mean_abs_cm", st.mean_abs_cm}, {"std_cm", st.std_cm}, {"rms_cm", st.rms_cm}};
+    }
+    block["rmse_3d_cm"] =
+        100.0 * std::sqrt(p.sum_sq / static_cast<double>(std::max<std::size_t>(1, scored_)));
+    block["max_3d_cm"] = 100.0 * p.max;
+    block["drift_cm_per_min"] = p.drift.PerMinute();
+    return block;
+  };
+  Json j;
+  j["orientation"] = Json{{"upper", orientation(upper_)}, {"fore", orientation(fore_)}};
+  j["position"] = Json{{"elbow", position(elbow_)}, {"wrist", position(wrist_)}};
+  j["angles"] = Json{{"flexion_rmse_deg", RmsOf(sum_flexion_, scored_) * kDegPerRad},
+                     {"pronation_rmse_deg", RmsOf(sum_pronation_, scored_) * kDegPerRad},
+                     {"carrying_rmse_deg", RmsOf(sum_carrying_, scored_) * kDegPerRad}};
+  j["samples"] = Json{{"total", total_}, {"scored", scored_}};
+  return j;
 }
 
 Json Score(const std::vector<TruthSample>& truth, const std::vector<tracker::ArmEstimate>& est,
            double warmup_s) {
   if (truth.size() != est.size())
     throw std::invalid_argument("truth and estimate differ in length");
-  AngleSeries upper, fore;
-  std::vector<Eigen::Vector3d> elbow_err, wrist_err;
-  std::vector<double> t_s, flex, pron, carry;
-  for (std::size_t i = 0; i < truth.size(); ++i) {
-    const TruthSample& tr = truth[i];
-    const tracker::ArmEstimate& es = est[i];
-    if (std::abs(tr.t_s - es.t_s) > 1e-9)
-      throw std::invalid_argument("truth and estimate times differ");
-    if (tr.t_s < warmup_s) continue;
-    t_s.push_back(tr.t_s);
-    // segment orientations: the tracker's (sensor = segment unless it estimates the mounting)
-    // against the true segment's, so an unestimated mounting rotation counts as error
-    for (auto [series, q_est, q_true] : {std::tuple{&upper, es.q_world_upper, tr.q_world_upper},
-                                         std::tuple{&fore, es.q_world_fore, tr.q_world_fore}}) {
-      const tracker::OrientationError oe = tracker::ErrorBetween(q_est, q_true);
-      series->total.push_back(oe.total_rad);
-      series->heading.push_back(oe.heading_rad);
-      series->inclination.push_back(oe.inclination_rad);
-    }
-    elbow_err.push_back(es.pose.elbow_m - tr.elbow_m);
-    wrist_err.push_back(es.pose.wrist_m - tr.wrist_m);
-    flex.push_back(tracker::WrapAngle(es.angles.flexion_rad - tr.flexion_rad));
-    pron.push_back(tracker::WrapAngle(es.angles.pronation_rad - tr.pronation_rad));
-    carry.push_back(tracker::WrapAngle(es.angles.carrying_rad - tr.carrying_rad));
-  }
-  Json j;
-  j["orientation"] =
-      Json{{"upper", OrientationBlock(upper, t_s)}, {"fore", OrientationBlock(fore, t_s)}};
-  j["position"] =
-      Json{{"elbow", PositionBlock(elbow_err, t_s)}, {"wrist", PositionBlock(wrist_err, t_s)}};
-  j["angles"] = Json{{"flexion_rmse_deg", Rmse(flex) * kDegPerRad},
-                     {"pronation_rmse_deg", Rmse(pron) * kDegPerRad},
-                     {"carrying_rmse_deg", Rmse(carry) * kDegPerRad}};
-  j["samples"] = Json{{"total", truth.size()}, {"scored", t_s.size()}};
-  return j;
+  ScoreAccumulator acc(warmup_s);
+  for (std::size_t i = 0; i < truth.size(); ++i) acc.Add(truth[i], est[i]);
+  return acc.Result();
 }
 
 namespace {

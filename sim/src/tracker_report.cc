@@ -11,16 +11,6 @@ namespace {
 
 using tracker::kDegPerRad;
 
-double Rms(const std::vector<double>& v) {
-  if (v.empty()) return 0.0;
-  double s = 0.0;
-  for (double x : v) s += x * x;
-  return std::sqrt(s / static_cast<double>(v.size()));
-}
-double Max(const std::vector<double>& v) {
-  return v.empty() ? 0.0 : *std::max_element(v.begin(), v.end());
-}
-
 Json MountingBlock(const tracker::MountingEstimate& est, const Eigen::Quaterniond& truth) {
   Json j;
   j["valid"] = est.valid;
@@ -50,38 +40,6 @@ double HeadingErrorDeg(const tracker::ArmEstimate& e, const TruthSample& t, bool
          kDegPerRad;
 }
 
-// After the last disturbance of that IMU ends: how long until the heading error is back below 2°
-// (0 when it is below at the end of the window; the rest of the run when it never is), its RMS
-// over the rest of the run, and the largest heading error inside the windows.
-Json MagneticBlock(const ImuConfig& imu, const tracker::ArmTrack& track,
-                   const std::vector<TruthSample>& truth, bool upper) {
-  constexpr double kRecoveredDeg = 2.0;
-  double end_s = 0.0;
-  for (const auto& d : imu.errors.mag.disturbances) end_s = std::max(end_s, d.end_s);
-  double during = 0.0, sum_after = 0.0;
-  double recovered_at_s = truth.empty() ? end_s : std::max(end_s, truth.back().t_s);
-  bool recovered = false;
-  std::size_t flagged = 0, after = 0;
-  for (std::size_t i = 0; i < truth.size(); ++i) {
-    const double err = HeadingErrorDeg(track.estimates[i], truth[i], upper);
-    const double t = truth[i].t_s;
-    bool inside = false;
-    for (const auto& d : imu.errors.mag.disturbances) inside |= t >= d.start_s && t <= d.end_s;
-    if (inside) during = std::max(during, err);
-    if (t >= end_s) {
-      if (!recovered && err < kRecoveredDeg) recovered = true, recovered_at_s = t;
-      sum_after += err * err, ++after;
-    }
-    if (upper ? track.estimates[i].upper_mag_disturbed : track.estimates[i].fore_mag_disturbed)
-      ++flagged;
-  }
-  return Json{{"disturbance_end_s", end_s},
-              {"max_heading_error_during_deg", during},
-              {"recovery_s", recovered_at_s - end_s},
-              {"heading_error_after_rms_deg", after ? std::sqrt(sum_after / after) : 0.0},
-              {"flagged_samples", flagged}};
-}
-
 }  // namespace
 
 Json TrackerBlock(const TrackerConfig& c) {
@@ -101,52 +59,100 @@ Json TrackerBlock(const TrackerConfig& c) {
   return j;
 }
 
-// the `constraints` block over the scored samples (t ≥ warmup_s)
-static Json ConstraintsBlock(const tracker::ArmTrack& track, double warmup_s) {
-  std::vector<double> before, after;
-  std::size_t held = 0;
-  for (const tracker::ArmEstimate& e : track.estimates) {
-    if (e.t_s < warmup_s) continue;
-    before.push_back(e.violation_before_rad * kDegPerRad);
-    after.push_back(e.violation_after_rad * kDegPerRad);
-    held += e.held ? 1 : 0;
+TrackScorer::TrackScorer(const Scenario& sc, double warmup_s)
+    : warmup_s_(warmup_s), score_(warmup_s) {
+  int unit = 0;
+  for (const ImuConfig* imu : {&sc.upper, &sc.fore}) {
+    Magnetic& m = magnetic_[unit++];
+    m.on = !imu->errors.mag.disturbances.empty();
+    for (const auto& d : imu->errors.mag.disturbances) {
+      m.windows_s.emplace_back(d.start_s, d.end_s);
+      m.end_s = std::max(m.end_s, d.end_s);
+    }
   }
-  auto count_positive = [](const std::vector<double>& v) {
-    return static_cast<std::size_t>(std::count_if(v.begin(), v.end(), [](double x) { return x > 0.0; }));
-  };
-  return Json{{"scored", before.size()},
-              {"infeasible_before", count_positive(before)},
-              {"infeasible_after", count_positive(after)},
-              {"held", held},
-              {"projected", track.projected},
-              {"pseudo_updates", track.pseudo_updates},
-              {"violation_before_rms_deg", Rms(before)},
-              {"violation_before_max_deg", Max(before)},
-              {"violation_after_rms_deg", Rms(after)},
-              {"violation_after_max_deg", Max(after)}};
 }
 
-Json TrackBlocks(const Scenario& sc, const tracker::ArmTrack& track,
-                 const std::vector<TruthSample>& truth, double warmup_s,
-                 const Eigen::Quaterniond& true_upper_sensor,
-                 const Eigen::Quaterniond& true_fore_sensor) {
-  Json j;
-  j["constraints"] = ConstraintsBlock(track, warmup_s);
+void TrackScorer::Add(const TruthSample& truth, const tracker::ArmEstimate& e) {
+  score_.Add(truth, e);
+  if (e.t_s >= warmup_s_) {
+    Constraints& c = constraints_;
+    const double before = e.violation_before_rad * kDegPerRad;
+    const double after = e.violation_after_rad * kDegPerRad;
+    ++c.scored;
+    c.infeasible_before += before > 0.0 ? 1 : 0;
+    c.infeasible_after += after > 0.0 ? 1 : 0;
+    c.held += e.held ? 1 : 0;
+    c.sum_before += before * before, c.max_before = std::max(c.max_before, before);
+    c.sum_after += after * after, c.max_after = std::max(c.max_after, after);
+  }
+  // After the last disturbance of that IMU ends: how long until the heading error is back below
+  // 2° (0 when it is below at the end of the window; the rest of the run when it never is), its
+  // RMS over the rest of the run, and the largest heading error inside the windows.
+  constexpr double kRecoveredDeg = 2.0;
+  for (int unit = 0; unit < 2; ++unit) {
+    Magnetic& m = magnetic_[unit];
+    if (!m.on) continue;
+    const bool upper = unit == 0;
+    const double err = HeadingErrorDeg(e, truth, upper);
+    const double t = truth.t_s;
+    m.any = true, m.last_t_s = t;
+    bool inside = false;
+    for (const auto& [start, end] : m.windows_s) inside |= t >= start && t <= end;
+    if (inside) m.during_deg = std::max(m.during_deg, err);
+    if (t >= m.end_s) {
+      if (!m.recovered && err < kRecoveredDeg) m.recovered = true, m.recovered_at_s = t;
+      m.sum_after += err * err, ++m.after;
+    }
+    if (upper ? e.upper_mag_disturbed : e.fore_mag_disturbed) ++m.flagged;
+  }
+}
+
+Json TrackScorer::MagneticBlock(const Magnetic& m) {
+  // never recovered: the rest of the run
+  const double recovered_at_s =
+      m.recovered ? m.recovered_at_s : (m.any ? std::max(m.end_s, m.last_t_s) : m.end_s);
+  return Json{{"disturbance_end_s", m.end_s},
+              {"max_heading_error_during_deg", m.during_deg},
+              {"recovery_s", recovered_at_s - m.end_s},
+              {"heading_error_after_rms_deg",
+               m.after ? std::sqrt(m.sum_after / static_cast<double>(m.after)) : 0.0},
+              {"flagged_samples", m.flagged}};
+}
+
+// the `constraints` block over the scored samples (t ≥ warmup_s)
+Json TrackScorer::ConstraintsBlock(const tracker::ArmTrack& track) const {
+  const Constraints& c = constraints_;
+  auto rms = [&](double sum) {
+    return c.scored ? std::sqrt(sum / static_cast<double>(c.scored)) : 0.0;
+  };
+  return Json{{"scored", c.scored},
+              {"infeasible_before", c.infeasible_before},
+              {"infeasible_after", c.infeasible_after},
+              {"held", c.held},
+              {"projected", track.projected},
+              {"pseudo_updates", track.pseudo_updates},
+              {"violation_before_rms_deg", rms(c.sum_before)},
+              {"violation_before_max_deg", c.max_before},
+              {"violation_after_rms_deg", rms(c.sum_after)},
+              {"violation_after_max_deg", c.max_after}};
+}
+
+Json TrackScorer::Blocks(const tracker::ArmTrack& track, const Eigen::Quaterniond& true_upper_sensor,
+                         const Eigen::Quaterniond& true_fore_sensor) const {
+  Json j = score_.Result();
+  j["constraints"] = ConstraintsBlock(track);
   j["alignment"] = Json{{"upper", MountingBlock(track.upper.mounting, true_upper_sensor)},
                         {"fore", MountingBlock(track.fore.mounting, true_fore_sensor)}};
   j["filter"] = Json{{"upper", FilterBlock(track.upper)}, {"fore", FilterBlock(track.fore)}};
   Json magnetic;
-  if (!sc.upper.errors.mag.disturbances.empty())
-    magnetic["upper"] = MagneticBlock(sc.upper, track, truth, true);
-  if (!sc.fore.errors.mag.disturbances.empty())
-    magnetic["fore"] = MagneticBlock(sc.fore, track, truth, false);
+  if (magnetic_[0].on) magnetic["upper"] = MagneticBlock(magnetic_[0]);
+  if (magnetic_[1].on) magnetic["fore"] = MagneticBlock(magnetic_[1]);
   if (!magnetic.empty()) j["magnetic"] = magnetic;
   return j;
 }
 
-Json ComparisonRow(const ComparisonEntry& entry, const tracker::ArmTrack& track,
-                   const std::vector<TruthSample>& truth, double warmup_s) {
-  const Json s = Score(truth, track.estimates, warmup_s);
+Json TrackScorer::Row(const ComparisonEntry& entry, const tracker::ArmTrack& track) const {
+  const Json s = score_.Result();
   Json row{{"name", entry.name}, {"tracker", TrackerBlock(entry.tracker)}};
   row["wrist_rmse_cm"] = s["position"]["wrist"]["rmse_3d_cm"];
   row["elbow_rmse_cm"] = s["position"]["elbow"]["rmse_3d_cm"];
@@ -154,7 +160,7 @@ Json ComparisonRow(const ComparisonEntry& entry, const tracker::ArmTrack& track,
   row["fore_rmse_deg"] = s["orientation"]["fore"]["rmse_deg"];
   row["flexion_rmse_deg"] = s["angles"]["flexion_rmse_deg"];
   row["pronation_rmse_deg"] = s["angles"]["pronation_rmse_deg"];
-  const Json c = ConstraintsBlock(track, warmup_s);
+  const Json c = ConstraintsBlock(track);
   row["violation_after_rms_deg"] = c["violation_after_rms_deg"];
   row["held"] = c["held"];
   row["projected"] = track.projected;

@@ -1,5 +1,6 @@
 #!/usr/bin/env bash
-# Faults (docs/errors.md, "Faults"): a full disk and an encoder that dies mid-video. Each command
+# Faults (docs/errors.md, "Faults"): a full disk, an encoder that dies mid-video and a run killed
+# half-way. Each command
 # must exit 3 with one line naming the file it could not write, and leave nothing that looks
 # complete: no metrics.json in a run folder whose files did not all fit, no video.mp4 at the
 # output path, no summary.csv of a sweep whose tables did not fit.
@@ -48,6 +49,26 @@ ARMSIM_FFMPEG=$dir/bin/ffmpeg expect3 "render, ffmpeg killed" video.mp4 -- \
   "$armsim" render "$dir/run" -o "$dir/run/video.mp4"
 [ ! -e "$dir/run/video.mp4" ] || fail "render, ffmpeg killed: video.mp4 exists"
 ls "$dir/run" | grep -q 'video.mp4' && fail "render, ffmpeg killed: a partial video.mp4* is left"
+
+# ---- a run killed half-way, over a folder that held a complete run: the streamed CSVs are
+# still temporaries and the old metrics.json is gone, so the folder does not look complete
+checks=$((checks + 1))
+cp -r "$dir/run" "$dir/killed"
+"$armsim" run "$src/scenarios/paper_square_full.yaml" --set motion.laps=80 -o "$dir/killed" -q \
+  >/dev/null 2>&1 &
+pid=$!
+# kill it once it is writing (its timeseries.csv temporary has rows), not while it solves the IK
+for _ in $(seq 1 300); do
+  tmp=$(ls "$dir/killed"/timeseries.csv.tmp.* 2>/dev/null | head -1)
+  [ -n "$tmp" ] && [ "$(stat -c %s "$tmp")" -gt 0 ] && break
+  sleep 0.1
+done
+kill -9 $pid 2>/dev/null || fail "run, killed: it ended before it was killed (make it longer)"
+wait $pid 2>/dev/null
+[ ! -e "$dir/killed/metrics.json" ] || fail "run, killed: metrics.json is there"
+"$armsim" render "$dir/killed" -o "$dir/killed.mp4" >/dev/null 2>"$dir/stderr" &&
+  fail "run, killed: render took the folder"
+echo "run, killed while writing: no metrics.json; render: $(head -1 "$dir/stderr")"
 
 # ---- a full disk
 mkdir -p "$tiny"

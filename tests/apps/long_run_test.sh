@@ -1,8 +1,9 @@
 #!/usr/bin/env bash
 # A 1-hour scenario stays within its memory (issue #8): the paper square with every error of
 # paper_square_full.yaml (the paper's parts, bench calibration, soft tissue, laxity, eight
-# compared trackers) run for 360 laps, 3610 s simulated at 25 Hz, must peak at ≤ 200 MB resident
-# (GNU time's %M, as /usr/bin/time -v reports it) and write a complete results folder.
+# compared trackers) at 100 Hz, run for 360 laps (3610 s simulated), must peak at ≤ 200 MB
+# resident (GNU time's %M, as /usr/bin/time -v reports it) and write a complete results folder.
+# The run streams: samples, truth and estimates are written and scored as they come.
 # Usage: long_run_test.sh ARMSIM SOURCE_DIR [SANITIZE]; exit 77 (skip) under sanitizers, whose
 # shadow memory makes the figure meaningless, or without GNU time.
 set -uo pipefail
@@ -20,7 +21,7 @@ if [ ! -x /usr/bin/time ]; then
 fi
 dir=$(mktemp -d)
 trap 'rm -rf "$dir"' EXIT
-/usr/bin/time -o "$dir/time" -f '%M %e' "$armsim" run "$src/scenarios/paper_square_full.yaml" \
+/usr/bin/time -o "$dir/time" -f '%M %e' "$armsim" run "$src/scenarios/paper_square_full_100hz.yaml" \
   --set motion.laps=360 -o "$dir/out" -q >"$dir/stdout" 2>"$dir/stderr"
 rc=$?
 read -r peak_kb wall_s <"$dir/time"
@@ -35,8 +36,8 @@ if [ "$peak_kb" -gt $limit_kb ]; then
   echo "FAIL: peak RSS $peak_kb KB > $limit_kb KB (200 MB)" >&2
   fails=$((fails + 1))
 fi
-# the whole hour is in the outputs: 3610 s at 25 Hz is 90251 rows after the header
+# the whole hour is in the outputs: 3610 s at 100 Hz is 361001 rows after the header
 rows=$(($(wc -l <"$dir/out/timeseries.csv") - 1))
-[ "$rows" = 90251 ] || { echo "FAIL: timeseries.csv has $rows rows, expected 90251" >&2; fails=$((fails + 1)); }
+[ "$rows" = 361001 ] || { echo "FAIL: timeseries.csv has $rows rows, expected 361001" >&2; fails=$((fails + 1)); }
 [ -s "$dir/out/metrics.json" ] || { echo "FAIL: no metrics.json" >&2; fails=$((fails + 1)); }
 [ $fails -eq 0 ]

@@ -1,6 +1,12 @@
 #include "sim/run.h"
 
 #include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <filesystem>
+#include <fstream>
+#include <iterator>
+#include <string>
 
 #include "test_util.h"
 
@@ -63,6 +69,54 @@ TEST(RunScenario, StreamedSensorsGiveTheWholeRecordSamples) {
   EXPECT_EQ(row(run.fore.back()),
             "30,0.14065512,0.14645848,0.019242719999999998,1.032642,-10.823618,-0.95615,"
             "-32.018307,38.715546,11.467875000000001\n");
+}
+
+std::string FileText(const std::filesystem::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+}
+
+TEST(RunScenario, StreamedRunWritesWhatAKeptRunWrites) {
+  // a forearm clock that drifts, starts late and drops samples (its estimates pair with truth
+  // ticks apart from their index), eight compared trackers; and a run whose trackers calibrate
+  // on the run's own fit (they run after the playback, on the samples kept for the fit)
+  const std::string t = "imu.fore.timing.";
+  Scenario errors = LoadScenario(
+      testing::SourcePath("scenarios/paper_square_sensor_errors.yaml"),
+      {t + "clock_drift_ppm=500", t + "clock_offset_s=0.02", t + "drop_probability=0.05"});
+  errors.compare = DefaultComparison(errors.tracker);
+  Scenario calibration = LoadScenario(testing::SourcePath("scenarios/paper_calibration.yaml"),
+                                      {"tracker.calibrate=true"});
+  const auto scratch = std::filesystem::temp_directory_path() /
+                       ("armsim_run_test_" + std::to_string(::getpid()));
+  for (const Scenario* sc : {&errors, &calibration}) {
+    SCOPED_TRACE(sc->name);
+    const auto kept_dir = scratch / (sc->name + "_kept"), streamed_dir = scratch / sc->name;
+    const RunResult kept = RunScenario(*sc, RunOptions{});
+    WriteRunOutputs(kept, kept_dir.string());
+
+    std::filesystem::create_directories(streamed_dir);
+    std::ofstream(streamed_dir / "metrics.json") << "{\"stale\": true}\n";
+    RunOptions o;
+    o.stream_dir = streamed_dir.string();
+    o.keep_series = false;
+    const RunResult streamed = RunScenario(*sc, o);
+    // the old results are gone before the new ones are complete
+    EXPECT_FALSE(std::filesystem::exists(streamed_dir / "metrics.json"));
+    EXPECT_TRUE(streamed.upper.empty() && streamed.fore.empty() && streamed.truth.empty() &&
+                streamed.estimate.empty());
+    WriteRunOutputs(streamed, streamed_dir.string());
+    for (const char* f : {"imu_upper.csv", "imu_fore.csv", "timeseries.csv"})
+      EXPECT_EQ(FileText(streamed_dir / f), FileText(kept_dir / f)) << f;
+    auto untimed = [](Json m) {
+      if (m.contains("calibration")) m["calibration"].erase("time_s");  // the fit's wall time
+      return WithoutTiming(std::move(m));
+    };
+    EXPECT_EQ(untimed(streamed.metrics).dump(), untimed(kept.metrics).dump());
+    EXPECT_EQ(kept.estimate.size(), kept.truth.size());
+    EXPECT_GT(kept.estimate.size(), 100u);
+  }
+  std::filesystem::remove_all(scratch);
 }
 
 TEST(RunScenario, PaperHeadingIsMeasurablyWorse) {

@@ -136,6 +136,8 @@ std::vector<tracker::ImuSample> ApplyMagCalibration(const tracker::AccelCalibrat
 /// − b_m) (R_A_M = I when not fitted); ω = T·(ω_m − b) (T = I, b = 0 when not fitted).
 std::vector<tracker::ImuSample> ApplyBenchCalibration(const BenchCalibrationResult& result,
                                                       std::vector<tracker::ImuSample> samples);
+/// ApplyBenchCalibration of one sample, in place (a run corrects its samples as they come).
+void CorrectBenchSample(const BenchCalibrationResult& result, tracker::ImuSample& sample);
 
 /// Tilt error induced by an accelerometer calibration: over `directions` (sensor-frame "up"), the
 /// angle between the corrected noise-free reading C(K·u + b − b_fit) of the unit (K, b in g) and u.

@@ -49,6 +49,9 @@ Json RunCalibration(const CalibrationConfig& cfg, const std::vector<tracker::Imu
 std::vector<tracker::ImuSample> ApplyAccelCalibration(const tracker::AccelCalibration& cal,
                                                       std::vector<tracker::ImuSample> samples,
                                                       double gravity_mps2 = 9.80665);
+/// ApplyAccelCalibration of one sample, in place.
+void CorrectAccelSample(const tracker::AccelCalibration& cal, tracker::ImuSample& sample,
+                        double gravity_mps2 = 9.80665);
 
 /// Reads an `armsim calibrate` result (or any JSON with "K": [[3]×3] and "b_g": [3], the paper's
 /// eq. 3 in g). Throws std::runtime_error with one line: "PATH: cannot open: REASON", or

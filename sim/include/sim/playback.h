@@ -47,12 +47,17 @@ PlaybackResult Play(const mjModel* m, const Motion& motion, double internal_rate
 /// Receives one internal step's exact signals: the upper-arm IMU's, then the forearm IMU's.
 using PlaybackSink = std::function<void(const IdealImuPoint& upper, const IdealImuPoint& fore)>;
 
+/// Receives each truth sample (t = k / truth_rate_hz) as the playback passes it.
+using TruthSink = std::function<void(const TruthSample&)>;
+
 /// The streaming form: every internal step goes to `sink` as it is computed and is not kept
 /// (the result's upper and fore signals stay empty), so a run's memory does not grow with the
-/// internal rate (sim/run.cc feeds the sensor models' MeasureStreams).
+/// internal rate (sim/run.cc feeds the sensor models' MeasureStreams). With a `truth_sink`, the
+/// truth goes there and the result's truth stays empty too.
 PlaybackResult Play(const mjModel* m, const Motion& motion, double internal_rate_hz,
                     double truth_rate_hz, const SoftTissueParams& tissue_upper,
-                    const SoftTissueParams& tissue_fore, mjData* data, const PlaybackSink& sink);
+                    const SoftTissueParams& tissue_fore, mjData* data, const PlaybackSink& sink,
+                    const TruthSink& truth_sink = {});
 
 /// How many internal steps Play makes of `motion`: t = 0 to its end inclusive.
 std::size_t PlaybackSteps(const Motion& motion, double internal_rate_hz);

@@ -2,6 +2,7 @@
 
 #include <cstdint>
 #include <optional>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -18,9 +19,12 @@ namespace armsim::sim {
 struct RunResult {
   Scenario scenario;
   std::uint64_t seed = 0;
-  std::vector<tracker::ImuSample> upper, fore;  ///< measured, as written to imu_*.csv
-  std::vector<TruthSample> truth;
-  std::vector<tracker::ArmEstimate> estimate;
+  /// measured, as written to imu_*.csv; with RunOptions::keep_series false, empty
+  std::vector<tracker::ImuSample> upper, fore;
+  std::vector<TruthSample> truth;              ///< paired with estimate, one to one
+  std::vector<tracker::ArmEstimate> estimate;  ///< the scenario's own tracker's
+  /// the series were written to this folder as the run went (RunOptions::stream_dir)
+  std::string streamed_to;
   Json metrics;                       ///< the whole metrics.json
   /// with RunOptions::variant_metrics: per `compare:` entry, the whole metrics object as that
   /// tracker would have written it as the scenario's own (scenario-level blocks shared)
@@ -39,6 +43,21 @@ struct RunOptions {
   mjData* data = nullptr;
   /// also the full metrics of every compare: entry (RunResult::variant_metrics)
   bool variant_metrics = false;
+  /// A folder (created if missing) that imu_upper.csv, imu_fore.csv and timeseries.csv are
+  /// written into as the run goes, each atomically (a run that fails leaves none of them, and
+  /// a metrics.json already there is removed first); WriteRunOutputs then adds comparison.md
+  /// and metrics.json. Empty: nothing is written during the run.
+  std::string stream_dir;
+  /// Keep the series in RunResult (upper, fore, truth, estimate). false: the run holds only a
+  /// few samples of them at a time (the trackers, the scoring and the CSVs take them as they
+  /// come), so its memory does not grow with its length — except in runs with a
+  /// `calibration:` block, whose fit needs the whole recording.
+  bool keep_series = true;
+};
+
+/// Writing a run's outputs failed (a full disk, an unwritable folder): the message names the file.
+struct OutputError : std::runtime_error {
+  using std::runtime_error::runtime_error;
 };
 
 RunResult RunScenario(const Scenario& scenario, const RunOptions& options);
@@ -57,8 +76,9 @@ void CheckScenarioRunnable(const Scenario& scenario);
 std::vector<std::string> CheckExpectations(const std::vector<Expectation>& expect,
                                            const Json& metrics);
 
-/// Writes metrics.json, timeseries.csv, imu_upper.csv and imu_fore.csv into `dir` (created if
-/// missing), each atomically. Throws std::runtime_error naming the file on failure.
+/// Writes metrics.json, timeseries.csv, imu_upper.csv, imu_fore.csv (unless the run streamed
+/// them to `dir` already) and comparison.md into `dir` (created if missing), each atomically,
+/// metrics.json last. Throws OutputError naming the file on failure.
 void WriteRunOutputs(const RunResult& run, const std::string& dir);
 
 /// The IMU CSV header of `armsim track` and imu_*.csv.
