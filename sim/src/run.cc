@@ -245,7 +245,6 @@ class TruthWindow {
   void DropBefore(std::size_t i) {
     while (base_ < i && !q_.empty()) q_.pop_front(), ++base_;
   }
-  std::vector<TruthSample> Take() { return {q_.begin(), q_.end()}; }
 
  private:
   std::deque<TruthSample> q_;
@@ -578,10 +577,12 @@ void WriteRunOutputs(const RunResult& run, const std::string& dir) {
   const bool streamed = !run.streamed_to.empty() && fs::equivalent(run.streamed_to, dir, ec);
   if (!streamed) {
     const std::string imu_header = std::string(kImuCsvHeader) + "\n";
-    for (auto [name, samples] :
-         {std::pair{"imu_upper.csv", &run.upper}, std::pair{"imu_fore.csv", &run.fore}})
-      WriteCsvAtomic((fs::path(dir) / name).string(), imu_header, samples->size(),
-                     [&](std::string& s, std::size_t i) { AppendImuRow(s, (*samples)[i]); });
+    for (const auto& [name, samples] :
+         {std::pair{"imu_upper.csv", &run.upper}, std::pair{"imu_fore.csv", &run.fore}}) {
+      const std::vector<tracker::ImuSample>& rows = *samples;  // a binding is not captured
+      WriteCsvAtomic((fs::path(dir) / name).string(), imu_header, rows.size(),
+                     [&rows](std::string& s, std::size_t i) { AppendImuRow(s, rows[i]); });
+    }
     WriteCsvAtomic((fs::path(dir) / "timeseries.csv").string(), TimeseriesHeader(),
                    run.truth.size(), [&](std::string& s, std::size_t i) {
                      AppendTimeseriesRow(s, run.truth[i], run.estimate[i]);
