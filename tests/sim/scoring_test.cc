@@ -3,6 +3,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <stdexcept>
+#include <vector>
 
 namespace armsim::sim {
 namespace {
@@ -17,6 +19,28 @@ TEST(AxisStats, ClosedForm) {
   const AxisStats c = AxisStatsOf({2.0, 2.0});
   EXPECT_NEAR(c.std_cm, 0.0, kTol);
   EXPECT_NEAR(c.rms_cm, 2.0, kTol);
+}
+
+TEST(AxisStats, RunningStdHoldsAgainstALargeOffset) {
+  // a 1 m offset with a 10 µm spread: sum-of-squares would lose the spread to cancellation;
+  // Welford's update keeps it to ~1e-9 relative
+  AxisAccumulator a;
+  std::vector<double> e;
+  for (int i = 0; i < 10000; ++i) e.push_back(100.0 + ((i % 2) ? 1e-3 : -1e-3));
+  for (double x : e) a.Add(x);
+  EXPECT_NEAR(a.Stats().std_cm, 1e-3, 1e-12);
+  EXPECT_NEAR(a.Stats().mean_abs_cm, 100.0, 1e-9);
+  EXPECT_EQ(a.Stats().std_cm, AxisStatsOf(e).std_cm);
+  EXPECT_EQ(AxisAccumulator().Stats().rms_cm, 0.0);  // no samples: zeros
+}
+
+TEST(SlopeAccumulator, LineGivesItsSlopePerMinute) {
+  SlopeAccumulator s;
+  EXPECT_EQ(s.PerMinute(), 0.0);
+  s.Add(0.0, 1.0);
+  EXPECT_EQ(s.PerMinute(), 0.0);  // one point has no slope
+  for (int i = 1; i <= 100; ++i) s.Add(0.1 * i, 1.0 + 2.0 * 0.1 * i);
+  EXPECT_NEAR(s.PerMinute(), 120.0, 1e-9);  // 2 per second
 }
 
 std::vector<TruthSample> Truth(int n) {
@@ -56,6 +80,12 @@ TEST(Score, KnownOffsets) {
   EXPECT_EQ(j["samples"]["scored"].get<int>(), 50);
   // warm-up leaves samples out
   EXPECT_EQ(Score(truth, est, 1.0)["samples"]["scored"].get<int>(), 25);
+  // pair by pair gives Score's blocks exactly
+  ScoreAccumulator acc(1.0);
+  for (int i = 0; i < 50; ++i) acc.Add(truth[i], est[i]);
+  EXPECT_EQ(acc.Result().dump(), Score(truth, est, 1.0).dump());
+  est[3].t_s += 0.01;  // a pair whose times differ
+  EXPECT_THROW(ScoreAccumulator(0.0).Add(truth[3], est[3]), std::invalid_argument);
 }
 
 TEST(Score, MismatchedSeriesThrow) {
