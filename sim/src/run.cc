@@ -343,9 +343,8 @@ RunResult RunScenario(const Scenario& sc, const RunOptions& options) {
           r->cfg->params, [r](const tracker::ArmEstimate& e) { r->waiting.push_back(e); });
   }
   // the measured samples whole: for RunResult, or for the `calibration:` fit; the corrected ones
-  // and the truth whole: for the trackers that use the fit
+  // and the truth whole (any_calibrate): for the trackers that use the fit
   const bool keep_raw = options.keep_series || sc.calibration.enabled;
-  const bool keep_for_fit = any_calibrate;
 
   // outputs written as the run goes
   std::optional<CsvStream> csv_imu[2], csv_timeseries;
@@ -372,7 +371,7 @@ RunResult RunScenario(const Scenario& sc, const RunOptions& options) {
   const std::unique_ptr<MeasureStream> measure[2] = {
       part_upper->Start(sc.internal_rate_hz, steps, sc.upper.rate_hz, rng_upper, fresh[0]),
       part_fore->Start(sc.internal_rate_hz, steps, sc.fore.rate_hz, rng_fore, fresh[1])};
-  std::vector<tracker::ImuSample> corrected[2];  // keep_for_fit: what the trackers saw
+  std::vector<tracker::ImuSample> corrected[2];  // any_calibrate: what the trackers saw
   std::deque<tracker::ImuSample> upper_waiting;  // until the forearm has passed its time
   double fore_newest_s = -std::numeric_limits<double>::infinity();
   std::size_t samples[2] = {0, 0};
@@ -387,7 +386,7 @@ RunResult RunScenario(const Scenario& sc, const RunOptions& options) {
       t.Pair(truth, rate_hz, ended);
       keep_from = std::min(keep_from, t.paired);
     });
-    if (!keep_for_fit) truth.DropBefore(keep_from);
+    if (!any_calibrate) truth.DropBefore(keep_from);
   };
   // the new samples: written, corrected (calibration file, bench calibration), given to the
   // live trackers — an upper-arm sample once every forearm sample up to its time has been
@@ -401,7 +400,7 @@ RunResult RunScenario(const Scenario& sc, const RunOptions& options) {
         tracker::ImuSample x = raw;
         if (imu.accel_calibration) CorrectAccelSample(*imu.accel_calibration, x, g);
         if (bench_cal[unit]) CorrectBenchSample(*bench_cal[unit], x);
-        if (keep_for_fit) corrected[unit].push_back(x);
+        if (any_calibrate) corrected[unit].push_back(x);
         if (unit == 1) {
           fore_newest_s = std::max(fore_newest_s, x.t_s);
           live([&](TrackerRun& t) { t.tracker->AddFore(x); });

@@ -94,19 +94,24 @@ Output Record(const SegmentFilter& f) {
   return o;
 }
 
-// the forearm output at `t_s`: the bracketing pair (i0, i0 + 1) and the slerp fraction s, held
-// at outputs[0] before the first and at the last after it. Times strictly increase (the filter
-// rejects anything else); `outputs` is not empty.
-std::size_t Bracket(double t_s, const std::deque<Output>& outputs, double& s) {
-  s = 0.0;
+// the first forearm output later than t_s (outputs.size() when none is). Times strictly
+// increase (the filter rejects anything else).
+std::size_t FirstAfter(double t_s, const std::deque<Output>& outputs) {
   const auto after = std::upper_bound(outputs.begin(), outputs.end(), t_s,
                                       [](double t, const Output& o) { return t < o.t_s; });
-  if (after == outputs.begin()) return 0;
-  if (after == outputs.end()) return outputs.size() - 1;
-  const std::size_t i1 = static_cast<std::size_t>(after - outputs.begin());
-  const std::size_t i0 = i1 - 1;
+  return static_cast<std::size_t>(after - outputs.begin());
+}
+
+// the forearm output at `t_s`, given FirstAfter(t_s): the bracketing pair (i0, i0 + 1) and the
+// slerp fraction s, held at outputs[0] before the first and at the last after it. `outputs` is
+// not empty.
+std::size_t Bracket(double t_s, const std::deque<Output>& outputs, std::size_t after, double& s) {
+  s = 0.0;
+  if (after == 0) return 0;
+  if (after == outputs.size()) return outputs.size() - 1;
+  const std::size_t i0 = after - 1;
   // equal timestamps pair exactly, not through slerp's rounding.
-  if (t_s != outputs[i0].t_s) s = (t_s - outputs[i0].t_s) / (outputs[i1].t_s - outputs[i0].t_s);
+  if (t_s != outputs[i0].t_s) s = (t_s - outputs[i0].t_s) / (outputs[after].t_s - outputs[i0].t_s);
   return i0;
 }
 
@@ -264,24 +269,21 @@ struct ArmTracker::Impl {
     const std::size_t need_after = params.constraint == ConstraintMode::kPseudoMeasurement ? 2 : 1;
     while (!pending.empty() && !fore_track.empty()) {
       const Pending& p = pending.front();
-      if (!all) {
-        const auto after =
-            std::upper_bound(fore_track.begin(), fore_track.end(), p.upper.t_s,
-                             [](double t, const Output& o) { return t < o.t_s; });
-        if (static_cast<std::size_t>(fore_track.end() - after) < need_after) return;
-      }
-      Emit(p);
+      const std::size_t after = FirstAfter(p.upper.t_s, fore_track);
+      if (!all && fore_track.size() - after < need_after) return;
+      Emit(p, after);
       pending.pop_front();
     }
   }
 
-  void Emit(const Pending& p) {
+  // `first_after`: FirstAfter(p.upper.t_s, fore_track)
+  void Emit(const Pending& p, std::size_t first_after) {
     ArmEstimate e;
     e.t_s = p.t_s;
     e.upper_mag_disturbed = p.upper.mag_disturbed;
     // a rejected upper sample repeats the last accepted estimate, paired at that estimate's time.
     double s = 0.0;
-    const std::size_t i0 = Bracket(p.upper.t_s, fore_track, s);
+    const std::size_t i0 = Bracket(p.upper.t_s, fore_track, first_after, s);
     // later estimates pair at the same time or later: nothing before i0 is needed again
     fore_track.erase(fore_track.begin(), fore_track.begin() + static_cast<std::ptrdiff_t>(i0));
     const Output& f0 = fore_track.front();
