@@ -5,6 +5,7 @@ add_library(armsim_tracker
   src/arm_kinematics.cc
   src/elbow_constraints.cc
   src/arm_pipeline.cc
+  src/orientation_smoother.cc
   src/accel_calibration.cc
   src/calib_lm.cc
   src/calib_acor.cc

@@ -446,6 +446,7 @@ void ReadQuatFilter(MapReader& r, tracker::QuatFilterParams& q) {
   r.Get("acc_lp_tau_s", q.acc_lp_tau_s);
   r.Get("mag_ref_tau_s", q.mag_ref_tau_s);
   r.Get("mag_new_ref_s", q.mag_new_ref_s);
+  r.Get("mag_ref_settle_s", q.mag_ref_settle_s);
   r.Get("estimate_hard_iron", q.estimate_hard_iron);
   r.Get("hard_iron_memory", q.hard_iron_memory);
   r.Get("hard_iron_step_rad", q.hard_iron_step_rad);
@@ -481,6 +482,15 @@ void ReadConstraints(MapReader& r, TrackerConfig& t) {
   r.Check(t.params.pseudo.noise_rad > 0.0, "noise_deg", "must be > 0");
 }
 
+// The armsim variant's own choices (docs/tracker.md, "The armsim variant"). A segment's
+// accelerations come and go within a fraction of a second, so its low-pass is short (BROAD's
+// hand-held single IMU keeps QuatFilterParams' 1 s); the first 5 s are warm-started (the
+// calibration posture is in them); the wobble of skin-mounted sensors (0.5–5 Hz) is smoothed with
+// σ = 0.15 s, which costs an arm without soft tissue ~0.03 cm at the wrist.
+constexpr double kArmsimAccLpTau_s = 0.1;
+constexpr double kArmsimWarmStart_s = 5.0;
+constexpr double kArmsimSmoothing_s = 0.15;
+
 // A named tracker: the defaults the variant stands for; keys given beside it override them.
 bool ApplyVariant(const std::string& name, TrackerConfig& t) {
   tracker::ArmTrackerParams& p = t.params;
@@ -494,9 +504,14 @@ bool ApplyVariant(const std::string& name, TrackerConfig& t) {
     p.upper.heading = p.fore.heading = tracker::HeadingMode::kTiltCompensated;
     p.constraint = tracker::ConstraintMode::kNone;
   } else if (name == "armsim") {
-    // ours: quaternion filter with bias estimation and the elbow as a pseudo-measurement
+    // ours: the quaternion filter with bias estimation, warm-started on the first seconds, the
+    // nearest feasible elbow, and the skin's wobble smoothed out (docs/tracker.md, "The armsim
+    // variant": each choice measured against its alternatives on both error sets)
     p.filter = tracker::FilterKind::kQuatFilter;
-    p.constraint = tracker::ConstraintMode::kPseudoMeasurement;
+    p.constraint = tracker::ConstraintMode::kProject;
+    p.warm_start_s = kArmsimWarmStart_s;
+    p.smoothing_s = kArmsimSmoothing_s;
+    p.upper_q.acc_lp_tau_s = p.fore_q.acc_lp_tau_s = kArmsimAccLpTau_s;
   } else {
     return false;
   }
@@ -561,6 +576,8 @@ void ReadTracker(MapReader& r, TrackerConfig& t) {
     MapReader c(r.ctx(), r.Node("constraints"), r.Key("constraints"));
     ReadConstraints(c, t);
   }
+  r.Get("warm_start_s", t.params.warm_start_s);
+  r.Get("smoothing_s", t.params.smoothing_s);
   if (r.Has("alignment")) {
     std::string a;
     r.Get("alignment", a);
@@ -935,6 +952,16 @@ std::vector<ComparisonEntry> DefaultComparison(const TrackerConfig& base) {
     TrackerConfig t = base;
     t.params.alignment = tracker::AlignmentMode::kNone;
     add("no alignment", t);
+  }
+  if (base.params.warm_start_s > 0.0) {
+    TrackerConfig t = base;
+    t.params.warm_start_s = 0.0;
+    add("no warm start", t);
+  }
+  if (base.params.smoothing_s > 0.0) {
+    TrackerConfig t = base;
+    t.params.smoothing_s = 0.0;
+    add("no smoothing", t);
   }
   if (base.calibrate) {
     TrackerConfig t = base;

@@ -69,6 +69,36 @@ TEST_F(ScenarioFile, DefaultsAndOverrides) {
   EXPECT_EQ(std::get<ElbowCyclesMotionSpec>(sc.motion).count, 4);
 }
 
+TEST_F(ScenarioFile, ArmsimVariantDefaultsAndOverrides) {
+  const Scenario sc = LoadScenario(Write(std::string(kMinimal) + "tracker: {variant: armsim}\n"));
+  const tracker::ArmTrackerParams& p = sc.tracker.params;
+  EXPECT_EQ(p.filter, tracker::FilterKind::kQuatFilter);
+  EXPECT_EQ(p.constraint, tracker::ConstraintMode::kProject);
+  EXPECT_DOUBLE_EQ(p.warm_start_s, 5.0);
+  EXPECT_DOUBLE_EQ(p.smoothing_s, 0.15);
+  EXPECT_DOUBLE_EQ(p.upper_q.acc_lp_tau_s, 0.1);
+  EXPECT_DOUBLE_EQ(p.fore_q.acc_lp_tau_s, 0.1);
+  EXPECT_DOUBLE_EQ(p.fore_q.mag_ref_settle_s, 3.0);
+
+  const Scenario off = LoadScenario(
+      Write(std::string(kMinimal) + "tracker: {variant: armsim}\n"),
+      {"tracker.warm_start_s=0", "tracker.smoothing_s=0.2", "tracker.quat.mag_ref_settle_s=1",
+       "tracker.quat.acc_lp_tau_s=1"});
+  EXPECT_DOUBLE_EQ(off.tracker.params.warm_start_s, 0.0);
+  EXPECT_DOUBLE_EQ(off.tracker.params.smoothing_s, 0.2);
+  EXPECT_DOUBLE_EQ(off.tracker.params.upper_q.mag_ref_settle_s, 1.0);
+  EXPECT_DOUBLE_EQ(off.tracker.params.fore_q.acc_lp_tau_s, 1.0);
+
+  EXPECT_NE(ErrorOf(std::string(kMinimal) + "tracker: {variant: armsim, smoothing_s: -1}\n")
+                .find("tracker.smoothing_s: must be in [0, 10] s"),
+            std::string::npos)
+      << ErrorOf(std::string(kMinimal) + "tracker: {variant: armsim, smoothing_s: -1}\n");
+  EXPECT_NE(ErrorOf(std::string(kMinimal) + "tracker: {variant: paper, warm_start_s: 5}\n")
+                .find("tracker.warm_start_s: needs filter quat"),
+            std::string::npos)
+      << ErrorOf(std::string(kMinimal) + "tracker: {variant: paper, warm_start_s: 5}\n");
+}
+
 TEST_F(ScenarioFile, UnknownKeyNamesFileLineColumnAndKey) {
   const std::string msg = ErrorOf(std::string(kMinimal) + "  sid_m: 3\n");
   EXPECT_NE(msg.find(path_.string() + ":4:3: motion.sid_m: unknown key"), std::string::npos) << msg;

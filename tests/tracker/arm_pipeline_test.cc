@@ -165,6 +165,18 @@ TEST(ArmTrackerParamsTest, ValidatePrefixesTheField) {
   params.geometry.fore_length_m = -0.3;
   EXPECT_EQ(message(params).rfind("geometry.fore_length_m", 0), 0u) << message(params);
   EXPECT_THROW(TrackArm(stream, stream, params), std::invalid_argument);
+
+  params = ArmTrackerParams{};
+  params.warm_start_s = 5.0;  // the default filter is EulerKf, which has no warm start
+  EXPECT_EQ(message(params).rfind("warm_start_s needs filter quat", 0), 0u) << message(params);
+  params.filter = FilterKind::kQuatFilter;
+  EXPECT_EQ(message(params), "");
+  params.warm_start_s = -1.0;
+  EXPECT_EQ(message(params).rfind("warm_start_s must be", 0), 0u) << message(params);
+
+  params = ArmTrackerParams{};
+  params.smoothing_s = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_EQ(message(params).rfind("smoothing_s must be", 0), 0u) << message(params);
 }
 
 // A static pair whose elbow has a 12° third rotation: infeasible with the default ±5° band.
@@ -285,16 +297,24 @@ void ExpectSameEstimates(const std::vector<ArmEstimate>& a, const std::vector<Ar
 TEST(ArmTrackerTest, StreamingGivesTheBatchEstimatesWithABoundedBacklog) {
   const std::vector<ImuSample> upper = TurningStream({0.0, 0.2, 0.1}, 0.04, 0.0, 1500);
   const std::vector<ImuSample> fore = TurningStream({0.1, -0.3, 0.2}, 0.01, 0.003, 6000);
-  ArmTrackerParams none, reject, project, pseudo;
+  ArmTrackerParams none, reject, project, pseudo, smoothed;
   reject.constraint = ConstraintMode::kReject;
-  project.constraint = ConstraintMode::kProject;
-  project.filter = pseudo.filter = FilterKind::kQuatFilter;
+  project.constraint = smoothed.constraint = ConstraintMode::kProject;
+  project.filter = pseudo.filter = smoothed.filter = FilterKind::kQuatFilter;
   pseudo.constraint = ConstraintMode::kPseudoMeasurement;
   pseudo.alignment = AlignmentMode::kPosture;  // no posture in these streams: held, then replayed
-  for (const ArmTrackerParams& params : {none, reject, project, pseudo}) {
-    SCOPED_TRACE(ToString(params.constraint));
+  // the armsim variant's extras: a warm-started head, then the estimates held for the smoothing
+  smoothed.warm_start_s = 2.0;
+  smoothed.smoothing_s = 0.15;
+  for (const ArmTrackerParams& params : {none, reject, project, pseudo, smoothed}) {
+    SCOPED_TRACE(std::string(ToString(params.constraint)) +
+                 (params.smoothing_s > 0.0 ? ", warm start and smoothing" : ""));
     const ArmTrack batch = RunArmTracker(upper, fore, params);
     ASSERT_EQ(batch.estimates.size(), upper.size());
+    for (std::size_t k = 0; k < upper.size(); ++k) ASSERT_EQ(batch.estimates[k].t_s, upper[k].t_s);
+    // a warm start's passes over the head are not counted: each sample once
+    EXPECT_EQ(batch.upper.samples, upper.size());
+    EXPECT_EQ(batch.fore.samples, fore.size());
 
     // every forearm sample given first (they wait for the upper arm's time)
     std::vector<ArmEstimate> early;
@@ -316,11 +336,47 @@ TEST(ArmTrackerTest, StreamingGivesTheBatchEstimatesWithABoundedBacklog) {
       if (u.t_s > 16.0) worst_backlog = std::max(worst_backlog, t2.pending());  // past the head
     }
     while (next < fore.size()) t2.AddFore(fore[next++]);
-    EXPECT_LE(worst_backlog, 2u);
+    // smoothing holds each estimate until the upper stream is 3σ past it (0.45 s: 12 samples)
+    EXPECT_LE(worst_backlog, params.smoothing_s > 0.0 ? 2u + 12u : 2u);
+    if (params.smoothing_s > 0.0) {
+      EXPECT_GE(worst_backlog, 12u);
+    }
     t2.Finish();
     ExpectSameEstimates(live, batch.estimates);
     EXPECT_THROW(t2.AddUpper(upper[0]), std::logic_error);
   }
+}
+
+TEST(ArmTrackerTest, SmoothingTakesOutAWobbleOfTheSensorOnItsSegment) {
+  // a still arm whose upper-arm sensor rocks ±3° at 3 Hz about one axis (skin), ideal signals at
+  // 100 Hz. The filter follows the sensor, so without smoothing the segment estimate rocks with
+  // it; the local quadratic with σ = 0.15 s passes (1 + (ωσ)²/2)·exp(−(ωσ)²/2) = 0.09 of 3 Hz.
+  constexpr double kAmplitude_rad = 3.0 * kRadPerDeg, kOmega_radps = 2.0 * kPi * 3.0;
+  const Eigen::Vector3d axis = Eigen::Vector3d(0.3, -0.5, 0.8).normalized();
+  const Eigen::Quaterniond q0 = QuatFromEuler({0.2, -0.4, 0.7});
+  std::vector<ImuSample> upper, fore;
+  for (int k = 0; k < 1000; ++k) {
+    const double t = 0.01 * k, angle = kAmplitude_rad * std::sin(kOmega_radps * t);
+    const Eigen::Vector3d rate = axis * kAmplitude_rad * kOmega_radps * std::cos(kOmega_radps * t);
+    upper.push_back(IdealSample(q0 * QuatFromRotationVector(axis * angle), t, rate));
+    fore.push_back(IdealSample(q0, t));
+  }
+  ArmTrackerParams params;
+  params.filter = FilterKind::kQuatFilter;
+  auto rms_rad = [&](double smoothing_s) {
+    params.smoothing_s = smoothing_s;
+    const ArmTrack t = RunArmTracker(upper, fore, params);
+    double sum = 0.0;
+    int n = 0;
+    for (const ArmEstimate& e : t.estimates) {
+      if (e.t_s < 2.0 || e.t_s > 8.0) continue;  // away from the ends of the record
+      sum += std::pow(e.q_world_upper.angularDistance(q0), 2), ++n;
+    }
+    return std::sqrt(sum / n);
+  };
+  const double raw = rms_rad(0.0), smoothed = rms_rad(0.15);
+  EXPECT_NEAR(raw, kAmplitude_rad / std::sqrt(2.0), 0.05 * kAmplitude_rad);
+  EXPECT_LE(smoothed, 0.12 * raw);
 }
 
 TEST(ArmTrackerTest, MatchesTheTwoPassTrackerWhenTheUpperArmIsFaster) {
@@ -346,6 +402,9 @@ TEST(ArmTrackerTest, MatchesTheTwoPassTrackerWhenTheUpperArmIsFaster) {
     ArmTrackerParams params;
     params.filter = FilterKind::kQuatFilter;
     params.constraint = g.mode;
+    // the filters as they were when the sums were recorded: the first field sample is the
+    // magnetic reference (the settle window came later)
+    params.upper_q.mag_ref_settle_s = params.fore_q.mag_ref_settle_s = 0.0;
     const ArmTrack t = RunArmTracker(upper, fore, params);
     ASSERT_EQ(t.estimates.size(), 6000u);
     EXPECT_EQ(g.mode == ConstraintMode::kProject ? t.projected : t.pseudo_updates, g.updates);

@@ -172,6 +172,7 @@ TEST(QuatFilterParamsTest, ValidateNamesTheField) {
       {"mag_dip_tol_rad", &QuatFilterParams::mag_dip_tol_rad, 2.0},
       {"mag_ref_tau_s", &QuatFilterParams::mag_ref_tau_s, 0.0},
       {"mag_new_ref_s", &QuatFilterParams::mag_new_ref_s, inf},
+      {"mag_ref_settle_s", &QuatFilterParams::mag_ref_settle_s, -1.0},
       {"hard_iron_memory", &QuatFilterParams::hard_iron_memory, 5.0},
       {"hard_iron_memory", &QuatFilterParams::hard_iron_memory, inf},
       {"hard_iron_step_rad", &QuatFilterParams::hard_iron_step_rad, 0.0},
@@ -480,6 +481,121 @@ TEST(QuatFilterTest, StateRoundTripReproducesOutput) {
   EXPECT_EQ(a.state().P, b.state().P);
   EXPECT_EQ(a.state().gyr_bias_radps, b.state().gyr_bias_radps);
   EXPECT_EQ(a.state().samples, b.state().samples);
+}
+
+TEST(QuatFilterTest, FirstReferenceIsLearnedOverTheSettleWindow) {
+  // a still, level sensor whose first sample carries a 1.2 m/s² push along x (a skin-mounted
+  // sensor's first sample is as likely off by this): initialised 7° tilted, so the first
+  // sample's field shows a dip 7° off. learned from that one sample, the reference would reject
+  // the true field ever after (beyond the 5° tolerance); learned over the 3 s settle window, it
+  // ends with the tilt of 3 s later (~2° off, still converging), and the field is used.
+  SimOptions o;
+  o.rate = ZeroRate;
+  o.q0 = Eigen::Quaterniond::Identity();
+  o.duration_s = 20.0;
+  o.acc_noise_mps2 = 0.02;
+  o.mag_noise_uT = 0.3;
+  Recording rec = Simulate(o);
+  rec.samples[0].acc_mps2.x() += 1.2;
+  for (const double settle_s : {0.0, 3.0}) {
+    QuatFilterParams params;
+    params.mag_ref_settle_s = settle_s;
+    QuatFilter f(params);
+    std::uint64_t rejected_at_10s = 0;
+    for (std::size_t k = 0; k < rec.samples.size(); ++k) {
+      const ImuSample& s = rec.samples[k];
+      f.Update(s);
+      if (s.t_s <= 10.0) rejected_at_10s = f.state().mag_rejected;
+    }
+    const std::uint64_t rejected_late = f.state().mag_rejected - rejected_at_10s;
+    if (settle_s == 0.0) {
+      EXPECT_EQ(rejected_late, 1000u);  // every sample of the last 10 s
+      EXPECT_TRUE(f.state().mag_disturbed);
+    } else {
+      EXPECT_EQ(f.state().mag_rejected, 0u);
+      EXPECT_NEAR(f.state().mag_ref_dip_rad, std::atan2(kFieldDown_uT, kFieldNorth_uT),
+                  2.5 * kRadPerDeg);
+      EXPECT_LE(Error(f, rec.truth.back()).total_rad, 0.2 * kRadPerDeg);
+    }
+  }
+}
+
+TEST(QuatFilterTest, ReverseTimeRetracesTheRecordingBackwards) {
+  // forward over 5 s of a turning sensor with a gyro bias, then the same samples backwards
+  // (t → −t, ω → −ω): the filter ends where the recording started, bias and all. twice
+  // ReverseTime is the identity.
+  SimOptions o;
+  o.duration_s = 5.0;
+  o.gyr_bias_radps = Eigen::Vector3d(0.02, -0.03, 0.01);
+  const Recording rec = Simulate(o);
+  QuatFilterParams params;
+  params.gyro_bias_init_radps = 1e-6;  // told the bias exactly: only the integration is tested
+  QuatFilter f(params);
+  QuatFilterState st = f.state();
+  st.gyr_bias_radps = o.gyr_bias_radps;
+  f.set_state(st);
+  for (const ImuSample& s : rec.samples) f.Update(s);
+  QuatFilter g = f;
+  g.ReverseTime();
+  g.ReverseTime();
+  EXPECT_EQ(g.state().t_s, f.state().t_s);
+  EXPECT_EQ(g.state().gyr_bias_radps, f.state().gyr_bias_radps);
+  EXPECT_EQ(g.state().P, f.state().P);
+
+  f.ReverseTime();
+  EXPECT_LE((f.state().gyr_bias_radps + o.gyr_bias_radps).norm(), 1e-6);
+  for (std::size_t i = rec.samples.size(); i-- > 0;) {
+    ImuSample s = rec.samples[i];
+    s.t_s = -s.t_s;
+    s.gyr_radps = -s.gyr_radps;
+    f.Update(s);
+  }
+  f.ReverseTime();
+  EXPECT_EQ(f.state().t_s, rec.samples.front().t_s);
+  EXPECT_LE((f.state().gyr_bias_radps - o.gyr_bias_radps).norm(), 1e-4);
+  EXPECT_LE(AngleBetween(f.q_world_sensor(), rec.truth.front()), 1e-4);
+}
+
+TEST(QuatFilterTest, WarmStartLearnsTheBiasFromTheHead) {
+  // an L3G4200D-sized zero-rate level (6°–7°/s per axis) on a sensor that never rests: a cold
+  // filter starts with the bias unknown and its first seconds wander; warm-started on 10 s, the
+  // filter starts at t = 0 with the bias it learned from them.
+  SimOptions o;
+  o.duration_s = 10.0;
+  o.gyr_bias_radps = Eigen::Vector3d(0.10, -0.12, 0.11);
+  o.gyr_noise_radps = 0.003;
+  o.acc_noise_mps2 = 0.03;
+  o.mag_noise_uT = 0.5;
+  const Recording rec = Simulate(o);
+  auto worst_first_2s = [&](QuatFilter& f, std::size_t from) {
+    double worst = 0.0;
+    for (std::size_t k = from; k < rec.samples.size() && rec.samples[k].t_s <= 2.0; ++k) {
+      f.Update(rec.samples[k]);
+      worst = std::max(worst, Error(f, rec.truth[k]).total_rad);
+    }
+    return worst;
+  };
+  QuatFilter cold;
+  const double cold_rad = worst_first_2s(cold, 0);
+  QuatFilter warm;
+  EXPECT_EQ(WarmStart(warm, rec.samples), 0.0);
+  EXPECT_EQ(warm.state().samples, 1u);  // as if only the first sample had been fed
+  EXPECT_EQ(warm.state().rejected, 0u);
+  const double cold_bias_radps = (cold.state().gyr_bias_radps - o.gyr_bias_radps).norm();
+  const double warm_bias_radps = (warm.state().gyr_bias_radps - o.gyr_bias_radps).norm();
+  const double warm_rad = worst_first_2s(warm, 1);
+  // measured: cold 10.7° worst, its bias still 0.10 rad/s off at 2 s; warm 1.5°, 0.02 rad/s
+  EXPECT_LE(warm_bias_radps, 0.04);
+  EXPECT_LE(warm_bias_radps, 0.5 * cold_bias_radps);
+  EXPECT_LE(warm_rad, 2.0 * kRadPerDeg);
+  EXPECT_GE(cold_rad, 5.0 * warm_rad) << "cold " << cold_rad << ", warm " << warm_rad;
+
+  // nothing usable: the filter is left as it was
+  QuatFilter none;
+  ImuSample bad = rec.samples[0];
+  bad.acc_mps2.x() = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_TRUE(std::isnan(WarmStart(none, {bad})));
+  EXPECT_FALSE(none.state().initialised);
 }
 
 TEST(QuatFilterTest, TracksAMovingAcceleratingSensorAtAnyRate) {

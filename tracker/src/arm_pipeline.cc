@@ -1,6 +1,7 @@
 #include "tracker/arm_pipeline.h"
 
 #include <algorithm>
+#include <cmath>
 #include <cstddef>
 #include <cstdint>
 #include <deque>
@@ -8,6 +9,8 @@
 #include <stdexcept>
 #include <string>
 #include <variant>
+
+#include "tracker/orientation_smoother.h"
 
 namespace armsim::tracker {
 namespace {
@@ -31,8 +34,13 @@ class SegmentFilter {
     else
       filter_.emplace<EulerKf>(euler);
   }
-  // true when the sample was accepted (the filter's sample counter moved).
+  // true when the sample was accepted (the filter's sample counter moved); after WarmStart, the
+  // warm-start's own first sample is accepted as it stands.
   bool Update(const ImuSample& sample) {
+    if (primed_ && sample.t_s == primed_t_s_) {
+      primed_ = false;
+      return true;
+    }
     return std::visit(
         [&](auto& f) {
           const std::uint64_t before = f.state().samples;
@@ -56,6 +64,12 @@ class SegmentFilter {
     return std::get<EulerKf>(filter_).state().P.trace();
   }
   QuatFilter* quat() { return std::get_if<QuatFilter>(&filter_); }
+  // quat filter only (ArmTrackerParams::Validate): warm-started on `head`, from which the replay
+  // then starts again
+  void WarmStart(const std::vector<ImuSample>& head) {
+    primed_t_s_ = tracker::WarmStart(*quat(), head);
+    primed_ = primed_t_s_ == primed_t_s_;  // not NaN: a sample was accepted
+  }
   bool mag_disturbed() const {
     const auto* q = std::get_if<QuatFilter>(&filter_);
     return q != nullptr && q->state().mag_disturbed;
@@ -74,6 +88,8 @@ class SegmentFilter {
 
  private:
   std::variant<EulerKf, QuatFilter> filter_{std::in_place_type<EulerKf>};
+  bool primed_ = false;
+  double primed_t_s_ = 0.0;
 };
 
 // One filter output: an accepted sample's time and the filter's state after it.
@@ -155,6 +171,12 @@ void ArmTrackerParams::Validate() const {
           "states)");
   }
   if (alignment == AlignmentMode::kPosture) ValidateField("alignment_params.", alignment_params);
+  if (!(warm_start_s >= 0.0 && warm_start_s <= 600.0))
+    throw std::invalid_argument("warm_start_s must be in [0, 600] s");
+  if (!(smoothing_s >= 0.0 && smoothing_s <= 10.0))
+    throw std::invalid_argument("smoothing_s must be in [0, 10] s");
+  if (warm_start_s > 0.0 && filter != FilterKind::kQuatFilter)
+    throw std::invalid_argument("warm_start_s needs filter quat (EulerKf has no warm start)");
 }
 
 struct ArmTracker::Impl {
@@ -163,7 +185,12 @@ struct ArmTracker::Impl {
         sink(std::move(s)),
         upper_f(p.filter, p.upper, p.upper_q),
         fore_f(p.filter, p.fore, p.fore_q),
-        aligned(p.alignment != AlignmentMode::kPosture) {}
+        released(p.alignment != AlignmentMode::kPosture && p.warm_start_s == 0.0),
+        hold_s(std::max(p.alignment == AlignmentMode::kPosture ? p.alignment_params.search_s : 0.0,
+                        p.warm_start_s)),
+        // a placeholder σ when smoothing is off: the smoothers are then never used
+        smoother_upper(p.smoothing_s > 0.0 ? p.smoothing_s : 1.0),
+        smoother_fore(p.smoothing_s > 0.0 ? p.smoothing_s : 1.0) {}
 
   ArmTrackerParams params;
   Sink sink;
@@ -171,8 +198,10 @@ struct ArmTracker::Impl {
   ArmTrack out;
   std::uint64_t upper_given = 0, fore_given = 0;
   bool finished = false;
-  // alignment = posture: the head of each stream, held until the mountings are estimated
-  bool aligned;
+  // alignment = posture or a warm start: the head of each stream, held until the mountings are
+  // estimated and the filters warmed up
+  bool released;
+  double hold_s;  // how long a head is held: the posture search, the warm start, whichever longer
   std::vector<ImuSample> head_upper, head_fore;
   // segment ← sensor for each IMU: estimated from the posture, or identity (sensor = segment)
   Eigen::Quaterniond q_upper_sensor = Eigen::Quaterniond::Identity();
@@ -188,19 +217,22 @@ struct ArmTracker::Impl {
   std::deque<Pending> pending;
   SegmentPair last_feasible;
   bool have_feasible = false;
+  // smoothing_s > 0: the emitted estimates within reach of the next one to smooth, and its index
+  std::deque<ArmEstimate> smoothing;
+  std::size_t next_smoothed = 0;
+  OrientationSmoother smoother_upper, smoother_fore;
 
   void Given(const ImuSample& sample, bool upper) {
     if (finished) throw std::logic_error("ArmTracker: a sample after Finish");
     ++(upper ? upper_given : fore_given);
-    if (!aligned) {
+    if (!released) {
       (upper ? head_upper : head_fore).push_back(sample);
-      // EstimateMounting reads t ≤ first + search_s only: once both streams are past it, the
-      // head is all it will see
-      const double search_s = params.alignment_params.search_s;
+      // EstimateMounting reads t ≤ first + search_s only, the warm start t ≤ first +
+      // warm_start_s: once both streams are past both, the head is all they will see
       auto past = [&](const std::vector<ImuSample>& h) {
-        return !h.empty() && h.back().t_s > h.front().t_s + search_s;
+        return !h.empty() && h.back().t_s > h.front().t_s + hold_s;
       };
-      if (past(head_upper) && past(head_fore)) Align();
+      if (past(head_upper) && past(head_fore)) Release();
       return;
     }
     if (upper) {
@@ -210,14 +242,27 @@ struct ArmTracker::Impl {
     }
   }
 
-  // estimates both mountings from the held heads, then feeds them through in order.
-  void Align() {
-    aligned = true;
-    if (!head_upper.empty()) {  // an empty upper stream gives no estimate at all
+  // estimates both mountings from the held heads and warms the filters up on them, then feeds
+  // them through in order.
+  void Release() {
+    released = true;
+    if (!head_upper.empty() && params.alignment == AlignmentMode::kPosture) {
+      // an empty upper stream gives no estimate at all
       out.upper.mounting = EstimateMounting(head_upper, params.alignment_params);
       out.fore.mounting = EstimateMounting(head_fore, params.alignment_params);
       if (out.upper.mounting.valid) q_upper_sensor = out.upper.mounting.q_segment_sensor;
       if (out.fore.mounting.valid) q_fore_sensor = out.fore.mounting.q_segment_sensor;
+    }
+    if (params.warm_start_s > 0.0) {
+      auto warm = [&](SegmentFilter& f, const std::vector<ImuSample>& h) {
+        if (h.empty()) return;
+        const double until_s = h.front().t_s + params.warm_start_s;
+        const auto end = std::find_if(h.begin(), h.end(),
+                                      [&](const ImuSample& x) { return x.t_s > until_s; });
+        f.WarmStart(std::vector<ImuSample>(h.begin(), end));
+      };
+      warm(upper_f, head_upper);
+      warm(fore_f, head_fore);
     }
     std::vector<ImuSample> upper = std::move(head_upper), fore = std::move(head_fore);
     head_upper.clear(), head_fore.clear();
@@ -336,7 +381,44 @@ struct ArmTracker::Impl {
     e.violation_after_rad = after.violation_rad;
     e.pose = ForwardKinematics(e.q_world_upper, e.q_world_fore, params.geometry);
     e.angles = after.angles;  // ElbowAnglesFrom of the output pair (CheckElbow computes it)
-    sink(e);
+    if (params.smoothing_s > 0.0) {
+      smoothing.push_back(e);
+      Smooth(false);
+    } else {
+      sink(e);
+    }
+  }
+
+  // smoothing_s > 0: emits each held estimate whose window (±3σ) is complete (`all`: the
+  // stream has ended, every window is as complete as it gets), each segment's orientation
+  // replaced by the local quadratic fit over the window (tracker/orientation_smoother.h).
+  void Smooth(bool all) {
+    const double reach = smoother_upper.reach_s();
+    while (next_smoothed < smoothing.size()) {
+      const ArmEstimate& c = smoothing[next_smoothed];
+      if (!all && !(smoothing.back().t_s > c.t_s + reach)) return;
+      smoother_upper.Begin(c.t_s, c.q_world_upper);
+      smoother_fore.Begin(c.t_s, c.q_world_fore);
+      for (const ArmEstimate& x : smoothing) {
+        smoother_upper.Add(x.t_s, x.q_world_upper);
+        smoother_fore.Add(x.t_s, x.q_world_fore);
+      }
+      ArmEstimate e = c;
+      e.q_world_upper = smoother_upper.Result();
+      e.q_world_fore = smoother_fore.Result();
+      const ConstraintCheck after = CheckElbow(e.q_world_upper, e.q_world_fore, params.ranges);
+      e.violation_after_rad = after.violation_rad;
+      e.pose = ForwardKinematics(e.q_world_upper, e.q_world_fore, params.geometry);
+      e.angles = after.angles;
+      sink(e);
+      ++next_smoothed;
+      // the next estimate's window starts later: drop what it cannot reach
+      while (next_smoothed < smoothing.size() &&
+             smoothing.front().t_s < smoothing[next_smoothed].t_s - reach) {
+        smoothing.pop_front();
+        --next_smoothed;
+      }
+    }
   }
 
   void Finish() {
@@ -344,12 +426,13 @@ struct ArmTracker::Impl {
     finished = true;
     if (fore_given == 0) throw std::invalid_argument("fore stream is empty");
     if (upper_given == 0) return;  // nothing to estimate at
-    if (!aligned) Align();
+    if (!released) Release();
     AdvanceFore(0.0, true);
     upper_f.Report(out.upper);
     fore_f.Report(out.fore);
     if (fore_track.empty()) throw std::invalid_argument("fore stream has no valid sample");
     EmitReady(true);
+    Smooth(true);
   }
 };
 
@@ -363,7 +446,8 @@ void ArmTracker::AddFore(const ImuSample& sample) { impl_->Given(sample, false);
 void ArmTracker::Finish() { impl_->Finish(); }
 const ArmTrack& ArmTracker::summary() const { return impl_->out; }
 std::size_t ArmTracker::pending() const {
-  return impl_->pending.size() + impl_->head_upper.size();
+  return impl_->pending.size() + impl_->head_upper.size() +
+         (impl_->smoothing.size() - impl_->next_smoothed);
 }
 
 ArmTrack RunArmTracker(const std::vector<ImuSample>& upper, const std::vector<ImuSample>& fore,

@@ -4,6 +4,7 @@
 #include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <sstream>
 #include <stdexcept>
 #include <string>
@@ -125,6 +126,7 @@ void QuatFilterParams::Validate() const {
   }
   RequirePositive("mag_ref_tau_s", mag_ref_tau_s);
   RequireFinite("mag_new_ref_s", mag_new_ref_s);
+  RequireNonNegative("mag_ref_settle_s", mag_ref_settle_s);
   if (!(hard_iron_memory >= 10.0)) {
     throw std::invalid_argument("hard_iron_memory must be >= 10" + Got(hard_iron_memory));
   }
@@ -216,6 +218,7 @@ void QuatFilter::Initialise(const ImuSample& sample) {
     st.mag_ref_norm_uT = look.norm_uT;
     st.mag_ref_dip_rad = look.dip_rad;
     st.mag_ref_valid = true;
+    st.mag_ref_settle_left_s = params_.mag_ref_settle_s;
   }
   st.mag_cand_time_s = 0.0;
   st.mag_disturbed = false;
@@ -349,6 +352,19 @@ void QuatFilter::UpdateMag(const ImuSample& sample, double dt_s) {
     st.mag_ref_norm_uT = raw.norm_uT;
     st.mag_ref_dip_rad = raw.dip_rad;
     st.mag_ref_valid = true;
+    st.mag_ref_settle_left_s = params_.mag_ref_settle_s;
+  }
+  if (st.mag_ref_settle_left_s > 0.0) {
+    // still learning the first reference: it follows every sample, and every sample steers the
+    // heading (nothing to test it against yet, as with the first sample's reference before).
+    st.mag_ref_settle_left_s -= dt_s;
+    const double settle_gain = LowPassGain(dt_s, params_.mag_ref_settle_s / 3.0);
+    st.mag_ref_norm_uT += settle_gain * (raw.norm_uT - st.mag_ref_norm_uT);
+    st.mag_ref_dip_rad += settle_gain * (raw.dip_rad - st.mag_ref_dip_rad);
+    st.mag_cand_norm_uT = raw.norm_uT;
+    st.mag_cand_dip_rad = raw.dip_rad;
+    UpdateHeading(raw.world_uT, raw.norm_uT);
+    return;
   }
   // disagreement with the reference in units of the tolerance: ≤ 1 passes both tests.
   const auto disagreement = [&](const FieldLook& look) {
@@ -429,12 +445,15 @@ void QuatFilter::UpdateMag(const ImuSample& sample, double dt_s) {
   const double ref_gain = LowPassGain(dt_s, params_.mag_ref_tau_s);
   st.mag_ref_norm_uT += ref_gain * (chosen.norm_uT - st.mag_ref_norm_uT);
   st.mag_ref_dip_rad += ref_gain * (chosen.dip_rad - st.mag_ref_dip_rad);
+  UpdateHeading(chosen.world_uT, chosen.norm_uT);
+}
 
+void QuatFilter::UpdateHeading(const Eigen::Vector3d& m_world, double norm_uT) {
+  QuatFilterState& st = state_;
   // tilt-compensated heading: the field is already in the (levelled) world frame. magnetic north
   // is +x, so its heading ψ there is the attitude error about the vertical with the sign flipped.
-  const Eigen::Vector3d& m_world = chosen.world_uT;
   const double horizontal_uT = std::hypot(m_world.x(), m_world.y());
-  if (!(horizontal_uT > kMinHorizontalFraction * chosen.norm_uT)) return;
+  if (!(horizontal_uT > kMinHorizontalFraction * norm_uT)) return;
   const double y = -std::atan2(m_world.y(), m_world.x());
   const double r = params_.heading_noise_rad * params_.heading_noise_rad;
 
@@ -455,6 +474,42 @@ void QuatFilter::UpdateMag(const ImuSample& sample, double dt_s) {
   JosephUpdate(u, s, k);
   Inject(k * y);
   ++st.heading_updates;
+}
+
+void QuatFilter::ReverseTime() {
+  QuatFilterState& st = state_;
+  // backwards, the reading −ω = −(ω_true + b) is the rate −ω_true plus the bias −b: δb changes
+  // sign with b, δθ does not, so only the cross blocks of P do.
+  st.t_s = -st.t_s;
+  st.gyr_bias_radps = -st.gyr_bias_radps;
+  st.last_gyr_radps = -st.last_gyr_radps;
+  st.rest_gyr_lp = -st.rest_gyr_lp;
+  st.P.block<3, 3>(kTheta, kBias) = -st.P.block<3, 3>(kTheta, kBias);
+  st.P.block<3, 3>(kBias, kTheta) = -st.P.block<3, 3>(kBias, kTheta);
+}
+
+double WarmStart(QuatFilter& filter, const std::vector<ImuSample>& head) {
+  const QuatFilterState fresh = filter.state();
+  for (const ImuSample& s : head) filter.Update(s);
+  if (!filter.state().initialised) {
+    filter.set_state(fresh);
+    return std::numeric_limits<double>::quiet_NaN();
+  }
+  filter.ReverseTime();
+  // the newest sample is where the filter already stands; the rest in reverse, rates negated
+  for (std::size_t i = head.size(); i-- > 0;) {
+    ImuSample s = head[i];
+    s.t_s = -s.t_s;
+    s.gyr_radps = -s.gyr_radps;
+    filter.Update(s);  // the newest (time not increasing) and invalid ones are skipped
+  }
+  filter.ReverseTime();
+  QuatFilterState st = filter.state();
+  st.samples = 1;
+  st.acc_updates = st.heading_updates = st.mag_rejected = st.rest_samples = 0;
+  st.hard_iron_points = st.rejected = 0;
+  filter.set_state(st);
+  return st.t_s;
 }
 
 void QuatFilter::FeedHardIron(const Eigen::Vector3d& mag_uT, double dt_s) {

@@ -47,6 +47,16 @@ struct ArmTrackerParams {
   PseudoMeasurementParams pseudo;     ///< pseudo_measurement only
   AlignmentMode alignment = AlignmentMode::kNone;
   AlignmentParams alignment_params;   ///< posture only
+  /// quat filter: the first warm_start_s seconds of each stream are held and each filter is
+  /// warm-started on them (QuatFilter's WarmStart: forward, back, then the output from the
+  /// start), so that the start is tracked with the bias and heading learned from those seconds
+  /// instead of from one sample. 0: off (the filter starts cold on the first sample).
+  double warm_start_s = 0.0;
+  /// σ of the zero-phase smoothing of each segment's output orientation, s: a Gaussian-weighted
+  /// local quadratic fit over ±3σ (tracker/orientation_smoother.h). Skin-mounted sensors wobble
+  /// on their segments at 0.5–5 Hz, faster than most arm motion. The estimates then leave 3σ
+  /// of input later. 0: off.
+  double smoothing_s = 0.0;
   /// Throws std::invalid_argument naming the field ("upper.tilt_noise_rad"); pseudo_measurement
   /// needs the quaternion filter (it updates the filters' error states).
   void Validate() const;
@@ -90,7 +100,8 @@ struct ArmTrack {
 /// early: they wait). Estimates reach the sink in time order, each once the forearm outputs that
 /// bracket it are final (one or two forearm samples later), the rest at Finish. With alignment =
 /// posture the first search_s seconds of both streams are held until the mountings are
-/// estimated from them (tracker/mounting_alignment.h reads no further), then replayed.
+/// estimated from them (tracker/mounting_alignment.h reads no further), then replayed; with
+/// warm_start_s > 0 the head is held that long too and warms the filters up before the replay.
 class ArmTracker {
  public:
   using Sink = std::function<void(const ArmEstimate&)>;

@@ -3,6 +3,7 @@
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 #include <cstdint>
+#include <vector>
 
 #include "tracker/imu_sample.h"
 
@@ -43,6 +44,11 @@ struct QuatFilterParams {
   /// a disturbed field that stays self-consistent this long while the sensor turns becomes the new
   /// reference (the sensor was moved to another place), s; ≤ 0: never.
   double mag_new_ref_s = 20.0;
+  /// the first reference is learned over this long after the initialisation, from every sample
+  /// (low-pass τ = a third of it), not from the first sample alone: one sample's tilt is off by
+  /// its linear acceleration (skin-mounted sensors: several degrees), and a reference dip that far
+  /// off would reject every later field. s; 0: the first sample's field.
+  double mag_ref_settle_s = 3.0;
   // Hard iron (a field offset fixed in the sensor frame, e.g. a magnet on the sensor), estimated
   // online by a sphere fit while the raw field fails the disturbance tests, and used only while
   // the fit is well determined.
@@ -85,6 +91,7 @@ struct QuatFilterState {
   bool mag_ref_valid = false;
   double mag_ref_norm_uT = 0.0;
   double mag_ref_dip_rad = 0.0;
+  double mag_ref_settle_left_s = 0.0;  ///< while > 0 the reference is still being learned
   // Candidate for a new reference while disturbed (see QuatFilterParams::mag_new_ref_s).
   double mag_cand_norm_uT = 0.0;
   double mag_cand_dip_rad = 0.0;
@@ -140,12 +147,19 @@ class QuatFilter {
   void set_state(const QuatFilterState& state) { state_ = state; }
   const QuatFilterParams& params() const { return params_; }
 
+  /// Re-expresses the state for the same samples fed backwards in time (t → −t, ω → −ω: the
+  /// bias and its cross-covariance change sign), so that a backward pass runs through Update
+  /// unchanged. A second call restores the forward form.
+  void ReverseTime();
+
  private:
   void Initialise(const ImuSample& sample);
   void Predict(const Eigen::Vector3d& gyr_radps, double dt_s);
   void UpdateRest(const ImuSample& sample, double dt_s);
   void UpdateAcc(const ImuSample& sample, double dt_s);
   void UpdateMag(const ImuSample& sample, double dt_s);
+  /// the tilt-compensated heading update from a field already seen through the estimate.
+  void UpdateHeading(const Eigen::Vector3d& m_world_uT, double norm_uT);
   void FeedHardIron(const Eigen::Vector3d& mag_uT, double dt_s);
   void ResetHardIron();
   /// sequential scalar update h·δx = y with variance r, accumulating the correction in dx.
@@ -160,5 +174,13 @@ class QuatFilter {
   QuatFilterParams params_;
   QuatFilterState state_;
 };
+
+/// Warm start, for a recording whose first seconds may be held before the output starts: feeds
+/// `head` (time order) forward, then backward (ReverseTime), and leaves the filter at the first
+/// accepted sample's time with the orientation, gyro bias and magnetic reference learned from the
+/// whole head instead of from its first sample. The counters restart as if only that sample had
+/// been fed. Returns its time (the next sample to feed is the one after it); NaN when no sample
+/// was accepted (the filter is then left as new).
+double WarmStart(QuatFilter& filter, const std::vector<ImuSample>& head);
 
 }  // namespace armsim::tracker
