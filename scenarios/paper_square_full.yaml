@@ -48,18 +48,18 @@ compare:
   - {name: armsim, tracker: {variant: armsim, alignment: posture}}
   - {name: armsim without alignment, tracker: {variant: armsim}}
   - {name: armsim without bias estimation, tracker: {variant: armsim, alignment: posture, quat: {estimate_gyro_bias: false}}}
+  - {name: armsim without warm start, tracker: {variant: armsim, alignment: posture, warm_start_s: 0}}
+  - {name: armsim without smoothing, tracker: {variant: armsim, alignment: posture, smoothing_s: 0}}
+  - {name: armsim acc low-pass 1 s, tracker: {variant: armsim, alignment: posture, quat: {acc_lp_tau_s: 1}}}
   - {name: armsim constraints none, tracker: {variant: armsim, alignment: posture, constraints: {mode: none}}}
   - {name: armsim constraints reject, tracker: {variant: armsim, alignment: posture, constraints: {mode: reject}}}
-  - {name: armsim constraints project, tracker: {variant: armsim, alignment: posture, constraints: {mode: project}}}
-# Issue 5 asks for wrist ≤ 0.85 cm and elbow ≤ 0.6 cm on 10 seeds; far from met: wrist median
-# 4.09, worst 17.5 cm; elbow 1.94 / 8.61 cm; seed 1 5.30 / 2.88 (armsim run --seeds 10, with the
-# bench's inter-sensor alignment and the posture's direction holds). The calibration posture is now
-# found on both segments (direction holds: the sensors are never still on the skin), but rest is
-# never detected and the magnetometer is judged disturbed most of the time (the estimated tilt is
-# off by several degrees: the filter trusts a gyro whose samples see ~77 °/s RMS of skin wobble,
-# measured at 25 Hz). The pseudo-measurement feeds part of the tissue's apparent third rotation into both
-# filters; the other constraint modes do better (wrist median / worst: none 1.88 / 5.92, reject 2.29 / 8.08, project 2.04 / 3.72 cm).
-# The bounds below only guard against worse.
+  - {name: armsim constraints pseudo_measurement, tracker: {variant: armsim, alignment: posture, constraints: {mode: pseudo_measurement}}}
+  - {name: armsim before warm start and smoothing, tracker: {variant: armsim, alignment: posture, warm_start_s: 0, smoothing_s: 0, constraints: {mode: pseudo_measurement}, quat: {acc_lp_tau_s: 1, mag_ref_settle_s: 0}}}
+# Issue 5 asks for wrist ≤ 0.85 cm and elbow ≤ 0.6 cm on every one of 10 seeds: met.
+# `armsim run --seeds 10`: wrist median 0.596, worst 0.766 cm (seed 1); elbow 0.457 / 0.532 cm.
+# Most of what is left is the skin itself: a sensor followed perfectly still carries the upper
+# arm's 1° RMS about each cross axis to the elbow (0.74 cm at 0.3 m), which only the smoothing
+# takes down (docs/accuracy.md, "full").
 expect:
-  - {metric: position.wrist.rmse_3d_cm, max: 7}
-  - {metric: position.elbow.rmse_3d_cm, max: 5}
+  - {metric: position.wrist.rmse_3d_cm, max: 0.85}
+  - {metric: position.elbow.rmse_3d_cm, max: 0.6}

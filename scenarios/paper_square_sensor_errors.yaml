@@ -35,13 +35,16 @@ compare:
   - {name: armsim, tracker: {variant: armsim, alignment: posture}}
   - {name: armsim without alignment, tracker: {variant: armsim}}
   - {name: armsim without bias estimation, tracker: {variant: armsim, alignment: posture, quat: {estimate_gyro_bias: false}}}
+  - {name: armsim without warm start, tracker: {variant: armsim, alignment: posture, warm_start_s: 0}}
+  - {name: armsim without smoothing, tracker: {variant: armsim, alignment: posture, smoothing_s: 0}}
+  - {name: armsim acc low-pass 1 s, tracker: {variant: armsim, alignment: posture, quat: {acc_lp_tau_s: 1}}}
   - {name: armsim constraints none, tracker: {variant: armsim, alignment: posture, constraints: {mode: none}}}
   - {name: armsim constraints reject, tracker: {variant: armsim, alignment: posture, constraints: {mode: reject}}}
-  - {name: armsim constraints project, tracker: {variant: armsim, alignment: posture, constraints: {mode: project}}}
-# Issue 5 asks for wrist ≤ 0.5 cm and elbow ≤ 0.35 cm on every one of 10 seeds. With the bench's
-# inter-sensor alignment (docs/calibration.md) `armsim run --seeds 10` gives wrist median 0.342,
-# worst 0.624 cm (seed 9; the other nine ≤ 0.5: not met on every seed yet), elbow median 0.159,
-# worst 0.254 cm (met on every seed); seed 1 0.292 / 0.117. Regression guards around seed 1:
+  - {name: armsim constraints pseudo_measurement, tracker: {variant: armsim, alignment: posture, constraints: {mode: pseudo_measurement}}}
+  - {name: armsim before warm start and smoothing, tracker: {variant: armsim, alignment: posture, warm_start_s: 0, smoothing_s: 0, constraints: {mode: pseudo_measurement}, quat: {acc_lp_tau_s: 1, mag_ref_settle_s: 0}}}
+# Issue 5 asks for wrist ≤ 0.5 cm and elbow ≤ 0.35 cm on every one of 10 seeds: met.
+# `armsim run --seeds 10`: wrist median 0.167, worst 0.212 cm; elbow 0.085 / 0.121 cm; seed 1
+# 0.150 / 0.079 (docs/accuracy.md has the whole comparison).
 expect:
-  - {metric: position.wrist.rmse_3d_cm, max: 0.4}
-  - {metric: position.elbow.rmse_3d_cm, max: 0.2}
+  - {metric: position.wrist.rmse_3d_cm, max: 0.5}
+  - {metric: position.elbow.rmse_3d_cm, max: 0.35}

@@ -64,7 +64,8 @@ struct ImuConfig {
 
 struct TrackerConfig {
   /// paper (Euler KF, eq. 9 heading, reject) | tilt_compensated (Euler KF, levelled heading) |
-  /// armsim (quaternion filter, pseudo-measurement); the keys beside it override its defaults
+  /// armsim (quaternion filter, warm start, project, smoothing: scenario.cc's ApplyVariant); the
+  /// keys beside it override its defaults
   std::string variant = "tilt_compensated";
   tracker::ArmTrackerParams params;  ///< same filter parameters for both IMUs
   /// tracker.calibrate: the run's `calibration:` fit corrects that IMU's accelerometer samples
@@ -80,8 +81,8 @@ struct ComparisonEntry {
 
 /// The built-in comparison (`armsim run --compare` on a scenario without a `compare:` list):
 /// the scenario's own tracker, the paper, tilt_compensated, and ablations of the scenario's
-/// tracker — each constraint mode, no gyro-bias estimation (quat filter), no alignment, no
-/// calibration (where the scenario uses them).
+/// tracker — each constraint mode, no gyro-bias estimation (quat filter), no alignment, no warm
+/// start, no smoothing, no calibration (where the scenario uses them).
 std::vector<ComparisonEntry> DefaultComparison(const TrackerConfig& base);
 
 /// A bound on one metric, checked after the run.
