@@ -25,6 +25,7 @@
 #include "imu_csv.h"
 #include "sim/atomic_file.h"
 #include "sim/calibration_run.h"
+#include "sim/scenario.h"
 #include "tracker/arm_pipeline.h"
 #include "tracker/euler_kf.h"
 #include "tracker/rotation.h"
@@ -706,7 +707,11 @@ int RunArm(const TrackCliState& st) {
   const Recording upper = LoadRecording(st.upper_path, st.calibration_upper_path);
   const Recording fore = LoadRecording(st.fore_path, st.calibration_fore_path);
 
-  tracker::ArmTrackerParams params;
+  // the scenario's named tracker, without a posture alignment: a user's recording need not
+  // start with the calibration posture
+  sim::TrackerConfig config;
+  if (!sim::ApplyVariant(st.variant, config)) throw BadInput("--variant " + st.variant + ": unknown");
+  tracker::ArmTrackerParams params = config.params;
   params.geometry.upper_length_m = st.upper_length_m;
   params.geometry.fore_length_m = st.fore_length_m;
   std::vector<tracker::ArmEstimate> est;
@@ -742,10 +747,10 @@ int RunArm(const TrackCliState& st) {
   }
   out.Finish();
   std::printf(
-      "arm: %zu upper samples (%s), %zu forearm samples (%s), segments %.3f m + %.3f m: wrote %s "
-      "(positions NED, m, relative to the shoulder)\n",
+      "arm: %zu upper samples (%s), %zu forearm samples (%s), segments %.3f m + %.3f m, tracker "
+      "%s: wrote %s (positions NED, m, relative to the shoulder)\n",
       upper.samples.size(), st.upper_path.c_str(), fore.samples.size(), st.fore_path.c_str(),
-      st.upper_length_m, st.fore_length_m, path.c_str());
+      st.upper_length_m, st.fore_length_m, st.variant.c_str(), path.c_str());
   return kOk;
 }
 
@@ -815,6 +820,13 @@ void AddTrackCommand(CLI::App& app, TrackCliState& st) {
   st.opt_cal_fore = c->add_option("--calibration-fore", st.calibration_fore_path,
                                   "Accelerometer calibration JSON of the forearm IMU")
                         ->group(arm);
+  st.opt_variant =
+      c->add_option("--variant", st.variant,
+                    "The arm's tracker, as a scenario's tracker.variant: armsim (default: "
+                    "quaternion filter, warm start, project, smoothing) | tilt_compensated | "
+                    "paper (docs/scenarios.md)")
+          ->check(CLI::IsMember({"armsim", "tilt_compensated", "paper"}))
+          ->group(arm);
   c->add_option("-o,--out", st.out_path,
                 "Output: OUT.csv (t_s,qw,qx,qy,qz,flags) with --imu; a folder for arm.csv with "
                 "--upper/--fore")
@@ -834,7 +846,8 @@ int RunTrack(const TrackCliState& st) {
       throw BadInput("give --imu FILE (one IMU) or --upper FILE --fore FILE (arm)");
     if (single) {
       for (const CLI::Option* o :
-           {st.opt_upper_length, st.opt_fore_length, st.opt_cal_upper, st.opt_cal_fore}) {
+           {st.opt_upper_length, st.opt_fore_length, st.opt_cal_upper, st.opt_cal_fore,
+            st.opt_variant}) {
         if (Given(o)) throw BadInput(o->get_name() + " is for the arm (--upper/--fore), not --imu");
       }
       if (Given(st.opt_score_json) && !Given(st.opt_reference))

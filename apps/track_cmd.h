@@ -27,6 +27,7 @@ struct TrackCliState {
   std::string upper_path, fore_path;
   std::string calibration_upper_path, calibration_fore_path;
   double upper_length_m = 0.30, fore_length_m = 0.30;
+  std::string variant = "armsim";  ///< the arm's tracker: a scenario's tracker.variant
   // both
   std::string out_path;  ///< OUT.csv (one IMU) or DIR (arm)
   bool quiet = false;
@@ -34,7 +35,8 @@ struct TrackCliState {
   CLI::Option *opt_imu = nullptr, *opt_frame = nullptr, *opt_filter = nullptr,
               *opt_calibration = nullptr, *opt_reference = nullptr, *opt_score_json = nullptr,
               *opt_upper = nullptr, *opt_fore = nullptr, *opt_cal_upper = nullptr,
-              *opt_cal_fore = nullptr, *opt_upper_length = nullptr, *opt_fore_length = nullptr;
+              *opt_cal_fore = nullptr, *opt_upper_length = nullptr, *opt_fore_length = nullptr,
+              *opt_variant = nullptr;
 };
 
 void AddTrackCommand(CLI::App& app, TrackCliState& state);

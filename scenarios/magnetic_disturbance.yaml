@@ -41,10 +41,9 @@ compare:
   - {name: paper, tracker: {variant: paper}}
   - {name: armsim, tracker: {variant: armsim, alignment: posture}}
   - {name: armsim without disturbance rejection, tracker: {variant: armsim, alignment: posture, quat: {mag_norm_tol: 0.99, mag_dip_tol_deg: 89}}}
-# Issue 5: wrist ≤ 1.5 cm — met on all 10 seeds (median 0.334, worst 0.881 cm; seed 1 0.340) — and
-# the heading error back under 2° within 5 s after the disturbance: met on all 10 seeds
-# (recovery_s 0 s on every seed since the bench's inter-sensor alignment; seed 9 was above 2°
-# the whole run before it). Without disturbance rejection: wrist median 4.66 cm.
+# Issue 5: wrist ≤ 1.5 cm — met on all 10 seeds (median 0.151, worst 0.197 cm) — and the heading
+# error back under 2° within 5 s after the disturbance: met on all 10 seeds (recovery_s 0 s: the
+# heading error stays under 0.71° throughout). Without disturbance rejection: wrist median 4.7 cm.
 expect:
   - {metric: position.wrist.rmse_3d_cm, max: 0.6}
   - {metric: magnetic.fore.recovery_s, max: 5}

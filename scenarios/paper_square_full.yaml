@@ -48,15 +48,15 @@ compare:
   - {name: armsim, tracker: {variant: armsim, alignment: posture}}
   - {name: armsim without alignment, tracker: {variant: armsim}}
   - {name: armsim without bias estimation, tracker: {variant: armsim, alignment: posture, quat: {estimate_gyro_bias: false}}}
-  - {name: armsim without warm start, tracker: {variant: armsim, alignment: posture, warm_start_s: 0}}
+  - {name: armsim with warm start, tracker: {variant: armsim, alignment: posture, warm_start_s: 5}}
   - {name: armsim without smoothing, tracker: {variant: armsim, alignment: posture, smoothing_s: 0}}
   - {name: armsim acc low-pass 1 s, tracker: {variant: armsim, alignment: posture, quat: {acc_lp_tau_s: 1}}}
   - {name: armsim constraints none, tracker: {variant: armsim, alignment: posture, constraints: {mode: none}}}
   - {name: armsim constraints reject, tracker: {variant: armsim, alignment: posture, constraints: {mode: reject}}}
   - {name: armsim constraints pseudo_measurement, tracker: {variant: armsim, alignment: posture, constraints: {mode: pseudo_measurement}}}
-  - {name: armsim before warm start and smoothing, tracker: {variant: armsim, alignment: posture, warm_start_s: 0, smoothing_s: 0, constraints: {mode: pseudo_measurement}, quat: {acc_lp_tau_s: 1, mag_ref_settle_s: 0}}}
+  - {name: armsim before this change, tracker: {variant: armsim, alignment: posture, smoothing_s: 0, constraints: {mode: pseudo_measurement}, quat: {acc_lp_tau_s: 1, mag_ref_settle_s: 0}}}
 # Issue 5 asks for wrist ≤ 0.85 cm and elbow ≤ 0.6 cm on every one of 10 seeds: met.
-# `armsim run --seeds 10`: wrist median 0.596, worst 0.766 cm (seed 1); elbow 0.457 / 0.532 cm.
+# `armsim run --seeds 10`: wrist median 0.643, worst 0.776 cm (seed 1); elbow 0.449 / 0.522 cm.
 # Most of what is left is the skin itself: a sensor followed perfectly still carries the upper
 # arm's 1° RMS about each cross axis to the elbow (0.74 cm at 0.3 m), which only the smoothing
 # takes down (docs/accuracy.md, "full").

@@ -35,16 +35,16 @@ compare:
   - {name: armsim, tracker: {variant: armsim, alignment: posture}}
   - {name: armsim without alignment, tracker: {variant: armsim}}
   - {name: armsim without bias estimation, tracker: {variant: armsim, alignment: posture, quat: {estimate_gyro_bias: false}}}
-  - {name: armsim without warm start, tracker: {variant: armsim, alignment: posture, warm_start_s: 0}}
+  - {name: armsim with warm start, tracker: {variant: armsim, alignment: posture, warm_start_s: 5}}
   - {name: armsim without smoothing, tracker: {variant: armsim, alignment: posture, smoothing_s: 0}}
   - {name: armsim acc low-pass 1 s, tracker: {variant: armsim, alignment: posture, quat: {acc_lp_tau_s: 1}}}
   - {name: armsim constraints none, tracker: {variant: armsim, alignment: posture, constraints: {mode: none}}}
   - {name: armsim constraints reject, tracker: {variant: armsim, alignment: posture, constraints: {mode: reject}}}
   - {name: armsim constraints pseudo_measurement, tracker: {variant: armsim, alignment: posture, constraints: {mode: pseudo_measurement}}}
-  - {name: armsim before warm start and smoothing, tracker: {variant: armsim, alignment: posture, warm_start_s: 0, smoothing_s: 0, constraints: {mode: pseudo_measurement}, quat: {acc_lp_tau_s: 1, mag_ref_settle_s: 0}}}
+  - {name: armsim before this change, tracker: {variant: armsim, alignment: posture, smoothing_s: 0, constraints: {mode: pseudo_measurement}, quat: {acc_lp_tau_s: 1, mag_ref_settle_s: 0}}}
 # Issue 5 asks for wrist ≤ 0.5 cm and elbow ≤ 0.35 cm on every one of 10 seeds: met.
-# `armsim run --seeds 10`: wrist median 0.167, worst 0.212 cm; elbow 0.085 / 0.121 cm; seed 1
-# 0.150 / 0.079 (docs/accuracy.md has the whole comparison).
+# `armsim run --seeds 10`: wrist median 0.147, worst 0.206 cm; elbow 0.084 / 0.130 cm; seed 1
+# 0.126 / 0.067 (docs/accuracy.md has the whole comparison).
 expect:
   - {metric: position.wrist.rmse_3d_cm, max: 0.5}
   - {metric: position.elbow.rmse_3d_cm, max: 0.35}

@@ -482,16 +482,17 @@ void ReadConstraints(MapReader& r, TrackerConfig& t) {
   r.Check(t.params.pseudo.noise_rad > 0.0, "noise_deg", "must be > 0");
 }
 
+}  // namespace
+
 // The armsim variant's own choices (docs/tracker.md, "The armsim variant"). A segment's
 // accelerations come and go within a fraction of a second, so its low-pass is short (BROAD's
-// hand-held single IMU keeps QuatFilterParams' 1 s); the first 5 s are warm-started (the
-// calibration posture is in them); the wobble of skin-mounted sensors (0.5–5 Hz) is smoothed with
-// σ = 0.15 s, which costs an arm without soft tissue ~0.03 cm at the wrist.
+// hand-held single IMU keeps QuatFilterParams' 1 s); the wobble of skin-mounted sensors
+// (0.5–5 Hz) is smoothed with σ = 0.15 s, which costs an arm without soft tissue ≤ 0.012 cm at
+// the wrist (long_reaching). No warm start: it buys ≤ 0.05 cm on skin and can cost more where a
+// slow turn passes for rest (tracker.md).
 constexpr double kArmsimAccLpTau_s = 0.1;
-constexpr double kArmsimWarmStart_s = 5.0;
 constexpr double kArmsimSmoothing_s = 0.15;
 
-// A named tracker: the defaults the variant stands for; keys given beside it override them.
 bool ApplyVariant(const std::string& name, TrackerConfig& t) {
   tracker::ArmTrackerParams& p = t.params;
   if (name == "paper") {
@@ -504,12 +505,11 @@ bool ApplyVariant(const std::string& name, TrackerConfig& t) {
     p.upper.heading = p.fore.heading = tracker::HeadingMode::kTiltCompensated;
     p.constraint = tracker::ConstraintMode::kNone;
   } else if (name == "armsim") {
-    // ours: the quaternion filter with bias estimation, warm-started on the first seconds, the
-    // nearest feasible elbow, and the skin's wobble smoothed out (docs/tracker.md, "The armsim
-    // variant": each choice measured against its alternatives on both error sets)
+    // ours: the quaternion filter with bias estimation, the nearest feasible elbow, and the
+    // skin's wobble smoothed out (docs/tracker.md, "The armsim variant": each choice measured
+    // against its alternatives on both error sets)
     p.filter = tracker::FilterKind::kQuatFilter;
     p.constraint = tracker::ConstraintMode::kProject;
-    p.warm_start_s = kArmsimWarmStart_s;
     p.smoothing_s = kArmsimSmoothing_s;
     p.upper_q.acc_lp_tau_s = p.fore_q.acc_lp_tau_s = kArmsimAccLpTau_s;
   } else {
@@ -517,6 +517,8 @@ bool ApplyVariant(const std::string& name, TrackerConfig& t) {
   }
   return true;
 }
+
+namespace {
 
 void ReadTracker(MapReader& r, TrackerConfig& t) {
   r.Get("variant", t.variant);

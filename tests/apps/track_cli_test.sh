@@ -20,7 +20,7 @@ run "$armsim" track --help
 check "help exits 0" test "$rc" -eq 0
 check "help prints usage" grep -q -i "usage" "$tmp/out"
 for opt in --imu --frame --filter --calibration --reference --score-json --upper --fore \
-  --upper-length --fore-length --calibration-upper --calibration-fore --quiet; do
+  --upper-length --fore-length --calibration-upper --calibration-fore --variant --quiet; do
   check "help names $opt" grep -q -- "$opt" "$tmp/out"
 done
 check "help documents the flag bits" grep -q "128 at rest" "$tmp/out"
@@ -219,6 +219,17 @@ wrist_err() {
 }
 arm_err=$(wrist_err "$tmp/arm/arm.csv")
 check "arm: wrist within 1 cm of the truth (max $arm_err cm)" awk -v a="$arm_err" 'BEGIN { exit !(a < 1.0) }'
+check "arm: the default tracker is armsim" grep -q "tracker armsim:" "$tmp/out"
+# the other named trackers: tilt_compensated close too, the paper's eq. 9 heading tens of cm off
+run "$armsim" track --upper "$tmp/sq/imu_upper.csv" --fore "$tmp/sq/imu_fore.csv" -o "$tmp/arm_tc" \
+  --variant tilt_compensated
+tc_err=$(wrist_err "$tmp/arm_tc/arm.csv")
+check "arm --variant tilt_compensated: within 1 cm (max $tc_err cm)" awk -v a="$tc_err" 'BEGIN { exit !(a < 1.0) }'
+check "arm --variant tilt_compensated: not the armsim rows" test "$tc_err" != "$arm_err"
+run "$armsim" track --upper "$tmp/sq/imu_upper.csv" --fore "$tmp/sq/imu_fore.csv" -o "$tmp/arm_paper" \
+  --variant paper
+paper_err=$(wrist_err "$tmp/arm_paper/arm.csv")
+check "arm --variant paper: eq. 9's heading is far off (max $paper_err cm)" awk -v a="$paper_err" 'BEGIN { exit !(a > 10.0) }'
 run "$armsim" track --upper "$tmp/upper_raw.csv" --fore "$tmp/fore_raw.csv" -o "$tmp/arm_cal" \
   --calibration-upper "$tmp/cal.json" --calibration-fore "$tmp/cal.json"
 check "arm with calibrations exits 0" test "$rc" -eq 0
@@ -240,6 +251,9 @@ arm_bad no_fore "the arm needs both --upper FILE and --fore FILE" --upper "$tmp/
 arm_bad frame "--frame is for --imu" --upper "$tmp/sq/imu_upper.csv" --fore "$tmp/sq/imu_fore.csv" --frame ned
 arm_bad cal "--calibration is for --imu; give the arm's IMUs --calibration-upper" \
   --upper "$tmp/sq/imu_upper.csv" --fore "$tmp/sq/imu_fore.csv" --calibration "$tmp/cal.json"
+arm_bad variant "--variant: .*magic" \
+  --upper "$tmp/sq/imu_upper.csv" --fore "$tmp/sq/imu_fore.csv" --variant magic
+bad good "--variant is for the arm" --variant paper
 arm_bad length "--upper-length -1: must be in \(0, 2\] m" \
   --upper "$tmp/sq/imu_upper.csv" --fore "$tmp/sq/imu_fore.csv" --upper-length -1
 arm_bad bad_fore "text\.csv:9: column 'gyr_y_radps': 'abc' is not a number" \

@@ -74,7 +74,7 @@ TEST_F(ScenarioFile, ArmsimVariantDefaultsAndOverrides) {
   const tracker::ArmTrackerParams& p = sc.tracker.params;
   EXPECT_EQ(p.filter, tracker::FilterKind::kQuatFilter);
   EXPECT_EQ(p.constraint, tracker::ConstraintMode::kProject);
-  EXPECT_DOUBLE_EQ(p.warm_start_s, 5.0);
+  EXPECT_DOUBLE_EQ(p.warm_start_s, 0.0);
   EXPECT_DOUBLE_EQ(p.smoothing_s, 0.15);
   EXPECT_DOUBLE_EQ(p.upper_q.acc_lp_tau_s, 0.1);
   EXPECT_DOUBLE_EQ(p.fore_q.acc_lp_tau_s, 0.1);
@@ -82,9 +82,9 @@ TEST_F(ScenarioFile, ArmsimVariantDefaultsAndOverrides) {
 
   const Scenario off = LoadScenario(
       Write(std::string(kMinimal) + "tracker: {variant: armsim}\n"),
-      {"tracker.warm_start_s=0", "tracker.smoothing_s=0.2", "tracker.quat.mag_ref_settle_s=1",
+      {"tracker.warm_start_s=5", "tracker.smoothing_s=0.2", "tracker.quat.mag_ref_settle_s=1",
        "tracker.quat.acc_lp_tau_s=1"});
-  EXPECT_DOUBLE_EQ(off.tracker.params.warm_start_s, 0.0);
+  EXPECT_DOUBLE_EQ(off.tracker.params.warm_start_s, 5.0);
   EXPECT_DOUBLE_EQ(off.tracker.params.smoothing_s, 0.2);
   EXPECT_DOUBLE_EQ(off.tracker.params.upper_q.mag_ref_settle_s, 1.0);
   EXPECT_DOUBLE_EQ(off.tracker.params.fore_q.acc_lp_tau_s, 1.0);

@@ -486,6 +486,12 @@ void QuatFilter::ReverseTime() {
   st.rest_gyr_lp = -st.rest_gyr_lp;
   st.P.block<3, 3>(kTheta, kBias) = -st.P.block<3, 3>(kTheta, kBias);
   st.P.block<3, 3>(kBias, kTheta) = -st.P.block<3, 3>(kBias, kTheta);
+  // what the low-passes remember lies ahead in the new direction, not behind: a rest found on
+  // it, or an age read with the flipped bias, would be wrong. the rest test starts over, and the
+  // accelerometer low-pass counts as fresh.
+  st.rest_time_s = 0.0;
+  st.at_rest = false;
+  st.acc_lp_age_s = 0.0;
 }
 
 double WarmStart(QuatFilter& filter, const std::vector<ImuSample>& head) {

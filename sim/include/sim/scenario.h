@@ -73,6 +73,10 @@ struct TrackerConfig {
   bool calibrate = false;
 };
 
+/// Sets `t` to the named tracker's defaults (`paper`, `tilt_compensated`, `armsim`: the
+/// `tracker.variant` of a scenario, docs/scenarios.md); false, `t` unchanged, for another name.
+bool ApplyVariant(const std::string& name, TrackerConfig& t);
+
 /// One tracker of a comparison: run on the very same measured signals as the scenario's own.
 struct ComparisonEntry {
   std::string name;
