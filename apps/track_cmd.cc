@@ -710,7 +710,8 @@ int RunArm(const TrackCliState& st) {
   // the scenario's named tracker, without a posture alignment: a user's recording need not
   // start with the calibration posture
   sim::TrackerConfig config;
-  if (!sim::ApplyVariant(st.variant, config)) throw BadInput("--variant " + st.variant + ": unknown");
+  if (!sim::ApplyVariant(st.variant, config))
+    throw BadInput("--variant " + st.variant + ": unknown");
   tracker::ArmTrackerParams params = config.params;
   params.geometry.upper_length_m = st.upper_length_m;
   params.geometry.fore_length_m = st.fore_length_m;
@@ -845,9 +846,8 @@ int RunTrack(const TrackCliState& st) {
     if (!single && !arm)
       throw BadInput("give --imu FILE (one IMU) or --upper FILE --fore FILE (arm)");
     if (single) {
-      for (const CLI::Option* o :
-           {st.opt_upper_length, st.opt_fore_length, st.opt_cal_upper, st.opt_cal_fore,
-            st.opt_variant}) {
+      for (const CLI::Option* o : {st.opt_upper_length, st.opt_fore_length, st.opt_cal_upper,
+                                   st.opt_cal_fore, st.opt_variant}) {
         if (Given(o)) throw BadInput(o->get_name() + " is for the arm (--upper/--fore), not --imu");
       }
       if (Given(st.opt_score_json) && !Given(st.opt_reference))

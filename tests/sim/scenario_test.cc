@@ -80,10 +80,10 @@ TEST_F(ScenarioFile, ArmsimVariantDefaultsAndOverrides) {
   EXPECT_DOUBLE_EQ(p.fore_q.acc_lp_tau_s, 0.1);
   EXPECT_DOUBLE_EQ(p.fore_q.mag_ref_settle_s, 3.0);
 
-  const Scenario off = LoadScenario(
-      Write(std::string(kMinimal) + "tracker: {variant: armsim}\n"),
-      {"tracker.warm_start_s=5", "tracker.smoothing_s=0.2", "tracker.quat.mag_ref_settle_s=1",
-       "tracker.quat.acc_lp_tau_s=1"});
+  const Scenario off =
+      LoadScenario(Write(std::string(kMinimal) + "tracker: {variant: armsim}\n"),
+                   {"tracker.warm_start_s=5", "tracker.smoothing_s=0.2",
+                    "tracker.quat.mag_ref_settle_s=1", "tracker.quat.acc_lp_tau_s=1"});
   EXPECT_DOUBLE_EQ(off.tracker.params.warm_start_s, 5.0);
   EXPECT_DOUBLE_EQ(off.tracker.params.smoothing_s, 0.2);
   EXPECT_DOUBLE_EQ(off.tracker.params.upper_q.mag_ref_settle_s, 1.0);

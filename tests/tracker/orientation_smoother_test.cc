@@ -18,11 +18,13 @@ const Eigen::Quaterniond kQ0 = QuatFromEuler({0.4, -0.2, 1.3});
 const Eigen::Vector3d kAxis = Eigen::Vector3d(0.2, 0.9, -0.4).normalized();
 
 // the orientation after turning by angle_rad about kAxis from kQ0.
-Eigen::Quaterniond About(double angle_rad) { return kQ0 * QuatFromRotationVector(kAxis * angle_rad); }
+Eigen::Quaterniond About(double angle_rad) {
+  return kQ0 * QuatFromRotationVector(kAxis * angle_rad);
+}
 
 // the smoother at sample `c` of a uniformly sampled angle sequence.
-Eigen::Quaterniond SmoothAt(OrientationSmoother& s, const std::vector<double>& angle_rad, double dt_s,
-                            std::size_t c) {
+Eigen::Quaterniond SmoothAt(OrientationSmoother& s, const std::vector<double>& angle_rad,
+                            double dt_s, std::size_t c) {
   s.Begin(c * dt_s, About(angle_rad[c]));
   for (std::size_t j = 0; j < angle_rad.size(); ++j) s.Add(j * dt_s, About(angle_rad[j]));
   return s.Result();

@@ -5,9 +5,9 @@
 #include <cstddef>
 #include <cstdint>
 #include <deque>
-#include <utility>
 #include <stdexcept>
 #include <string>
+#include <utility>
 #include <variant>
 
 #include "tracker/orientation_smoother.h"
@@ -257,8 +257,8 @@ struct ArmTracker::Impl {
       auto warm = [&](SegmentFilter& f, const std::vector<ImuSample>& h) {
         if (h.empty()) return;
         const double until_s = h.front().t_s + params.warm_start_s;
-        const auto end = std::find_if(h.begin(), h.end(),
-                                      [&](const ImuSample& x) { return x.t_s > until_s; });
+        const auto end =
+            std::find_if(h.begin(), h.end(), [&](const ImuSample& x) { return x.t_s > until_s; });
         f.WarmStart(std::vector<ImuSample>(h.begin(), end));
       };
       warm(upper_f, head_upper);
