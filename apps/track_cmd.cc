@@ -824,8 +824,8 @@ void AddTrackCommand(CLI::App& app, TrackCliState& st) {
   st.opt_variant =
       c->add_option("--variant", st.variant,
                     "The arm's tracker, as a scenario's tracker.variant: armsim (default: "
-                    "quaternion filter, warm start, project, smoothing) | tilt_compensated | "
-                    "paper (docs/scenarios.md)")
+                    "quaternion filter, project, smoothing) | tilt_compensated | paper "
+                    "(docs/scenarios.md)")
           ->check(CLI::IsMember({"armsim", "tilt_compensated", "paper"}))
           ->group(arm);
   c->add_option("-o,--out", st.out_path,

@@ -303,7 +303,7 @@ TEST(ArmTrackerTest, StreamingGivesTheBatchEstimatesWithABoundedBacklog) {
   project.filter = pseudo.filter = smoothed.filter = FilterKind::kQuatFilter;
   pseudo.constraint = ConstraintMode::kPseudoMeasurement;
   pseudo.alignment = AlignmentMode::kPosture;  // no posture in these streams: held, then replayed
-  // the armsim variant's extras: a warm-started head, then the estimates held for the smoothing
+  // a warm-started head (off in the armsim variant), then the estimates held for the smoothing
   smoothed.warm_start_s = 2.0;
   smoothed.smoothing_s = 0.15;
   for (const ArmTrackerParams& params : {none, reject, project, pseudo, smoothed}) {

@@ -64,8 +64,8 @@ struct ImuConfig {
 
 struct TrackerConfig {
   /// paper (Euler KF, eq. 9 heading, reject) | tilt_compensated (Euler KF, levelled heading) |
-  /// armsim (quaternion filter, warm start, project, smoothing: scenario.cc's ApplyVariant); the
-  /// keys beside it override its defaults
+  /// armsim (quaternion filter, project, smoothing: scenario.cc's ApplyVariant); the keys
+  /// beside it override its defaults
   std::string variant = "tilt_compensated";
   tracker::ArmTrackerParams params;  ///< same filter parameters for both IMUs
   /// tracker.calibrate: the run's `calibration:` fit corrects that IMU's accelerometer samples
@@ -73,8 +73,9 @@ struct TrackerConfig {
   bool calibrate = false;
 };
 
-/// Sets `t` to the named tracker's defaults (`paper`, `tilt_compensated`, `armsim`: the
-/// `tracker.variant` of a scenario, docs/scenarios.md); false, `t` unchanged, for another name.
+/// Applies the named tracker's choices (`paper`, `tilt_compensated`, `armsim`: the
+/// `tracker.variant` of a scenario, docs/scenarios.md) to `t`: on a default TrackerConfig, that
+/// tracker's defaults. False, `t` unchanged, for another name.
 bool ApplyVariant(const std::string& name, TrackerConfig& t);
 
 /// One tracker of a comparison: run on the very same measured signals as the scenario's own.
