@@ -77,11 +77,15 @@ test-slurm: build
 # The whole test suite under AddressSanitizer + UndefinedBehaviorSanitizer (docs/fuzzing.md): a
 # separate -O1 build in ASAN_DIR; any report fails the test it happens in. Mesa's llvmpipe (the
 # off-screen renderer) is not instrumented; tools/asan.supp lists the leaks it keeps by design.
+# use_tls=0: LeakSanitizer's scan of the threads' dynamic TLS reads a stale DTV entry that glibc
+# 2.36 leaves after the dlopen of libOSMesa and crashes its own tracer (signal 11, "DTLS 8 at
+# 0x17a8"; seen on `armsim render --camera follow`); without TLS roots, the loader's dlopen
+# bookkeeping (add_to_global_resize) is the one block that then looks leaked, and is suppressed.
 test-asan: deps
 	@test -f $(ASAN_DIR)/CMakeCache.txt || cmake -S . -B $(ASAN_DIR) -DCMAKE_BUILD_TYPE=Debug \
 	  -DCMAKE_CXX_FLAGS="-O1 -g" -DARMSIM_SANITIZE=address,undefined -DARMSIM_BUILD_BENCH=OFF
 	cmake --build $(ASAN_DIR) -j$(JOBS)
-	ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 LSAN_OPTIONS=suppressions=$(CURDIR)/tools/asan.supp:print_suppressions=0 \
+	ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 LSAN_OPTIONS=suppressions=$(CURDIR)/tools/asan.supp:print_suppressions=0:use_tls=0 \
 	  UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
 	  ctest --test-dir $(ASAN_DIR) --output-on-failure -j$(JOBS) --timeout 1800
 
