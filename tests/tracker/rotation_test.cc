@@ -242,6 +242,20 @@ TEST(RotationVectorTest, TinyAnglesKeepRelativePrecision) {
   EXPECT_EQ(QuatFromRotationVector(Eigen::Vector3d::Zero()).w(), 1.0);
 }
 
+TEST(RotationVectorTest, FromQuatInvertsItTheShortWayRound) {
+  const Eigen::Vector3d axis = Eigen::Vector3d(0.3, -0.8, 0.5).normalized();
+  for (const double angle_rad : {0.0, 1e-12, 1e-6, 0.3, 2.0, 3.1}) {
+    const Eigen::Quaterniond q = QuatFromRotationVector(axis * angle_rad);
+    EXPECT_LE((RotationVectorFromQuat(q) - axis * angle_rad).norm(), kAngleTol_rad) << angle_rad;
+    Eigen::Quaterniond minus = q;
+    minus.coeffs() = -minus.coeffs();  // the same rotation
+    EXPECT_LE((RotationVectorFromQuat(minus) - axis * angle_rad).norm(), kAngleTol_rad);
+  }
+  // past π the shorter way round is the other way: 4 rad about a = 2π − 4 rad about −a
+  const Eigen::Vector3d back = RotationVectorFromQuat(QuatFromRotationVector(axis * 4.0));
+  EXPECT_LE((back + axis * (2.0 * kPi - 4.0)).norm(), kAngleTol_rad);
+}
+
 TEST(SkewTest, IsCrossProduct) {
   const Eigen::Vector3d w(0.3, -1.2, 2.5);
   const Eigen::Vector3d v(-0.7, 0.4, 1.9);

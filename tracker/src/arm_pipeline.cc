@@ -5,6 +5,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <deque>
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <utility>
@@ -187,10 +188,10 @@ struct ArmTracker::Impl {
         fore_f(p.filter, p.fore, p.fore_q),
         released(p.alignment != AlignmentMode::kPosture && p.warm_start_s == 0.0),
         hold_s(std::max(p.alignment == AlignmentMode::kPosture ? p.alignment_params.search_s : 0.0,
-                        p.warm_start_s)),
-        // a placeholder σ when smoothing is off: the smoothers are then never used
-        smoother_upper(p.smoothing_s > 0.0 ? p.smoothing_s : 1.0),
-        smoother_fore(p.smoothing_s > 0.0 ? p.smoothing_s : 1.0) {}
+                        p.warm_start_s)) {
+    if (p.smoothing_s > 0.0)
+      smoother_upper.emplace(p.smoothing_s), smoother_fore.emplace(p.smoothing_s);
+  }
 
   ArmTrackerParams params;
   Sink sink;
@@ -220,7 +221,7 @@ struct ArmTracker::Impl {
   // smoothing_s > 0: the emitted estimates within reach of the next one to smooth, and its index
   std::deque<ArmEstimate> smoothing;
   std::size_t next_smoothed = 0;
-  OrientationSmoother smoother_upper, smoother_fore;
+  std::optional<OrientationSmoother> smoother_upper, smoother_fore;  // smoothing_s > 0 only
 
   void Given(const ImuSample& sample, bool upper) {
     if (finished) throw std::logic_error("ArmTracker: a sample after Finish");
@@ -393,19 +394,20 @@ struct ArmTracker::Impl {
   // stream has ended, every window is as complete as it gets), each segment's orientation
   // replaced by the local quadratic fit over the window (tracker/orientation_smoother.h).
   void Smooth(bool all) {
-    const double reach = smoother_upper.reach_s();
+    if (!smoother_upper) return;  // smoothing off: Emit sank every estimate itself
+    const double reach = smoother_upper->reach_s();
     while (next_smoothed < smoothing.size()) {
       const ArmEstimate& c = smoothing[next_smoothed];
       if (!all && !(smoothing.back().t_s > c.t_s + reach)) return;
-      smoother_upper.Begin(c.t_s, c.q_world_upper);
-      smoother_fore.Begin(c.t_s, c.q_world_fore);
+      smoother_upper->Begin(c.t_s, c.q_world_upper);
+      smoother_fore->Begin(c.t_s, c.q_world_fore);
       for (const ArmEstimate& x : smoothing) {
-        smoother_upper.Add(x.t_s, x.q_world_upper);
-        smoother_fore.Add(x.t_s, x.q_world_fore);
+        smoother_upper->Add(x.t_s, x.q_world_upper);
+        smoother_fore->Add(x.t_s, x.q_world_fore);
       }
       ArmEstimate e = c;
-      e.q_world_upper = smoother_upper.Result();
-      e.q_world_fore = smoother_fore.Result();
+      e.q_world_upper = smoother_upper->Result();
+      e.q_world_fore = smoother_fore->Result();
       const ConstraintCheck after = CheckElbow(e.q_world_upper, e.q_world_fore, params.ranges);
       e.violation_after_rad = after.violation_rad;
       e.pose = ForwardKinematics(e.q_world_upper, e.q_world_fore, params.geometry);

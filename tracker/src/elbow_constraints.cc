@@ -17,8 +17,6 @@ constexpr double kRoundOff_rad = 1e-12;
 // below this |Z_u × X_f| = cos(carrying) the forearm lies along the flexion axis (carrying ±90°):
 // the axis that carrying turns about is undefined and the pseudo-measurement is skipped.
 constexpr double kMinCosCarrying = 1e-6;
-// below this angle the rotation-vector series is exact to double precision.
-constexpr double kTinyAngle_rad = 1e-8;
 
 using Vector12d = Eigen::Matrix<double, 12, 1>;
 using Matrix12d = Eigen::Matrix<double, 12, 12>;
@@ -46,16 +44,6 @@ void RequireRange(const char* min_field, double min_rad, const char* max_field, 
     throw std::invalid_argument(std::string(max_field) + " - " + min_field + " must be < 2*pi" +
                                 Got(max_rad - min_rad));
   }
-}
-
-// Log of a unit quaternion: the rotation vector of the shorter of q and −q (angle ≤ π).
-Eigen::Vector3d RotationVectorFrom(const Eigen::Quaterniond& q_in) {
-  Eigen::Quaterniond q = q_in.normalized();
-  if (q.w() < 0.0) q.coeffs() = -q.coeffs();
-  const Eigen::Vector3d v = q.vec();
-  const double sin_half = v.norm();
-  if (sin_half < kTinyAngle_rad) return (2.0 / q.w()) * v;  // angle/sin(angle/2) → 2/cos(…)
-  return v * (2.0 * std::atan2(sin_half, q.w()) / sin_half);
 }
 
 // One angle against a range [lo, hi] on the circle. Angles come from ElbowAnglesFrom wrapped into
@@ -123,7 +111,7 @@ Corrections SplitCorrection(const Eigen::Quaterniond& q_world_upper,
                             const Eigen::Quaterniond& q_world_fore,
                             const Eigen::Quaterniond& q_upper_fore_target, double upper_share) {
   const Eigen::Quaterniond c_quat = q_world_upper * q_upper_fore_target * q_world_fore.conjugate();
-  const Eigen::Vector3d c_rad = RotationVectorFrom(c_quat);
+  const Eigen::Vector3d c_rad = RotationVectorFromQuat(c_quat);
   return {QuatFromRotationVector(-upper_share * c_rad),
           QuatFromRotationVector((1.0 - upper_share) * c_rad)};
 }

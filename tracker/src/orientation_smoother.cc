@@ -7,18 +7,6 @@
 #include "tracker/rotation.h"
 
 namespace armsim::tracker {
-namespace {
-
-// rotation vector of a unit quaternion, on the short way round (angle ≤ π).
-Eigen::Vector3d RotationVector(Eigen::Quaterniond q) {
-  if (q.w() < 0.0) q.coeffs() = -q.coeffs();
-  const double s = q.vec().norm();
-  // 2·atan2(s, w)/s → 2/w as s → 0: the series keeps full precision for tiny rotations
-  const double scale = s < 1e-9 ? 2.0 / q.w() : 2.0 * std::atan2(s, q.w()) / s;
-  return scale * q.vec();
-}
-
-}  // namespace
 
 OrientationSmoother::OrientationSmoother(double sigma_s) : sigma_s_(sigma_s) {
   if (!(sigma_s > 0.0 && std::isfinite(sigma_s)))
@@ -37,7 +25,7 @@ void OrientationSmoother::Add(double t_s, const Eigen::Quaterniond& q) {
   if (std::abs(x) > 3.0) return;
   const double w = std::exp(-0.5 * x * x);
   const Eigen::Vector3d phi(1.0, x, x * x);
-  const Eigen::Vector3d v = RotationVector(q_c_.conjugate() * q);
+  const Eigen::Vector3d v = RotationVectorFromQuat(q_c_.conjugate() * q);
   S_.noalias() += w * phi * phi.transpose();
   B_.noalias() += w * phi * v.transpose();
 }

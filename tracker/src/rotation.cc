@@ -88,6 +88,15 @@ Eigen::Quaterniond QuatFromRotationVector(const Eigen::Vector3d& rotvec_rad) {
   return Eigen::Quaterniond(std::cos(half_rad), xyz.x(), xyz.y(), xyz.z());
 }
 
+Eigen::Vector3d RotationVectorFromQuat(const Eigen::Quaterniond& q_in) {
+  Eigen::Quaterniond q = q_in.normalized();
+  if (q.w() < 0.0) q.coeffs() = -q.coeffs();
+  const Eigen::Vector3d v = q.vec();
+  const double sin_half = v.norm();
+  if (sin_half < kTinyAngle_rad) return (2.0 / q.w()) * v;  // angle/sin(angle/2) → 2/cos(…)
+  return v * (2.0 * std::atan2(sin_half, q.w()) / sin_half);
+}
+
 Eigen::Matrix3d Skew(const Eigen::Vector3d& w) {
   Eigen::Matrix3d S;
   S << 0.0, -w.z(), w.y(),  //

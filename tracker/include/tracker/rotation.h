@@ -46,6 +46,10 @@ double WrapAngle(double rad);
 /// Unit quaternion of the rotation vector `rotvec_rad` (axis × angle), exact for any angle.
 Eigen::Quaterniond QuatFromRotationVector(const Eigen::Vector3d& rotvec_rad);
 
+/// Its inverse, the log of a quaternion (normalised here): the rotation vector of the shorter of
+/// q and −q (angle ≤ π).
+Eigen::Vector3d RotationVectorFromQuat(const Eigen::Quaterniond& q);
+
 /// Skew-symmetric matrix S(w) with S(w) v = w × v (paper eq. 12).
 Eigen::Matrix3d Skew(const Eigen::Vector3d& w);
 
