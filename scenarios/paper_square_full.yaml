@@ -9,8 +9,11 @@
 # seed), each unit bench-calibrated before it is strapped on (accelerometer and magnetometer;
 # docs/calibration.md, "Bench calibration"), and each sensor mounted 2° off its segment about a
 # random axis. The recording starts with the calibration posture (arm hanging, then forward, palm
-# down) from which the tracker estimates the mounting. The gyro's zero-rate level (up to ±10 °/s)
-# is left to the filter's bias estimation. 25 Hz.
+# down, each pose held 4 s) from which the tracker estimates the mounting.
+# The holds are 4 s, not the default 2 s, because of the laxity: the carrying hinge's wander
+# during a 2 s hanging hold is in the forearm's mounting estimate. 20 more seeds (11–30) at 100 Hz
+# show it: wrist worst 0.926 cm with 2 s holds, 0.649 cm with 4 s (docs/accuracy.md). The
+# gyro's zero-rate level (up to ±10 °/s) is left to the filter's bias estimation. 25 Hz.
 name: paper_square_full
 description: Paper's square, 25 Hz, paper parts bench-calibrated, 2° random mounting, soft tissue, laxity, armsim tracker
 model: ../models/arm.xml
@@ -28,7 +31,7 @@ motion:
   hold_end_s: 1.0
   swivel_deg: 20
   pronation_deg: 0
-  calibration_posture: true
+  calibration_posture: {hang_s: 4, reference_s: 4}
 imu:
   upper:
     {rate_hz: 25, accel: adxl345, gyro: l3g4200d, mag: hmc5883l, mounting_random_deg: 2, bench_calibration: {gyro: false},
@@ -56,7 +59,8 @@ compare:
   - {name: armsim constraints pseudo_measurement, tracker: {variant: armsim, alignment: posture, constraints: {mode: pseudo_measurement}}}
   - {name: armsim before this change, tracker: {variant: armsim, alignment: posture, smoothing_s: 0, constraints: {mode: pseudo_measurement}, quat: {acc_lp_tau_s: 1, mag_ref_settle_s: 0}}}
 # Issue 5 asks for wrist ≤ 0.85 cm and elbow ≤ 0.6 cm on every one of 10 seeds: met.
-# `armsim run --seeds 10`: wrist median 0.643, worst 0.776 cm (seed 1); elbow 0.449 / 0.522 cm.
+# `armsim run --seeds 10`: wrist median 0.586, worst 0.644 cm; elbow 0.434 / 0.565 cm (with 2 s
+# holds: 0.643 / 0.776 and 0.449 / 0.522 cm).
 # Most of what is left is the skin itself: a sensor followed perfectly still carries the upper
 # arm's 1° RMS about each cross axis to the elbow (0.74 cm at 0.3 m), which only the smoothing
 # takes down (docs/accuracy.md, "full").

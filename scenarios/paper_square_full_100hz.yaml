@@ -9,8 +9,11 @@
 # seed), each unit bench-calibrated before it is strapped on (accelerometer and magnetometer;
 # docs/calibration.md, "Bench calibration"), and each sensor mounted 2° off its segment about a
 # random axis. The recording starts with the calibration posture (arm hanging, then forward, palm
-# down) from which the tracker estimates the mounting. The gyro's zero-rate level (up to ±10 °/s)
-# is left to the filter's bias estimation. 100 Hz.
+# down, each pose held 4 s) from which the tracker estimates the mounting.
+# The holds are 4 s, not the default 2 s, because of the laxity: the carrying hinge's wander
+# during a 2 s hanging hold is in the forearm's mounting estimate. 20 more seeds (11–30) at 100 Hz
+# show it: wrist worst 0.926 cm with 2 s holds, 0.649 cm with 4 s (docs/accuracy.md). The
+# gyro's zero-rate level (up to ±10 °/s) is left to the filter's bias estimation. 100 Hz.
 name: paper_square_full_100hz
 description: Paper's square, 100 Hz, paper parts bench-calibrated, 2° random mounting, soft tissue, laxity, armsim tracker
 model: ../models/arm.xml
@@ -28,7 +31,7 @@ motion:
   hold_end_s: 1.0
   swivel_deg: 20
   pronation_deg: 0
-  calibration_posture: true
+  calibration_posture: {hang_s: 4, reference_s: 4}
 imu:
   upper:
     {rate_hz: 100, accel: adxl345, gyro: l3g4200d, mag: hmc5883l, mounting_random_deg: 2, bench_calibration: {gyro: false},
@@ -55,13 +58,11 @@ compare:
   - {name: armsim constraints reject, tracker: {variant: armsim, alignment: posture, constraints: {mode: reject}}}
   - {name: armsim constraints pseudo_measurement, tracker: {variant: armsim, alignment: posture, constraints: {mode: pseudo_measurement}}}
   - {name: armsim before this change, tracker: {variant: armsim, alignment: posture, smoothing_s: 0, constraints: {mode: pseudo_measurement}, quat: {acc_lp_tau_s: 1, mag_ref_settle_s: 0}}}
-# Issue 5 asks for wrist ≤ 0.7 cm and elbow ≤ 0.45 cm on every one of 10 seeds: the elbow is met
-# (median 0.400, worst 0.427 cm), the wrist is not: median 0.588, worst 0.735 cm, seeds 1 (0.735)
-# and 7 above 0.7 (`armsim run --seeds 10`). What is left there is mostly a constant
-# forearm mounting error: the laxity moves the forearm during the calibration posture
-# (docs/accuracy.md, "full"). The wrist bound below is the issue's plus what seed 1 needs, for
-# these 20 s and for the hour that CTest apps.long_run plays (motion.laps=360: 0.765 cm); the
-# elbow's is the issue's.
+# Issue 5 asks for wrist ≤ 0.7 cm and elbow ≤ 0.45 cm on every one of 10 seeds: met.
+# `armsim run --seeds 10`: wrist median 0.554, worst 0.576 cm; elbow 0.400 / 0.429 cm; the hour
+# that CTest apps.long_run plays (motion.laps=360): 0.570 / 0.408 cm. With the default 2 s holds
+# the wrist missed on seeds 1 and 7 (worst 0.735 cm): the laxity during the hanging hold left the
+# forearm's mounting 1.0° and 0.6° off about its carrying axis (docs/accuracy.md, "full").
 expect:
-  - {metric: position.wrist.rmse_3d_cm, max: 0.8}
+  - {metric: position.wrist.rmse_3d_cm, max: 0.7}
   - {metric: position.elbow.rmse_3d_cm, max: 0.45}

@@ -3,8 +3,9 @@
 # seed), each unit bench-calibrated before it is strapped on (accelerometer and magnetometer;
 # docs/calibration.md, "Bench calibration"), and each sensor mounted 2° off its segment about a
 # random axis. The recording starts with the calibration posture (arm hanging, then forward, palm
-# down) from which the tracker estimates the mounting. The gyro's zero-rate level (up to ±10 °/s)
-# is left to the filter's bias estimation. 100 Hz.
+# down, each pose held 4 s as in paper_square_full.yaml) from which the tracker estimates the
+# mounting. The gyro's zero-rate level (up to ±10 °/s) is left to the filter's bias estimation.
+# 100 Hz.
 name: paper_square_sensor_errors_100hz
 description: Paper's square, 100 Hz, paper parts bench-calibrated, 2° random mounting, armsim tracker
 model: ../models/arm.xml
@@ -22,7 +23,7 @@ motion:
   hold_end_s: 1.0
   swivel_deg: 20
   pronation_deg: 0
-  calibration_posture: true
+  calibration_posture: {hang_s: 4, reference_s: 4}
 imu:
   upper: {rate_hz: 100, accel: adxl345, gyro: l3g4200d, mag: hmc5883l, mounting_random_deg: 2, bench_calibration: {gyro: false}}
   fore: {rate_hz: 100, accel: adxl345, gyro: l3g4200d, mag: hmc5883l, mounting_random_deg: 2, bench_calibration: {gyro: false}}

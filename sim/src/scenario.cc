@@ -804,7 +804,22 @@ Scenario LoadScenario(const std::string& path, const std::vector<std::string>& o
     sc.motion_where = ctx.Where(mn, "motion");
     MapReader r(ctx, mn, "motion");
     r.Get("kind", sc.motion_kind);
-    r.Get("calibration_posture", sc.calibration_posture.enabled);
+    if (r.Has("calibration_posture") && r.At("calibration_posture").IsMap()) {
+      // the posture with its own timing: a mapping means it is played
+      CalibrationPostureSpec& p = sc.calibration_posture;
+      p.enabled = true;
+      MapReader c(ctx, r.At("calibration_posture"), r.Key("calibration_posture"));
+      c.Get("hang_s", p.hang_s);
+      c.Get("move_s", p.move_s);
+      c.Get("reference_s", p.reference_s);
+      // the alignment looks for both holds in the first 15 s (tracker::AlignmentParams::search_s)
+      // and needs each held ≥ 1 s plus its 0.5 s averaging window
+      c.Check(p.hang_s >= 1.5 && p.hang_s <= 5.0, "hang_s", "must be in [1.5, 5] s");
+      c.Check(p.move_s >= 0.5 && p.move_s <= 3.0, "move_s", "must be in [0.5, 3] s");
+      c.Check(p.reference_s >= 1.5 && p.reference_s <= 5.0, "reference_s", "must be in [1.5, 5] s");
+    } else {
+      r.Get("calibration_posture", sc.calibration_posture.enabled);
+    }
     if (sc.motion_kind == "keyframes") {
       KeyframesMotionSpec s;
       ReadKeyframes(r, s);

@@ -18,6 +18,10 @@ Json MountingBlock(const tracker::MountingEstimate& est, const Eigen::Quaternion
   const Eigen::Quaterniond used =
       est.valid ? est.q_segment_sensor : Eigen::Quaterniond::Identity();
   j["error_deg"] = truth.angularDistance(used) * kDegPerRad;
+  // the segment orientation the tracker reports is the true one ⊗ Exp(e), e in the segment frame:
+  // q_ws·used⁻¹ = (q_ws·truth⁻¹)·(truth·used⁻¹)
+  const Eigen::Vector3d e = tracker::RotationVectorFromQuat(truth * used.conjugate()) * kDegPerRad;
+  j["error_segment_deg"] = {e.x(), e.y(), e.z()};
   j["injected_deg"] = truth.angularDistance(Eigen::Quaterniond::Identity()) * kDegPerRad;
   j["separation_deg"] = est.separation_rad * kDegPerRad;
   return j;

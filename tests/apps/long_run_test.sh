@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # A 1-hour scenario stays within its memory (issue #8): the paper square with every error of
 # paper_square_full.yaml (the paper's parts, bench calibration, soft tissue, laxity, twelve
-# compared trackers) at 100 Hz, run for 360 laps (3610 s simulated), must peak at ≤ 200 MB
+# compared trackers) at 100 Hz, run for 360 laps (3614 s simulated, the 11 s of calibration
+# posture included), must peak at ≤ 200 MB
 # resident (GNU time's %M, as /usr/bin/time -v reports it) and write a complete results folder.
 # The run streams: samples, truth and estimates are written and scored as they come.
 # Usage: long_run_test.sh ARMSIM SOURCE_DIR [SANITIZE]; exit 77 (skip) under sanitizers, whose
@@ -25,7 +26,7 @@ trap 'rm -rf "$dir"' EXIT
   --set motion.laps=360 -o "$dir/out" -q >"$dir/stdout" 2>"$dir/stderr"
 rc=$?
 read -r peak_kb wall_s <"$dir/time"
-echo "long_run_test: 3610 s simulated, peak RSS $peak_kb KB, $wall_s s wall, exit $rc"
+echo "long_run_test: 3614 s simulated, peak RSS $peak_kb KB, $wall_s s wall, exit $rc"
 fails=0
 if [ $rc -ne 0 ]; then
   echo "FAIL: armsim run exited $rc:" >&2
@@ -36,8 +37,8 @@ if [ "$peak_kb" -gt $limit_kb ]; then
   echo "FAIL: peak RSS $peak_kb KB > $limit_kb KB (200 MB)" >&2
   fails=$((fails + 1))
 fi
-# the whole hour is in the outputs: 3610 s at 100 Hz is 361001 rows after the header
+# the whole hour is in the outputs: 3614 s at 100 Hz is 361401 rows after the header
 rows=$(($(wc -l <"$dir/out/timeseries.csv") - 1))
-[ "$rows" = 361001 ] || { echo "FAIL: timeseries.csv has $rows rows, expected 361001" >&2; fails=$((fails + 1)); }
+[ "$rows" = 361401 ] || { echo "FAIL: timeseries.csv has $rows rows, expected 361401" >&2; fails=$((fails + 1)); }
 [ -s "$dir/out/metrics.json" ] || { echo "FAIL: no metrics.json" >&2; fails=$((fails + 1)); }
 [ $fails -eq 0 ]

@@ -148,6 +148,29 @@ TEST_F(PostureScenario, KeysDefaultsAndErrors) {
   EXPECT_NE(ErrorOf(std::string(kMinimal) + "  calibration_posture: yes please\n")
                 .find(":4:24: motion.calibration_posture: expected true or false"),
             std::string::npos);
+  // a mapping plays the posture with its own holds: its length moves the scored part along
+  const Scenario m = LoadScenario(
+      Write(std::string(kMinimal) + "  calibration_posture: {hang_s: 4, reference_s: 3.5}\n"));
+  EXPECT_TRUE(m.calibration_posture.enabled);
+  EXPECT_DOUBLE_EQ(m.calibration_posture.hang_s, 4.0);
+  EXPECT_DOUBLE_EQ(m.calibration_posture.move_s, 1.5);
+  EXPECT_DOUBLE_EQ(m.calibration_posture.reference_s, 3.5);
+  EXPECT_DOUBLE_EQ(ScoredFrom(m), 10.5);
+  const Scenario ms = LoadScenario(Write(kMinimal), {"motion.calibration_posture={move_s: 2}"});
+  EXPECT_TRUE(ms.calibration_posture.enabled);
+  EXPECT_DOUBLE_EQ(ms.calibration_posture.move_s, 2.0);
+  EXPECT_NE(ErrorOf(std::string(kMinimal) + "  calibration_posture: {hang_s: 6}\n")
+                .find("motion.calibration_posture.hang_s: must be in [1.5, 5] s"),
+            std::string::npos);
+  EXPECT_NE(ErrorOf(std::string(kMinimal) + "  calibration_posture: {move_s: 0.1}\n")
+                .find("motion.calibration_posture.move_s: must be in [0.5, 3] s"),
+            std::string::npos);
+  EXPECT_NE(ErrorOf(std::string(kMinimal) + "  calibration_posture: {reference_s: 1}\n")
+                .find("motion.calibration_posture.reference_s: must be in [1.5, 5] s"),
+            std::string::npos);
+  EXPECT_NE(ErrorOf(std::string(kMinimal) + "  calibration_posture: {hold_s: 4}\n")
+                .find("motion.calibration_posture.hold_s"),
+            std::string::npos);
   const std::string base = std::string(kMinimal) + "imu:\n  upper:\n";
   EXPECT_NE(ErrorOf(base + "    mounting_random_deg: 91\n")
                 .find(":6:26: imu.upper.mounting_random_deg: must be in [0, 90]° (got 91)"),

@@ -49,7 +49,9 @@ TEST(RunScenario, StreamedSensorsGiveTheWholeRecordSamples) {
   const Scenario sc = LoadScenario(
       testing::SourcePath("scenarios/paper_square_sensor_errors.yaml"),
       {t + "jitter_s=0.003", t + "clock_drift_ppm=500", t + "clock_offset_s=0.02",
-       t + "drop_probability=0.05", "imu.upper.timing.jitter_s=0.01"});
+       t + "drop_probability=0.05", "imu.upper.timing.jitter_s=0.01",
+       // the rows were recorded with the posture's default 2 s holds (the file now holds 4 s)
+       "motion.calibration_posture=true"});
   const RunResult run = RunScenario(sc);
   ASSERT_EQ(run.upper.size(), 751u);
   ASSERT_EQ(run.fore.size(), 719u);  // 5 % dropped
