@@ -245,6 +245,33 @@ TEST(CalibrationPostureRun, MountingIsInjectedReportedAndRecovered) {
   EXPECT_LT(AngleDeg(MountingOf(both.metrics, "upper"), q_upper), 1e-12);
 }
 
+// alignment.*.error_segment_deg is error_deg as a rotation vector, in the segment frame: without
+// alignment the tracker's segment is the sensor, so the error is the injected mounting itself
+Eigen::Vector3d ErrorVectorOf(const Json& metrics, const char* imu) {
+  const Json& e = metrics["alignment"][imu]["error_segment_deg"];
+  return {e[0].get<double>(), e[1].get<double>(), e[2].get<double>()};
+}
+
+TEST(CalibrationPostureRun, MountingErrorPerAxis) {
+  const std::vector<std::string> set = {"motion.calibration_posture=true",
+                                        "imu.fore.mounting_deg=[0, 0, 5]"};
+  const Scenario sc = LoadScenario(testing::SourcePath("scenarios/paper_elbow_flexion.yaml"), set);
+  // sensor = segment: the reported forearm is the true one ⊗ Rz(5°), the sensor's own orientation
+  const RunResult off = RunScenario(sc);
+  EXPECT_LT((ErrorVectorOf(off.metrics, "fore") - Eigen::Vector3d(0, 0, 5)).norm(), 1e-9);
+  EXPECT_LT(ErrorVectorOf(off.metrics, "upper").norm(), 1e-12);
+  // with the posture alignment: what is left, its norm the angle error_deg reports
+  std::vector<std::string> aligned = set;
+  aligned.push_back("tracker.alignment=posture");
+  const RunResult on = RunScenario(LoadScenario(
+      testing::SourcePath("scenarios/paper_elbow_flexion.yaml"), aligned));
+  for (const char* imu : {"upper", "fore"}) {
+    const double angle = on.metrics["alignment"][imu]["error_deg"].get<double>();
+    EXPECT_NEAR(ErrorVectorOf(on.metrics, imu).norm(), angle, 1e-9) << imu;
+    EXPECT_LT(angle, 0.5) << imu;
+  }
+}
+
 TEST(CalibrationPostureRun, NoMountingReportsIdentity) {
   const Scenario sc = LoadScenario(testing::SourcePath("scenarios/paper_elbow_flexion.yaml"));
   const RunResult run = RunScenario(sc);
