@@ -28,7 +28,7 @@ namespace {
 
 namespace fs = std::filesystem;
 using Clock = std::chrono::steady_clock;
-constexpr int kOk = 0, kBadInput = 2, kOutputFailed = 3, kIncomplete = 4, kRunsFailed = 64;
+constexpr int kOk = 0, kOutputFailed = 3, kIncomplete = 4, kRunsFailed = 64;
 
 int FailedStatus(std::size_t failed) {
   if (failed == 0) return kOk;

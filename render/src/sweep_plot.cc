@@ -13,6 +13,7 @@
 #include "render/figure.h"
 #include "render/raster.h"
 #include "render/renderer.h"
+#include "render/theme.h"
 
 namespace armsim::render {
 namespace {
@@ -26,12 +27,8 @@ constexpr int kMaxSeries = 100;
 // the band is the line colour at this opacity over the pane: light, and overlaps stay readable
 constexpr float kBandAlpha = 0.28f;
 
-constexpr Rgb kPage{1.0f, 1.0f, 1.0f};
-constexpr Rgb kInk{0.12f, 0.12f, 0.14f};  // render/canvas.h's, as `armsim plot` writes
+// kPage, kInk, kPane and kGrid are render/theme.h's, as `armsim plot` draws its pages
 constexpr Rgb kNoteInk{0.45f, 0.45f, 0.48f};
-// render/canvas.h's LightTheme, as `armsim plot` draws its panes and grid
-constexpr Rgb kPane{0.975f, 0.975f, 0.98f};
-constexpr Rgb kGrid{0.80f, 0.80f, 0.80f};
 
 // Okabe & Ito (2008), "Color Universal Design", without its yellow (too light on a white page for a
 // line, and its band tint would vanish); the order puts the most distinct colours first.
@@ -685,7 +682,7 @@ void WriteSweepPlots(const std::vector<std::pair<std::string, SweepFigure>>& plo
                      int height) {
   for (const auto& [path, figure] : plots) Validate(figure, width, height);
   if (plots.empty()) return;
-  SweepPlotter(width, height, /*warm_up=*/false).Write(plots);
+  SweepPlotter(width, height).Write(plots);
 }
 
 /// The fonts and two pages: one drawn while the other's PNG is written.
@@ -696,11 +693,8 @@ struct SweepPlotter::Impl {
   std::array<Raster, 2> pages;
 };
 
-SweepPlotter::SweepPlotter(int width, int height, bool warm_up) {
+SweepPlotter::SweepPlotter(int width, int height) {
   ValidateSize(width, height);
-  // nothing to warm up any more: the fonts render their ASCII glyphs as they load, and a page
-  // costs the same from the first one on
-  static_cast<void>(warm_up);
   impl_ = std::make_unique<Impl>(width, height);
 }
 

@@ -562,14 +562,6 @@ std::string ImuCsv(const std::vector<tracker::ImuSample>& samples) {
   return s;
 }
 
-std::string TimeseriesCsv(const RunResult& run) {
-  std::string s = TimeseriesHeader();
-  s.reserve(run.truth.size() * 700);
-  for (std::size_t i = 0; i < run.truth.size(); ++i)
-    AppendTimeseriesRow(s, run.truth[i], run.estimate[i]);
-  return s;
-}
-
 void WriteRunOutputs(const RunResult& run, const std::string& dir) {
   CreateOutputFolder(dir);
   std::error_code ec;

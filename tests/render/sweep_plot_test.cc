@@ -419,8 +419,8 @@ std::string FileBytes(const std::string& path) {
 }
 
 // The plotter's reused page buffers and glyph caches and its overlapped writing change nothing on
-// the page: several figures through one SweepPlotter (warm_up, which now does nothing, set as
-// `armsim sweep` sets it) are byte for byte what WriteSweepPlot draws alone.
+// the page: several figures through one SweepPlotter are byte for byte what WriteSweepPlot draws
+// alone.
 TEST(SweepPlotTest, WarmedUpPlotterDrawsTheSamePages) {
   SweepFigure log_page = TwoPanelsTwoVariants();
   log_page.log_y = true;
@@ -428,7 +428,7 @@ TEST(SweepPlotTest, WarmedUpPlotterDrawsTheSamePages) {
       {(testing::ScratchDir() / "plotter_a.png").string(), TwoPanelsTwoVariants()},
       {(testing::ScratchDir() / "plotter_b.png").string(), log_page},
       {(testing::ScratchDir() / "plotter_c.png").string(), TwoPanelsTwoVariants()}};
-  SweepPlotter plotter(900, 600, /*warm_up=*/true);
+  SweepPlotter plotter(900, 600);
   plotter.Write(pages);
   for (std::size_t k = 0; k < pages.size(); ++k) {
     const std::string alone =
@@ -445,7 +445,7 @@ TEST(SweepPlotTest, WarmedUpPlotterDrawsTheSamePages) {
 TEST(SweepPlotTest, PlotterReportsAPageItCannotWrite) {
   const std::string good = (testing::ScratchDir() / "plotter_ok.png").string();
   const std::string bad = (testing::ScratchDir() / "plotter_ok.png" / "page.png").string();
-  SweepPlotter plotter(600, 400, /*warm_up=*/false);
+  SweepPlotter plotter(600, 400);
   EXPECT_THROW(plotter.Write({{good, TwoPanelsTwoVariants()}, {bad, TwoPanelsTwoVariants()}}),
                OutputError);
   EXPECT_TRUE(fs::exists(good));

@@ -15,14 +15,13 @@
 #include "render/frame_readout.h"
 #include "render/gl_context.h"
 #include "render/renderer.h"
+#include "render/theme.h"
 #include "sim/mujoco_model.h"
 
 /// A 2-D drawing surface for PNG figures (armsim plot, armsim allan): an OSMesa context with a
 /// model-less MuJoCo render context for mjr_figure and text, saved through render/ffmpeg.h.
 namespace armsim::render {
 
-using Rgb = std::array<float, 3>;
-inline constexpr Rgb kInk{0.12f, 0.12f, 0.14f};
 
 /// A light 2-D canvas: OSMesa + a model-less MuJoCo render context (fonts only).
 class Canvas {
@@ -92,12 +91,11 @@ class Canvas {
 };
 
 inline void LightTheme(mjvFigure& f) {
-  const float fig[4] = {1.0f, 1.0f, 1.0f, 1.0f};
-  const float pane[4] = {0.975f, 0.975f, 0.98f, 1.0f};
   const float legend[4] = {1.0f, 1.0f, 1.0f, 0.85f};
-  for (int i = 0; i < 4; ++i) f.figurergba[i] = fig[i], f.panergba[i] = pane[i];
+  for (int i = 0; i < 3; ++i) f.figurergba[i] = kPage[i], f.panergba[i] = kPane[i];
+  f.figurergba[3] = f.panergba[3] = 1.0f;
   for (int i = 0; i < 4; ++i) f.legendrgba[i] = legend[i];
-  for (int i = 0; i < 3; ++i) f.textrgb[i] = kInk[i], f.gridrgb[i] = 0.80f;
+  for (int i = 0; i < 3; ++i) f.textrgb[i] = kInk[i], f.gridrgb[i] = kGrid[i];
   f.gridwidth = 1.0f;
   f.linewidth = 2.0f;
   f.flg_legend = 1;

@@ -7,6 +7,8 @@
 #include <string>
 #include <vector>
 
+#include "render/theme.h"
+
 /// CPU drawing for PNG figures that need no OpenGL context (the sweep plots, render/sweep_plot.h):
 /// an 8-bit RGB image with filled rectangles, thick polylines and FreeType text. A 1400 × 900
 /// sweep page costs about a millisecond here and nothing to set up, where an OSMesa context costs
@@ -18,9 +20,8 @@
 /// (i + 0.5, j + 0.5). Integer rectangles are half-open: [left, right) × [bottom, top).
 namespace armsim::render {
 
-/// Red, green, blue in 0 … 1 (the same alias as render/canvas.h's). A channel c is drawn as the
-/// 8-bit level round(255 · c).
-using Rgb = std::array<float, 3>;
+/// Colours are render/theme.h's Rgb, red, green, blue in 0 … 1: a channel c is drawn as the 8-bit
+/// level round(255 · c).
 
 /// An RGB image, 8 bits a channel, stored top row first (the layout WritePng in render/ffmpeg.h
 /// takes). Every drawing call is clipped to the clip rectangle, which is always inside the image:

@@ -63,14 +63,13 @@ void WriteSweepPlots(const std::vector<std::pair<std::string, SweepFigure>>& plo
 
 /// Draws sweep plots of one size: the fonts (loaded once, their ASCII glyphs rendered then: ~2 ms)
 /// and two page buffers (~15 ms each at 1400 × 900, nearly all first page faults on a VM).
-/// `armsim sweep` makes it while its runs go. There is no context to make or warm up any more:
-/// `warm_up` does nothing (it is kept for callers). Write overlaps drawing with writing: one page's
+/// `armsim sweep` makes it while its runs go. Write overlaps drawing with writing: one page's
 /// PNG is compressed and written in a second thread while the next is drawn. Use it from one thread
 /// at a time. Throws RenderError when the font is missing (render/raster.h: Font), and OptionError
 /// for a size out of 200...4096 px.
 class SweepPlotter {
  public:
-  SweepPlotter(int width = 1400, int height = 900, bool warm_up = true);
+  SweepPlotter(int width = 1400, int height = 900);
   ~SweepPlotter();
   SweepPlotter(const SweepPlotter&) = delete;
   SweepPlotter& operator=(const SweepPlotter&) = delete;

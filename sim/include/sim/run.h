@@ -84,6 +84,5 @@ void WriteRunOutputs(const RunResult& run, const std::string& dir);
 /// The IMU CSV header of `armsim track` and imu_*.csv.
 extern const char* const kImuCsvHeader;
 std::string ImuCsv(const std::vector<tracker::ImuSample>& samples);
-std::string TimeseriesCsv(const RunResult& run);
 
 }  // namespace armsim::sim
