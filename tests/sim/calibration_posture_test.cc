@@ -263,8 +263,8 @@ TEST(CalibrationPostureRun, MountingErrorPerAxis) {
   // with the posture alignment: what is left, its norm the angle error_deg reports
   std::vector<std::string> aligned = set;
   aligned.push_back("tracker.alignment=posture");
-  const RunResult on = RunScenario(LoadScenario(
-      testing::SourcePath("scenarios/paper_elbow_flexion.yaml"), aligned));
+  const RunResult on =
+      RunScenario(LoadScenario(testing::SourcePath("scenarios/paper_elbow_flexion.yaml"), aligned));
   for (const char* imu : {"upper", "fore"}) {
     const double angle = on.metrics["alignment"][imu]["error_deg"].get<double>();
     EXPECT_NEAR(ErrorVectorOf(on.metrics, imu).norm(), angle, 1e-9) << imu;

@@ -22,7 +22,6 @@
 /// model-less MuJoCo render context for mjr_figure and text, saved through render/ffmpeg.h.
 namespace armsim::render {
 
-
 /// A light 2-D canvas: OSMesa + a model-less MuJoCo render context (fonts only).
 class Canvas {
  public:

@@ -20,8 +20,8 @@
 /// (i + 0.5, j + 0.5). Integer rectangles are half-open: [left, right) × [bottom, top).
 namespace armsim::render {
 
-/// Colours are render/theme.h's Rgb, red, green, blue in 0 … 1: a channel c is drawn as the 8-bit
-/// level round(255 · c).
+// Colours are render/theme.h's Rgb (red, green, blue in 0 … 1): a channel c is drawn as the
+// 8-bit level round(255 · c).
 
 /// An RGB image, 8 bits a channel, stored top row first (the layout WritePng in render/ffmpeg.h
 /// takes). Every drawing call is clipped to the clip rectangle, which is always inside the image:
