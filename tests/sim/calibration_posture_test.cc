@@ -6,6 +6,9 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <string>
+#include <utility>
+#include <vector>
 
 #include "sim/motion_builder.h"
 #include "sim/run.h"
@@ -159,18 +162,15 @@ TEST_F(PostureScenario, KeysDefaultsAndErrors) {
   const Scenario ms = LoadScenario(Write(kMinimal), {"motion.calibration_posture={move_s: 2}"});
   EXPECT_TRUE(ms.calibration_posture.enabled);
   EXPECT_DOUBLE_EQ(ms.calibration_posture.move_s, 2.0);
-  EXPECT_NE(ErrorOf(std::string(kMinimal) + "  calibration_posture: {hang_s: 6}\n")
-                .find("motion.calibration_posture.hang_s: must be in [1.5, 5] s"),
-            std::string::npos);
-  EXPECT_NE(ErrorOf(std::string(kMinimal) + "  calibration_posture: {move_s: 0.1}\n")
-                .find("motion.calibration_posture.move_s: must be in [0.5, 3] s"),
-            std::string::npos);
-  EXPECT_NE(ErrorOf(std::string(kMinimal) + "  calibration_posture: {reference_s: 1}\n")
-                .find("motion.calibration_posture.reference_s: must be in [1.5, 5] s"),
-            std::string::npos);
-  EXPECT_NE(ErrorOf(std::string(kMinimal) + "  calibration_posture: {hold_s: 4}\n")
-                .find("motion.calibration_posture.hold_s"),
-            std::string::npos);
+  for (const auto& [value, message] : std::vector<std::pair<std::string, std::string>>{
+           {"{hang_s: 6}", "motion.calibration_posture.hang_s: must be in [1.5, 5] s"},
+           {"{move_s: 0.1}", "motion.calibration_posture.move_s: must be in [0.5, 3] s"},
+           {"{reference_s: 1}", "motion.calibration_posture.reference_s: must be in [1.5, 5] s"},
+           {"{hold_s: 4}", "motion.calibration_posture.hold_s"}}) {
+    const std::string error =
+        ErrorOf(std::string(kMinimal) + "  calibration_posture: " + value + "\n");
+    EXPECT_NE(error.find(message), std::string::npos) << value << ": " << error;
+  }
   const std::string base = std::string(kMinimal) + "imu:\n  upper:\n";
   EXPECT_NE(ErrorOf(base + "    mounting_random_deg: 91\n")
                 .find(":6:26: imu.upper.mounting_random_deg: must be in [0, 90]° (got 91)"),
