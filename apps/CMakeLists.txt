@@ -1,24 +1,13 @@
-add_executable(armsim armsim.cc regress.cc)
-target_link_libraries(armsim PRIVATE armsim::sim CLI11::CLI11)
+# The `armsim` command: one *_cmd.cc per subcommand, each parsing its options, calling the
+# libraries and printing (docs/architecture.md).
+add_executable(armsim
+  armsim.cc
+  allan_cmd.cc
+  calibrate_cmd.cc
+  regress.cc
+  render_cmd.cc
+  seed_study.cc
+  sweep_cmd.cc
+  track_cmd.cc)
+target_link_libraries(armsim PRIVATE armsim::render armsim::sim CLI11::CLI11)
 armsim_warnings(armsim)
-# armsim render / armsim plot / armsim run --video (render_cmd.cc)
-target_sources(armsim PRIVATE render_cmd.cc)
-target_link_libraries(armsim PRIVATE armsim::render)
-# armsim allan (allan_cmd.cc) and the IMU CSV reader
-target_sources(armsim PRIVATE allan_cmd.cc imu_csv.cc)
-# armsim calibrate (calibrate_cmd.cc)
-target_sources(armsim PRIVATE calibrate_cmd.cc)
-# armsim track (track_cmd.cc). Its default filter is tracker::QuatFilter once
-# tracker/src/quat_filter.cc is part of armsim_tracker; until then EulerKf (docs/track.md).
-target_sources(armsim PRIVATE track_cmd.cc)
-get_target_property(_armsim_tracker_sources armsim_tracker SOURCES)
-list(FILTER _armsim_tracker_sources INCLUDE REGEX "quat_filter\\.cc$")
-if(_armsim_tracker_sources)
-  target_compile_definitions(armsim PRIVATE ARMSIM_HAVE_QUAT_FILTER=1)
-else()
-  target_compile_definitions(armsim PRIVATE ARMSIM_HAVE_QUAT_FILTER=0)
-endif()
-# armsim run --seeds (seed_study.cc)
-target_sources(armsim PRIVATE seed_study.cc)
-# armsim sweep (sweep_cmd.cc; its plots: render/sweep_plot.h)
-target_sources(armsim PRIVATE sweep_cmd.cc)

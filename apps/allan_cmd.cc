@@ -1,27 +1,25 @@
 #include "allan_cmd.h"
 
-#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
-#include <nlohmann/json.hpp>
 #include <stdexcept>
 #include <system_error>
 
-#include "imu_csv.h"
-#include "render/log_plot.h"
-#include "sim/atomic_file.h"
+#include "exit_codes.h"
+#include "render/allan_plot.h"
+#include "sim/analysis/allan_report.h"
+#include "sim/io/atomic_file.h"
+#include "sim/io/errors.h"
 
 namespace armsim::apps {
 
 namespace {
 
 namespace fs = std::filesystem;
+using sim::AllanAxis;
+using sim::AllanResult;
 
-constexpr int kOk = 0, kBadInput = 2, kOutputFailed = 3;
-constexpr std::size_t kMinSamples = 10;     // fewer: not a single τ with 10 clusters
-constexpr double kIrregularStepTol = 0.10;  // relative deviation of a time step from the median
-constexpr double kRateMismatchTol = 0.01;   // --rate vs the CSV's median rate
 constexpr double kDegPerRad = 57.29577951308232;
 constexpr double kStandardGravity_mps2 = 9.80665;
 
@@ -29,56 +27,6 @@ std::string Num(double v, const char* fmt = "%.4g") {
   char buf[64];
   std::snprintf(buf, sizeof buf, fmt, v);
   return buf;
-}
-
-// Unit suffixes of the JSON keys, per signal unit (σ has the unit of the signal).
-struct KeyUnits {
-  const char* value;     // B
-  const char* per_rthz;  // N
-  const char* per_rts;   // K
-};
-KeyUnits UnitsOf(const std::string& unit) {
-  if (unit == "radps") return {"radps", "radps_per_rthz", "radps_per_rts"};
-  return {"mps2", "mps2_per_rthz", "mps2_per_rts"};
-}
-
-// allan.png: log–log σ(τ) per axis, gyro and accelerometer panels, with each axis's fitted
-// white-noise line N/√τ and random-walk line K·√(τ/3) in a lighter shade, and the bias-instability
-// floor 0.664·B drawn as a short bar around τ_B.
-std::vector<std::string> WriteAllanPlot(const AllanResult& result, const std::string& out_dir) {
-  const std::array<render::Rgb, 3> kAxis = {
-      {{0.85f, 0.20f, 0.15f}, {0.15f, 0.62f, 0.20f}, {0.15f, 0.35f, 0.85f}}};
-  std::vector<render::LogPanel> panels(2);
-  panels[0].title = "gyroscope Allan deviation";
-  panels[0].y_label = "sigma [rad/s]";
-  panels[1].title = "accelerometer Allan deviation";
-  panels[1].y_label = "sigma [m/s2]";
-  for (auto& p : panels) p.x_label = "tau [s]";
-  for (std::size_t i = 0; i < result.axes.size() && i < 6; ++i) {
-    const AllanAxis& ax = result.axes[i];
-    render::LogPanel& panel = panels[i < 3 ? 0 : 1];
-    const render::Rgb rgb = kAxis[i % 3];
-    const render::Rgb light{0.55f + 0.45f * rgb[0], 0.55f + 0.45f * rgb[1], 0.55f + 0.45f * rgb[2]};
-    panel.series.push_back({ax.curve.tau_s, ax.curve.adev, ax.name, rgb});
-    const sim::AllanFit& f = ax.fit;
-    if (f.white_density > 0.0) {
-      std::vector<double> y;
-      for (double t : ax.curve.tau_s) y.push_back(f.white_density / std::sqrt(t));
-      panel.series.push_back({ax.curve.tau_s, y, ax.name + " N/sqrt(tau)", light});
-    }
-    if (f.random_walk > 0.0) {
-      std::vector<double> y;
-      for (double t : ax.curve.tau_s) y.push_back(f.random_walk * std::sqrt(t / 3.0));
-      panel.series.push_back({ax.curve.tau_s, y, ax.name + " K*sqrt(tau/3)", light});
-    }
-    if (f.bias_instability > 0.0 && f.bias_instability_tau_s > 0.0) {
-      const double tb = f.bias_instability_tau_s, yb = 0.664 * f.bias_instability;
-      panel.series.push_back({{tb / 2.0, tb * 2.0}, {yb, yb}, ax.name + " 0.664 B", light});
-    }
-  }
-  const std::string path = (fs::path(out_dir) / "allan.png").string();
-  render::WriteLogLogPlot(path, panels);
-  return {path};
 }
 
 void PrintSummary(const AllanResult& r, const std::string& out_dir,
@@ -114,91 +62,6 @@ void PrintSummary(const AllanResult& r, const std::string& out_dir,
 
 }  // namespace
 
-AllanResult AnalyseImuAllan(const std::vector<tracker::ImuSample>& samples, double rate_hz,
-                            int points_per_decade) {
-  if (samples.size() < 3) throw std::invalid_argument("AnalyseImuAllan: fewer than 3 samples");
-  AllanResult r;
-  r.n_samples = samples.size();
-  r.duration_s = samples.back().t_s - samples.front().t_s;
-  r.rate_hz = rate_hz;
-  r.points_per_decade = points_per_decade;
-  const std::vector<double> taus = sim::AllanTaus(samples.size(), rate_hz, points_per_decade);
-  std::vector<double> x(samples.size());
-  for (int sensor = 0; sensor < 2; ++sensor) {
-    for (int axis = 0; axis < 3; ++axis) {
-      for (std::size_t i = 0; i < samples.size(); ++i)
-        x[i] = sensor == 0 ? samples[i].gyr_radps[axis] : samples[i].acc_mps2[axis];
-      AllanAxis a;
-      a.name = std::string(sensor == 0 ? "gyr_" : "acc_") + "xyz"[axis];
-      a.unit = sensor == 0 ? "radps" : "mps2";
-      a.curve = sim::OverlappingAllan(x, rate_hz, taus);
-      a.fit = sim::FitAllan(a.curve);
-      r.axes.push_back(std::move(a));
-    }
-  }
-  return r;
-}
-
-std::string AllanCsv(const AllanResult& r) {
-  std::string s = "tau_s";
-  for (const AllanAxis& a : r.axes) {
-    s += ',';  // appended piecewise: g++ 12 warns (-Wrestrict) on a chain of operator+
-    s += a.name;
-    s += '_';
-    s += a.unit;
-  }
-  s += "\n";
-  const std::size_t rows = r.axes.empty() ? 0 : r.axes.front().curve.tau_s.size();
-  for (std::size_t i = 0; i < rows; ++i) {
-    s += sim::FormatDouble(r.axes.front().curve.tau_s[i]);
-    for (const AllanAxis& a : r.axes) {
-      s += ',';
-      s += sim::FormatDouble(a.curve.adev[i]);
-    }
-    s += "\n";
-  }
-  return s;
-}
-
-std::string AllanFitJson(const AllanResult& r) {
-  using Json = nlohmann::ordered_json;
-  auto num = [](double v) { return std::isfinite(v) ? Json(v) : Json(nullptr); };
-  Json j;
-  j["input"] = r.input_path;
-  j["n_samples"] = r.n_samples;
-  j["duration_s"] = num(r.duration_s);
-  j["rate_hz"] = num(r.rate_hz);
-  j["rate_source"] = r.rate_from_option ? "--rate" : "median time step";
-  j["points_per_decade"] = r.points_per_decade;
-  j["conventions"] = {
-      {"standard", "IEEE Std 952-1997 Annex C, overlapping Allan deviation"},
-      {"white_density",
-       "N: sigma(tau) = N/sqrt(tau), read at tau = 1 s; discrete sigma = N*sqrt(rate)"},
-      {"bias_instability",
-       "B: min sigma(tau) / 0.664 (sqrt(2 ln2/pi)), at tau = bias_instability_tau_s"},
-      {"random_walk", "K: sigma(tau) = K*sqrt(tau/3), read at tau = 3 s; 0 when not resolved"},
-      {"is_bound", "true: no clear region, the value is an upper bound"}};
-  Json axes = Json::object();
-  for (const AllanAxis& a : r.axes) {
-    const KeyUnits u = UnitsOf(a.unit);
-    const sim::AllanFit& f = a.fit;
-    Json ax;
-    ax[std::string("white_density_") + u.per_rthz] = num(f.white_density);
-    ax["white_density_is_bound"] = f.white_density_is_bound;
-    ax[std::string("bias_instability_") + u.value] = num(f.bias_instability);
-    ax["bias_instability_tau_s"] = num(f.bias_instability_tau_s);
-    ax["bias_instability_is_bound"] = f.bias_instability_is_bound;
-    ax[std::string("random_walk_") + u.per_rts] = num(f.random_walk);
-    ax["white_points"] = f.white_points;
-    ax["random_walk_points"] = f.random_walk_points;
-    ax["message"] = f.message;
-    axes[a.name] = ax;
-  }
-  j["axes"] = axes;
-  j["notes"] = r.notes;
-  return j.dump(2) + "\n";
-}
-
 void AddAllanCommand(CLI::App& app, AllanCliState& state) {
   CLI::App* cmd = app.add_subcommand(
       "allan",
@@ -225,41 +88,7 @@ int RunAllan(const AllanCliState& state) {
       throw std::runtime_error("armsim allan: --rate must be a finite number > 0, got " +
                                Num(*state.rate_hz));
     }
-    ImuCsvOptions csv_options;
-    csv_options.require_mag = false;  // only the inertial axes are analysed
-    ImuCsvReport report;
-    const std::vector<tracker::ImuSample> samples =
-        ReadImuCsv(state.csv_path, csv_options, &report);
-    CheckImuUnits(state.csv_path, samples, report);  // a recording in g or deg/s is refused
-    if (samples.size() < kMinSamples) {
-      throw std::runtime_error(state.csv_path + ": only " + std::to_string(samples.size()) +
-                               " samples; the Allan analysis needs at least " +
-                               std::to_string(kMinSamples));
-    }
-    const double median_rate = MedianRateHz(samples);
-    double rate = median_rate;
-    if (state.rate_hz) rate = *state.rate_hz;
-    result = AnalyseImuAllan(samples, rate, state.points_per_decade);
-    result.input_path = state.csv_path;
-    result.rate_from_option = state.rate_hz.has_value();
-    if (state.rate_hz && std::abs(rate / median_rate - 1.0) > kRateMismatchTol) {
-      result.notes.push_back("--rate " + Num(rate, "%.6g") +
-                             " Hz differs from the CSV's median rate " + Num(median_rate, "%.6g") +
-                             " Hz");
-    }
-    const double dt_med = 1.0 / median_rate;
-    std::size_t irregular = 0;
-    double largest = 0.0;
-    for (std::size_t i = 0; i + 1 < samples.size(); ++i) {
-      const double dt = samples[i + 1].t_s - samples[i].t_s;
-      if (std::abs(dt / dt_med - 1.0) > kIrregularStepTol) ++irregular;
-      largest = std::max(largest, dt);
-    }
-    if (irregular > 0) {
-      result.notes.push_back(std::to_string(irregular) + " time steps differ from the median " +
-                             Num(dt_med) + " s by more than 10 % (largest " + Num(largest) +
-                             " s): the Allan deviation assumes uniform sampling");
-    }
+    result = sim::AnalyseImuAllanFile(state.csv_path, state.rate_hz, state.points_per_decade);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "%s\n", e.what());
     return kBadInput;
@@ -275,9 +104,10 @@ int RunAllan(const AllanCliState& state) {
     std::error_code ec;
     fs::create_directories(out_dir, ec);
     if (ec) throw std::runtime_error(out_dir + ": cannot create folder: " + ec.message());
-    sim::WriteFileAtomic((fs::path(out_dir) / "allan.csv").string(), AllanCsv(result));
-    sim::WriteFileAtomic((fs::path(out_dir) / "allan_fit.json").string(), AllanFitJson(result));
-    plots = WriteAllanPlot(result, out_dir);
+    sim::WriteFileAtomic((fs::path(out_dir) / "allan.csv").string(), sim::AllanCsv(result));
+    sim::WriteFileAtomic((fs::path(out_dir) / "allan_fit.json").string(),
+                         sim::AllanFitJson(result));
+    plots = render::WriteAllanPlot(result, out_dir);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "armsim allan: error: %s\n", e.what());
     return kOutputFailed;

@@ -7,13 +7,15 @@
 #include <string>
 #include <vector>
 
-#include "allan_cmd.h"      // armsim allan
+#include "allan_cmd.h"  // armsim allan
+#include "exit_codes.h"
 #include "calibrate_cmd.h"  // armsim calibrate
 #include "regress.h"
 #include "render_cmd.h"  // armsim render / plot / run --video
 #include "seed_study.h"  // armsim run --seeds
-#include "sim/one_line.h"
-#include "sim/run.h"
+#include "sim/io/one_line.h"
+#include "sim/run/comparison.h"
+#include "sim/run/run.h"
 #include "sweep_cmd.h"  // armsim sweep
 #include "track_cmd.h"  // armsim track
 
@@ -22,7 +24,10 @@ namespace {
 namespace fs = std::filesystem;
 using armsim::sim::ScenarioError;
 
-constexpr int kOk = 0, kExpectFailed = 1, kBadInput = 2, kOutputFailed = 3;
+using armsim::apps::kBadInput;
+using armsim::apps::kExpectFailed;
+using armsim::apps::kOk;
+using armsim::apps::kOutputFailed;
 
 int CmdRun(const std::string& file, std::string out_dir, std::optional<std::uint64_t> seed,
            const std::vector<std::string>& overrides, bool quiet, bool video, bool compare) {

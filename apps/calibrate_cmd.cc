@@ -4,15 +4,12 @@
 #include <filesystem>
 #include <stdexcept>
 
-#include "imu_csv.h"
-#include "sim/atomic_file.h"
-#include "sim/calibration_run.h"
+#include "exit_codes.h"
+#include "sim/calibration/calibration_run.h"
+#include "sim/io/atomic_file.h"
 
 namespace armsim::apps {
 namespace fs = std::filesystem;
-namespace {
-constexpr int kOk = 0, kNoCalibration = 1, kBadInput = 2, kOutputFailed = 3;
-}
 
 void AddCalibrateCommand(CLI::App& app, CalibrateCliState& st) {
   CLI::App* c = app.add_subcommand(
@@ -42,14 +39,9 @@ void AddCalibrateCommand(CLI::App& app, CalibrateCliState& st) {
 }
 
 int RunCalibrate(const CalibrateCliState& st) {
-  std::vector<tracker::ImuSample> samples;
-  sim::CalibrationConfig cfg;
+  sim::Json j;
   try {
-    ImuCsvOptions opt;
-    opt.require_mag = false;
-    ImuCsvReport report;
-    samples = ReadImuCsv(st.csv_path, opt, &report);
-    CheckImuUnits(st.csv_path, samples, report);  // a recording in g or deg/s is refused
+    sim::CalibrationConfig cfg;
     cfg.enabled = true;
     cfg.solver = st.solver;
     cfg.folds = st.folds;
@@ -63,16 +55,12 @@ int RunCalibrate(const CalibrateCliState& st) {
     cfg.detector.threshold_factor = st.threshold_factor;
     cfg.detector.min_interval_s = st.min_interval_s;
     cfg.Validate();  // the same rules as a scenario's calibration: block
+    j = sim::CalibrateRecording(st.csv_path, cfg, st.seed);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "armsim calibrate: error: %s\n", e.what());
     return kBadInput;
   }
-  // a user's recording has no known truth: the harness's floor and parameter error do not apply
-  sim::Json j = sim::RunCalibration(cfg, samples, sim::TriadErrors{}, st.seed);
-  for (const char* k : {"true", "floor_g", "parameter_error"}) j.erase(k);
-  j["input"] = st.csv_path;
-  j["samples"] = samples.size();
-  j["model"] = "a_m = K·a + b (the paper's eq. 3), a in g; correction a = C·(a_m − b), C = K⁻¹";
+  const std::size_t samples = j["samples"].get<std::size_t>();
   const std::string out = st.out_path.empty()
                               ? (fs::path(st.csv_path).parent_path() /
                                  (fs::path(st.csv_path).stem().string() + "_cal.json"))
@@ -86,7 +74,7 @@ int RunCalibrate(const CalibrateCliState& st) {
   }
   const std::string status = j.value("status", "unknown");
   std::printf("%s: %zu samples, %d static poses, solver %s: %s\n", st.csv_path.c_str(),
-              samples.size(), j.value("poses", 0), st.solver.c_str(), status.c_str());
+              samples, j.value("poses", 0), st.solver.c_str(), status.c_str());
   if (j.contains("raw") && j.contains("corrected")) {
     std::printf("  |a| raw mean %.4f g std %.4f g -> corrected mean %.4f g std %.4f g",
                 j["raw"]["mean_g"].get<double>(), j["raw"]["std_g"].get<double>(),

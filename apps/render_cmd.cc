@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <filesystem>
 
+#include "exit_codes.h"
 #include "render/ffmpeg.h"
 #include "render/gl_context.h"
 #include "render/plot.h"
@@ -15,7 +16,6 @@ namespace armsim::apps {
 namespace {
 
 namespace fs = std::filesystem;
-constexpr int kOk = 0, kBadInput = 2, kOutputFailed = 3;
 
 /// Progress on stderr: a rewritten line on a terminal, a line per 10 % otherwise (CI logs).
 class Progress {

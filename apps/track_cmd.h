@@ -19,7 +19,7 @@ struct TrackCliState {
   // one IMU
   std::string imu_path;
   std::string frame = "enu";
-  std::string filter;  ///< empty: the default (quat when this build has the QuatFilter)
+  std::string filter;  ///< empty: the default, DefaultTrackFilter()
   std::string calibration_path;
   std::string reference_path;
   std::string score_json_path;  ///< default: <OUT stem>.score.json beside OUT
@@ -44,8 +44,7 @@ void AddTrackCommand(CLI::App& app, TrackCliState& state);
 /// 3 an output could not be written.
 int RunTrack(const TrackCliState& state);
 
-/// The filter `armsim track` uses without --filter: "quat" when this build has
-/// tracker::QuatFilter (tracker/src/quat_filter.cc), "euler" otherwise.
+/// The filter `armsim track` uses without --filter: "quat" (tracker::QuatFilter).
 const char* DefaultTrackFilter();
 
 }  // namespace armsim::apps

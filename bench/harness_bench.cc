@@ -5,13 +5,13 @@
 
 #include <string>
 
-#include "sim/arm_model.h"
-#include "sim/motion_builder.h"
-#include "sim/mujoco_model.h"
-#include "sim/playback.h"
-#include "sim/run.h"
-#include "sim/scenario.h"
-#include "sim/sensor_model.h"
+#include "sim/model/arm_model.h"
+#include "sim/motion/motion_builder.h"
+#include "sim/model/mujoco_model.h"
+#include "sim/motion/playback.h"
+#include "sim/run/run.h"
+#include "sim/scenario/scenario.h"
+#include "sim/sensors/sensor_model.h"
 
 namespace {
 

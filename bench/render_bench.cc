@@ -11,8 +11,8 @@
 
 #include "render/renderer.h"
 #include "render/run_folder.h"
-#include "sim/run.h"
-#include "sim/scenario.h"
+#include "sim/run/run.h"
+#include "sim/scenario/scenario.h"
 
 namespace {
 

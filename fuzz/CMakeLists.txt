@@ -22,10 +22,6 @@ foreach(name ${ARMSIM_FUZZ_TARGETS})
     target_link_libraries(${target} PRIVATE armsim::sim)
     target_compile_definitions(${target} PRIVATE ARMSIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
     armsim_warnings(${target})
-    if(name STREQUAL "imu_csv")  # the IMU CSV reader lives in the armsim program
-      target_sources(${target} PRIVATE ${PROJECT_SOURCE_DIR}/apps/imu_csv.cc)
-      target_include_directories(${target} PRIVATE ${PROJECT_SOURCE_DIR}/apps)
-    endif()
   endforeach()
 endforeach()
 

@@ -1,5 +1,5 @@
-// libFuzzer target: IMU recordings (apps::ReadImuCsv, both the strict and the lenient reading)
-// and orientation references (apps::ReadReferenceCsv). Any input must give samples or a
+// libFuzzer target: IMU recordings (sim::ReadImuCsv, both the strict and the lenient reading)
+// and orientation references (sim::ReadReferenceCsv). Any input must give samples or a
 // one-line error naming the file (docs/fuzzing.md).
 #include <cmath>
 #include <cstdint>
@@ -7,7 +7,7 @@
 #include <exception>
 
 #include "fuzz_input.h"
-#include "imu_csv.h"
+#include "sim/io/imu_csv.h"
 
 namespace {
 
@@ -25,12 +25,12 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   static const armsim::fuzz::InputFile input("imu.csv");
   input.Write(data, size);
   for (const bool lenient : {false, true}) {
-    armsim::apps::ImuCsvOptions options;
+    armsim::sim::ImuCsvOptions options;
     options.allow_nonfinite = lenient;
     options.require_mag = !lenient;
     try {
-      armsim::apps::ImuCsvReport report;
-      const auto samples = armsim::apps::ReadImuCsv(input.path(), options, &report);
+      armsim::sim::ImuCsvReport report;
+      const auto samples = armsim::sim::ReadImuCsv(input.path(), options, &report);
       CheckSamples(samples);
       if (report.lines.size() != samples.size()) std::abort();
     } catch (const std::exception& e) {
@@ -38,7 +38,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     }
   }
   try {
-    (void)armsim::apps::ReadReferenceCsv(input.path());
+    (void)armsim::sim::ReadReferenceCsv(input.path());
   } catch (const std::exception& e) {
     armsim::fuzz::CheckMessage(e.what(), input.path());
   }

@@ -5,7 +5,7 @@
 #include <exception>
 
 #include "fuzz_input.h"
-#include "sim/scenario.h"
+#include "sim/scenario/scenario.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   static const armsim::fuzz::InputFile input("scenario.yaml");

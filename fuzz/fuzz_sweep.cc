@@ -10,7 +10,7 @@
 #include <filesystem>
 
 #include "fuzz_input.h"
-#include "sim/sweep.h"
+#include "sim/sweep/sweep.h"
 
 namespace fs = std::filesystem;
 

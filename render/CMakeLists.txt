@@ -10,6 +10,7 @@ if(NOT OSMESA_LIBRARY OR NOT OSMESA_INCLUDE_DIR)
 endif()
 
 add_library(armsim_render
+  src/allan_plot.cc
   src/camera.cc
   src/ffmpeg_pipe.cc
   src/figure.cc
@@ -23,6 +24,7 @@ add_library(armsim_render
   src/renderer.cc
   src/run_folder.cc
   src/scene.cc
+  src/sweep_figures.cc
   src/sweep_plot.cc
   src/video_encoder.cc
   src/world.cc)

@@ -1,27 +1,45 @@
+# armsim::sim — the harness around the tracker: one sub-folder per part (docs/architecture.md).
 add_library(armsim_sim
-  src/allan.cc
-  src/arm_ik.cc
-  src/arm_model.cc
-  src/atomic_file.cc
-  src/bench_calibration.cc
-  src/calibration_run.cc
-  src/decimator.cc
-  src/frames.cc
-  src/motion.cc
-  src/motion_builder.cc
-  src/mujoco_model.cc
-  src/playback.cc
-  src/run.cc
-  src/scenario.cc
-  src/scoring.cc
-  src/sensor_errors.cc
-  src/sensor_model.cc
-  src/soft_tissue.cc
-  src/sweep.cc
-  src/sweep_results.cc
-  src/tracker_report.cc)
+  src/analysis/allan.cc
+  src/analysis/allan_report.cc
+  src/calibration/bench_calibration.cc
+  src/calibration/calibration_run.cc
+  src/io/atomic_file.cc
+  src/io/csv_format.cc
+  src/io/imu_csv.cc
+  src/io/recording_checks.cc
+  src/model/arm_ik.cc
+  src/model/arm_model.cc
+  src/model/frames.cc
+  src/model/mujoco_model.cc
+  src/motion/motion.cc
+  src/motion/motion_builder.cc
+  src/motion/playback.cc
+  src/run/comparison.cc
+  src/run/regress.cc
+  src/run/run.cc
+  src/run/scoring.cc
+  src/run/seed_study.cc
+  src/run/tracker_report.cc
+  src/scenario/calibration_block.cc
+  src/scenario/data_paths.cc
+  src/scenario/imu_block.cc
+  src/scenario/motion_block.cc
+  src/scenario/scenario.cc
+  src/scenario/tracker_block.cc
+  src/sensors/decimator.cc
+  src/sensors/sensor_errors.cc
+  src/sensors/sensor_model.cc
+  src/sensors/soft_tissue.cc
+  src/sweep/slurm.cc
+  src/sweep/sweep.cc
+  src/sweep/sweep_results.cc
+  src/sweep/sweep_runner.cc
+  src/track/arm_recording.cc
+  src/track/single_imu.cc)
 add_library(armsim::sim ALIAS armsim_sim)
-target_include_directories(armsim_sim PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_include_directories(armsim_sim PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
+                           PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(armsim_sim PUBLIC armsim::tracker mujoco::mujoco nlohmann_json::nlohmann_json
                       PRIVATE yaml-cpp)
 target_compile_definitions(armsim_sim PRIVATE

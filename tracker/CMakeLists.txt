@@ -13,7 +13,9 @@ add_library(armsim_tracker
   src/static_detector.cc
   src/mounting_alignment.cc
   src/triad_alignment.cc
-  src/sample_health.cc)
+  src/sample_health.cc
+  src/param_error.cc
+  src/variants.cc)
 add_library(armsim::tracker ALIAS armsim_tracker)
 set_target_properties(armsim_tracker PROPERTIES EXPORT_NAME tracker OUTPUT_NAME armsim_tracker
                       POSITION_INDEPENDENT_CODE ON)

@@ -13,7 +13,7 @@
 #include "render/frame_readout.h"
 #include "render/gl_context.h"
 #include "render/renderer.h"
-#include "sim/mujoco_model.h"
+#include "sim/model/mujoco_model.h"
 
 namespace armsim::render {
 namespace fs = std::filesystem;

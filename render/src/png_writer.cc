@@ -7,7 +7,7 @@
 #include <vector>
 
 #include "render/ffmpeg.h"
-#include "sim/atomic_file.h"
+#include "sim/io/atomic_file.h"
 
 // PNG (ISO/IEC 15948) written here with zlib rather than through an ffmpeg process: a plot page
 // costs ~10 ms instead of the ~200 ms of starting ffmpeg, which matters for sweeps that draw

@@ -11,8 +11,9 @@
 #include "render/gl_context.h"
 #include "render/hud.h"
 #include "render/world.h"
-#include "sim/motion_builder.h"
-#include "sim/scenario.h"
+#include "sim/motion/motion_builder.h"
+#include "sim/scenario/data_paths.h"
+#include "sim/scenario/scenario.h"
 
 namespace armsim::render {
 namespace fs = std::filesystem;

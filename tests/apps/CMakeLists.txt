@@ -64,11 +64,6 @@ add_test(NAME apps.broad_excerpt_euler
                  01_undisturbed_slow_rotation_A_30-46s=1.5)
 set_tests_properties(apps.broad_excerpt_euler PROPERTIES TIMEOUT 120 LABELS "cli;broad")
 
-# The CSV edge itself (apps/imu_csv.cc, compiled in): numbers bit-identical to std::from_chars,
-# the streaming reader, strict errors, the reference reader.
-armsim_test(apps_imu_csv_test SOURCES imu_csv_test.cc ${PROJECT_SOURCE_DIR}/apps/imu_csv.cc
-            LIBS armsim::sim)  # sim/one_line.h
-target_include_directories(apps_imu_csv_test PRIVATE ${PROJECT_SOURCE_DIR}/apps)
 
 # armsim sweep (docs/sweeps.md): -j1 = -j2, SIGKILL + --resume, shards + merge, the Slurm scripts
 # run locally, failed runs, bad sweep files.

@@ -12,7 +12,7 @@
 #include "render/camera.h"
 #include "render/frame_readout.h"
 #include "render/gl_context.h"
-#include "sim/mujoco_model.h"
+#include "sim/model/mujoco_model.h"
 #include "test_util.h"
 
 namespace armsim::render {

@@ -4,7 +4,7 @@
 
 #include <fstream>
 
-#include "sim/arm_model.h"
+#include "sim/model/arm_model.h"
 #include "test_util.h"
 
 namespace armsim::render {

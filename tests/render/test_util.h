@@ -10,8 +10,8 @@
 #include <string>
 #include <vector>
 
-#include "sim/run.h"
-#include "sim/scenario.h"
+#include "sim/run/run.h"
+#include "sim/scenario/scenario.h"
 
 /// Run folders for the rendering tests, made once per test program by the real harness.
 namespace armsim::render::testing {

@@ -2,7 +2,7 @@
 
 #include <gtest/gtest.h>
 
-#include "sim/frames.h"
+#include "sim/model/frames.h"
 
 namespace armsim::render {
 namespace {

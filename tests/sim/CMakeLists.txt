@@ -1,5 +1,9 @@
+# One GoogleTest program per sim source, in the same sub-folder as the source it tests.
 set(ARMSIM_TEST_DEFS ARMSIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-foreach(t frames motion motion_builder arm_ik decimator playback scenario scoring atomic_file run sensor_errors soft_tissue allan calibration_run calibration_posture bench_calibration sweep one_line)
-  armsim_test(sim_${t}_test SOURCES ${t}_test.cc LIBS armsim::sim)
-  target_compile_definitions(sim_${t}_test PRIVATE ${ARMSIM_TEST_DEFS})
+file(GLOB_RECURSE ARMSIM_SIM_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cc)
+foreach(src ${ARMSIM_SIM_TESTS})
+  get_filename_component(t ${src} NAME_WE)
+  armsim_test(sim_${t} SOURCES ${src} LIBS armsim::sim)
+  target_compile_definitions(sim_${t} PRIVATE ${ARMSIM_TEST_DEFS})
+  target_include_directories(sim_${t} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 endforeach()

@@ -2,7 +2,7 @@
 
 #include <string>
 
-#include "sim/mujoco_model.h"
+#include "sim/model/mujoco_model.h"
 
 namespace armsim::sim::testing {
 

@@ -1,4 +1,5 @@
 #include "tracker/arm_pipeline.h"
+#include "tracker/param_error.h"
 
 #include <gtest/gtest.h>
 
@@ -21,6 +22,11 @@ constexpr double kDt_s = 0.04;  // 25 Hz, the paper's rate
 
 constexpr double kAngleTol_rad = 1e-10;   // ideal signals through filter and slerp
 constexpr double kPositionTol_m = 1e-10;  // the same, times 0.3 m lever arms
+
+EulerKfParams& Kf(SegmentFilterParams& s) { return std::get<EulerKfParams>(s); }
+QuatFilterParams& Quat(SegmentFilterParams& s) { return std::get<QuatFilterParams>(s); }
+// both segments on the quaternion filter, at its defaults
+void UseQuat(ArmTrackerParams& p) { p.upper = p.fore = QuatFilterParams{}; }
 
 ImuSample IdealSample(const Eigen::Quaterniond& q_world_sensor, double t_s,
                       const Eigen::Vector3d& gyr_radps = Eigen::Vector3d::Zero()) {
@@ -83,7 +89,7 @@ TEST(TrackArmTest, EqualTimestampsPairExactly) {
   const ArmTrackerParams params;
   const std::vector<ArmEstimate> out =
       TrackArm(StaticStream(Eigen::Quaterniond::Identity(), 40), fore, params);
-  EulerKf reference(params.fore);
+  EulerKf reference(std::get<EulerKfParams>(params.fore));
   ASSERT_EQ(out.size(), fore.size());
   for (std::size_t k = 0; k < fore.size(); ++k) {
     reference.Update(fore[k]);
@@ -153,30 +159,43 @@ TEST(ArmTrackerParamsTest, ValidatePrefixesTheField) {
   EXPECT_EQ(message(ArmTrackerParams{}), "");
 
   ArmTrackerParams params;
-  params.upper.tilt_noise_rad = -1.0;
-  EXPECT_EQ(message(params), "upper.tilt_noise_rad must be > 0 (got -1)");
+  Kf(params.upper).tilt_noise_rad = -1.0;
+  EXPECT_EQ(message(params), "ArmTrackerParams.upper.tilt_noise_rad must be > 0 (got -1)");
   EXPECT_THROW(TrackArm(stream, stream, params), std::invalid_argument);
+  try {  // the field travels typed: a caller names its own key without reading the text
+    params.Validate();
+    ADD_FAILURE() << "no ParamError";
+  } catch (const ParamError& e) {
+    EXPECT_EQ(e.params(), "ArmTrackerParams");
+    EXPECT_EQ(e.field(), "upper.tilt_noise_rad");
+    EXPECT_EQ(e.leaf(), "tilt_noise_rad");
+    EXPECT_EQ(e.requirement(), "must be > 0");
+    ASSERT_TRUE(e.got().has_value());
+    EXPECT_EQ(*e.got(), -1.0);
+  }
 
   params = ArmTrackerParams{};
-  params.fore.max_gap_s = 0.0;
-  EXPECT_EQ(message(params).rfind("fore.max_gap_s", 0), 0u) << message(params);
+  Kf(params.fore).max_gap_s = 0.0;
+  EXPECT_EQ(message(params).rfind("ArmTrackerParams.fore.max_gap_s", 0), 0u) << message(params);
 
   params = ArmTrackerParams{};
   params.geometry.fore_length_m = -0.3;
-  EXPECT_EQ(message(params).rfind("geometry.fore_length_m", 0), 0u) << message(params);
+  EXPECT_EQ(message(params).rfind("ArmTrackerParams.geometry.fore_length_m", 0), 0u) << message(params);
   EXPECT_THROW(TrackArm(stream, stream, params), std::invalid_argument);
 
   params = ArmTrackerParams{};
   params.warm_start_s = 5.0;  // the default filter is EulerKf, which has no warm start
-  EXPECT_EQ(message(params).rfind("warm_start_s needs filter quat", 0), 0u) << message(params);
-  params.filter = FilterKind::kQuatFilter;
+  EXPECT_EQ(message(params).rfind("ArmTrackerParams.warm_start_s needs filter quat", 0), 0u)
+      << message(params);
+  UseQuat(params);
   EXPECT_EQ(message(params), "");
   params.warm_start_s = -1.0;
-  EXPECT_EQ(message(params).rfind("warm_start_s must be", 0), 0u) << message(params);
+  EXPECT_EQ(message(params).rfind("ArmTrackerParams.warm_start_s must be", 0), 0u)
+      << message(params);
 
   params = ArmTrackerParams{};
   params.smoothing_s = std::numeric_limits<double>::quiet_NaN();
-  EXPECT_EQ(message(params).rfind("smoothing_s must be", 0), 0u) << message(params);
+  EXPECT_EQ(message(params).rfind("ArmTrackerParams.smoothing_s must be", 0), 0u) << message(params);
 }
 
 // A static pair whose elbow has a 12° third rotation: infeasible with the default ±5° band.
@@ -203,8 +222,8 @@ TEST(RunArmTrackerTest, RejectHoldsTheLastFeasiblePair) {
   ArmTrackerParams params;
   params.constraint = ConstraintMode::kReject;
   // a filter that follows the accelerometer and magnetometer almost at once
-  params.upper.tilt_noise_rad = params.fore.tilt_noise_rad = 1e-4;
-  params.upper.heading_noise_rad = params.fore.heading_noise_rad = 1e-4;
+  Kf(params.upper).tilt_noise_rad = Kf(params.fore).tilt_noise_rad = 1e-4;
+  Kf(params.upper).heading_noise_rad = Kf(params.fore).heading_noise_rad = 1e-4;
   const ArmTrack track = RunArmTracker(StaticStream(bad.q_world_upper, 20), fore, params);
   ASSERT_EQ(track.estimates.size(), 20u);
   EXPECT_FALSE(track.estimates[5].held);
@@ -232,7 +251,7 @@ TEST(RunArmTrackerTest, ProjectMakesEveryOutputFeasible) {
 TEST(RunArmTrackerTest, PseudoMeasurementPullsBothFiltersTowardEq16) {
   const InfeasiblePair bad;
   ArmTrackerParams params;
-  params.filter = FilterKind::kQuatFilter;
+  UseQuat(params);
   params.constraint = ConstraintMode::kPseudoMeasurement;
   params.pseudo.noise_rad = 0.5 * kRadPerDeg;
   const ArmTrack track = RunArmTracker(StaticStream(bad.q_world_upper, 200),
@@ -244,7 +263,7 @@ TEST(RunArmTrackerTest, PseudoMeasurementPullsBothFiltersTowardEq16) {
   EXPECT_LT(carrying_end, 11.0 * kRadPerDeg);
   for (const ArmEstimate& e : track.estimates) EXPECT_TRUE(e.pose.wrist_m.allFinite());
 
-  params.filter = FilterKind::kEulerKf;  // the Euler KF has no error state to update
+  params.upper = params.fore = EulerKfParams{};  // the Euler KF has no error state to update
   EXPECT_THROW(params.Validate(), std::invalid_argument);
 }
 
@@ -261,7 +280,7 @@ TEST(RunArmTrackerTest, AlignmentRemovesAKnownMounting) {
   params.alignment = AlignmentMode::kPosture;
   params.alignment_params.min_static_s = 1.0;
   // the stream jumps between the poses without a gyro rate: let the filter follow at once
-  params.upper.tilt_noise_rad = params.upper.heading_noise_rad = 1e-4;
+  Kf(params.upper).tilt_noise_rad = Kf(params.upper).heading_noise_rad = 1e-4;
   const ArmTrack track = RunArmTracker(stream, stream, params);
   ASSERT_TRUE(track.upper.mounting.valid) << track.upper.mounting.message;
   EXPECT_LT(track.upper.mounting.q_segment_sensor.angularDistance(q_seg_sensor), 1e-6);
@@ -300,7 +319,7 @@ TEST(ArmTrackerTest, StreamingGivesTheBatchEstimatesWithABoundedBacklog) {
   ArmTrackerParams none, reject, project, pseudo, smoothed;
   reject.constraint = ConstraintMode::kReject;
   project.constraint = smoothed.constraint = ConstraintMode::kProject;
-  project.filter = pseudo.filter = smoothed.filter = FilterKind::kQuatFilter;
+  for (ArmTrackerParams* p : {&project, &pseudo, &smoothed}) UseQuat(*p);
   pseudo.constraint = ConstraintMode::kPseudoMeasurement;
   pseudo.alignment = AlignmentMode::kPosture;  // no posture in these streams: held, then replayed
   // a warm-started head (off in the armsim variant), then the estimates held for the smoothing
@@ -362,7 +381,7 @@ TEST(ArmTrackerTest, SmoothingTakesOutAWobbleOfTheSensorOnItsSegment) {
     fore.push_back(IdealSample(q0, t));
   }
   ArmTrackerParams params;
-  params.filter = FilterKind::kQuatFilter;
+  UseQuat(params);
   auto rms_rad = [&](double smoothing_s) {
     params.smoothing_s = smoothing_s;
     const ArmTrack t = RunArmTracker(upper, fore, params);
@@ -400,11 +419,11 @@ TEST(ArmTrackerTest, MatchesTheTwoPassTrackerWhenTheUpperArmIsFaster) {
                254.13293100581501}}) {
     SCOPED_TRACE(ToString(g.mode));
     ArmTrackerParams params;
-    params.filter = FilterKind::kQuatFilter;
+    UseQuat(params);
     params.constraint = g.mode;
     // the filters as they were when the sums were recorded: the first field sample is the
     // magnetic reference (the settle window came later)
-    params.upper_q.mag_ref_settle_s = params.fore_q.mag_ref_settle_s = 0.0;
+    Quat(params.upper).mag_ref_settle_s = Quat(params.fore).mag_ref_settle_s = 0.0;
     const ArmTrack t = RunArmTracker(upper, fore, params);
     ASSERT_EQ(t.estimates.size(), 6000u);
     EXPECT_EQ(g.mode == ConstraintMode::kProject ? t.projected : t.pseudo_updates, g.updates);

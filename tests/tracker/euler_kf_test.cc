@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "count_allocations.h"  // g_allocations
+#include "tracker/param_error.h"
 
 namespace armsim::tracker {
 namespace {
@@ -463,7 +464,7 @@ TEST(EulerKfParamsTest, ValidateNamesTheField) {
   }
   EulerKfParams params;
   params.tilt_noise_rad = -1.0;
-  EXPECT_EQ(ThrownMessage(params), "tilt_noise_rad must be > 0 (got -1)");
+  EXPECT_EQ(ThrownMessage(params), "EulerKfParams.tilt_noise_rad must be > 0 (got -1)");
   // a negative gate is legal: it means "never gate"
   params = EulerKfParams{};
   params.acc_gate_mps2 = -1.0;

@@ -9,6 +9,7 @@
 #include <stdexcept>
 
 #include "calib_common.h"
+#include "tracker/param_error.h"
 
 namespace armsim::tracker {
 
@@ -204,16 +205,16 @@ MagnitudeStats ComputeMagnitudeStats(const std::vector<Eigen::Vector3d>& samples
 
 void CalibDataCheckParams::Validate() const {
   if (min_distinct_poses < 9) {
-    throw std::invalid_argument("CalibDataCheckParams.min_distinct_poses must be >= 9");
+    throw ParamError("CalibDataCheckParams", "min_distinct_poses", "must be >= 9");
   }
   if (!(distinct_angle_rad >= 0.0 && distinct_angle_rad < 3.14159265358979323846)) {
-    throw std::invalid_argument("CalibDataCheckParams.distinct_angle_rad must be in [0, pi)");
+    throw ParamError("CalibDataCheckParams", "distinct_angle_rad", "must be in [0, pi)");
   }
   if (!(min_spread_ratio >= 0.0 && min_spread_ratio < 1.0)) {
-    throw std::invalid_argument("CalibDataCheckParams.min_spread_ratio must be in [0, 1)");
+    throw ParamError("CalibDataCheckParams", "min_spread_ratio", "must be in [0, 1)");
   }
   if (!(min_rcond >= 0.0 && min_rcond < 1.0)) {
-    throw std::invalid_argument("CalibDataCheckParams.min_rcond must be in [0, 1)");
+    throw ParamError("CalibDataCheckParams", "min_rcond", "must be in [0, 1)");
   }
 }
 

@@ -5,24 +5,14 @@
 #include <stdexcept>
 #include <string>
 
+#include "tracker/param_error.h"
 #include "tracker/rotation.h"
 
 namespace armsim::tracker {
-namespace {
-
-void RequireLength(const char* field, double value_m) {
-  if (!(std::isfinite(value_m) && value_m > 0.0)) {
-    std::ostringstream message;
-    message << field << " must be finite and > 0 (got " << value_m << ")";
-    throw std::invalid_argument(message.str());
-  }
-}
-
-}  // namespace
-
 void ArmGeometry::Validate() const {
-  RequireLength("upper_length_m", upper_length_m);
-  RequireLength("fore_length_m", fore_length_m);
+  const ParamCheck check("ArmGeometry");
+  check.Positive("upper_length_m", upper_length_m);
+  check.Positive("fore_length_m", fore_length_m);
 }
 
 ArmPose ForwardKinematics(const Eigen::Quaterniond& q_world_upper,

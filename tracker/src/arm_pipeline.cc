@@ -12,28 +12,19 @@
 #include <variant>
 
 #include "tracker/orientation_smoother.h"
+#include "tracker/param_error.h"
 
 namespace armsim::tracker {
 namespace {
 
-// validates one sub-struct and prefixes its complaint with the sub-struct's name ("upper.").
-template <typename Validatable>
-void ValidateField(const char* prefix, const Validatable& field) {
-  try {
-    field.Validate();
-  } catch (const std::invalid_argument& error) {
-    throw std::invalid_argument(std::string(prefix) + error.what());
-  }
-}
-
 // One segment's attitude filter, whichever kind the parameters ask for.
 class SegmentFilter {
  public:
-  SegmentFilter(FilterKind kind, const EulerKfParams& euler, const QuatFilterParams& quat) {
-    if (kind == FilterKind::kQuatFilter)
-      filter_.emplace<QuatFilter>(quat);
+  explicit SegmentFilter(const SegmentFilterParams& params) {
+    if (const auto* quat = std::get_if<QuatFilterParams>(&params))
+      filter_.emplace<QuatFilter>(*quat);
     else
-      filter_.emplace<EulerKf>(euler);
+      filter_.emplace<EulerKf>(std::get<EulerKfParams>(params));
   }
   // true when the sample was accepted (the filter's sample counter moved); after WarmStart, the
   // warm-start's own first sample is accepted as it stands.
@@ -152,40 +143,36 @@ const char* ToString(AlignmentMode mode) {
   return mode == AlignmentMode::kPosture ? "posture" : "none";
 }
 
+FilterKind KindOf(const SegmentFilterParams& params) {
+  return std::holds_alternative<QuatFilterParams>(params) ? FilterKind::kQuatFilter
+                                                          : FilterKind::kEulerKf;
+}
+
 void ArmTrackerParams::Validate() const {
-  if (filter != FilterKind::kEulerKf && filter != FilterKind::kQuatFilter)
-    throw std::invalid_argument("filter must be kEulerKf or kQuatFilter");
-  if (filter == FilterKind::kEulerKf) {
-    ValidateField("upper.", upper);
-    ValidateField("fore.", fore);
-  } else {
-    ValidateField("upper_q.", upper_q);
-    ValidateField("fore_q.", fore_q);
-  }
-  ValidateField("geometry.", geometry);
-  ValidateField("ranges.", ranges);
+  const ParamCheck check("ArmTrackerParams");
+  for (const auto& [name, segment] : {std::pair{"upper", &upper}, std::pair{"fore", &fore}})
+    std::visit([&, name = name](const auto& p) { check.Nested(name, p); }, *segment);
+  check.Nested("geometry", geometry);
+  check.Nested("ranges", ranges);
   if (constraint == ConstraintMode::kPseudoMeasurement) {
-    ValidateField("pseudo.", pseudo);
-    if (filter != FilterKind::kQuatFilter)
-      throw std::invalid_argument(
-          "filter must be quat for constraint mode pseudo_measurement (it updates the filters' error "
-          "states)");
+    check.Nested("pseudo", pseudo);
+    check.Require(UsesQuatFilters(), "constraint",
+                  "pseudo_measurement needs filter quat on both segments (it updates the "
+                  "filters' error states)");
   }
-  if (alignment == AlignmentMode::kPosture) ValidateField("alignment_params.", alignment_params);
-  if (!(warm_start_s >= 0.0 && warm_start_s <= 600.0))
-    throw std::invalid_argument("warm_start_s must be in [0, 600] s");
-  if (!(smoothing_s >= 0.0 && smoothing_s <= 10.0))
-    throw std::invalid_argument("smoothing_s must be in [0, 10] s");
-  if (warm_start_s > 0.0 && filter != FilterKind::kQuatFilter)
-    throw std::invalid_argument("warm_start_s needs filter quat (EulerKf has no warm start)");
+  if (alignment == AlignmentMode::kPosture) check.Nested("alignment_params", alignment_params);
+  check.InClosed("warm_start_s", warm_start_s, 0.0, 600.0, "[0, 600] s");
+  check.InClosed("smoothing_s", smoothing_s, 0.0, 10.0, "[0, 10] s");
+  check.Require(warm_start_s == 0.0 || UsesQuatFilters(), "warm_start_s",
+                "needs filter quat on both segments (EulerKf has no warm start)");
 }
 
 struct ArmTracker::Impl {
   Impl(const ArmTrackerParams& p, Sink s)
       : params(p),
         sink(std::move(s)),
-        upper_f(p.filter, p.upper, p.upper_q),
-        fore_f(p.filter, p.fore, p.fore_q),
+        upper_f(p.upper),
+        fore_f(p.fore),
         released(p.alignment != AlignmentMode::kPosture && p.warm_start_s == 0.0),
         hold_s(std::max(p.alignment == AlignmentMode::kPosture ? p.alignment_params.search_s : 0.0,
                         p.warm_start_s)) {

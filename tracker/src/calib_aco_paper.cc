@@ -6,24 +6,25 @@
 
 #include "calib_common.h"
 #include "tracker/calib_solvers.h"
+#include "tracker/param_error.h"
 
 namespace armsim::tracker {
 
 void AcoPaperParams::Validate() const {
-  if (n_ants < 2) throw std::invalid_argument("AcoPaperParams.n_ants must be >= 2");
+  if (n_ants < 2) throw ParamError("AcoPaperParams", "n_ants", "must be >= 2");
   if (!(rho > 0.0 && rho <= 1.0))
-    throw std::invalid_argument("AcoPaperParams.rho must be in (0, 1]");
-  if (!(local_step > 0.0)) throw std::invalid_argument("AcoPaperParams.local_step must be > 0");
+    throw ParamError("AcoPaperParams", "rho", "must be in (0, 1]");
+  if (!(local_step > 0.0)) throw ParamError("AcoPaperParams", "local_step", "must be > 0");
   if (!(local_step_decay > 0.0 && local_step_decay <= 1.0)) {
-    throw std::invalid_argument("AcoPaperParams.local_step_decay must be in (0, 1]");
+    throw ParamError("AcoPaperParams", "local_step_decay", "must be in (0, 1]");
   }
   if (unchanged_iterations < 1) {
-    throw std::invalid_argument("AcoPaperParams.unchanged_iterations must be >= 1");
+    throw ParamError("AcoPaperParams", "unchanged_iterations", "must be >= 1");
   }
   if (!(unchanged_rel_tol >= 0.0)) {
-    throw std::invalid_argument("AcoPaperParams.unchanged_rel_tol must be >= 0");
+    throw ParamError("AcoPaperParams", "unchanged_rel_tol", "must be >= 0");
   }
-  if (max_iterations < 1) throw std::invalid_argument("AcoPaperParams.max_iterations must be >= 1");
+  if (max_iterations < 1) throw ParamError("AcoPaperParams", "max_iterations", "must be >= 1");
   box.Validate();
   data_check.Validate();
 }

@@ -7,18 +7,19 @@
 
 #include "calib_common.h"
 #include "tracker/calib_solvers.h"
+#include "tracker/param_error.h"
 
 namespace armsim::tracker {
 
 void CalibSearchBox::Validate() const {
   if (!(scale_halfwidth > 0.0 && scale_halfwidth < 1.0)) {
-    throw std::invalid_argument("CalibSearchBox.scale_halfwidth must be in (0, 1)");
+    throw ParamError("CalibSearchBox", "scale_halfwidth", "must be in (0, 1)");
   }
   if (!(cross_halfwidth > 0.0)) {
-    throw std::invalid_argument("CalibSearchBox.cross_halfwidth must be > 0");
+    throw ParamError("CalibSearchBox", "cross_halfwidth", "must be > 0");
   }
   if (!(bias_halfwidth_g > 0.0)) {
-    throw std::invalid_argument("CalibSearchBox.bias_halfwidth_g must be > 0");
+    throw ParamError("CalibSearchBox", "bias_halfwidth_g", "must be > 0");
   }
 }
 
@@ -102,12 +103,12 @@ void Finish(const Eigen::VectorXd& x, const Eigen::VectorXd& lower, const Eigen:
 }  // namespace calib_internal
 
 void AcorParams::Validate() const {
-  if (archive_size < 2) throw std::invalid_argument("AcorParams.archive_size must be >= 2");
-  if (ants < 1) throw std::invalid_argument("AcorParams.ants must be >= 1");
-  if (!(q > 0.0)) throw std::invalid_argument("AcorParams.q must be > 0");
-  if (!(xi > 0.0)) throw std::invalid_argument("AcorParams.xi must be > 0");
-  if (max_iterations < 1) throw std::invalid_argument("AcorParams.max_iterations must be >= 1");
-  if (!(archive_tol >= 0.0)) throw std::invalid_argument("AcorParams.archive_tol must be >= 0");
+  if (archive_size < 2) throw ParamError("AcorParams", "archive_size", "must be >= 2");
+  if (ants < 1) throw ParamError("AcorParams", "ants", "must be >= 1");
+  if (!(q > 0.0)) throw ParamError("AcorParams", "q", "must be > 0");
+  if (!(xi > 0.0)) throw ParamError("AcorParams", "xi", "must be > 0");
+  if (max_iterations < 1) throw ParamError("AcorParams", "max_iterations", "must be >= 1");
+  if (!(archive_tol >= 0.0)) throw ParamError("AcorParams", "archive_tol", "must be >= 0");
   box.Validate();
   data_check.Validate();
 }

@@ -4,15 +4,16 @@
 #include <stdexcept>
 
 #include "tracker/calib_solvers.h"
+#include "tracker/param_error.h"
 
 namespace armsim::tracker {
 
 void LmParams::Validate() const {
-  if (max_iterations < 1) throw std::invalid_argument("LmParams.max_iterations must be >= 1");
-  if (!(initial_lambda > 0.0)) throw std::invalid_argument("LmParams.initial_lambda must be > 0");
-  if (!(step_tol >= 0.0)) throw std::invalid_argument("LmParams.step_tol must be >= 0");
-  if (!(gradient_tol >= 0.0)) throw std::invalid_argument("LmParams.gradient_tol must be >= 0");
-  if (!(cost_rel_tol >= 0.0)) throw std::invalid_argument("LmParams.cost_rel_tol must be >= 0");
+  if (max_iterations < 1) throw ParamError("LmParams", "max_iterations", "must be >= 1");
+  if (!(initial_lambda > 0.0)) throw ParamError("LmParams", "initial_lambda", "must be > 0");
+  if (!(step_tol >= 0.0)) throw ParamError("LmParams", "step_tol", "must be >= 0");
+  if (!(gradient_tol >= 0.0)) throw ParamError("LmParams", "gradient_tol", "must be >= 0");
+  if (!(cost_rel_tol >= 0.0)) throw ParamError("LmParams", "cost_rel_tol", "must be >= 0");
   data_check.Validate();
 }
 

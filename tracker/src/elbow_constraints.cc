@@ -7,6 +7,8 @@
 #include <stdexcept>
 #include <string>
 
+#include "tracker/param_error.h"
+
 namespace armsim::tracker {
 namespace {
 
@@ -21,29 +23,14 @@ constexpr double kMinCosCarrying = 1e-6;
 using Vector12d = Eigen::Matrix<double, 12, 1>;
 using Matrix12d = Eigen::Matrix<double, 12, 12>;
 
-std::string Got(double value) {
-  std::ostringstream out;
-  out << " (got " << value << ")";
-  return out.str();
-}
-
-void RequireFinite(const char* field, double value) {
-  if (!std::isfinite(value)) {
-    throw std::invalid_argument(std::string(field) + " must be finite" + Got(value));
-  }
-}
-
 // a range on the circle: [min, max] with max − min < 2π, so that it never covers an angle twice.
-void RequireRange(const char* min_field, double min_rad, const char* max_field, double max_rad) {
-  RequireFinite(min_field, min_rad);
-  RequireFinite(max_field, max_rad);
-  if (!(max_rad >= min_rad)) {
-    throw std::invalid_argument(std::string(max_field) + " must be >= " + min_field + Got(max_rad));
-  }
-  if (!(max_rad - min_rad < kTwoPi)) {
-    throw std::invalid_argument(std::string(max_field) + " - " + min_field + " must be < 2*pi" +
-                                Got(max_rad - min_rad));
-  }
+void RequireRange(const ParamCheck& check, const char* min_field, double min_rad,
+                  const char* max_field, double max_rad) {
+  check.Finite(min_field, min_rad);
+  check.Finite(max_field, max_rad);
+  check.Require(max_rad >= min_rad, max_field, std::string("must be >= ") + min_field, max_rad);
+  check.Require(max_rad - min_rad < kTwoPi, max_field,
+                std::string("- ") + min_field + " must be < 2*pi", max_rad - min_rad);
 }
 
 // One angle against a range [lo, hi] on the circle. Angles come from ElbowAnglesFrom wrapped into
@@ -123,24 +110,21 @@ bool AllFinite(const QuatFilterState& s) {
 }  // namespace
 
 void ElbowRanges::Validate() const {
-  RequireRange("flexion_min_rad", flexion_min_rad, "flexion_max_rad", flexion_max_rad);
-  RequireRange("pronation_min_rad", pronation_min_rad, "pronation_max_rad", pronation_max_rad);
-  RequireFinite("carrying_nominal_rad", carrying_nominal_rad);
-  RequireFinite("carrying_tol_rad", carrying_tol_rad);
-  if (!(carrying_tol_rad >= 0.0)) {
-    throw std::invalid_argument("carrying_tol_rad must be >= 0" + Got(carrying_tol_rad));
-  }
+  const ParamCheck check("ElbowRanges");
+  RequireRange(check, "flexion_min_rad", flexion_min_rad, "flexion_max_rad", flexion_max_rad);
+  RequireRange(check, "pronation_min_rad", pronation_min_rad, "pronation_max_rad",
+               pronation_max_rad);
+  check.Finite("carrying_nominal_rad", carrying_nominal_rad);
+  check.NonNegative("carrying_tol_rad", carrying_tol_rad);
   // carrying is the pitch of the Euler split, so the feasible band must lie inside (−π/2, π/2).
-  if (!(std::abs(carrying_nominal_rad) + carrying_tol_rad < 0.5 * kPi)) {
-    throw std::invalid_argument(
-        "carrying_nominal_rad +- carrying_tol_rad must lie inside (-pi/2, pi/2)" +
-        Got(std::abs(carrying_nominal_rad) + carrying_tol_rad));
-  }
+  check.Require(std::abs(carrying_nominal_rad) + carrying_tol_rad < 0.5 * kPi, "carrying_tol_rad",
+                "+- carrying_nominal_rad must lie inside (-pi/2, pi/2)",
+                std::abs(carrying_nominal_rad) + carrying_tol_rad);
 }
 
 void PseudoMeasurementParams::Validate() const {
-  RequireFinite("noise_rad", noise_rad);
-  if (!(noise_rad > 0.0)) throw std::invalid_argument("noise_rad must be > 0" + Got(noise_rad));
+  const ParamCheck check("PseudoMeasurementParams");
+  check.Positive("noise_rad", noise_rad);
 }
 
 bool ConstraintModeFromString(const std::string& name, ConstraintMode& out) {
@@ -185,7 +169,8 @@ ConstraintCheck CheckElbow(const Eigen::Quaterniond& q_world_upper,
 
 SegmentPair ProjectElbow(const SegmentPair& pair, const ElbowRanges& ranges, double upper_share) {
   if (!(upper_share >= 0.0 && upper_share <= 1.0)) {
-    throw std::invalid_argument("upper_share must be in [0, 1]" + Got(upper_share));
+    throw std::invalid_argument("ProjectElbow: upper_share must be in [0, 1], got " +
+                                std::to_string(upper_share));
   }
   const ConstraintCheck check = CheckElbow(pair.q_world_upper, pair.q_world_fore, ranges);
   // feasible: unchanged, bit for bit. Non-finite: nothing to project from.

@@ -1,4 +1,5 @@
 #include "tracker/euler_kf.h"
+#include "tracker/param_error.h"
 
 #include <algorithm>
 #include <cmath>
@@ -13,19 +14,6 @@ namespace {
 constexpr double kMinNorm = 1e-9;
 
 enum StateIndex { kRoll = 0, kPitch = 1, kYaw = 2 };
-
-std::string Got(double value) {
-  std::ostringstream out;
-  out << " (got " << value << ")";
-  return out.str();
-}
-
-void RequirePositive(const char* field, double value) {
-  if (!(value > 0.0)) throw std::invalid_argument(std::string(field) + " must be > 0" + Got(value));
-  if (!std::isfinite(value)) {
-    throw std::invalid_argument(std::string(field) + " must be finite" + Got(value));
-  }
-}
 
 bool IsFinite(const ImuSample& s) {
   return std::isfinite(s.t_s) && s.gyr_radps.allFinite() && s.acc_mps2.allFinite() &&
@@ -47,23 +35,20 @@ EulerZyx ToEuler(const Eigen::Vector3d& x) {
 }  // namespace
 
 void EulerKfParams::Validate() const {
+  const ParamCheck check("EulerKfParams");
   if (heading != HeadingMode::kPaper && heading != HeadingMode::kTiltCompensated) {
-    throw std::invalid_argument("heading must be kPaper or kTiltCompensated");
+    throw ParamError("EulerKfParams", "heading", "must be kPaper or kTiltCompensated");
   }
   if (integration != GyroIntegration::kFirstOrder && integration != GyroIntegration::kTrapezoidal) {
-    throw std::invalid_argument("integration must be kFirstOrder or kTrapezoidal");
+    throw ParamError("EulerKfParams", "integration", "must be kFirstOrder or kTrapezoidal");
   }
-  RequirePositive("gravity_mps2", gravity_mps2);
-  RequirePositive("gyro_noise_radps", gyro_noise_radps);
-  RequirePositive("tilt_noise_rad", tilt_noise_rad);
-  RequirePositive("heading_noise_rad", heading_noise_rad);
-  if (!std::isfinite(acc_gate_mps2)) {
-    throw std::invalid_argument("acc_gate_mps2 must be finite" + Got(acc_gate_mps2));
-  }
-  if (!(gimbal_guard_rad > 0.0 && gimbal_guard_rad < 0.5 * kPi)) {
-    throw std::invalid_argument("gimbal_guard_rad must be in (0, pi/2)" + Got(gimbal_guard_rad));
-  }
-  RequirePositive("max_gap_s", max_gap_s);
+  check.Positive("gravity_mps2", gravity_mps2);
+  check.Positive("gyro_noise_radps", gyro_noise_radps);
+  check.Positive("tilt_noise_rad", tilt_noise_rad);
+  check.Positive("heading_noise_rad", heading_noise_rad);
+  check.Finite("acc_gate_mps2", acc_gate_mps2);
+  check.InOpen("gimbal_guard_rad", gimbal_guard_rad, 0.0, 0.5 * kPi, "(0, pi/2)");
+  check.Positive("max_gap_s", max_gap_s);
 }
 
 EulerZyx TiltFromAccel(const Eigen::Vector3d& acc_mps2) {

@@ -10,6 +10,7 @@
 
 #include "tracker/rotation.h"
 #include "tracker/static_detector.h"
+#include "tracker/param_error.h"
 
 namespace armsim::tracker {
 namespace {
@@ -18,23 +19,6 @@ namespace {
 constexpr double kMinNorm = 1e-9;
 // B's second singular value below this fraction of the first: the two pairs give one direction.
 constexpr double kRankTol = 1e-9;
-
-std::string Got(double value) {
-  std::ostringstream out;
-  out << " (got " << value << ")";
-  return out.str();
-}
-
-void RequirePositive(const char* field, double value) {
-  if (!(value > 0.0)) {
-    throw std::invalid_argument(std::string("AlignmentParams.") + field + " must be > 0" +
-                                Got(value));
-  }
-  if (!std::isfinite(value)) {
-    throw std::invalid_argument(std::string("AlignmentParams.") + field + " must be finite" +
-                                Got(value));
-  }
-}
 
 Eigen::Vector3d Unit(const Eigen::Vector3d& v, const char* what) {
   const double n = v.norm();
@@ -58,26 +42,17 @@ std::string Fmt(const char* fmt, double a, double b = 0.0, double c = 0.0, doubl
 }  // namespace
 
 void AlignmentParams::Validate() const {
-  RequirePositive("search_s", search_s);
-  RequirePositive("window_s", window_s);
-  if (!(min_static_s >= 0.0) || !std::isfinite(min_static_s)) {
-    throw std::invalid_argument("AlignmentParams.min_static_s must be >= 0 and finite" +
-                                Got(min_static_s));
-  }
-  if (!(min_separation_rad > 0.0) || !(min_separation_rad <= kPi)) {
-    throw std::invalid_argument("AlignmentParams.min_separation_rad must be in (0, pi]" +
-                                Got(min_separation_rad));
-  }
-  RequirePositive("max_gap_s", max_gap_s);
-  if (!(direction_tol_rad > 0.0) || !(direction_tol_rad < 0.5 * kPi)) {
-    throw std::invalid_argument("AlignmentParams.direction_tol_rad must be in (0, pi/2)" +
-                                Got(direction_tol_rad));
-  }
-  RequirePositive("acc_noise_mps2", acc_noise_mps2);
-  RequirePositive("threshold_factor", threshold_factor);
-  if (std::isnan(gyr_noise_radps)) {
-    throw std::invalid_argument("AlignmentParams.gyr_noise_radps must not be NaN");
-  }
+  const ParamCheck check("AlignmentParams");
+  check.Positive("search_s", search_s);
+  check.Positive("window_s", window_s);
+  check.NonNegative("min_static_s", min_static_s);
+  check.Require(min_separation_rad > 0.0 && min_separation_rad <= kPi, "min_separation_rad",
+                "must be in (0, pi]", min_separation_rad);
+  check.Positive("max_gap_s", max_gap_s);
+  check.InOpen("direction_tol_rad", direction_tol_rad, 0.0, 0.5 * kPi, "(0, pi/2)");
+  check.Positive("acc_noise_mps2", acc_noise_mps2);
+  check.Positive("threshold_factor", threshold_factor);
+  check.NotNaN("gyr_noise_radps", gyr_noise_radps);
 }
 
 Eigen::Quaterniond SolveTwoVectorAlignment(const Eigen::Vector3d& up_segment_1,

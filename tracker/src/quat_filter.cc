@@ -10,6 +10,7 @@
 #include <string>
 
 #include "tracker/euler_kf.h"
+#include "tracker/param_error.h"
 #include "tracker/rotation.h"
 
 namespace armsim::tracker {
@@ -46,36 +47,6 @@ constexpr double kCandidateTau_s = 1.0;
 // usable heading.
 constexpr double kMinHorizontalFraction = 0.05;
 
-std::string Got(double value) {
-  std::ostringstream out;
-  out << " (got " << value << ")";
-  return out.str();
-}
-
-void RequireFinite(const char* field, double value) {
-  if (!std::isfinite(value)) {
-    throw std::invalid_argument(std::string(field) + " must be finite" + Got(value));
-  }
-}
-
-void RequirePositive(const char* field, double value) {
-  if (!(value > 0.0)) throw std::invalid_argument(std::string(field) + " must be > 0" + Got(value));
-  RequireFinite(field, value);
-}
-
-void RequireNonNegative(const char* field, double value) {
-  if (!(value >= 0.0)) {
-    throw std::invalid_argument(std::string(field) + " must be >= 0" + Got(value));
-  }
-  RequireFinite(field, value);
-}
-
-void RequireInOpenUnit(const char* field, double value) {
-  if (!(value > 0.0 && value < 1.0)) {
-    throw std::invalid_argument(std::string(field) + " must be in (0, 1)" + Got(value));
-  }
-}
-
 bool IsFinite(const ImuSample& s) {
   return std::isfinite(s.t_s) && s.gyr_radps.allFinite() && s.acc_mps2.allFinite() &&
          s.mag_uT.allFinite();
@@ -110,37 +81,34 @@ FieldLook Look(const Eigen::Quaterniond& q_world_sensor, const Eigen::Vector3d& 
 }  // namespace
 
 void QuatFilterParams::Validate() const {
-  RequirePositive("gravity_mps2", gravity_mps2);
-  RequirePositive("gyro_noise_radps", gyro_noise_radps);
-  RequireNonNegative("gyro_scale_noise", gyro_scale_noise);
-  RequirePositive("gyro_bias_walk_radps2", gyro_bias_walk_radps2);
-  RequirePositive("gyro_bias_init_radps", gyro_bias_init_radps);
-  RequirePositive("acc_noise_mps2", acc_noise_mps2);
-  RequireFinite("acc_gate_mps2", acc_gate_mps2);
-  RequireNonNegative("acc_lp_tau_s", acc_lp_tau_s);
-  RequirePositive("heading_noise_rad", heading_noise_rad);
-  RequireInOpenUnit("mag_norm_tol", mag_norm_tol);
-  RequirePositive("mag_dip_tol_rad", mag_dip_tol_rad);
-  if (!(mag_dip_tol_rad < 0.5 * kPi)) {
-    throw std::invalid_argument("mag_dip_tol_rad must be < pi/2" + Got(mag_dip_tol_rad));
-  }
-  RequirePositive("mag_ref_tau_s", mag_ref_tau_s);
-  RequireFinite("mag_new_ref_s", mag_new_ref_s);
-  RequireNonNegative("mag_ref_settle_s", mag_ref_settle_s);
-  if (!(hard_iron_memory >= 10.0)) {
-    throw std::invalid_argument("hard_iron_memory must be >= 10" + Got(hard_iron_memory));
-  }
-  RequireFinite("hard_iron_memory", hard_iron_memory);
-  RequirePositive("hard_iron_step_rad", hard_iron_step_rad);
-  RequireInOpenUnit("hard_iron_min_spread", hard_iron_min_spread);
-  RequirePositive("hard_iron_max_rms_uT", hard_iron_max_rms_uT);
-  RequirePositive("rest_gyro_radps", rest_gyro_radps);
-  RequirePositive("rest_acc_mps2", rest_acc_mps2);
-  RequirePositive("rest_mag_uT", rest_mag_uT);
-  RequirePositive("rest_lp_tau_s", rest_lp_tau_s);
-  RequireNonNegative("rest_min_s", rest_min_s);
-  RequirePositive("rest_bias_noise_radps", rest_bias_noise_radps);
-  RequirePositive("max_gap_s", max_gap_s);
+  const ParamCheck check("QuatFilterParams");
+  check.Positive("gravity_mps2", gravity_mps2);
+  check.Positive("gyro_noise_radps", gyro_noise_radps);
+  check.NonNegative("gyro_scale_noise", gyro_scale_noise);
+  check.Positive("gyro_bias_walk_radps2", gyro_bias_walk_radps2);
+  check.Positive("gyro_bias_init_radps", gyro_bias_init_radps);
+  check.Positive("acc_noise_mps2", acc_noise_mps2);
+  check.Finite("acc_gate_mps2", acc_gate_mps2);
+  check.NonNegative("acc_lp_tau_s", acc_lp_tau_s);
+  check.Positive("heading_noise_rad", heading_noise_rad);
+  check.InOpen("mag_norm_tol", mag_norm_tol, 0.0, 1.0, "(0, 1)");
+  check.Positive("mag_dip_tol_rad", mag_dip_tol_rad);
+  check.Require(mag_dip_tol_rad < 0.5 * kPi, "mag_dip_tol_rad", "must be < pi/2", mag_dip_tol_rad);
+  check.Positive("mag_ref_tau_s", mag_ref_tau_s);
+  check.Finite("mag_new_ref_s", mag_new_ref_s);
+  check.NonNegative("mag_ref_settle_s", mag_ref_settle_s);
+  check.Require(hard_iron_memory >= 10.0, "hard_iron_memory", "must be >= 10", hard_iron_memory);
+  check.Finite("hard_iron_memory", hard_iron_memory);
+  check.Positive("hard_iron_step_rad", hard_iron_step_rad);
+  check.InOpen("hard_iron_min_spread", hard_iron_min_spread, 0.0, 1.0, "(0, 1)");
+  check.Positive("hard_iron_max_rms_uT", hard_iron_max_rms_uT);
+  check.Positive("rest_gyro_radps", rest_gyro_radps);
+  check.Positive("rest_acc_mps2", rest_acc_mps2);
+  check.Positive("rest_mag_uT", rest_mag_uT);
+  check.Positive("rest_lp_tau_s", rest_lp_tau_s);
+  check.NonNegative("rest_min_s", rest_min_s);
+  check.Positive("rest_bias_noise_radps", rest_bias_noise_radps);
+  check.Positive("max_gap_s", max_gap_s);
 }
 
 QuatFilter::QuatFilter(const QuatFilterParams& params) : params_(params) { params_.Validate(); }

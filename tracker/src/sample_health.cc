@@ -1,4 +1,5 @@
 #include "tracker/sample_health.h"
+#include "tracker/param_error.h"
 
 #include <cmath>
 #include <stdexcept>
@@ -19,16 +20,10 @@ bool Same(const ImuSample& a, const ImuSample& b) {
 }  // namespace
 
 void SampleHealthParams::Validate() const {
-  const auto positive = [](double v, const char* name) {
-    if (!(v > 0.0) || !std::isfinite(v))
-      throw std::invalid_argument(std::string("SampleHealthParams.") + name +
-                                  " must be positive and finite, got " + std::to_string(v));
-  };
-  positive(gyro_range_radps, "gyro_range_radps");
-  positive(acc_range_mps2, "acc_range_mps2");
-  if (frozen_samples < 2)
-    throw std::invalid_argument("SampleHealthParams.frozen_samples must be >= 2, got " +
-                                std::to_string(frozen_samples));
+  const ParamCheck check("SampleHealthParams");
+  check.Positive("gyro_range_radps", gyro_range_radps);
+  check.Positive("acc_range_mps2", acc_range_mps2);
+  check.AtLeast("frozen_samples", frozen_samples, 2);
 }
 
 SampleHealth::SampleHealth(const SampleHealthParams& params) : params_(params) {

@@ -1,4 +1,5 @@
 #include "tracker/static_detector.h"
+#include "tracker/param_error.h"
 
 #include <algorithm>
 #include <cmath>
@@ -7,18 +8,18 @@
 namespace armsim::tracker {
 
 void StaticDetectorParams::Validate() const {
-  if (!(window_s > 0.0)) throw std::invalid_argument("StaticDetectorParams.window_s must be > 0");
+  if (!(window_s > 0.0)) throw ParamError("StaticDetectorParams", "window_s", "must be > 0");
   if (!(acc_noise_mps2 > 0.0)) {
-    throw std::invalid_argument("StaticDetectorParams.acc_noise_mps2 must be > 0");
+    throw ParamError("StaticDetectorParams", "acc_noise_mps2", "must be > 0");
   }
   if (!(threshold_factor > 0.0)) {
-    throw std::invalid_argument("StaticDetectorParams.threshold_factor must be > 0");
+    throw ParamError("StaticDetectorParams", "threshold_factor", "must be > 0");
   }
   if (!(min_interval_s >= 0.0)) {
-    throw std::invalid_argument("StaticDetectorParams.min_interval_s must be >= 0");
+    throw ParamError("StaticDetectorParams", "min_interval_s", "must be >= 0");
   }
   if (std::isnan(gyr_noise_radps)) {
-    throw std::invalid_argument("StaticDetectorParams.gyr_noise_radps must not be NaN");
+    throw ParamError("StaticDetectorParams", "gyr_noise_radps", "must not be NaN");
   }
 }
 

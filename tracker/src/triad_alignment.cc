@@ -9,6 +9,7 @@
 #include <stdexcept>
 
 #include "tracker/rotation.h"
+#include "tracker/param_error.h"
 
 namespace armsim::tracker {
 
@@ -194,19 +195,19 @@ double Rcond(const Eigen::MatrixXd& J) {
 
 void MagAccelAlignmentParams::Validate() const {
   if (max_iterations < 1)
-    throw std::invalid_argument("MagAccelAlignmentParams.max_iterations must be >= 1");
+    throw ParamError("MagAccelAlignmentParams", "max_iterations", "must be >= 1");
   if (!(initial_lambda > 0.0))
-    throw std::invalid_argument("MagAccelAlignmentParams.initial_lambda must be > 0");
+    throw ParamError("MagAccelAlignmentParams", "initial_lambda", "must be > 0");
   if (!(step_tol >= 0.0))
-    throw std::invalid_argument("MagAccelAlignmentParams.step_tol must be >= 0");
+    throw ParamError("MagAccelAlignmentParams", "step_tol", "must be >= 0");
   if (!(cost_rel_tol >= 0.0))
-    throw std::invalid_argument("MagAccelAlignmentParams.cost_rel_tol must be >= 0");
+    throw ParamError("MagAccelAlignmentParams", "cost_rel_tol", "must be >= 0");
   if (min_poses < 5)
-    throw std::invalid_argument("MagAccelAlignmentParams.min_poses must be >= 5 (4 unknowns)");
+    throw ParamError("MagAccelAlignmentParams", "min_poses", "must be >= 5 (4 unknowns)");
   if (!(distinct_angle_rad >= 0.0) || !(distinct_angle_rad < 1.0))
-    throw std::invalid_argument("MagAccelAlignmentParams.distinct_angle_rad must be in [0, 1) rad");
+    throw ParamError("MagAccelAlignmentParams", "distinct_angle_rad", "must be in [0, 1) rad");
   if (!(min_observability >= 0.0) || !(min_observability < 1.0))
-    throw std::invalid_argument("MagAccelAlignmentParams.min_observability must be in [0, 1)");
+    throw ParamError("MagAccelAlignmentParams", "min_observability", "must be in [0, 1)");
 }
 
 MagAccelAlignmentResult FitMagToAccelRotation(const std::vector<Eigen::Vector3d>& acc,
@@ -358,23 +359,22 @@ Eigen::Quaterniond IntegrateRates(const std::vector<double>& t_s,
 
 void GyroAlignmentParams::Validate() const {
   if (max_iterations < 1)
-    throw std::invalid_argument("GyroAlignmentParams.max_iterations must be >= 1");
+    throw ParamError("GyroAlignmentParams", "max_iterations", "must be >= 1");
   if (!(initial_lambda > 0.0))
-    throw std::invalid_argument("GyroAlignmentParams.initial_lambda must be > 0");
-  if (!(step_tol >= 0.0)) throw std::invalid_argument("GyroAlignmentParams.step_tol must be >= 0");
+    throw ParamError("GyroAlignmentParams", "initial_lambda", "must be > 0");
+  if (!(step_tol >= 0.0)) throw ParamError("GyroAlignmentParams", "step_tol", "must be >= 0");
   if (!(cost_rel_tol >= 0.0))
-    throw std::invalid_argument("GyroAlignmentParams.cost_rel_tol must be >= 0");
+    throw ParamError("GyroAlignmentParams", "cost_rel_tol", "must be >= 0");
   if (!(jacobian_step > 0.0) || !(jacobian_step < 0.1))
-    throw std::invalid_argument("GyroAlignmentParams.jacobian_step must be in (0, 0.1)");
+    throw ParamError("GyroAlignmentParams", "jacobian_step", "must be in (0, 0.1)");
   if (min_moves < 5)
-    throw std::invalid_argument(
-        "GyroAlignmentParams.min_moves must be >= 5 (9 unknowns, 2 per move)");
+    throw ParamError("GyroAlignmentParams", "min_moves", "must be >= 5 (9 unknowns, 2 per move)");
   if (!(min_move_angle_rad >= 0.0) || !(min_move_angle_rad < 3.14159265358979323846))
-    throw std::invalid_argument("GyroAlignmentParams.min_move_angle_rad must be in [0, π)");
+    throw ParamError("GyroAlignmentParams", "min_move_angle_rad", "must be in [0, π)");
   if (!(saturation_radps >= 0.0) || !std::isfinite(saturation_radps))
-    throw std::invalid_argument("GyroAlignmentParams.saturation_radps must be >= 0");
+    throw ParamError("GyroAlignmentParams", "saturation_radps", "must be >= 0");
   if (!(min_rcond >= 0.0) || !(min_rcond < 1.0))
-    throw std::invalid_argument("GyroAlignmentParams.min_rcond must be in [0, 1)");
+    throw ParamError("GyroAlignmentParams", "min_rcond", "must be in [0, 1)");
 }
 
 GyroAlignmentResult FitGyroToAccel(const std::vector<GyroMove>& moves,

@@ -16,7 +16,7 @@
 #include "render/gl_context.h"
 #include "render/renderer.h"
 #include "render/theme.h"
-#include "sim/mujoco_model.h"
+#include "sim/model/mujoco_model.h"
 
 /// A 2-D drawing surface for PNG figures (armsim plot, armsim allan): an OSMesa context with a
 /// model-less MuJoCo render context for mjr_figure and text, saved through render/ffmpeg.h.

@@ -8,7 +8,7 @@
 #include <vector>
 
 #include "render/run_folder.h"
-#include "sim/mujoco_model.h"
+#include "sim/model/mujoco_model.h"
 
 /// The 3-D content of one frame: the true arm (the model itself, posed from the run's joint
 /// angles), a translucent ghost per estimate (the model's arm geoms placed by the estimated

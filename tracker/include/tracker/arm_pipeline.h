@@ -5,6 +5,7 @@
 #include <functional>
 #include <memory>
 #include <string>
+#include <variant>
 #include <vector>
 
 #include "tracker/arm_kinematics.h"
@@ -27,6 +28,11 @@ enum class FilterKind {
 bool FilterKindFromString(const std::string& name, FilterKind& out);
 const char* ToString(FilterKind kind);
 
+/// One segment's attitude filter: the alternative held is the choice, its value the parameters.
+using SegmentFilterParams = std::variant<EulerKfParams, QuatFilterParams>;
+/// Which filter `params` chooses.
+FilterKind KindOf(const SegmentFilterParams& params);
+
 /// How each sensor's mounting on its segment is known.
 enum class AlignmentMode {
   kNone,     ///< sensor frame = segment frame (the paper)
@@ -35,13 +41,12 @@ enum class AlignmentMode {
 bool AlignmentModeFromString(const std::string& name, AlignmentMode& out);  ///< "none" | "posture"
 const char* ToString(AlignmentMode mode);
 
+/// The whole tracker's parameters. The named variants (paper, tilt_compensated, armsim) are
+/// presets of this struct: tracker/variants.h.
 struct ArmTrackerParams {
-  FilterKind filter = FilterKind::kEulerKf;
-  EulerKfParams upper;        ///< EulerKf of the upper-arm IMU (filter = kEulerKf)
-  EulerKfParams fore;         ///< EulerKf of the forearm IMU
-  QuatFilterParams upper_q;   ///< QuatFilter of the upper-arm IMU (filter = kQuatFilter)
-  QuatFilterParams fore_q;    ///< QuatFilter of the forearm IMU
-  ArmGeometry geometry;       ///< segment lengths
+  SegmentFilterParams upper = EulerKfParams{};  ///< the upper-arm IMU's filter (default EulerKf)
+  SegmentFilterParams fore = EulerKfParams{};   ///< the forearm IMU's filter
+  ArmGeometry geometry;                         ///< segment lengths
   ConstraintMode constraint = ConstraintMode::kNone;
   ElbowRanges ranges;                 ///< the feasible elbow (reject, project, pseudo_measurement)
   PseudoMeasurementParams pseudo;     ///< pseudo_measurement only
@@ -57,8 +62,13 @@ struct ArmTrackerParams {
   /// on their segments at 0.5–5 Hz, faster than most arm motion. The estimates then leave 3σ
   /// of input later. 0: off.
   double smoothing_s = 0.0;
-  /// Throws std::invalid_argument naming the field ("upper.tilt_noise_rad"); pseudo_measurement
-  /// needs the quaternion filter (it updates the filters' error states).
+  /// Both segments run the QuatFilter (pseudo_measurement and warm_start_s need it).
+  bool UsesQuatFilters() const {
+    return KindOf(upper) == FilterKind::kQuatFilter && KindOf(fore) == FilterKind::kQuatFilter;
+  }
+  /// Throws ParamError (tracker/param_error.h) naming the field ("upper.tilt_noise_rad");
+  /// pseudo_measurement and warm_start_s need the quaternion filter on both segments (they use
+  /// its error state and its WarmStart).
   void Validate() const;
 };
 

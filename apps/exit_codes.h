@@ -1,0 +1,16 @@
+#pragma once
+
+/// The exit status of every `armsim` command (docs/errors.md).
+namespace armsim::apps {
+
+constexpr int kOk = 0;
+/// run / regress / sweep: an expectation missed (or a sweep run failed); calibrate: no
+/// calibration could be fitted from the recording.
+constexpr int kExpectFailed = 1;
+constexpr int kNoCalibration = 1;
+/// Bad input: a scenario, an option, a file (one line on stderr names file, line and field).
+constexpr int kBadInput = 2;
+/// An output could not be written (nothing half-written is left).
+constexpr int kOutputFailed = 3;
+
+}  // namespace armsim::apps

@@ -1,0 +1,72 @@
+#pragma once
+
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "sim/run/scoring.h"
+#include "sim/sensors/sensor_errors.h"
+#include "tracker/accel_calibration.h"
+#include "tracker/imu_sample.h"
+#include "tracker/static_detector.h"
+
+/// The harness side of the accelerometer calibration (PAPER.md §1, docs/calibration.md "In the
+/// harness"): after a run, the static intervals of one IMU's measured stream are detected, a
+/// solver of tracker/calib_solvers.h fits them, and the `calibration` block of metrics.json is
+/// built — raw and in-sample corrected magnitude statistics, k-fold held-out statistics, the floor
+/// set by the true injected errors, and the parameter error in its identifiable form.
+namespace armsim::sim {
+
+/// The scenario's `calibration:` block (docs/scenarios.md). Keys are the field names.
+struct CalibrationConfig {
+  bool enabled = false;       ///< a `calibration:` block is present
+  std::string solver = "lm";  ///< lm | acor | aco_paper
+  /// the solver's default when unset (lm: squared only; acor: squared; aco_paper: abs)
+  std::optional<tracker::CalibObjective> objective;
+  /// the solver's default when unset (lm, acor: upper9; aco_paper: full12)
+  std::optional<tracker::CalibParameterisation> parameterisation;
+  std::string imu = "fore";  ///< whose accelerometer: upper | fore
+  int folds = 5;             ///< k of the k-fold held-out evaluation over poses, in [2, 50]
+  tracker::StaticDetectorParams detector;  ///< window_s, acc_noise_mps2, threshold_factor, …
+  /// The rules that combine keys (lm fits the squared residual only; folds in [2, 50]; the
+  /// detector's own checks). Throws std::invalid_argument "field: message".
+  void Validate() const;
+};
+
+/// Runs the calibration on `measured` (that IMU's samples, m/s²). `true_acc` is the unit's drawn
+/// accelerometer instance (ErrorSensorModel::unit().acc; a default TriadErrors for an ideal IMU).
+/// `seed` feeds the random solvers. Returns the `calibration` metrics block; `fitted` (if given)
+/// receives the in-sample calibration when the fit gave a result (status converged,
+/// iteration_cap or stalled) and is reset otherwise. Never throws on bad data: a failed fit shows
+/// as its status and the numbers that cannot be computed are left out.
+Json RunCalibration(const CalibrationConfig& cfg, const std::vector<tracker::ImuSample>& measured,
+                    const TriadErrors& true_acc, std::uint64_t seed,
+                    std::optional<tracker::AccelCalibration>* fitted = nullptr);
+
+/// The samples with their accelerometer corrected, a = g·C(a_m/g − b) (`tracker.calibrate`);
+/// time, gyro and magnetometer unchanged.
+std::vector<tracker::ImuSample> ApplyAccelCalibration(const tracker::AccelCalibration& cal,
+                                                      std::vector<tracker::ImuSample> samples,
+                                                      double gravity_mps2 = 9.80665);
+/// ApplyAccelCalibration of one sample, in place.
+void CorrectAccelSample(const tracker::AccelCalibration& cal, tracker::ImuSample& sample,
+                        double gravity_mps2 = 9.80665);
+
+/// Reads an `armsim calibrate` result (or any JSON with "K": [[3]×3] and "b_g": [3], the paper's
+/// eq. 3 in g). Throws std::runtime_error with one line: "PATH: cannot open: REASON", or
+/// "PATH: not a calibration (need K [3][3] and b_g [3]): WHAT" for a file that does not parse,
+/// lacks a key, or whose K is not finite and invertible (|det K| < 1e-6).
+tracker::AccelCalibration LoadAccelCalibrationJson(const std::string& path);
+
+/// A user's recording fitted with `cfg` (`armsim calibrate`): reads the IMU CSV at `csv_path`
+/// (magnetometer optional; a recording in g or deg/s is refused), runs RunCalibration without a
+/// known truth (no floor, no parameter error) and adds the input, sample count and model to the
+/// JSON. Throws InputError (one line naming file and line) for a bad recording.
+Json CalibrateRecording(const std::string& csv_path, const CalibrationConfig& cfg,
+                        std::uint64_t seed);
+
+/// The numeric metric paths RunCalibration can write (for `expect:`).
+const std::vector<std::string>& CalibrationMetricPaths();
+
+}  // namespace armsim::sim

@@ -1,0 +1,43 @@
+#pragma once
+
+#include <mujoco/mujoco.h>
+
+#include <memory>
+#include <stdexcept>
+#include <string>
+
+#include "sim/motion/motion.h"
+#include "sim/motion/motion_spec.h"
+
+namespace armsim::sim {
+
+/// A motion the model cannot perform (unreachable wrist target, joint out of range). what() says
+/// where in the motion and why; the scenario loader adds file and line.
+class MotionError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+/// Turns a motion spec into a playable motion for this model. Throws MotionError.
+std::unique_ptr<Motion> BuildMotion(const mjModel* m, const MotionSpec& spec);
+/// The same, preceded by the calibration posture when posture.enabled (WithCalibrationPosture).
+std::unique_ptr<Motion> BuildMotion(const mjModel* m, const MotionSpec& spec,
+                                    const CalibrationPostureSpec& posture);
+/// `inner` preceded by the calibration posture (sim/motion_spec.h): hanging, reference pose, then
+/// a minimum-jerk move onto inner's pose at t = 0. Returns inner unchanged when !posture.enabled.
+/// Throws MotionError (a pose outside the model's joint ranges, a duration ≤ 0).
+std::unique_ptr<Motion> WithCalibrationPosture(const mjModel* m, std::unique_ptr<Motion> inner,
+                                               const CalibrationPostureSpec& posture);
+/// The posture's two poses (rad, model joint order): arm hanging, and the reference pose.
+Eigen::VectorXd HangingPose();
+Eigen::VectorXd ReferencePose();
+
+/// Wrist point at arc length s (wrapped to one lap) of the rounded square, person frame, m.
+Eigen::Vector3d SquarePathPoint(const WristPathMotionSpec& spec, double s_m);
+/// Length of one lap, m.
+double SquarePathLength(const WristPathMotionSpec& spec);
+/// Arc length travelled at time t since the path started: constant speed length/lap_time with
+/// minimum-jerk speed ramps of ramp_s at both ends; total moving time laps·lap_time + ramp_s.
+double SquarePathDistance(const WristPathMotionSpec& spec, double t_s);
+
+}  // namespace armsim::sim

@@ -1,0 +1,236 @@
+#include "sim/calibration/calibration_run.h"
+
+#include <cerrno>
+#include <chrono>
+#include <cmath>
+#include <cstring>
+#include <fstream>
+#include <stdexcept>
+
+#include "sim/io/errors.h"
+#include "sim/io/imu_csv.h"
+#include "tracker/calib_solvers.h"
+#include "tracker/param_error.h"
+
+namespace armsim::sim {
+
+void CalibrationConfig::Validate() const {
+  const tracker::ParamCheck check("CalibrationConfig");
+  check.Require(solver == "lm" || solver == "acor" || solver == "aco_paper", "solver",
+                "unknown solver '" + solver + "' (known: lm, acor, aco_paper)");
+  check.Require(solver != "lm" || !objective || *objective == tracker::CalibObjective::kSquared,
+                "objective",
+                std::string("solver lm minimises squared only (got '") +
+                    (objective ? tracker::ToString(*objective) : "") + "')");
+  check.Require(folds >= 2 && folds <= 50, "folds", "must be in [2, 50]", folds);
+  check.Nested("detector", detector);
+}
+namespace {
+
+using tracker::CalibObjective;
+using tracker::CalibParameterisation;
+using tracker::CalibrationResult;
+using tracker::CalibStatus;
+
+constexpr double kGravity = 9.80665;  // the model's |g| (models/arm.xml), m/s²
+
+CalibObjective EffectiveObjective(const CalibrationConfig& c) {
+  if (c.objective) return *c.objective;
+  return c.solver == "aco_paper" ? CalibObjective::kAbs : CalibObjective::kSquared;
+}
+CalibParameterisation EffectiveParameterisation(const CalibrationConfig& c) {
+  if (c.parameterisation) return *c.parameterisation;
+  return c.solver == "aco_paper" ? CalibParameterisation::kFull12 : CalibParameterisation::kUpper9;
+}
+
+CalibrationResult Fit(const CalibrationConfig& c, const std::vector<Eigen::Vector3d>& poses,
+                      std::uint64_t seed) {
+  if (c.solver == "lm") {
+    tracker::LmParams p;
+    p.parameterisation = EffectiveParameterisation(c);
+    return tracker::FitLm(poses, p, seed);
+  }
+  if (c.solver == "acor") {
+    tracker::AcorParams p;
+    p.parameterisation = EffectiveParameterisation(c);
+    p.objective = EffectiveObjective(c);
+    return tracker::FitAcor(poses, p, seed);
+  }
+  tracker::AcoPaperParams p;
+  p.parameterisation = EffectiveParameterisation(c);
+  p.objective = EffectiveObjective(c);
+  return tracker::FitAcoPaper(poses, p, seed);
+}
+
+/// A status whose K, b are a calibration (possibly not an optimal one).
+bool IsResult(CalibStatus s) {
+  return s == CalibStatus::kConverged || s == CalibStatus::kIterationCap ||
+         s == CalibStatus::kStalled;
+}
+
+Json StatsJson(const tracker::MagnitudeStats& s) {
+  return Json{{"mean_g", s.mean}, {"std_g", s.std}};
+}
+
+Json MatrixJson(const Eigen::Matrix3d& m) {
+  Json rows = Json::array();
+  for (int i = 0; i < 3; ++i) rows.push_back(Json{m(i, 0), m(i, 1), m(i, 2)});
+  return rows;
+}
+Json VectorJson(const Eigen::Vector3d& v) { return Json{v.x(), v.y(), v.z()}; }
+
+}  // namespace
+
+Json RunCalibration(const CalibrationConfig& cfg, const std::vector<tracker::ImuSample>& measured,
+                    const TriadErrors& true_acc, std::uint64_t seed,
+                    std::optional<tracker::AccelCalibration>* fitted) {
+  if (fitted != nullptr) fitted->reset();
+  Json j;
+  j["solver"] = cfg.solver;
+  j["objective"] = tracker::ToString(EffectiveObjective(cfg));
+  j["parameterisation"] = tracker::ToString(EffectiveParameterisation(cfg));
+  j["imu"] = cfg.imu;
+  j["folds"] = cfg.folds;
+
+  const std::vector<tracker::StaticInterval> intervals =
+      tracker::DetectStatic(measured, cfg.detector);
+  const std::vector<Eigen::Vector3d> poses = tracker::PoseAveragesG(intervals, kGravity);
+  j["poses"] = poses.size();
+
+  const auto t0 = std::chrono::steady_clock::now();
+  const CalibrationResult res = Fit(cfg, poses, seed);
+  j["time_s"] = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  j["status"] = tracker::ToString(res.status);
+  j["message"] = res.message;
+  j["iterations"] = res.iterations;
+  j["evaluations"] = res.evaluations;
+
+  // the true instance: a_m = K a + b, bias in g
+  const tracker::AccelCalibration truth =
+      tracker::AccelCalibration::FromK(true_acc.Matrix(), true_acc.bias / kGravity);
+  j["true"] = Json{{"K", MatrixJson(truth.K)}, {"b_g", VectorJson(truth.b_g)}};
+  if (poses.empty()) return j;
+
+  const Eigen::Matrix3Xd packed = tracker::PackPoses(poses);
+  j["raw"] = StatsJson(tracker::ComputeMagnitudeStats(poses));
+  // every pose is held out once, so the floor is over all poses
+  j["floor_g"] = tracker::ComputeMagnitudeStats(poses, truth).std;
+
+  if (IsResult(res.status)) {
+    const tracker::AccelCalibration& cal = res.calibration;
+    if (fitted != nullptr) *fitted = cal;
+    j["objective_value"] = res.objective;
+    j["corrected"] = StatsJson(tracker::ComputeMagnitudeStats(poses, cal));
+    j["K"] = MatrixJson(cal.K);
+    j["b_g"] = VectorJson(cal.b_g);
+    j["parameter_error"] =
+        Json{{"ctc_frobenius", (cal.C.transpose() * cal.C - truth.C.transpose() * truth.C).norm()},
+             {"bias_g", (cal.b_g - truth.b_g).norm()}};
+  }
+
+  // k-fold: pose i belongs to fold i mod k (the poses are in recording order, which walks the
+  // sphere, so interleaving spreads every fold over it)
+  if (static_cast<int>(poses.size()) >= cfg.folds) {
+    std::vector<double> held;
+    int failed = 0;
+    for (int f = 0; f < cfg.folds; ++f) {
+      std::vector<Eigen::Vector3d> train, test;
+      for (std::size_t i = 0; i < poses.size(); ++i)
+        (static_cast<int>(i % cfg.folds) == f ? test : train).push_back(poses[i]);
+      const CalibrationResult r = Fit(cfg, train, seed + 1 + static_cast<std::uint64_t>(f));
+      if (!IsResult(r.status)) {
+        ++failed;
+        continue;
+      }
+      for (const auto& p : test) held.push_back(r.calibration.Correct(p).norm());
+    }
+    Json h{{"failed_folds", failed}};
+    if (failed == 0) {
+      const tracker::MagnitudeStats s = tracker::ComputeMagnitudeStats(
+          Eigen::Map<const Eigen::VectorXd>(held.data(), static_cast<Eigen::Index>(held.size())));
+      h["mean_g"] = s.mean;
+      h["std_g"] = s.std;
+    }
+    j["heldout"] = h;
+  }
+  return j;
+}
+
+std::vector<tracker::ImuSample> ApplyAccelCalibration(const tracker::AccelCalibration& cal,
+                                                      std::vector<tracker::ImuSample> samples,
+                                                      double gravity_mps2) {
+  for (auto& s : samples) CorrectAccelSample(cal, s, gravity_mps2);
+  return samples;
+}
+
+void CorrectAccelSample(const tracker::AccelCalibration& cal, tracker::ImuSample& s,
+                        double gravity_mps2) {
+  s.acc_mps2 = gravity_mps2 * cal.Correct(s.acc_mps2 / gravity_mps2);
+}
+
+tracker::AccelCalibration LoadAccelCalibrationJson(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw std::runtime_error(path + ": cannot open: " + std::strerror(errno));
+  try {
+    const Json j = Json::parse(in);
+    if (j.is_object() && !j.contains("K") && j.contains("status"))
+      throw std::invalid_argument(
+          "its fit ended " +
+          (j["status"].is_string() ? j["status"].get<std::string>() : j["status"].dump()) +
+          " and gave no K, b_g");
+    Eigen::Matrix3d K;
+    Eigen::Vector3d b;
+    for (int i = 0; i < 3; ++i) {
+      b[i] = j.at("b_g").at(i).get<double>();
+      for (int k = 0; k < 3; ++k) K(i, k) = j.at("K").at(i).at(k).get<double>();
+    }
+    if (!K.allFinite() || !b.allFinite() || std::abs(K.determinant()) < 1e-6)
+      throw std::invalid_argument("K must be finite and invertible, b_g finite");
+    return tracker::AccelCalibration::FromK(K, b);
+  } catch (const std::exception& e) {
+    throw std::runtime_error(path + ": not a calibration (need K [3][3] and b_g [3]): " + e.what());
+  }
+}
+
+const std::vector<std::string>& CalibrationMetricPaths() {
+  static const std::vector<std::string> paths = {"calibration.poses",
+                                                 "calibration.iterations",
+                                                 "calibration.evaluations",
+                                                 "calibration.time_s",
+                                                 "calibration.folds",
+                                                 "calibration.objective_value",
+                                                 "calibration.raw.mean_g",
+                                                 "calibration.raw.std_g",
+                                                 "calibration.corrected.mean_g",
+                                                 "calibration.corrected.std_g",
+                                                 "calibration.heldout.mean_g",
+                                                 "calibration.heldout.std_g",
+                                                 "calibration.heldout.failed_folds",
+                                                 "calibration.floor_g",
+                                                 "calibration.parameter_error.ctc_frobenius",
+                                                 "calibration.parameter_error.bias_g"};
+  return paths;
+}
+
+Json CalibrateRecording(const std::string& csv_path, const CalibrationConfig& cfg,
+                        std::uint64_t seed) {
+  std::vector<tracker::ImuSample> samples;
+  try {
+    ImuCsvOptions opt;
+    opt.require_mag = false;
+    ImuCsvReport report;
+    samples = ReadImuCsv(csv_path, opt, &report);
+    CheckImuUnits(csv_path, samples, report);  // a recording in g or deg/s is refused
+  } catch (const std::runtime_error& e) {
+    throw InputError(e.what());
+  }
+  // a user's recording has no known truth: the harness's floor and parameter error do not apply
+  Json j = RunCalibration(cfg, samples, TriadErrors{}, seed);
+  for (const char* k : {"true", "floor_g", "parameter_error"}) j.erase(k);
+  j["input"] = csv_path;
+  j["samples"] = samples.size();
+  j["model"] = "a_m = K·a + b (the paper's eq. 3), a in g; correction a = C·(a_m − b), C = K⁻¹";
+  return j;
+}
+
+}  // namespace armsim::sim

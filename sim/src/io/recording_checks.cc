@@ -1,0 +1,82 @@
+#include "sim/io/recording_checks.h"
+
+#include <algorithm>
+#include <cstdio>
+
+#include "sim/io/errors.h"
+
+namespace armsim::sim {
+namespace {
+
+constexpr unsigned kFaultFlags[3] = {kFlagSaturated, kFlagFrozen, kFlagAllZero};
+
+std::string Num(double v) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.4g", v);
+  return buf;
+}
+
+}  // namespace
+
+unsigned FaultStats::Add(std::uint32_t faults, std::size_t line) {
+  unsigned flags = 0u;
+  for (int i = 0; i < 3; ++i) {
+    if ((faults & (1u << i)) == 0u) continue;
+    if (count[i]++ == 0) first_line[i] = line;
+    flags |= kFaultFlags[i];
+  }
+  return flags;
+}
+
+void GapStats::Add(double dt_s, std::size_t line) {
+  if (count++ == 0) first_line = line, first_s = dt_s;
+  largest_s = std::max(largest_s, dt_s);
+}
+
+double MedianInPlace(std::vector<double>& v) {
+  if (v.empty()) return 0.0;
+  const auto mid = v.begin() + static_cast<std::ptrdiff_t>(v.size() / 2);
+  std::nth_element(v.begin(), mid, v.end());
+  return *mid;
+}
+
+void CheckSomeFinite(const std::string& path, const ImuCsvReport& report, std::size_t rows) {
+  if (report.nonfinite_rows == rows) {
+    throw InputError(path + ": every row has a NaN/Inf value (first at line " +
+                     std::to_string(report.first_nonfinite_line) + "): nothing to track");
+  }
+}
+
+std::string NonFiniteWarning(const std::string& path, const ImuCsvReport& report) {
+  if (report.nonfinite_rows == 0) return {};
+  return path + ":" + std::to_string(report.first_nonfinite_line) + ": " +
+         std::to_string(report.nonfinite_rows) + " row" + (report.nonfinite_rows == 1 ? "" : "s") +
+         " with NaN/Inf values (first here, column '" + report.first_nonfinite_column +
+         "'): the filter ignores them; their output rows hold the last estimate (flag 1)";
+}
+
+std::string GapWarning(const std::string& path, const GapStats& g, double median_step_s) {
+  if (g.count == 0) return {};
+  return path + ":" + std::to_string(g.first_line) + ": " + std::to_string(g.count) + " gap" +
+         (g.count == 1 ? "" : "s") + " in time (step > " + Num(kGapFactor) + " × the median " +
+         Num(median_step_s) + " s; the first " + Num(g.first_s) +
+         " s before this line, the largest " + Num(g.largest_s) + " s): the rows after them " +
+         "carry flag 2";
+}
+
+std::vector<std::string> FaultWarnings(const std::string& path, const FaultStats& f) {
+  static const char* const kWhat[3] = {
+      "at full scale (saturated; judged against ±2000 °/s and ±16 g)",
+      "frozen (identical to the 3 rows before)", "all zero (a dead or unpowered sensor)"};
+  std::vector<std::string> out;
+  for (int i = 0; i < 3; ++i) {
+    if (f.count[i] == 0) continue;
+    out.push_back(path + ":" + std::to_string(f.first_line[i]) + ": " +
+                  std::to_string(f.count[i]) + " row" + (f.count[i] == 1 ? "" : "s") + " " +
+                  kWhat[i] + " (first here): the filter still uses them; their output rows carry " +
+                  "flag " + std::to_string(kFaultFlags[i]));
+  }
+  return out;
+}
+
+}  // namespace armsim::sim

@@ -1,0 +1,184 @@
+#include "sim/run/scoring.h"
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+#include <stdexcept>
+#include <tuple>
+#include <utility>
+
+#include "sim/calibration/bench_calibration.h"
+#include "sim/calibration/calibration_run.h"
+#include "sim/run/tracker_report.h"
+#include "tracker/rotation.h"
+
+namespace armsim::sim {
+namespace {
+
+using tracker::kDegPerRad;
+
+double RmsOf(double sum_sq, std::size_t n) {
+  return n == 0 ? 0.0 : std::sqrt(sum_sq / static_cast<double>(n));
+}
+
+}  // namespace
+
+void AxisAccumulator::Add(double e) {
+  ++n_;
+  sum_abs_ += std::abs(e);
+  sum_sq_ += e * e;
+  const double d = e - mean_;
+  mean_ += d / static_cast<double>(n_);
+  m2_ += d * (e - mean_);
+}
+
+AxisStats AxisAccumulator::Stats() const {
+  AxisStats st;
+  if (n_ == 0) return st;
+  const double n = static_cast<double>(n_);
+  st.mean_abs_cm = sum_abs_ / n;
+  st.std_cm = std::sqrt(std::max(0.0, m2_) / n);  // population
+  st.rms_cm = std::sqrt(sum_sq_ / n);
+  return st;
+}
+
+AxisStats AxisStatsOf(const std::vector<double>& e) {
+  AxisAccumulator a;
+  for (double x : e) a.Add(x);
+  return a.Stats();
+}
+
+void SlopeAccumulator::Add(double t, double y) {
+  ++n_;
+  st_ += t, sy_ += y, stt_ += t * t, sty_ += t * y;
+}
+
+double SlopeAccumulator::PerMinute() const {
+  const double n = static_cast<double>(n_);
+  const double den = n * stt_ - st_ * st_;
+  return (n_ > 1 && den > 0.0) ? 60.0 * (n * sty_ - st_ * sy_) / den : 0.0;
+}
+
+void ScoreAccumulator::Add(const TruthSample& tr, const tracker::ArmEstimate& es) {
+  if (std::abs(tr.t_s - es.t_s) > 1e-9)
+    throw std::invalid_argument("truth and estimate times differ");
+  ++total_;
+  if (tr.t_s < warmup_s_) return;
+  ++scored_;
+  // segment orientations: the tracker's (sensor = segment unless it estimates the mounting)
+  // against the true segment's, so an unestimated mounting rotation counts as error
+  for (auto [a, q_est, q_true] : {std::tuple{&upper_, es.q_world_upper, tr.q_world_upper},
+                                  std::tuple{&fore_, es.q_world_fore, tr.q_world_fore}}) {
+    const tracker::OrientationError oe = tracker::ErrorBetween(q_est, q_true);
+    a->sum_total += oe.total_rad * oe.total_rad;
+    a->sum_heading += oe.heading_rad * oe.heading_rad;
+    a->sum_inclination += oe.inclination_rad * oe.inclination_rad;
+    a->max = std::max(a->max, oe.total_rad);
+    a->drift.Add(tr.t_s, oe.total_rad);  // drift: the total error's least-squares slope
+  }
+  for (auto [p, err] : {std::pair{&elbow_, Eigen::Vector3d(es.pose.elbow_m - tr.elbow_m)},
+                        std::pair{&wrist_, Eigen::Vector3d(es.pose.wrist_m - tr.wrist_m)}}) {
+    for (int k = 0; k < 3; ++k) p->axis[k].Add(100.0 * err[k]);
+    p->sum_sq += err.squaredNorm();
+    p->max = std::max(p->max, err.norm());
+    p->drift.Add(tr.t_s, 100.0 * err.norm());  // drift: the 3-D error's least-squares slope
+  }
+  auto sq = [](double x) { return x * x; };
+  sum_flexion_ += sq(tracker::WrapAngle(es.angles.flexion_rad - tr.flexion_rad));
+  sum_pronation_ += sq(tracker::WrapAngle(es.angles.pronation_rad - tr.pronation_rad));
+  sum_carrying_ += sq(tracker::WrapAngle(es.angles.carrying_rad - tr.carrying_rad));
+}
+
+Json ScoreAccumulator::Result() const {
+  auto orientation = [&](const Angle& a) {
+    return Json{{"rmse_deg", RmsOf(a.sum_total, scored_) * kDegPerRad},
+                {"heading_rmse_deg", RmsOf(a.sum_heading, scored_) * kDegPerRad},
+                {"inclination_rmse_deg", RmsOf(a.sum_inclination, scored_) * kDegPerRad},
+                {"max_deg", a.max * kDegPerRad},
+                {"drift_deg_per_min", a.drift.PerMinute() * kDegPerRad}};
+  };
+  auto position = [&](const Position& p) {
+    Json block;
+    const char* axes[3] = {"x", "y", "z"};
+    for (int k = 0; k < 3; ++k) {
+      const AxisStats st = p.axis[k].Stats();
+      block[axes[k]] =
+          Json{{"mean_abs_cm", st.mean_abs_cm}, {"std_cm", st.std_cm}, {"rms_cm", st.rms_cm}};
+    }
+    block["rmse_3d_cm"] =
+        100.0 * std::sqrt(p.sum_sq / static_cast<double>(std::max<std::size_t>(1, scored_)));
+    block["max_3d_cm"] = 100.0 * p.max;
+    block["drift_cm_per_min"] = p.drift.PerMinute();
+    return block;
+  };
+  Json j;
+  j["orientation"] = Json{{"upper", orientation(upper_)}, {"fore", orientation(fore_)}};
+  j["position"] = Json{{"elbow", position(elbow_)}, {"wrist", position(wrist_)}};
+  j["angles"] = Json{{"flexion_rmse_deg", RmsOf(sum_flexion_, scored_) * kDegPerRad},
+                     {"pronation_rmse_deg", RmsOf(sum_pronation_, scored_) * kDegPerRad},
+                     {"carrying_rmse_deg", RmsOf(sum_carrying_, scored_) * kDegPerRad}};
+  j["samples"] = Json{{"total", total_}, {"scored", scored_}};
+  return j;
+}
+
+Json Score(const std::vector<TruthSample>& truth, const std::vector<tracker::ArmEstimate>& est,
+           double warmup_s) {
+  if (truth.size() != est.size())
+    throw std::invalid_argument("truth and estimate differ in length");
+  ScoreAccumulator acc(warmup_s);
+  for (std::size_t i = 0; i < truth.size(); ++i) acc.Add(truth[i], est[i]);
+  return acc.Result();
+}
+
+namespace {
+void Flatten(const Json& j, const std::string& prefix, std::vector<std::string>& out) {
+  for (auto it = j.begin(); it != j.end(); ++it) {
+    const std::string key = prefix.empty() ? it.key() : prefix + "." + it.key();
+    if (it->is_object())
+      Flatten(*it, key, out);
+    else if (it->is_number())
+      out.push_back(key);
+  }
+}
+}  // namespace
+
+const std::vector<std::string>& MetricPaths() {
+  static const std::vector<std::string> paths = [] {
+    // score a one-sample run: the shape of the output does not depend on the values
+    TruthSample t;
+    t.q_world_upper = t.q_world_fore = t.q_world_imu_upper = t.q_world_imu_fore =
+        Eigen::Quaterniond::Identity();
+    t.elbow_m = t.wrist_m = Eigen::Vector3d::Zero();
+    std::vector<std::string> out;
+    Flatten(Score({t}, {tracker::ArmEstimate{}}, 0.0), "", out);
+    for (const char* k : {"timing.wall_s", "timing.simulated_s", "timing.realtime_factor"})
+      out.push_back(k);
+    // written only by runs with a `calibration:` block (sim/calibration_run.h)
+    for (const std::string& k : CalibrationMetricPaths()) out.push_back(k);
+    // written only for IMUs with `bench_calibration` (sim/bench_calibration.h)
+    for (const std::string& k : BenchCalibrationMetricPaths()) out.push_back(k);
+    // constraints, alignment, filter and magnetic blocks (sim/tracker_report.h)
+    for (const std::string& k : TrackMetricPaths()) out.push_back(k);
+    return out;
+  }();
+  return paths;
+}
+
+bool IsKnownMetric(const std::string& dotted) {
+  const auto& p = MetricPaths();
+  return std::find(p.begin(), p.end(), dotted) != p.end();
+}
+
+const Json* FindMetric(const Json& metrics, const std::string& dotted) {
+  const Json* cur = &metrics;
+  std::stringstream ss(dotted);
+  for (std::string part; std::getline(ss, part, '.');) {
+    if (!cur->is_object()) return nullptr;
+    auto it = cur->find(part);
+    if (it == cur->end()) return nullptr;
+    cur = &*it;
+  }
+  return cur->is_number() ? cur : nullptr;
+}
+
+}  // namespace armsim::sim

@@ -1,0 +1,126 @@
+#include "scenario/blocks.h"
+
+#include <yaml-cpp/yaml.h>
+
+#include <cmath>
+#include <string>
+
+namespace armsim::sim::scenario_blocks {
+namespace fs = std::filesystem;
+
+namespace {
+
+void ReadKeyframes(MapReader& r, KeyframesMotionSpec& spec) {
+  if (!r.Has("keyframes")) r.Check(false, "keyframes", "required for kind keyframes");
+  const YAML::Node list = r.Node("keyframes");
+  if (!list.IsSequence() || list.size() == 0)
+    r.ctx().Fail(list, r.Key("keyframes"), "expected a non-empty list of keyframes");
+  for (std::size_t i = 0; i < list.size(); ++i) {
+    MapReader k(r.ctx(), list[i], r.Key("keyframes") + "[" + std::to_string(i) + "]");
+    KeyframeSpec kf;
+    k.Get("joints_deg", kf.joints_deg);
+    k.Get("move_s", kf.move_s);
+    k.Get("hold_s", kf.hold_s);
+    k.Check(kf.move_s > 0.0 || i == 0, "move_s", "must be > 0 (got " + Num(kf.move_s) + ")");
+    k.Check(kf.hold_s >= 0.0, "hold_s", "must be ≥ 0 (got " + Num(kf.hold_s) + ")");
+    spec.keyframes.push_back(kf);
+  }
+}
+
+void ReadElbowCycles(MapReader& r, ElbowCyclesMotionSpec& s) {
+  r.Get("posture_deg", s.posture_deg);
+  r.Get("flexion_min_deg", s.flexion_min_deg);
+  r.Get("flexion_max_deg", s.flexion_max_deg);
+  r.Get("count", s.count);
+  r.Get("period_s", s.period_s);
+  r.Get("hold_start_s", s.hold_start_s);
+  r.Get("hold_end_s", s.hold_end_s);
+  r.Check(s.posture_deg.count("elbow_flexion") == 0, "posture_deg",
+          "elbow_flexion is set by flexion_min_deg/flexion_max_deg, not the posture");
+  r.Check(s.flexion_max_deg > s.flexion_min_deg, "flexion_max_deg", "must exceed flexion_min_deg");
+  // the upper ends keep the motion's length finite and its time stamps exact (a period of
+  // 1e300 s used to surface as "waypoint times must increase")
+  r.Check(s.count >= 1 && s.count <= 100000, "count", "must be in [1, 100000]");
+  r.Check(s.period_s > 0.0 && s.period_s <= 3600.0, "period_s", "must be in (0, 3600] s");
+  r.Check(s.hold_start_s >= 0.0 && s.hold_start_s <= 3600.0, "hold_start_s",
+          "must be in [0, 3600] s");
+  r.Check(s.hold_end_s >= 0.0 && s.hold_end_s <= 3600.0, "hold_end_s", "must be in [0, 3600] s");
+}
+
+void ReadWristPath(MapReader& r, WristPathMotionSpec& s) {
+  r.Get("path", s.path);
+  r.Get("side_m", s.side_m);
+  r.Get("center_m", s.center_m);
+  r.Get("corner_radius_m", s.corner_radius_m);
+  r.Get("clockwise", s.clockwise);
+  r.Get("lap_time_s", s.lap_time_s);
+  r.Get("laps", s.laps);
+  r.Get("ramp_s", s.ramp_s);
+  r.Get("hold_start_s", s.hold_start_s);
+  r.Get("hold_end_s", s.hold_end_s);
+  r.Get("swivel_deg", s.swivel_deg);
+  r.Get("pronation_deg", s.pronation_deg);
+  r.Get("carrying_deg", s.carrying_deg);
+  r.Get("ik_rate_hz", s.ik_rate_hz);
+  r.Check(s.path == "square", "path", "unknown path '" + s.path + "' (known: square)");
+  r.Check(s.side_m > 0.0 && s.side_m <= 1.0, "side_m", "must be in (0, 1] m");
+  r.Check(s.corner_radius_m >= 0.0 && s.corner_radius_m < 0.5 * s.side_m, "corner_radius_m",
+          "must be in [0, side_m/2)");
+  r.Check(s.lap_time_s > 0.0, "lap_time_s", "must be > 0");
+  r.Check(s.laps >= 1, "laps", "must be ≥ 1");
+  r.Check(s.ramp_s >= 0.0 && s.ramp_s <= s.laps * s.lap_time_s, "ramp_s",
+          "must be in [0, laps·lap_time_s]");
+  r.Check(s.hold_start_s >= 0.0, "hold_start_s", "must be ≥ 0");
+  r.Check(s.hold_end_s >= 0.0, "hold_end_s", "must be ≥ 0");
+  r.Check(std::abs(s.swivel_deg) <= 90.0, "swivel_deg", "must be within ±90°");
+  r.Check(s.ik_rate_hz >= 10.0 && s.ik_rate_hz <= 10000.0, "ik_rate_hz",
+          "must be in [10, 10000] Hz");
+}
+
+}  // namespace
+
+void ReadMotion(const Context& ctx, const YAML::Node& root, MapReader& top, Scenario& sc) {
+  if (!top.Has("motion"))
+    ctx.Fail(root, "motion", "required (kind: keyframes | elbow_cycles | wrist_path)");
+  {
+    const YAML::Node mn = top.Node("motion");
+    sc.motion_where = ctx.Where(mn, "motion");
+    MapReader r(ctx, mn, "motion");
+    r.Get("kind", sc.motion_kind);
+    if (r.Has("calibration_posture") && r.At("calibration_posture").IsMap()) {
+      // the posture with its own timing: a mapping means it is played
+      CalibrationPostureSpec& p = sc.calibration_posture;
+      p.enabled = true;
+      MapReader c(ctx, r.At("calibration_posture"), r.Key("calibration_posture"));
+      c.Get("hang_s", p.hang_s);
+      c.Get("move_s", p.move_s);
+      c.Get("reference_s", p.reference_s);
+      // the alignment looks for both holds in the first 15 s (tracker::AlignmentParams::search_s)
+      // and needs each held ≥ 1 s plus its 0.5 s averaging window
+      c.Check(p.hang_s >= 1.5 && p.hang_s <= 5.0, "hang_s", "must be in [1.5, 5] s");
+      c.Check(p.move_s >= 0.5 && p.move_s <= 3.0, "move_s", "must be in [0.5, 3] s");
+      c.Check(p.reference_s >= 1.5 && p.reference_s <= 5.0, "reference_s", "must be in [1.5, 5] s");
+    } else {
+      r.Get("calibration_posture", sc.calibration_posture.enabled);
+    }
+    if (sc.motion_kind == "keyframes") {
+      KeyframesMotionSpec s;
+      ReadKeyframes(r, s);
+      sc.motion = s;
+    } else if (sc.motion_kind == "elbow_cycles") {
+      ElbowCyclesMotionSpec s;
+      ReadElbowCycles(r, s);
+      sc.motion = s;
+    } else if (sc.motion_kind == "wrist_path") {
+      WristPathMotionSpec s;
+      ReadWristPath(r, s);
+      sc.motion = s;
+    } else {
+      r.Check(false, "kind",
+              "unknown motion kind '" + sc.motion_kind +
+                  "' (known: keyframes, elbow_cycles, wrist_path)");
+    }
+  }
+}
+
+}  // namespace armsim::sim::scenario_blocks

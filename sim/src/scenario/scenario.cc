@@ -1,0 +1,243 @@
+#include "sim/scenario/scenario.h"
+
+#include <yaml-cpp/yaml.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "scenario/blocks.h"
+#include "sim/scenario/data_paths.h"
+
+namespace armsim::sim {
+namespace fs = std::filesystem;
+
+namespace scenario_blocks {
+
+std::string Num(double v) {
+  std::ostringstream os;
+  os << v;
+  return os.str();
+}
+
+void FailAt(MapReader& r, const tracker::ParamError& e, std::initializer_list<KeyFor> keys) {
+  std::string key = e.leaf();
+  std::string message = e.requirement();
+  double scale = 1.0;
+  const char* unit = "";
+  for (const KeyFor& k : keys) {
+    if (key == k.field) {
+      key = k.key, scale = k.scale, unit = k.unit;
+      break;
+    }
+  }
+  if (e.got()) message += " (got " + Num(*e.got() * scale) + unit + ")";
+  r.Check(false, key.c_str(), message);
+  throw std::logic_error("MapReader::Check(false) returned");  // not reached
+}
+
+}  // namespace scenario_blocks
+
+namespace {
+
+using scenario_blocks::ReadCalibration;
+using scenario_blocks::ReadExpect;
+using scenario_blocks::ReadImu;
+using scenario_blocks::ReadMotion;
+using scenario_blocks::ReadTracker;
+using yaml_reader::Context;
+using yaml_reader::IsDirectory;
+using yaml_reader::IsFile;
+using yaml_reader::MapReader;
+
+/// --set a.b.c=value: replaces (or adds) the node at that path.
+void ApplyOverride(YAML::Node root, const std::string& text, Context& ctx) {
+  const auto eq = text.find('=');
+  if (eq == std::string::npos || eq == 0)
+    throw ScenarioError("--set " + text + ": expected key.path=value");
+  const std::string path = text.substr(0, eq);
+  YAML::Node value;
+  try {
+    value = YAML::Load(text.substr(eq + 1));
+  } catch (const YAML::Exception& e) {
+    throw ScenarioError("--set " + path + ": bad value: " + e.msg);
+  }
+  std::vector<std::string> parts;
+  std::stringstream ss(path);
+  for (std::string p; std::getline(ss, p, '.');) {
+    if (p.empty()) throw ScenarioError("--set " + path + ": empty key in path");
+    parts.push_back(p);
+  }
+  std::vector<YAML::Node> chain{root};
+  for (std::size_t i = 0; i + 1 < parts.size(); ++i) {
+    YAML::Node next = chain.back()[parts[i]];
+    if (next && !next.IsMap())
+      throw ScenarioError("--set " + path + ": '" + parts[i] + "' is not a mapping");
+    if (!next) {
+      chain.back()[parts[i]] = YAML::Node(YAML::NodeType::Map);
+      next = chain.back()[parts[i]];
+    }
+    chain.push_back(next);
+  }
+  chain.back()[parts.back()] = value;
+  ctx.overridden.insert(path);
+}
+
+}  // namespace
+
+std::string ImuConfig::Description() const {
+  std::string d = IsIdeal() ? "ideal" : accel_preset + "+" + gyro_preset + "+" + mag_preset;
+  if (!errors.timing.IsIdeal()) d += "+timing";
+  if (!soft_tissue.IsOff()) d += "+tissue:" + soft_tissue_preset;
+  return d;
+}
+
+Scenario LoadScenario(const std::string& path, const std::vector<std::string>& overrides) {
+  Context ctx(path);
+  YAML::Node root;
+  {
+    if (IsDirectory(path)) throw ScenarioError(path + ": is a folder, not a scenario file");
+    std::ifstream in(path);
+    if (!in) throw ScenarioError(path + ": cannot open scenario file");
+    std::stringstream buf;
+    buf << in.rdbuf();
+    if (buf.str().find_first_not_of(" \t\r\n") == std::string::npos)
+      throw ScenarioError(path + ": scenario file is empty");
+    try {
+      root = YAML::Load(buf.str());
+    } catch (const YAML::ParserException& e) {
+      throw ScenarioError(path + ":" + std::to_string(e.mark.line + 1) + ":" +
+                          std::to_string(e.mark.column + 1) + ": YAML syntax error: " + e.msg);
+    }
+  }
+  if (!root.IsMap()) ctx.Fail(root, "(top level)", "a scenario is a mapping of keys");
+  for (const auto& o : overrides) ApplyOverride(root, o, ctx);
+
+  Scenario sc;
+  sc.file = path;
+  sc.name = fs::path(path).stem().string();
+  MapReader top(ctx, root, "");
+  top.Get("name", sc.name);
+  top.Get("description", sc.description);
+  top.GetSeed("seed", sc.seed);
+  sc.model = DefaultModelPath();
+  if (top.Has("model")) {
+    std::string m;
+    top.Get("model", m);
+    const fs::path p(m);
+    // relative to the scenario file, so a scenario folder can be moved as a whole
+    sc.model = p.is_absolute() ? p.string()
+                               : (fs::path(path).parent_path() / p).lexically_normal().string();
+    if (!IsFile(sc.model))
+      ctx.Fail(top.Node("model"), "model", "model file not found: " + sc.model);
+  }
+  if (top.Has("sim")) {
+    MapReader r(ctx, top.Node("sim"), "sim");
+    r.Get("internal_rate_hz", sc.internal_rate_hz);
+    r.Check(sc.internal_rate_hz >= 1000.0 && sc.internal_rate_hz <= 100000.0, "internal_rate_hz",
+            "must be in [1000, 100000] Hz");
+  }
+  if (top.Has("scoring")) {
+    MapReader r(ctx, top.Node("scoring"), "scoring");
+    r.Get("warmup_s", sc.warmup_s);
+    r.Check(sc.warmup_s >= 0.0, "warmup_s", "must be ≥ 0");
+  }
+  ReadMotion(ctx, root, top, sc);
+  if (top.Has("imu")) {
+    MapReader r(ctx, top.Node("imu"), "imu");
+    if (r.Has("upper")) {
+      MapReader u(ctx, r.Node("upper"), "imu.upper");
+      ReadImu(u, sc.upper);
+    }
+    if (r.Has("fore")) {
+      MapReader f(ctx, r.Node("fore"), "imu.fore");
+      ReadImu(f, sc.fore);
+    }
+  }
+  for (const ImuConfig* imu : {&sc.upper, &sc.fore}) {
+    const double ratio = sc.internal_rate_hz / imu->rate_hz;
+    if (std::abs(ratio - std::round(ratio)) > 1e-9 * ratio) {
+      const std::string key =
+          std::string("imu.") + (imu == &sc.upper ? "upper" : "fore") + ".rate_hz";
+      const YAML::Node& croot = root;
+      ctx.Fail(croot["imu"] ? croot["imu"] : croot, key,
+               "must divide sim.internal_rate_hz (" + scenario_blocks::Num(sc.internal_rate_hz) + ") exactly");
+    }
+  }
+  if (top.Has("arm")) {
+    MapReader r(ctx, top.Node("arm"), "arm");
+    ArmConfig& a = sc.arm;
+    r.Get("laxity_rms_deg", a.laxity_rms_deg);
+    if (r.Has("laxity_band_hz")) {
+      const YAML::Node n = r.At("laxity_band_hz");
+      if (!n.IsSequence() || n.size() != 2) ctx.Fail(n, "arm.laxity_band_hz", "expected [low, high] in Hz");
+      a.laxity_band_hz = {r.Number(n[0], "arm.laxity_band_hz"), r.Number(n[1], "arm.laxity_band_hz")};
+    }
+    r.Get("laxity_components", a.laxity_components);
+    r.Check(a.laxity_rms_deg >= 0.0 && a.laxity_rms_deg <= 5.0, "laxity_rms_deg", "must be in [0, 5]°");
+    r.Check(a.laxity_band_hz[0] > 0.0 && a.laxity_band_hz[1] >= a.laxity_band_hz[0] && a.laxity_band_hz[1] <= 20.0,
+            "laxity_band_hz", "must satisfy 0 < low ≤ high ≤ 20 Hz");
+    r.Check(a.laxity_components >= 1 && a.laxity_components <= 100, "laxity_components", "must be in [1, 100]");
+  }
+  if (top.Has("tracker")) {
+    MapReader r(ctx, top.Node("tracker"), "tracker");
+    ReadTracker(r, sc.tracker);
+    r.Check(!sc.tracker.calibrate || top.Has("calibration"), "calibrate",
+            "needs a calibration: block (the fit it applies)");
+  }
+  if (top.Has("calibration")) {
+    MapReader r(ctx, top.Node("calibration"), "calibration");
+    ReadCalibration(r, sc.calibration);
+  }
+  if (sc.tracker.calibrate) {
+    const ImuConfig& imu = sc.calibration.imu == "fore" ? sc.fore : sc.upper;
+    if (imu.accel_calibration) {
+      const YAML::Node& croot = root;
+      ctx.Fail(croot["tracker"], "tracker.calibrate",
+               "imu." + sc.calibration.imu + " already has a calibration_file: it would be corrected twice");
+    }
+  }
+  if (top.Has("compare")) {
+    const YAML::Node list = top.Node("compare");
+    if (!list.IsSequence() || list.size() == 0)
+      ctx.Fail(list, "compare", "expected a non-empty list of {name, tracker}");
+    for (std::size_t i = 0; i < list.size(); ++i) {
+      const std::string key = "compare[" + std::to_string(i) + "]";
+      MapReader r(ctx, list[i], key);
+      ComparisonEntry c;
+      r.Get("name", c.name);
+      if (c.name.empty()) r.Check(false, "name", "required (a label for the comparison table)");
+      for (const ComparisonEntry& other : sc.compare)
+        r.Check(other.name != c.name, "name", "duplicate name '" + c.name + "'");
+      // a complete tracker block of its own: nothing is inherited from `tracker:`
+      if (r.Has("tracker")) {
+        MapReader t(ctx, r.Node("tracker"), key + ".tracker");
+        ReadTracker(t, c.tracker);
+        t.Check(!c.tracker.calibrate || top.Has("calibration"), "calibrate",
+                "needs a calibration: block (the fit it applies)");
+      }
+      sc.compare.push_back(c);
+    }
+  }
+  {  // the run's own fit (tracker.calibrate) is to the measured samples: not on top of a bench fit
+    const ImuConfig& imu = sc.calibration.imu == "fore" ? sc.fore : sc.upper;
+    const bool calibrates = sc.tracker.calibrate ||
+                            std::any_of(sc.compare.begin(), sc.compare.end(),
+                                        [](const ComparisonEntry& c) { return c.tracker.calibrate; });
+    if (calibrates && imu.bench_calibration.enabled && imu.bench_calibration.accel) {
+      const YAML::Node& croot = root;
+      ctx.Fail(croot["imu"][sc.calibration.imu]["bench_calibration"],
+               "imu." + sc.calibration.imu + ".bench_calibration",
+               "corrects the accelerometer that tracker.calibrate corrects: it would be corrected "
+               "twice (set its accel: false)");
+    }
+  }
+  if (top.Has("expect")) ReadExpect(ctx, top.Node("expect"), sc.expect);
+  top.Finish();
+  return sc;
+}
+
+}  // namespace armsim::sim

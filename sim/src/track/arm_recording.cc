@@ -1,0 +1,99 @@
+#include "sim/track/arm_recording.h"
+
+#include <filesystem>
+#include <stdexcept>
+#include <system_error>
+#include <utility>
+
+#include "sim/calibration/calibration_run.h"
+#include "sim/io/atomic_file.h"
+#include "sim/io/csv_format.h"
+#include "sim/io/errors.h"
+#include "sim/io/recording_checks.h"
+#include "tracker/rotation.h"
+#include "tracker/sample_health.h"
+
+namespace armsim::sim {
+namespace {
+
+constexpr double kGravity_mps2 = 9.80665;
+
+}  // namespace
+
+const char* const kArmCsvHeader =
+    "t_s,elbow_x_m,elbow_y_m,elbow_z_m,wrist_x_m,wrist_y_m,wrist_z_m,flexion_deg,carrying_deg,"
+    "pronation_deg,q_world_upper_w,q_world_upper_x,q_world_upper_y,q_world_upper_z,"
+    "q_world_fore_w,q_world_fore_x,q_world_fore_y,q_world_fore_z\n";
+
+ImuRecording LoadImuRecording(const std::string& path, const std::string& calibration_path) {
+  ImuRecording r;
+  r.path = path;
+  ImuCsvOptions opt;
+  opt.require_mag = true;
+  opt.allow_nonfinite = true;  // NaN/Inf rows are flagged, not fatal
+  try {
+    r.samples = ReadImuCsv(path, opt, &r.report);
+    CheckImuUnits(path, r.samples, r.report);
+  } catch (const std::runtime_error& e) {  // the reader's and ImuUnitsError's one line
+    throw InputError(e.what());
+  }
+  const std::size_t n = r.samples.size();
+  CheckSomeFinite(path, r.report, n);
+  if (std::string w = NonFiniteWarning(path, r.report); !w.empty()) r.warnings.push_back(w);
+  std::vector<double> steps;
+  steps.reserve(n);
+  for (std::size_t i = 1; i < n; ++i) steps.push_back(r.samples[i].t_s - r.samples[i - 1].t_s);
+  std::vector<double> sorted = steps;
+  const double median = MedianInPlace(sorted);
+  GapStats gaps;
+  for (std::size_t i = 1; i < n; ++i)
+    if (steps[i - 1] > kGapFactor * median) gaps.Add(steps[i - 1], r.report.lines[i]);
+  if (std::string w = GapWarning(path, gaps, median); !w.empty()) r.warnings.push_back(w);
+  tracker::SampleHealth health;
+  FaultStats faults;
+  for (std::size_t i = 0; i < n; ++i) faults.Add(health.Check(r.samples[i]), r.report.lines[i]);
+  for (std::string& w : FaultWarnings(path, faults)) r.warnings.push_back(std::move(w));
+  if (!calibration_path.empty()) {
+    tracker::AccelCalibration cal;
+    try {
+      cal = LoadAccelCalibrationJson(calibration_path);
+    } catch (const std::runtime_error& e) {
+      throw InputError(e.what());
+    }
+    r.samples = ApplyAccelCalibration(cal, std::move(r.samples), kGravity_mps2);
+  }
+  return r;
+}
+
+std::string TrackArmRecording(const ImuRecording& upper, const ImuRecording& fore,
+                              const tracker::ArmTrackerParams& params, const std::string& out_dir) {
+  std::vector<tracker::ArmEstimate> est;
+  try {
+    est = tracker::TrackArm(upper.samples, fore.samples, params);
+  } catch (const std::invalid_argument& e) {
+    throw InputError(std::string("tracking the arm: ") + e.what());
+  }
+  std::error_code ec;
+  std::filesystem::create_directories(out_dir, ec);
+  if (ec) throw OutputError(out_dir + ": cannot create output folder: " + ec.message());
+  const std::string path = (std::filesystem::path(out_dir) / "arm.csv").string();
+  AtomicFileWriter out(path);
+  out.Write(kArmCsvHeader);
+  constexpr std::size_t kMaxRow = 18 * (kMaxCsvField + 1);
+  for (const auto& e : est) {
+    char* p = out.Reserve(kMaxRow);
+    p = WriteShortest(p, e.t_s);
+    for (const Eigen::Vector3d* v : {&e.pose.elbow_m, &e.pose.wrist_m})
+      for (int k = 0; k < 3; ++k) *p++ = ',', p = WriteFixed(p, (*v)[k], 6);
+    for (double a : {e.angles.flexion_rad, e.angles.carrying_rad, e.angles.pronation_rad})
+      *p++ = ',', p = WriteFixed(p, a * tracker::kDegPerRad, 4);
+    p = WriteQuatWxyz(p, e.q_world_upper);
+    p = WriteQuatWxyz(p, e.q_world_fore);
+    *p++ = '\n';
+    out.Advance(p);
+  }
+  out.Commit();
+  return path;
+}
+
+}  // namespace armsim::sim

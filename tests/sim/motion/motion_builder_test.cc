@@ -1,0 +1,119 @@
+#include "sim/motion/motion_builder.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "test_util.h"
+
+namespace armsim::sim {
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+constexpr double kGeomTol_m = 1e-12;  // closed-form geometry
+
+TEST(SquarePath, LengthAndCorners) {
+  WristPathMotionSpec s;
+  s.side_m = 0.25;
+  s.corner_radius_m = 0.02;
+  s.center_m = Eigen::Vector3d(0.3, 0.0, -0.2);
+  EXPECT_NEAR(SquarePathLength(s), 4 * (0.25 - 0.04) + 2 * kPi * 0.02, kGeomTol_m);
+  // start: middle of the near side (−x), then along −y (counter-clockwise seen from above)
+  EXPECT_TRUE(
+      SquarePathPoint(s, 0.0).isApprox(Eigen::Vector3d(0.3 - 0.125, 0.0, -0.2), kGeomTol_m));
+  EXPECT_NEAR(SquarePathPoint(s, 0.05).y(), -0.05, kGeomTol_m);
+  // the loop closes, and one lap later it is the same point
+  const double len = SquarePathLength(s);
+  EXPECT_TRUE(SquarePathPoint(s, len).isApprox(SquarePathPoint(s, 0.0), 1e-12));
+  EXPECT_TRUE(SquarePathPoint(s, 0.3 + len).isApprox(SquarePathPoint(s, 0.3), 1e-12));
+  // every point lies on the square's outline (within the rounded corners)
+  for (double d = 0.0; d < len; d += 0.001) {
+    const Eigen::Vector3d p = SquarePathPoint(s, d) - s.center_m;
+    EXPECT_NEAR(std::max(std::abs(p.x()), std::abs(p.y())), 0.125,
+                0.02 * (1 - std::sqrt(0.5)) + 1e-9);
+    EXPECT_NEAR(p.z(), 0.0, kGeomTol_m);
+  }
+  // consecutive points are as far apart as the arc length between them: constant speed
+  for (double d = 0.0; d < len; d += 0.01)
+    EXPECT_NEAR((SquarePathPoint(s, d + 1e-4) - SquarePathPoint(s, d)).norm(), 1e-4, 1e-9) << d;
+  s.clockwise = true;
+  EXPECT_NEAR(SquarePathPoint(s, 0.05).y(), 0.05, kGeomTol_m);
+}
+
+TEST(SquarePath, SpeedProfile) {
+  WristPathMotionSpec s;
+  s.lap_time_s = 10.0;
+  s.laps = 2;
+  s.ramp_s = 1.0;
+  const double len = SquarePathLength(s), v = len / 10.0;
+  EXPECT_DOUBLE_EQ(SquarePathDistance(s, 0.0), 0.0);
+  EXPECT_NEAR(SquarePathDistance(s, 1.0), 0.5 * v, 1e-12);  // half the ramp time's distance
+  EXPECT_NEAR(SquarePathDistance(s, 21.0), 2.0 * len, 1e-12);
+  // constant speed between the ramps: exactly one lap per lap_time_s
+  EXPECT_NEAR(SquarePathDistance(s, 13.0) - SquarePathDistance(s, 3.0), len, 1e-12);
+}
+
+TEST(BuildMotion, WristPathFollowsTheSquare) {
+  ModelPtr m = testing::ArmModelForTest();
+  WristPathMotionSpec s;  // the paper's square with defaults
+  const auto motion = BuildMotion(m.get(), s);
+  EXPECT_NEAR(motion->duration_s(),
+              s.hold_start_s + s.laps * s.lap_time_s + s.ramp_s + s.hold_end_s, 1e-9);
+  DataPtr d = MakeData(m.get());
+  const ArmModel arm(m.get());
+  double q[kArmDof], qd[kArmDof], qdd[kArmDof];
+  double worst = 0.0;
+  for (double t = s.hold_start_s; t < s.hold_start_s + 21.0; t += 0.0137) {
+    motion->Evaluate(t, q, qd, qdd);
+    for (int j = 0; j < kArmDof; ++j) d->qpos[arm.qpos_adr[j]] = q[j];
+    mj_kinematics(m.get(), d.get());
+    Eigen::Vector3d w;
+    for (int k = 0; k < 3; ++k)
+      w[k] = d->site_xpos[3 * arm.site_wrist + k] - d->site_xpos[3 * arm.site_shoulder + k];
+    const Eigen::Vector3d target = SquarePathPoint(s, SquarePathDistance(s, t - s.hold_start_s));
+    worst = std::max(worst, (w - target).norm());
+  }
+  // the spline through 100 Hz IK knots stays on the path to well under a millimetre
+  EXPECT_LT(worst, 1e-4);
+}
+
+TEST(BuildMotion, UnreachablePathIsAnError) {
+  ModelPtr m = testing::ArmModelForTest();
+  WristPathMotionSpec s;
+  s.center_m = Eigen::Vector3d(0.6, 0.0, -0.25);
+  try {
+    BuildMotion(m.get(), s);
+    FAIL() << "expected MotionError";
+  } catch (const MotionError& e) {
+    EXPECT_NE(std::string(e.what()).find("out of reach"), std::string::npos) << e.what();
+  }
+}
+
+TEST(BuildMotion, KeyframeOutOfRangeIsAnError) {
+  ModelPtr m = testing::ArmModelForTest();
+  KeyframesMotionSpec s;
+  s.keyframes.push_back({{{"elbow_flexion", 170.0}}, 1.0, 1.0});
+  try {
+    BuildMotion(m.get(), s);
+    FAIL() << "expected MotionError";
+  } catch (const MotionError& e) {
+    EXPECT_NE(std::string(e.what()).find("elbow_flexion"), std::string::npos) << e.what();
+  }
+}
+
+TEST(BuildMotion, ElbowCyclesReachTheirBounds) {
+  ModelPtr m = testing::ArmModelForTest();
+  ElbowCyclesMotionSpec s;
+  s.count = 2;
+  s.period_s = 4.0;
+  const auto motion = BuildMotion(m.get(), s);
+  EXPECT_DOUBLE_EQ(motion->duration_s(), 1.0 + 8.0 + 1.0);
+  double q[kArmDof], qd[kArmDof], qdd[kArmDof];
+  motion->Evaluate(1.0 + 2.0, q, qd, qdd);  // top of the first cycle
+  EXPECT_NEAR(q[kElbowFlexion], 90.0 * kPi / 180.0, 1e-12);
+  EXPECT_NEAR(q[kShoulderFlexion], 30.0 * kPi / 180.0, 1e-12);
+  EXPECT_DOUBLE_EQ(qd[kShoulderFlexion], 0.0);
+}
+
+}  // namespace
+}  // namespace armsim::sim

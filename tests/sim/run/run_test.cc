@@ -1,0 +1,166 @@
+#include "sim/run/comparison.h"
+#include "sim/run/run.h"
+
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <filesystem>
+#include <fstream>
+#include <iterator>
+#include <string>
+
+#include "test_util.h"
+
+namespace armsim::sim {
+namespace {
+
+// Whole chain with ideal sensors: the bounds (also the scenarios' expect: entries)
+constexpr double kWristIdeal_cm = 0.3;
+constexpr double kElbowIdeal_cm = 0.2;
+constexpr double kOrientationIdeal_deg = 0.3;
+
+Json WithoutTiming(Json m) {
+  m.erase("timing");
+  return m;
+}
+
+TEST(RunScenario, PaperSquareIdealIsAlmostExact) {
+  const Scenario sc = LoadScenario(testing::SourcePath("scenarios/paper_square.yaml"));
+  const RunResult run = RunScenario(sc);
+  const Json& m = run.metrics;
+  EXPECT_LT(m["position"]["wrist"]["rmse_3d_cm"].get<double>(), kWristIdeal_cm);
+  EXPECT_LT(m["position"]["elbow"]["rmse_3d_cm"].get<double>(), kElbowIdeal_cm);
+  EXPECT_LT(m["orientation"]["upper"]["rmse_deg"].get<double>(), kOrientationIdeal_deg);
+  EXPECT_LT(m["orientation"]["fore"]["rmse_deg"].get<double>(), kOrientationIdeal_deg);
+  EXPECT_TRUE(m["expect"]["passed"].get<bool>());
+  EXPECT_EQ(run.upper.size(), run.truth.size());
+  EXPECT_EQ(run.upper.size(), 23u * 25u + 1u);  // 23 s at 25 Hz
+  // the IMU stream is what the tracker saw: the file round-trips it exactly
+  const std::string csv = ImuCsv(run.upper);
+  EXPECT_EQ(csv.substr(0, csv.find('\n')), kImuCsvHeader);
+}
+
+// The sensors measure while the arm plays (sim/sensor_model.h, MeasureStream). These rows were
+// written by the earlier implementation, which held the whole internal-rate record and measured
+// it afterwards: the streamed samples must be the same numbers, bit for bit, with every part of
+// the signal path that reads the record out of order — the parts' own filters (ADXL345,
+// L3G4200D presets), jitter, clock offset and drift, and dropped samples.
+TEST(RunScenario, StreamedSensorsGiveTheWholeRecordSamples) {
+  const std::string t = "imu.fore.timing.";
+  const Scenario sc = LoadScenario(
+      testing::SourcePath("scenarios/paper_square_sensor_errors.yaml"),
+      {t + "jitter_s=0.003", t + "clock_drift_ppm=500", t + "clock_offset_s=0.02",
+       t + "drop_probability=0.05", "imu.upper.timing.jitter_s=0.01",
+       // the rows were recorded with the posture's default 2 s holds (the file now holds 4 s)
+       "motion.calibration_posture=true"});
+  const RunResult run = RunScenario(sc);
+  ASSERT_EQ(run.upper.size(), 751u);
+  ASSERT_EQ(run.fore.size(), 719u);  // 5 % dropped
+  auto row = [](const tracker::ImuSample& x) { return ImuCsv({x}).substr(ImuCsv({}).size()); };
+  EXPECT_EQ(row(run.upper.front()),
+            "0,0.0755964,-0.040470799999999994,-0.15699616,-10.249928,0.458952,2.371252,"
+            "43.761411,29.174274,-1.284402\n");
+  EXPECT_EQ(row(run.upper.back()),
+            "30,0.07666543999999999,-0.04016536,-0.15562167999999998,-9.637992,3.212664,0.114738,"
+            "49.082505000000005,14.220165000000001,9.633015\n");
+  EXPECT_EQ(row(run.fore.front()),
+            "0,0.13576807999999999,0.14676392,0.01588288,-11.129586,-1.797562,1.415102,42.20178,"
+            "28.440330000000003,0.275229\n");
+  EXPECT_EQ(row(run.fore[298]),
+            "12.56,0.13790616,-0.038485439999999996,-0.11820528,-0.57369,-10.632388,-1.9123,"
+            "-26.238498,43.669668,10.825674000000001\n");
+  EXPECT_EQ(row(run.fore.back()),
+            "30,0.14065512,0.14645848,0.019242719999999998,1.032642,-10.823618,-0.95615,"
+            "-32.018307,38.715546,11.467875000000001\n");
+}
+
+std::string FileText(const std::filesystem::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+}
+
+TEST(RunScenario, StreamedRunWritesWhatAKeptRunWrites) {
+  // a forearm clock that drifts, starts late and drops samples (its estimates pair with truth
+  // ticks apart from their index), eight compared trackers; and a run whose trackers calibrate
+  // on the run's own fit (they run after the playback, on the samples kept for the fit)
+  const std::string t = "imu.fore.timing.";
+  Scenario errors = LoadScenario(
+      testing::SourcePath("scenarios/paper_square_sensor_errors.yaml"),
+      {t + "clock_drift_ppm=500", t + "clock_offset_s=0.02", t + "drop_probability=0.05"});
+  errors.compare = DefaultComparison(errors.tracker);
+  Scenario calibration = LoadScenario(testing::SourcePath("scenarios/paper_calibration.yaml"),
+                                      {"tracker.calibrate=true"});
+  const auto scratch = std::filesystem::temp_directory_path() /
+                       ("armsim_run_test_" + std::to_string(::getpid()));
+  for (const Scenario* sc : {&errors, &calibration}) {
+    SCOPED_TRACE(sc->name);
+    const auto kept_dir = scratch / (sc->name + "_kept"), streamed_dir = scratch / sc->name;
+    const RunResult kept = RunScenario(*sc, RunOptions{});
+    WriteRunOutputs(kept, kept_dir.string());
+
+    std::filesystem::create_directories(streamed_dir);
+    std::ofstream(streamed_dir / "metrics.json") << "{\"stale\": true}\n";
+    RunOptions o;
+    o.stream_dir = streamed_dir.string();
+    o.keep_series = false;
+    const RunResult streamed = RunScenario(*sc, o);
+    // the old results are gone before the new ones are complete
+    EXPECT_FALSE(std::filesystem::exists(streamed_dir / "metrics.json"));
+    EXPECT_TRUE(streamed.upper.empty() && streamed.fore.empty() && streamed.truth.empty() &&
+                streamed.estimate.empty());
+    WriteRunOutputs(streamed, streamed_dir.string());
+    for (const char* f : {"imu_upper.csv", "imu_fore.csv", "timeseries.csv"})
+      EXPECT_EQ(FileText(streamed_dir / f), FileText(kept_dir / f)) << f;
+    auto untimed = [](Json m) {
+      if (m.contains("calibration")) m["calibration"].erase("time_s");  // the fit's wall time
+      return WithoutTiming(std::move(m));
+    };
+    EXPECT_EQ(untimed(streamed.metrics).dump(), untimed(kept.metrics).dump());
+    EXPECT_EQ(kept.estimate.size(), kept.truth.size());
+    EXPECT_GT(kept.estimate.size(), 100u);
+  }
+  std::filesystem::remove_all(scratch);
+}
+
+TEST(RunScenario, PaperHeadingIsMeasurablyWorse) {
+  // eq. (9) without tilt compensation on a pitched arm: a finding, reported in docs/results.md
+  const Scenario sc =
+      LoadScenario(testing::SourcePath("scenarios/paper_square.yaml"), {"tracker.variant=paper"});
+  const RunResult run = RunScenario(sc);
+  EXPECT_GT(run.metrics["orientation"]["fore"]["heading_rmse_deg"].get<double>(), 10.0);
+  EXPECT_FALSE(run.failures.empty());
+}
+
+TEST(RunScenario, DeterministicApartFromTiming) {
+  const Scenario sc = LoadScenario(testing::SourcePath("scenarios/paper_elbow_flexion.yaml"));
+  const Json a = WithoutTiming(RunScenario(sc).metrics);
+  const Json b = WithoutTiming(RunScenario(sc).metrics);
+  EXPECT_EQ(a.dump(), b.dump());
+  EXPECT_EQ(RunScenario(sc, 99).metrics["seed"].get<std::uint64_t>(), 99u);
+}
+
+TEST(RunScenario, UnreachablePathPointsAtTheMotion) {
+  const Scenario sc = LoadScenario(testing::SourcePath("scenarios/paper_square.yaml"),
+                                   {"motion.center_m=[0.7, 0, -0.25]"});
+  try {
+    RunScenario(sc);
+    FAIL();
+  } catch (const ScenarioError& e) {
+    const std::string msg = e.what();
+    EXPECT_NE(msg.find("paper_square.yaml:11:3: motion: wrist_path unreachable"), std::string::npos)
+        << msg;
+    EXPECT_NE(msg.find("out of reach"), std::string::npos) << msg;
+  }
+}
+
+TEST(CheckExpectations, ReportsValueAndBound) {
+  const Json m = {{"position", {{"wrist", {{"rmse_3d_cm", 0.5}}}}}};
+  const auto f = CheckExpectations({{"position.wrist.rmse_3d_cm", std::nullopt, 0.3, "x.yaml:3:5"},
+                                    {"position.wrist.rmse_3d_cm", 0.1, std::nullopt, "x.yaml:4:5"}},
+                                   m);
+  ASSERT_EQ(f.size(), 1u);
+  EXPECT_EQ(f[0], "position.wrist.rmse_3d_cm = 0.5 > max 0.3 (x.yaml:3:5)");
+}
+
+}  // namespace
+}  // namespace armsim::sim
