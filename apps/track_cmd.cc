@@ -15,6 +15,7 @@
 #include "sim/track/arm_recording.h"
 #include "sim/track/single_imu.h"
 #include "tracker/variants.h"
+#include "sim/io/one_line.h"
 
 namespace armsim::apps {
 
@@ -27,12 +28,6 @@ constexpr std::size_t kProgressRows = 1000000;  // the closing speed line for fi
 
 double Seconds(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-}
-
-std::string Num(double v) {
-  char buf[64];
-  std::snprintf(buf, sizeof buf, "%.4g", v);
-  return buf;
 }
 
 void Warn(const std::string& what) {
@@ -101,7 +96,7 @@ int RunArm(const TrackCliState& st) {
   for (const auto& [name, v] : {std::pair<const char*, double>{"--upper-length", st.upper_length_m},
                                 {"--fore-length", st.fore_length_m}}) {
     if (!(std::isfinite(v) && v > 0.0 && v <= 2.0))
-      throw InputError(std::string(name) + " " + Num(v) + ": must be in (0, 2] m");
+      throw InputError(std::string(name) + " " + sim::FormatNumber(v) + ": must be in (0, 2] m");
   }
   sim::ImuRecording upper = sim::LoadImuRecording(st.upper_path, st.calibration_upper_path);
   for (const std::string& w : upper.warnings) Warn(w);

@@ -1,4 +1,4 @@
-// Speed of the harness on scenarios/paper_square.yaml (issue: end-to-end harness).
+// Speed of the harness on scenarios/paper_square.yaml (docs/performance.md, "The harness").
 // Targets: the whole run ≤ 0.1 s on one core, and harness time ≤ 1.5 × the bare mj_inverse time
 // for the same number of steps. Run: build/bin/armsim_bench --benchmark_min_time=2
 #include <benchmark/benchmark.h>

@@ -1,4 +1,4 @@
-// Speed of off-screen rendering (issue: videos and plots of a run), on scenarios/paper_square.yaml
+// Speed of off-screen rendering (videos and plots of a run), on scenarios/paper_square.yaml
 // shortened to 20 s (laps of 9.5 s, no holds). Targets on the 2-core CI machine, --quality fast,
 // 640×480: ≥ 60 rendered frames/s, and a 20 s video at 30 fps end to end (render + encode)
 // in ≤ 15 s wall. --quality high (4× MSAA, shadows, reflection) is reported, not targeted.

@@ -1,4 +1,4 @@
-# Issue 5: ten minutes of everyday reaching with rests, for orientation drift. From a relaxed rest
+# Ten minutes of everyday reaching with rests, for orientation drift. From a relaxed rest
 # pose (arm down, elbow slightly bent) the arm reaches 75 times to targets spread over the front
 # work space (shoulder flexion 30–120°, abduction −10–60°, rotation ±30°, elbow 10–110°, pronation
 # −40–60°), holds 0.5–1.5 s, and returns to rest for 2–6 s. Targets and timings were drawn once by

@@ -1,4 +1,4 @@
-# Issue 5: a steel object near the forearm for 10 s in the middle of the paper's square. The
+# A steel object near the forearm for 10 s in the middle of the paper's square. The
 # forearm magnetometer reads an extra 20 µT (about 40 % of the Earth's field, turned away from it)
 # from t = 20 s to 30 s with 1 s ramps at both ends; the upper-arm sensor is undisturbed. The
 # tracker must notice (field norm and dip against its learned reference), hold the forearm's
@@ -41,7 +41,7 @@ compare:
   - {name: paper, tracker: {variant: paper}}
   - {name: armsim, tracker: {variant: armsim, alignment: posture}}
   - {name: armsim without disturbance rejection, tracker: {variant: armsim, alignment: posture, quat: {mag_norm_tol: 0.99, mag_dip_tol_deg: 89}}}
-# Issue 5: wrist ≤ 1.5 cm — met on all 10 seeds (median 0.151, worst 0.197 cm) — and the heading
+# Bounds: wrist ≤ 1.5 cm — met on all 10 seeds (median 0.151, worst 0.197 cm) — and the heading
 # error back under 2° within 5 s after the disturbance: met on all 10 seeds (recovery_s 0 s: the
 # heading error stays under 0.71° throughout). Without disturbance rejection: wrist median 4.7 cm.
 expect:

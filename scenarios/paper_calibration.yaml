@@ -1,4 +1,4 @@
-# Static accelerometer calibration of the forearm IMU (PAPER.md §1): one continuous recording in
+# Static accelerometer calibration of the forearm IMU (the paper, §1): one continuous recording in
 # which the forearm sensor is turned through 26 held poses covering the whole sphere of gravity
 # directions in its frame (each held 2 s, minimum-jerk moves of 1 s), the paper's uncalibrated
 # ADXL345 (presets/paper_raw_accel.yaml: Table 1 raw mean 1.056 g, std 0.094 g) at 25 Hz. The

@@ -1,4 +1,4 @@
-# Issue 5, error set "full": the "sensor errors" set (paper_square_sensor_errors.yaml) plus soft
+# Error set "full": the "sensor errors" set (paper_square_sensor_errors.yaml) plus soft
 # tissue at fixed amplitudes and elbow laxity. These amplitudes are part of the acceptance test
 # and are not tuned: upper-arm sensor 4° RMS about the segment's long axis and 1° RMS about the
 # others, forearm sensor 2° and 0.5°, 3 mm RMS displacement (3-D), flat spectrum 0.5–5 Hz;
@@ -58,7 +58,7 @@ compare:
   - {name: armsim constraints reject, tracker: {variant: armsim, alignment: posture, constraints: {mode: reject}}}
   - {name: armsim constraints pseudo_measurement, tracker: {variant: armsim, alignment: posture, constraints: {mode: pseudo_measurement}}}
   - {name: armsim before this change, tracker: {variant: armsim, alignment: posture, smoothing_s: 0, constraints: {mode: pseudo_measurement}, quat: {acc_lp_tau_s: 1, mag_ref_settle_s: 0}}}
-# Issue 5 asks for wrist ≤ 0.7 cm and elbow ≤ 0.45 cm on every one of 10 seeds: met.
+# Bounds (docs/accuracy.md): wrist ≤ 0.7 cm and elbow ≤ 0.45 cm on every one of 10 seeds: met.
 # `armsim run --seeds 10`: wrist median 0.554, worst 0.576 cm; elbow 0.400 / 0.429 cm; the hour
 # that CTest apps.long_run plays (motion.laps=360): 0.570 / 0.408 cm. With the default 2 s holds
 # the wrist missed on seeds 1 and 7 (worst 0.735 cm): the laxity during the hanging hold left the

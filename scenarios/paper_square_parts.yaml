@@ -1,8 +1,8 @@
 # The paper's square with the paper's parts on both IMUs: ADXL345, L3G4200D and HMC5883L, each
 # unit drawing its own data-sheet tolerances from the seed, uncalibrated, the paper's 25 Hz.
-# This is the honest baseline of the paper's pipeline before calibration (issue 4) and bias
-# estimation (issue 5): the L3G4200D's zero-rate level (up to ±10 °/s) alone ruins it. The bounds
-# are regression guards around today's figures (seed 1), to be tightened as the tracker improves.
+# This is the honest baseline of the paper's pipeline without calibration and bias estimation:
+# the L3G4200D's zero-rate level (up to ±10 °/s) alone ruins it. The bounds are regression guards
+# around the figures of seed 1.
 name: paper_square_parts
 description: Paper's square, 2 laps of 10 s, 25 Hz, the paper's parts (uncalibrated)
 model: ../models/arm.xml

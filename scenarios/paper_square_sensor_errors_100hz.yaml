@@ -1,4 +1,4 @@
-# Issue 5, error set "sensor errors": the paper's square with the paper's parts on both IMUs
+# Error set "sensor errors": the paper's square with the paper's parts on both IMUs
 # (ADXL345, L3G4200D, HMC5883L at their data-sheet tolerances, each unit its own draw from the
 # seed), each unit bench-calibrated before it is strapped on (accelerometer and magnetometer;
 # docs/calibration.md, "Bench calibration"), and each sensor mounted 2° off its segment about a
@@ -43,7 +43,7 @@ compare:
   - {name: armsim constraints reject, tracker: {variant: armsim, alignment: posture, constraints: {mode: reject}}}
   - {name: armsim constraints pseudo_measurement, tracker: {variant: armsim, alignment: posture, constraints: {mode: pseudo_measurement}}}
   - {name: armsim before this change, tracker: {variant: armsim, alignment: posture, smoothing_s: 0, constraints: {mode: pseudo_measurement}, quat: {acc_lp_tau_s: 1, mag_ref_settle_s: 0}}}
-# Issue 5 asks for wrist ≤ 0.4 cm and elbow ≤ 0.3 cm on every one of 10 seeds: met.
+# Bounds (docs/accuracy.md): wrist ≤ 0.4 cm and elbow ≤ 0.3 cm on every one of 10 seeds: met.
 # `armsim run --seeds 10`: wrist median 0.146, worst 0.181 cm; elbow 0.083 / 0.100 cm; seed 1
 # 0.133 / 0.080 (docs/accuracy.md).
 expect:

@@ -8,6 +8,8 @@ add_library(armsim_sim
   src/io/csv_format.cc
   src/io/imu_csv.cc
   src/io/recording_checks.cc
+  src/metrics/metric_catalogue.cc
+  src/metrics/scoring.cc
   src/model/arm_ik.cc
   src/model/arm_model.cc
   src/model/frames.cc
@@ -18,7 +20,7 @@ add_library(armsim_sim
   src/run/comparison.cc
   src/run/regress.cc
   src/run/run.cc
-  src/run/scoring.cc
+  src/run/run_outputs.cc
   src/run/seed_study.cc
   src/run/tracker_report.cc
   src/scenario/calibration_block.cc

@@ -21,8 +21,8 @@ namespace {
 constexpr int kMinSizePx = 200, kMaxSizePx = 4096;
 constexpr int kMaxPanels = 12;
 constexpr int kMaxColumns = 4;
-// the limit mjr_figure's lines had (mjMAXLINE) when the plots were drawn with it, kept so that the
-// option does not change; a legend of more would not fit a panel anyway
+// MuJoCo's mjMAXLINE, the most lines an mjr_figure holds (`armsim plot`'s figures); a legend of
+// more would not fit a panel anyway
 constexpr int kMaxSeries = 100;
 // the band is the line colour at this opacity over the pane: light, and overlaps stay readable
 constexpr float kBandAlpha = 0.28f;

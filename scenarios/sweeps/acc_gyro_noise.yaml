@@ -1,4 +1,4 @@
-# How good must the accelerometer and the gyro be? Wrist RMSE on the paper's square (issue 5's
+# How good must the accelerometer and the gyro be? Wrist RMSE on the paper's square (the
 # "sensor errors" set: the paper's parts, bench-calibrated, 2° random mounting, calibration
 # posture) against the white-noise density of both IMUs' accelerometers and gyros, each over two
 # decades around the data sheets (ADXL345 ≈ 2.8e-3 m/s²/√Hz, L3G4200D ≈ 5.2e-4 rad/s/√Hz), 5 × 5

@@ -26,26 +26,14 @@ add_test(NAME apps.track_cli
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/track_cli_test.sh $<TARGET_FILE:armsim> ${PROJECT_SOURCE_DIR})
 set_tests_properties(apps.track_cli PROPERTIES TIMEOUT 300 LABELS cli)
 
-# BROAD (docs/accuracy.md): total RMSE per trial and mean, BROAD's metric. The bounds follow the
-# filter armsim track uses by default: the QuatFilter once tracker/src/quat_filter.cc is built
-# (as apps/CMakeLists.txt decides), EulerKf before.
-get_target_property(_armsim_tracker_sources armsim_tracker SOURCES)
-list(FILTER _armsim_tracker_sources INCLUDE REGEX "quat_filter\\.cc$")
-if(_armsim_tracker_sources)
-  set(ARMSIM_BROAD_MEAN 3.5)
-  set(ARMSIM_BROAD_TRIALS
-      01_undisturbed_slow_rotation_A=2.8 06_undisturbed_fast_rotation_A=5.5
-      10_undisturbed_slow_translation_A=2.9 24_disturbed_tapping_A=2.2
-      28_disturbed_stationary_magnet_A=2.9 32_disturbed_attached_magnet_1cm=2.2)
-  set(ARMSIM_BROAD_EXCERPT 5.0)
-else()
-  set(ARMSIM_BROAD_MEAN 8.0)
-  set(ARMSIM_BROAD_TRIALS
-      01_undisturbed_slow_rotation_A=7.5 06_undisturbed_fast_rotation_A=5.5
-      10_undisturbed_slow_translation_A=3.5 24_disturbed_tapping_A=12.5
-      28_disturbed_stationary_magnet_A=6.5 32_disturbed_attached_magnet_1cm=11.0)
-  set(ARMSIM_BROAD_EXCERPT 1.5)
-endif()
+# BROAD (docs/accuracy.md): total RMSE per trial and mean, BROAD's metric, with the filter armsim
+# track uses by default (the QuatFilter).
+set(ARMSIM_BROAD_MEAN 3.5)
+set(ARMSIM_BROAD_TRIALS
+    01_undisturbed_slow_rotation_A=2.8 06_undisturbed_fast_rotation_A=5.5
+    10_undisturbed_slow_translation_A=2.9 24_disturbed_tapping_A=2.2
+    28_disturbed_stationary_magnet_A=2.9 32_disturbed_attached_magnet_1cm=2.2)
+set(ARMSIM_BROAD_EXCERPT 5.0)
 # the six full trials beside the source tree (../shared/data/broad): skipped where absent
 add_test(NAME apps.broad
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/broad_test.sh $<TARGET_FILE:armsim>
@@ -79,7 +67,7 @@ set_tests_properties(apps.errors PROPERTIES TIMEOUT 300 LABELS cli)
 
 # Faults (docs/errors.md): an encoder killed mid-video; a full disk (a 200 KB tmpfs; skipped where
 # mounting is not allowed) under run, sweep and track. Exit 3, one line, nothing half-written.
-# A 1-hour scenario within 200 MB of resident memory (issue #8; docs/performance.md)
+# A 1-hour scenario within 200 MB of resident memory (docs/performance.md)
 add_test(NAME apps.long_run
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/long_run_test.sh $<TARGET_FILE:armsim>
                  ${PROJECT_SOURCE_DIR} "${ARMSIM_SANITIZE}")

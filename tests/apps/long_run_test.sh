@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
-# A 1-hour scenario stays within its memory (issue #8): the paper square with every error of
-# paper_square_full.yaml (the paper's parts, bench calibration, soft tissue, laxity, twelve
+# A 1-hour scenario stays within its memory (docs/performance.md): the paper square with every
+# error of paper_square_full.yaml (the paper's parts, bench calibration, soft tissue, laxity, twelve
 # compared trackers) at 100 Hz, run for 360 laps (3614 s simulated, the 11 s of calibration
 # posture included), must peak at ≤ 200 MB
 # resident (GNU time's %M, as /usr/bin/time -v reports it) and write a complete results folder.

@@ -18,7 +18,7 @@
 namespace armsim::render {
 namespace {
 
-// the check: ghost and truth coincide to 2 px at 320×240 with ideal sensors (the tracker
+// the overlay check: ghost and truth coincide to 2 px at 320×240 with ideal sensors (the tracker
 // lags the 2 s flexion by < 0.5 cm, ~1.5 px)
 constexpr double kGhostTol_px = 2.0;
 constexpr double kExactTol_px = 1e-3;  // estimate = truth, at sample times: only rounding

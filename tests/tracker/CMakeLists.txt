@@ -11,3 +11,5 @@ armsim_test(tracker_elbow_constraints_test SOURCES elbow_constraints_test.cc LIB
 armsim_test(tracker_mounting_alignment_test SOURCES mounting_alignment_test.cc LIBS armsim::tracker)
 armsim_test(tracker_triad_alignment_test SOURCES triad_alignment_test.cc LIBS armsim::tracker)
 armsim_test(tracker_sample_health_test SOURCES sample_health_test.cc LIBS armsim::tracker)
+armsim_test(tracker_param_error_test SOURCES param_error_test.cc LIBS armsim::tracker)
+armsim_test(tracker_variants_test SOURCES variants_test.cc LIBS armsim::tracker)

@@ -21,11 +21,11 @@ using calib_synthetic::Measure;
 using calib_synthetic::TiltError_rad;
 using calib_synthetic::Trial;
 
-constexpr int kSeeds = 20;              // issue: 20 seeds
-constexpr int kPoses = 30;              // issue: 30 poses
-constexpr double kSigma_g = 0.01;       // issue: σ = 0.01 g per pose average
+constexpr int kSeeds = 20;              // 20 seeds (docs/calibration.md, "Acceptance")
+constexpr int kPoses = 30;              // 30 poses
+constexpr double kSigma_g = 0.01;       // σ = 0.01 g per pose average
 constexpr double kFloorRatio = 1.05;    // held-out std ≤ 1.05 × floor
-constexpr double kTiltTol_deg = 0.2;    // issue: tilt error from the calibration
+constexpr double kTiltTol_deg = 0.2;    // tilt error from the calibration
 constexpr double kLmExactTol = 1e-9;    // LM on noise-free data: rounding only
 constexpr double kAcorExactTol = 1e-5;  // ACOR on noise-free data: stochastic, archive_tol 1e-9
 
@@ -77,14 +77,14 @@ TEST(CalibSolversTest, AcorRoundTripRecoversCtCAndBias) {
                   "acor upper9");
 }
 
-// The issue asks for held-out std ≤ 1.05 × floor and tilt ≤ 0.2° on every one of 20 seeds with 30
-// poses at σ = 0.01 g. No estimator can meet that: a least-squares fit of p = 9 parameters on N
+// The acceptance targets: held-out std ≤ 1.05 × floor and tilt ≤ 0.2° on every one of 20 seeds with
+// 30 poses at σ = 0.01 g. No estimator can meet them: a least-squares fit of p = 9 parameters on N
 // poses leaves a held-out variance σ²(1 + p/N) on average, so std/floor ≈ √(1 + 9/30) = 1.14, and
 // the parameter errors (≈ σ/√N per entry) tilt the corrected vector by ≈ 0.7° (median). What is
 // tested instead (docs/calibration.md, "Acceptance"):
 // 1. 30 poses, σ = 0.01 g: the median ratio sits at the least-squares expectation, and ACOR reaches
 //    the same optimum as LM seed by seed;
-// 2. the issue's bounds where statistics allow them: 200 poses (ratio), σ = 0.002 g (tilt).
+// 2. the target bounds where statistics allow them: 200 poses (ratio), σ = 0.002 g (tilt).
 struct Figures {
   std::vector<double> ratio, tilt_deg;
   std::vector<CalibrationResult> results;
@@ -114,8 +114,8 @@ constexpr double kWorstRatio30 = 1.40;        // measured worst 1.32 (seeds 1–
 constexpr double kWorstTilt30_deg = 1.2;      // measured worst 1.10° at σ = 0.01 g
 constexpr double kSameOptimum = 1e-3;         // ACOR vs LM, relative ratio difference per seed
 constexpr double kSameTilt_deg = 0.01;        // ACOR vs LM, tilt difference per seed
-constexpr double kSmallSigma_g = 0.002;       // σ at which the issue's tilt bound is attainable
-constexpr int kManyPoses = 200;               // N at which the issue's 1.05 median is attainable
+constexpr double kSmallSigma_g = 0.002;       // σ at which the 0.2° tilt bound is attainable
+constexpr int kManyPoses = 200;               // N at which the 1.05 median is attainable
 constexpr double kWorstRatio200 = 1.10;       // measured worst 1.069 at 200 poses
 constexpr double kWorstTiltSmall_deg = 0.25;  // measured worst 0.219° at σ = 0.002 g
 
@@ -140,7 +140,7 @@ TEST(CalibSolversTest, LmAndAcorSitAtTheLeastSquaresExpectationOnTwentySeeds) {
   }
 }
 
-TEST(CalibSolversTest, IssueBoundsHoldWhereStatisticsAllow) {
+TEST(CalibSolversTest, TargetBoundsHoldWhereStatisticsAllow) {
   for (const Solver& solve : {Bind(Lm(CalibParameterisation::kUpper9), FitLm),
                               Bind(Acor(CalibParameterisation::kUpper9), FitAcor)}) {
     const Figures many = Collect(solve, kManyPoses, kSigma_g);

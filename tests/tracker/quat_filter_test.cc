@@ -689,7 +689,7 @@ TEST(QuatFilterTest, StartingWithAMagnetOnTheSensorLearnsTheEarthFieldFromTheFit
   EXPECT_LE(worst_heading_rad, kHeadingTol_rad);
 }
 
-// #8: unit norm over 10^7 updates (about 3 s in Release; the normalisation after every
+// Unit norm over 10^7 updates (about 3 s in Release; the normalisation after every
 // rotation keeps it at rounding level, checked every 10^6 updates, not only at the end).
 TEST(QuatFilterTest, UnitNormOverTenMillionUpdates) {
   constexpr double kNormTol = 1e-12;

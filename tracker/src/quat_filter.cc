@@ -30,8 +30,8 @@ constexpr int kHeading = kTheta + 2;
 constexpr double kModelSelectTau_s = 1.0;
 // a failing raw field counts as passing again once its low-passed disagreement is below this (in
 // tolerances): hysteresis against the flicker of a field near the tolerance. the disagreement is
-// not clipped, so after a strong disturbance this takes a few seconds; clipping it let lucky
-// stretches inside BROAD 32's magnet phase restart the sphere fit (1.7° → 2.0° there).
+// not clipped, so after a strong disturbance this takes a few seconds; clipped, it would let lucky
+// stretches inside BROAD 32's magnet phase restart the sphere fit (2.0° there instead of 1.7°).
 constexpr double kRawBackBelow = 0.5;
 // how often the sphere fit is re-solved: the solve costs a few per-sample updates, and the offset
 // changes only when the sensor has turned, which takes longer than this.
@@ -276,7 +276,7 @@ void QuatFilter::UpdateAcc(const ImuSample& sample, double dt_s) {
   // the gate looks at the low-passed vector, the one that is used: a sustained acceleration (or a
   // low-pass still settling after a large one) shows as a norm away from g. single samples far from
   // g are normal in a swing or a tap and average out; gating on them would starve fast motion of
-  // tilt corrections (BROAD trial 28: 2.2° → 4.8° total with a 3 m/s² per-sample gate).
+  // tilt corrections (BROAD trial 28: 4.8° total with a 3 m/s² per-sample gate, 2.2° without).
   const bool usable =
       lp_norm > kMinNorm && (params_.acc_gate_mps2 <= 0.0 ||
                              std::abs(lp_norm - params_.gravity_mps2) <= params_.acc_gate_mps2);
@@ -324,7 +324,7 @@ void QuatFilter::UpdateMag(const ImuSample& sample, double dt_s) {
   }
   if (st.mag_ref_settle_left_s > 0.0) {
     // still learning the first reference: it follows every sample, and every sample steers the
-    // heading (nothing to test it against yet, as with the first sample's reference before).
+    // heading (nothing to test it against yet, as for the first sample when mag_ref_settle_s = 0).
     st.mag_ref_settle_left_s -= dt_s;
     const double settle_gain = LowPassGain(dt_s, params_.mag_ref_settle_s / 3.0);
     st.mag_ref_norm_uT += settle_gain * (raw.norm_uT - st.mag_ref_norm_uT);

@@ -24,7 +24,7 @@ struct Table2Row {
   const char* axis;   ///< "x" | "y" | "z" (the paper's G frame = the tracker's NED)
   double mean_cm, std_cm, rms_cm;
 };
-/// The paper's Table 2, as in ../shared/PAPER.md: elbow X, Y, Z, then wrist X, Y, Z.
+/// The paper's Table 2: elbow X, Y, Z, then wrist X, Y, Z.
 extern const std::array<Table2Row, 6> kPaperTable2;
 
 /// Writes into `out_dir` (created if missing): position_error.png (elbow and wrist error per axis

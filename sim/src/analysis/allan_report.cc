@@ -9,6 +9,7 @@
 #include "sim/io/atomic_file.h"
 #include "sim/io/errors.h"
 #include "sim/io/imu_csv.h"
+#include "sim/io/one_line.h"
 
 namespace armsim::sim {
 namespace {
@@ -16,12 +17,6 @@ namespace {
 constexpr std::size_t kMinSamples = 10;     // fewer: not a single τ with 10 clusters
 constexpr double kIrregularStepTol = 0.10;  // relative deviation of a time step from the median
 constexpr double kRateMismatchTol = 0.01;   // --rate vs the CSV's median rate
-
-std::string Num(double v, const char* fmt = "%.4g") {
-  char buf[64];
-  std::snprintf(buf, sizeof buf, fmt, v);
-  return buf;
-}
 
 // Unit suffixes of the JSON keys, per signal unit (σ has the unit of the signal).
 struct KeyUnits {
@@ -143,8 +138,8 @@ AllanResult AnalyseImuAllanFile(const std::string& csv_path, std::optional<doubl
   result.input_path = csv_path;
   result.rate_from_option = rate_hz.has_value();
   if (rate_hz && std::abs(rate / median_rate - 1.0) > kRateMismatchTol) {
-    result.notes.push_back("--rate " + Num(rate, "%.6g") +
-                           " Hz differs from the CSV's median rate " + Num(median_rate, "%.6g") +
+    result.notes.push_back("--rate " + FormatNumber(rate, "%.6g") +
+                           " Hz differs from the CSV's median rate " + FormatNumber(median_rate, "%.6g") +
                            " Hz");
   }
   const double dt_med = 1.0 / median_rate;
@@ -157,7 +152,7 @@ AllanResult AnalyseImuAllanFile(const std::string& csv_path, std::optional<doubl
   }
   if (irregular > 0) {
     result.notes.push_back(std::to_string(irregular) + " time steps differ from the median " +
-                           Num(dt_med) + " s by more than 10 % (largest " + Num(largest) +
+                           FormatNumber(dt_med) + " s by more than 10 % (largest " + FormatNumber(largest) +
                            " s): the Allan deviation assumes uniform sampling");
   }
   } catch (const InputError&) {

@@ -6,7 +6,7 @@
 #include <cmath>
 #include <stdexcept>
 
-#include "sim/motion/motion.h"
+#include "sim/model/min_jerk.h"
 #include "tracker/calib_solvers.h"
 #include "tracker/param_error.h"
 #include "tracker/static_detector.h"

@@ -1,5 +1,6 @@
 #include "sim/calibration/calibration_run.h"
 
+#include <Eigen/LU>
 #include <cerrno>
 #include <chrono>
 #include <cmath>

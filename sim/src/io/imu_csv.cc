@@ -592,11 +592,6 @@ constexpr double kDegPerSecondLimit_radps = 35.0;  // ≈ 2000°/s: no arm susta
 constexpr double kSustained_s = 0.1;               // … for this long (and ≥ 3 samples)
 constexpr double kAccMedianMin_mps2 = 5.0, kAccMedianMax_mps2 = 20.0;  // median |a| plausible
 
-std::string Num(double v, const char* fmt = "%.4g") {
-  char buf[64];
-  std::snprintf(buf, sizeof buf, fmt, v);
-  return buf;
-}
 }  // namespace
 
 void ImuUnitsCheck::Reserve(std::size_t rows) {
@@ -613,9 +608,9 @@ void ImuUnitsCheck::Add(const tracker::ImuSample& s, std::size_t line) {
     if (run_ >= 3 && s.t_s - run_t_ >= kSustained_s) {
       throw ImuUnitsError(path_ + ":" + std::to_string(run_line_) + ": columns " +
                           (*short_ ? "gx,gy,gz" : "gyr_x_radps,gyr_y_radps,gyr_z_radps") +
-                          ": |angular rate| stays above " + Num(kDegPerSecondLimit_radps) +
-                          " for " + Num(s.t_s - run_t_, "%.2f") + " s from this line (up to " +
-                          Num(peak_) + "): expected rad/s; these look like deg/s (multiply by pi/180)");
+                          ": |angular rate| stays above " + FormatNumber(kDegPerSecondLimit_radps) +
+                          " for " + FormatNumber(s.t_s - run_t_, "%.2f") + " s from this line (up to " +
+                          FormatNumber(peak_) + "): expected rad/s; these look like deg/s (multiply by pi/180)");
     }
   } else {
     run_ = 0;
@@ -635,9 +630,9 @@ void ImuUnitsCheck::Finish() {
   if (median >= 500.0 && median <= 2000.0) hint = "; these look like mg (multiply by 0.00980665)";
   throw ImuUnitsError(path_ + ": columns " +
                       (*short_ ? "ax,ay,az" : "acc_x_mps2,acc_y_mps2,acc_z_mps2") +
-                      ": the median |specific force| is " + Num(median) +
-                      ", expected m/s² (about 9.81 at rest; plausible " + Num(kAccMedianMin_mps2) +
-                      "–" + Num(kAccMedianMax_mps2) + ")" + hint);
+                      ": the median |specific force| is " + FormatNumber(median) +
+                      ", expected m/s² (about 9.81 at rest; plausible " + FormatNumber(kAccMedianMin_mps2) +
+                      "–" + FormatNumber(kAccMedianMax_mps2) + ")" + hint);
 }
 
 void CheckImuUnits(const std::string& path, const std::vector<tracker::ImuSample>& samples,

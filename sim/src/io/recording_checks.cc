@@ -4,17 +4,12 @@
 #include <cstdio>
 
 #include "sim/io/errors.h"
+#include "sim/io/one_line.h"
 
 namespace armsim::sim {
 namespace {
 
 constexpr unsigned kFaultFlags[3] = {kFlagSaturated, kFlagFrozen, kFlagAllZero};
-
-std::string Num(double v) {
-  char buf[64];
-  std::snprintf(buf, sizeof buf, "%.4g", v);
-  return buf;
-}
 
 }  // namespace
 
@@ -58,9 +53,9 @@ std::string NonFiniteWarning(const std::string& path, const ImuCsvReport& report
 std::string GapWarning(const std::string& path, const GapStats& g, double median_step_s) {
   if (g.count == 0) return {};
   return path + ":" + std::to_string(g.first_line) + ": " + std::to_string(g.count) + " gap" +
-         (g.count == 1 ? "" : "s") + " in time (step > " + Num(kGapFactor) + " × the median " +
-         Num(median_step_s) + " s; the first " + Num(g.first_s) +
-         " s before this line, the largest " + Num(g.largest_s) + " s): the rows after them " +
+         (g.count == 1 ? "" : "s") + " in time (step > " + FormatNumber(kGapFactor) + " × the median " +
+         FormatNumber(median_step_s) + " s; the first " + FormatNumber(g.first_s) +
+         " s before this line, the largest " + FormatNumber(g.largest_s) + " s): the rows after them " +
          "carry flag 2";
 }
 

@@ -10,13 +10,6 @@ namespace {
 constexpr double kPi = 3.14159265358979323846;
 }  // namespace
 
-Blend MinimumJerkBlend(double tau) {
-  tau = std::clamp(tau, 0.0, 1.0);
-  const double t2 = tau * tau, t3 = t2 * tau;
-  return {t3 * (10.0 - 15.0 * tau + 6.0 * t2), 30.0 * t2 * (1.0 - 2.0 * tau + t2),
-          60.0 * tau * (1.0 - 3.0 * tau + 2.0 * t2)};
-}
-
 MinimumJerkMotion::MinimumJerkMotion(std::vector<Waypoint> waypoints)
     : waypoints_(std::move(waypoints)) {
   if (waypoints_.empty()) throw std::invalid_argument("motion needs at least one waypoint");

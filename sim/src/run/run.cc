@@ -9,22 +9,33 @@
 #include <functional>
 #include <limits>
 #include <memory>
+#include <system_error>
 
-#include "sim/model/arm_model.h"
-#include "sim/io/atomic_file.h"
+#include "run/run_csv.h"
 #include "sim/calibration/bench_calibration.h"
-#include "sim/model/frames.h"
 #include "sim/calibration/calibration_run.h"
-#include "sim/motion/motion_builder.h"
+#include "sim/model/arm_model.h"
+#include "sim/model/frames.h"
 #include "sim/model/mujoco_model.h"
+#include "sim/motion/motion_builder.h"
+#include "sim/run/seed_streams.h"
+#include "sim/run/tracker_report.h"
 #include "sim/sensors/sensor_errors.h"
 #include "sim/sensors/sensor_model.h"
-#include "sim/run/tracker_report.h"
 #include "tracker/rotation.h"
+#include "sim/metrics/metric_catalogue.h"
 
 namespace armsim::sim {
 namespace fs = std::filesystem;
 namespace {
+
+using run_csv::AppendImuRow;
+using run_csv::AppendTimeseriesRow;
+using run_csv::CreateOutputFolder;
+using run_csv::CsvStream;
+using run_csv::TimeseriesHeader;
+
+constexpr double kGravity_mps2 = 9.80665;  // the unit of the fits: g, as in PoseAveragesG
 
 struct Prepared {
   ModelPtr model;
@@ -65,9 +76,9 @@ Prepared Prepare(const Scenario& sc, std::uint64_t seed, const mjModel* shared =
       Eigen::Quaterniond q_mount = Eigen::AngleAxisd(r.x(), Eigen::Vector3d::UnitX()) *
                                    Eigen::AngleAxisd(r.y(), Eigen::Vector3d::UnitY()) *
                                    Eigen::AngleAxisd(r.z(), Eigen::Vector3d::UnitZ());
-      // the axis from a stream of its own per IMU (400 upper, 401 fore): --seed changes it
+      // the axis from a stream of its own per IMU: --seed changes it
       if (imu->mounting_random_rad > 0.0)
-        q_mount = q_mount * RandomMounting(imu->mounting_random_rad, DeriveSeed(seed, 400 + unit));
+        q_mount = q_mount * RandomMounting(imu->mounting_random_rad, DeriveSeed(seed, seed_stream::kMountingAxis + unit));
       if (!r.isZero(0.0) || imu->mounting_random_rad > 0.0) {
         const Eigen::Quaterniond q = (tracker::QuatFromWxyz(qs) * q_mount).normalized();
         tracker::QuatToWxyz(q, qs);
@@ -84,7 +95,7 @@ Prepared Prepare(const Scenario& sc, std::uint64_t seed, const mjModel* shared =
       p.motion = std::make_unique<LaxityMotion>(
           std::move(p.motion), kElbowCarrying, sc.arm.laxity_rms_deg * tracker::kRadPerDeg,
           sc.arm.laxity_band_hz[0], sc.arm.laxity_band_hz[1], sc.arm.laxity_components,
-          DeriveSeed(seed, 200));
+          DeriveSeed(seed, seed_stream::kLaxity));
       // the wandering hinge must stay inside its range (checked every 10 ms of the motion)
       const ArmModel arm(p.model.get());
       const int id = arm.jnt_id[kElbowCarrying];
@@ -107,132 +118,6 @@ Prepared Prepare(const Scenario& sc, std::uint64_t seed, const mjModel* shared =
     throw ScenarioError(sc.motion_where + ": motion: " + e.what());
   }
   return p;
-}
-
-}  // namespace
-
-void CheckScenarioRunnable(const Scenario& scenario) { Prepare(scenario, scenario.seed); }
-
-RunResult RunScenario(const Scenario& sc, std::optional<std::uint64_t> seed) {
-  RunOptions o;
-  o.seed = seed;
-  return RunScenario(sc, o);
-}
-
-const char* const kImuCsvHeader =
-    "t_s,gyr_x_radps,gyr_y_radps,gyr_z_radps,acc_x_mps2,acc_y_mps2,acc_z_mps2,mag_x_uT,mag_y_uT,"
-    "mag_z_uT";
-
-namespace {
-
-void Append(std::string& s, double v) { s += FormatDouble(v); }
-void AppendVec(std::string& s, const Eigen::Vector3d& v) {
-  for (int i = 0; i < 3; ++i) s += ',', Append(s, v[i]);
-}
-void AppendQuat(std::string& s, const Eigen::Quaterniond& q) {
-  double wxyz[4];
-  tracker::QuatToWxyz(q, wxyz);
-  for (double c : wxyz) s += ',', Append(s, c);
-}
-
-void AppendImuRow(std::string& s, const tracker::ImuSample& x) {
-  Append(s, x.t_s);
-  AppendVec(s, x.gyr_radps);
-  AppendVec(s, x.acc_mps2);
-  AppendVec(s, x.mag_uT);
-  s += '\n';
-}
-
-std::string TimeseriesHeader() {
-  std::string s = "t_s";
-  for (const char* who : {"true", "est"}) {
-    for (const char* seg : {"upper", "fore"})
-      for (const char* c : {"w", "x", "y", "z"})
-        s += std::string(",") + who + "_q_world_" + seg + "_" + c;
-    for (const char* joint : {"elbow", "wrist"})
-      for (const char* c : {"x", "y", "z"})
-        s += std::string(",") + who + "_" + joint + "_" + c + "_m";
-    for (const char* a : {"flexion", "carrying", "pronation"})
-      s += std::string(",") + who + "_" + a + "_deg";
-  }
-  s += ",err_upper_deg,err_fore_deg,err_elbow_cm,err_wrist_cm";
-  for (const char* joint : kArmJointNames) s += std::string(",true_") + joint + "_deg";
-  s += '\n';
-  return s;
-}
-
-void AppendTimeseriesRow(std::string& s, const TruthSample& t, const tracker::ArmEstimate& e) {
-  using tracker::kDegPerRad;
-  Append(s, t.t_s);
-  AppendQuat(s, t.q_world_upper);
-  AppendQuat(s, t.q_world_fore);
-  AppendVec(s, t.elbow_m);
-  AppendVec(s, t.wrist_m);
-  for (double a : {t.flexion_rad, t.carrying_rad, t.pronation_rad})
-    s += ',', Append(s, a * kDegPerRad);
-  AppendQuat(s, e.q_world_upper);
-  AppendQuat(s, e.q_world_fore);
-  AppendVec(s, e.pose.elbow_m);
-  AppendVec(s, e.pose.wrist_m);
-  for (double a : {e.angles.flexion_rad, e.angles.carrying_rad, e.angles.pronation_rad})
-    s += ',', Append(s, a * kDegPerRad);
-  s += ',',
-      Append(s, tracker::ErrorBetween(e.q_world_upper, t.q_world_upper).total_rad * kDegPerRad);
-  s += ',', Append(s, tracker::ErrorBetween(e.q_world_fore, t.q_world_fore).total_rad * kDegPerRad);
-  s += ',', Append(s, 100.0 * (e.pose.elbow_m - t.elbow_m).norm());
-  s += ',', Append(s, 100.0 * (e.pose.wrist_m - t.wrist_m).norm());
-  for (double q : t.q_rad) s += ',', Append(s, q * kDegPerRad);
-  s += '\n';
-}
-
-/// A CSV written a block of rows at a time into an AtomicFileWriter: a long run's CSV is never
-/// held whole in memory (an hour at 25 Hz is ~60 MB of text), and one that is not committed
-/// leaves no file. Failures throw OutputError naming the file.
-class CsvStream {
- public:
-  CsvStream(const std::string& path, std::string header) try : w_(path), block_(std::move(header)) {
-  } catch (const std::runtime_error& e) {
-    throw OutputError(e.what());
-  }
-  std::string& text() { return block_; }  ///< append a row, then call RowDone
-  void RowDone() {
-    if (block_.size() >= (1u << 16)) Flush();
-  }
-  void Commit() {
-    Flush();
-    try {
-      w_.Commit();
-    } catch (const std::runtime_error& e) {
-      throw OutputError(e.what());
-    }
-  }
-
- private:
-  void Flush() {
-    try {
-      w_.Write(block_);
-    } catch (const std::runtime_error& e) {
-      throw OutputError(e.what());
-    }
-    block_.clear();
-  }
-  AtomicFileWriter w_;
-  std::string block_;
-};
-
-/// Writes `rows` rows through `append(text, i)` into `path` atomically.
-template <typename AppendRow>
-void WriteCsvAtomic(const std::string& path, const std::string& header, std::size_t rows,
-                    AppendRow&& append) {
-  CsvStream csv(path, header);
-  for (std::size_t i = 0; i < rows; ++i) append(csv.text(), i), csv.RowDone();
-  csv.Commit();
-}
-
-void CreateOutputFolder(const std::string& dir) {
-  std::error_code ec;
-  fs::create_directories(dir, ec);
-  if (ec) throw OutputError(dir + ": cannot create output folder: " + ec.message());
 }
 
 // The truth samples from the oldest one an estimate may still pair with (all of them when
@@ -282,251 +167,315 @@ struct TrackerRun {
   }
 };
 
-}  // namespace
-
-RunResult RunScenario(const Scenario& sc, const RunOptions& options) {
-  const auto t0 = std::chrono::steady_clock::now();
-  RunResult run;
-  run.scenario = sc;
-  run.seed = options.seed.value_or(sc.seed);
-  Prepared p = Prepare(sc, run.seed, options.model);
-  const double rate_hz = sc.upper.rate_hz;  // the truth's and the estimates' rate
-
-  // the soft tissue's random motion: a stream of its own per IMU (500 upper, 501 fore), so
-  // --seed changes it and no other draw moves
-  SoftTissueParams tissue[2] = {sc.upper.soft_tissue, sc.fore.soft_tissue};
-  for (int unit = 0; unit < 2; ++unit) tissue[unit].random_seed = DeriveSeed(run.seed, 500 + unit);
-  // one generator per sensor, derived from the run seed: adding a sensor error to one IMU does
-  // not change the other's draws
-  Rng rng_upper(DeriveSeed(run.seed, 0)), rng_fore(DeriveSeed(run.seed, 1));
-  ImuErrors drawn[2];  // each unit's drawn instance (tolerances applied): the calibration's truth
-  auto make = [&](const ImuConfig& imu, std::uint64_t unit) -> std::unique_ptr<SensorModel> {
-    if (imu.IsIdeal()) return std::make_unique<IdealSensorModel>();
-    // the unit's tolerances come from their own stream, apart from its noise
-    auto model = std::make_unique<ErrorSensorModel>(imu.errors, DeriveSeed(run.seed, 100 + unit));
-    drawn[unit] = model->unit();
-    return model;
-  };
-  const std::unique_ptr<SensorModel> part_upper = make(sc.upper, 0), part_fore = make(sc.fore, 1);
-
-  // each IMU's bench calibration: the same drawn unit (stream 100 + unit) turned on a bench,
-  // with noise of its own (stream 500 + unit); sim/bench_calibration.h. Done first, so that the
-  // samples are corrected as they come.
-  Json bench;
-  std::optional<BenchCalibrationResult> bench_cal[2];
-  for (int unit = 0; unit < 2; ++unit) {
-    const ImuConfig& imu = unit == 0 ? sc.upper : sc.fore;
-    if (!imu.bench_calibration.enabled) continue;
-    bench_cal[unit] = RunBenchCalibration(
-        imu.bench_calibration, imu.errors, DeriveSeed(run.seed, 100 + unit),
-        DeriveSeed(run.seed, 500 + unit), imu.rate_hz,
-        NedFromMj(Eigen::Vector3d(p.model->opt.gravity[0], p.model->opt.gravity[1],
-                                  p.model->opt.gravity[2])),
-        NedFromMj(Eigen::Vector3d(p.model->opt.magnetic[0], p.model->opt.magnetic[1],
-                                  p.model->opt.magnetic[2])));
-    bench[unit == 0 ? "upper" : "fore"] = bench_cal[unit]->metrics;
+// One run, phase by phase: the parts and their calibrations, the trackers, the playback with the
+// sensors measuring and the live trackers tracking as the arm moves, the trackers that need the
+// run's own fit, then the metrics.
+class ScenarioRun {
+ public:
+  ScenarioRun(const Scenario& sc, const RunOptions& options)
+      : sc_(sc), options_(options), t0_(std::chrono::steady_clock::now()) {
+    run_.scenario = sc;
+    run_.seed = options.seed.value_or(sc.seed);
+    p_ = Prepare(sc, run_.seed, options.model);
   }
-  const double g = 9.80665;  // the unit of the fits: g, as in PoseAveragesG
+
+  RunResult Run() {
+    MakeParts();
+    BenchCalibrate();
+    MakeTrackers();
+    OpenStreams();
+    Play();
+    FitAndTrackCalibrated();
+    for (auto& t : trackers_)
+      if (t->tracker) t->summary = t->tracker->summary();
+    if (!options_.keep_series) {
+      run_.upper.clear(), run_.upper.shrink_to_fit(), run_.fore.clear(), run_.fore.shrink_to_fit();
+    }
+    if (csv_imu_[0]) csv_imu_[0]->Commit(), csv_imu_[1]->Commit(), csv_timeseries_->Commit();
+    WriteMetrics();
+    return std::move(run_);
+  }
+
+ private:
+  std::uint64_t Seed(std::uint64_t stream) const { return DeriveSeed(run_.seed, stream); }
+  const ImuConfig& Imu(int unit) const { return unit == 0 ? sc_.upper : sc_.fore; }
+
+  // each unit's sensor model; its tolerances are drawn from a stream of their own, apart from its
+  // noise, and kept (drawn_) as the calibration's truth
+  void MakeParts() {
+    for (int unit = 0; unit < 2; ++unit) {
+      const ImuConfig& imu = Imu(unit);
+      if (imu.IsIdeal()) {
+        part_[unit] = std::make_unique<IdealSensorModel>();
+        continue;
+      }
+      auto model = std::make_unique<ErrorSensorModel>(
+          imu.errors, Seed(seed_stream::kUnitTolerances + static_cast<std::uint64_t>(unit)));
+      drawn_[unit] = model->unit();
+      part_[unit] = std::move(model);
+    }
+  }
+
+  // each IMU's bench calibration: the same drawn unit turned on a bench, with noise of its own;
+  // sim/calibration/bench_calibration.h. Done first, so that the samples are corrected as they
+  // come.
+  void BenchCalibrate() {
+    const mjModel* m = p_.model.get();
+    for (int unit = 0; unit < 2; ++unit) {
+      const ImuConfig& imu = Imu(unit);
+      if (!imu.bench_calibration.enabled) continue;
+      const auto u = static_cast<std::uint64_t>(unit);
+      bench_cal_[unit] = RunBenchCalibration(
+          imu.bench_calibration, imu.errors, Seed(seed_stream::kUnitTolerances + u),
+          Seed(seed_stream::kSoftTissue + u), imu.rate_hz,
+          NedFromMj(Eigen::Vector3d(m->opt.gravity[0], m->opt.gravity[1], m->opt.gravity[2])),
+          NedFromMj(Eigen::Vector3d(m->opt.magnetic[0], m->opt.magnetic[1], m->opt.magnetic[2])));
+      bench_[unit == 0 ? "upper" : "fore"] = bench_cal_[unit]->metrics;
+    }
+  }
 
   // The trackers: every one that needs no fit to the run's own samples runs while the arm plays;
   // those with tracker.calibrate run after it, on the samples corrected by that fit, which needs
   // the whole recording (and then so does the truth they are paired with).
-  std::vector<std::unique_ptr<TrackerRun>> trackers;  // the scenario's own first, then compare:
-  trackers.push_back(std::make_unique<TrackerRun>(sc.tracker, sc));
-  for (const ComparisonEntry& c : sc.compare) trackers.push_back(std::make_unique<TrackerRun>(c.tracker, sc));
-  bool any_calibrate = false;
-  for (auto& t : trackers) {
-    any_calibrate |= t->cfg->calibrate;
-    TrackerRun* r = t.get();
-    if (!r->cfg->calibrate)
-      r->tracker = std::make_unique<tracker::ArmTracker>(
-          r->cfg->params, [r](const tracker::ArmEstimate& e) { r->waiting.push_back(e); });
+  void MakeTrackers() {
+    trackers_.push_back(std::make_unique<TrackerRun>(sc_.tracker, sc_));
+    for (const ComparisonEntry& c : sc_.compare)
+      trackers_.push_back(std::make_unique<TrackerRun>(c.tracker, sc_));
+    for (auto& t : trackers_) {
+      any_calibrate_ |= t->cfg->calibrate;
+      TrackerRun* r = t.get();
+      if (!r->cfg->calibrate)
+        r->tracker = std::make_unique<tracker::ArmTracker>(
+            r->cfg->params, [r](const tracker::ArmEstimate& e) { r->waiting.push_back(e); });
+    }
+    // the measured samples whole: for RunResult, or for the `calibration:` fit; the corrected
+    // ones and the truth whole (any_calibrate_): for the trackers that use the fit
+    keep_raw_ = options_.keep_series || sc_.calibration.enabled;
+    trackers_.front()->on_pair = [this](const TruthSample& t, const tracker::ArmEstimate& e) {
+      if (csv_timeseries_)
+        AppendTimeseriesRow(csv_timeseries_->text(), t, e), csv_timeseries_->RowDone();
+      if (options_.keep_series) run_.truth.push_back(t), run_.estimate.push_back(e);
+    };
   }
-  // the measured samples whole: for RunResult, or for the `calibration:` fit; the corrected ones
-  // and the truth whole (any_calibrate): for the trackers that use the fit
-  const bool keep_raw = options.keep_series || sc.calibration.enabled;
 
   // outputs written as the run goes
-  std::optional<CsvStream> csv_imu[2], csv_timeseries;
-  if (!options.stream_dir.empty()) {
-    CreateOutputFolder(options.stream_dir);
+  void OpenStreams() {
+    if (options_.stream_dir.empty()) return;
+    const fs::path dir(options_.stream_dir);
+    CreateOutputFolder(options_.stream_dir);
     std::error_code ec;  // the folder's old results are being replaced: it no longer looks complete
-    fs::remove(fs::path(options.stream_dir) / "metrics.json", ec);
+    fs::remove(dir / "metrics.json", ec);
     const std::string header = std::string(kImuCsvHeader) + "\n";
-    csv_imu[0].emplace((fs::path(options.stream_dir) / "imu_upper.csv").string(), header);
-    csv_imu[1].emplace((fs::path(options.stream_dir) / "imu_fore.csv").string(), header);
-    csv_timeseries.emplace((fs::path(options.stream_dir) / "timeseries.csv").string(),
-                           TimeseriesHeader());
-    run.streamed_to = options.stream_dir;
+    csv_imu_[0].emplace((dir / "imu_upper.csv").string(), header);
+    csv_imu_[1].emplace((dir / "imu_fore.csv").string(), header);
+    csv_timeseries_.emplace((dir / "timeseries.csv").string(), TimeseriesHeader());
+    run_.streamed_to = options_.stream_dir;
   }
-  trackers.front()->on_pair = [&](const TruthSample& t, const tracker::ArmEstimate& e) {
-    if (csv_timeseries) AppendTimeseriesRow(csv_timeseries->text(), t, e), csv_timeseries->RowDone();
-    if (options.keep_series) run.truth.push_back(t), run.estimate.push_back(e);
-  };
+
+  template <class F>
+  void ForLive(F&& f) {  // the trackers that run during the playback
+    for (auto& t : trackers_)
+      if (t->tracker) f(*t);
+  }
+
+  void PairLive(bool ended) {
+    std::size_t keep_from = std::numeric_limits<std::size_t>::max();
+    ForLive([&](TrackerRun& t) {
+      t.Pair(truth_, rate_hz_, ended);
+      keep_from = std::min(keep_from, t.paired);
+    });
+    if (!any_calibrate_) truth_.DropBefore(keep_from);
+  }
+
+  // the new samples: written, corrected (calibration file, bench calibration), given to the
+  // live trackers — an upper-arm sample once every forearm sample up to its time has been
+  void Take(bool ended) {
+    for (int unit : {1, 0}) {
+      const ImuConfig& imu = Imu(unit);
+      for (const tracker::ImuSample& raw : fresh_[unit]) {
+        ++samples_[unit];
+        if (csv_imu_[unit]) AppendImuRow(csv_imu_[unit]->text(), raw), csv_imu_[unit]->RowDone();
+        if (keep_raw_) (unit == 0 ? run_.upper : run_.fore).push_back(raw);
+        tracker::ImuSample x = raw;
+        if (imu.accel_calibration) CorrectAccelSample(*imu.accel_calibration, x, kGravity_mps2);
+        if (bench_cal_[unit]) CorrectBenchSample(*bench_cal_[unit], x);
+        if (any_calibrate_) corrected_[unit].push_back(x);
+        if (unit == 1) {
+          fore_newest_s_ = std::max(fore_newest_s_, x.t_s);
+          ForLive([&](TrackerRun& t) { t.tracker->AddFore(x); });
+        } else {
+          upper_waiting_.push_back(x);
+        }
+      }
+      fresh_[unit].clear();
+    }
+    while (!upper_waiting_.empty() && (ended || upper_waiting_.front().t_s < fore_newest_s_)) {
+      ForLive([&](TrackerRun& t) { t.tracker->AddUpper(upper_waiting_.front()); });
+      upper_waiting_.pop_front();
+    }
+    PairLive(false);
+  }
 
   // the sensors measure while the arm plays: the internal-rate signals are never held whole
   // (an hour at 1 kHz would be ~0.5 GB), and with keep_series false nor are the samples
-  const std::size_t steps = PlaybackSteps(*p.motion, sc.internal_rate_hz);
-  std::vector<tracker::ImuSample> fresh[2];  // each stream's newest samples, not yet taken
-  const std::unique_ptr<MeasureStream> measure[2] = {
-      part_upper->Start(sc.internal_rate_hz, steps, sc.upper.rate_hz, rng_upper, fresh[0]),
-      part_fore->Start(sc.internal_rate_hz, steps, sc.fore.rate_hz, rng_fore, fresh[1])};
-  std::vector<tracker::ImuSample> corrected[2];  // any_calibrate: what the trackers saw
-  std::deque<tracker::ImuSample> upper_waiting;  // until the forearm has passed its time
-  double fore_newest_s = -std::numeric_limits<double>::infinity();
-  std::size_t samples[2] = {0, 0};
-  TruthWindow truth;
-  auto live = [&](auto&& f) {  // the trackers that run during the playback
-    for (auto& t : trackers)
-      if (t->tracker) f(*t);
-  };
-  auto pair_live = [&](bool ended) {
-    std::size_t keep_from = std::numeric_limits<std::size_t>::max();
-    live([&](TrackerRun& t) {
-      t.Pair(truth, rate_hz, ended);
-      keep_from = std::min(keep_from, t.paired);
-    });
-    if (!any_calibrate) truth.DropBefore(keep_from);
-  };
-  // the new samples: written, corrected (calibration file, bench calibration), given to the
-  // live trackers — an upper-arm sample once every forearm sample up to its time has been
-  auto take = [&](bool ended) {
-    for (int unit : {1, 0}) {
-      const ImuConfig& imu = unit == 0 ? sc.upper : sc.fore;
-      for (const tracker::ImuSample& raw : fresh[unit]) {
-        ++samples[unit];
-        if (csv_imu[unit]) AppendImuRow(csv_imu[unit]->text(), raw), csv_imu[unit]->RowDone();
-        if (keep_raw) (unit == 0 ? run.upper : run.fore).push_back(raw);
-        tracker::ImuSample x = raw;
-        if (imu.accel_calibration) CorrectAccelSample(*imu.accel_calibration, x, g);
-        if (bench_cal[unit]) CorrectBenchSample(*bench_cal[unit], x);
-        if (any_calibrate) corrected[unit].push_back(x);
-        if (unit == 1) {
-          fore_newest_s = std::max(fore_newest_s, x.t_s);
-          live([&](TrackerRun& t) { t.tracker->AddFore(x); });
-        } else {
-          upper_waiting.push_back(x);
-        }
-      }
-      fresh[unit].clear();
-    }
-    while (!upper_waiting.empty() && (ended || upper_waiting.front().t_s < fore_newest_s)) {
-      live([&](TrackerRun& t) { t.tracker->AddUpper(upper_waiting.front()); });
-      upper_waiting.pop_front();
-    }
-    pair_live(false);
-  };
-  PlaybackResult pb = Play(
-      p.model.get(), *p.motion, sc.internal_rate_hz, rate_hz, tissue[0], tissue[1],
-      options.model != nullptr ? options.data : nullptr,
-      [&](const IdealImuPoint& upper, const IdealImuPoint& fore) {
-        measure[0]->Push(upper);
-        measure[1]->Push(fore);
-        if (!fresh[0].empty() || !fresh[1].empty()) take(false);
-      },
-      [&](const TruthSample& t) { truth.Push(t); });
-  measure[0]->Finish();
-  measure[1]->Finish();
-  take(true);
-  live([&](TrackerRun& t) { t.tracker->Finish(); });
-  pair_live(true);
-  run.steps = pb.steps;
-  p.motion.reset();  // a long square's IK knots are tens of MB, and nothing after this plays
+  void Play() {
+    // the soft tissue's random motion: a stream of its own per IMU, so --seed changes it and no
+    // other draw moves
+    SoftTissueParams tissue[2] = {sc_.upper.soft_tissue, sc_.fore.soft_tissue};
+    for (int unit = 0; unit < 2; ++unit)
+      tissue[unit].random_seed = Seed(seed_stream::kSoftTissue + static_cast<std::uint64_t>(unit));
+    // one generator per sensor: adding a sensor error to one IMU does not change the other's draws
+    Rng rng[2] = {Rng(Seed(seed_stream::kSensorNoise)), Rng(Seed(seed_stream::kSensorNoise + 1))};
+    const std::size_t steps = PlaybackSteps(*p_.motion, sc_.internal_rate_hz);
+    const std::unique_ptr<MeasureStream> measure[2] = {
+        part_[0]->Start(sc_.internal_rate_hz, steps, sc_.upper.rate_hz, rng[0], fresh_[0]),
+        part_[1]->Start(sc_.internal_rate_hz, steps, sc_.fore.rate_hz, rng[1], fresh_[1])};
+    pb_ = sim::Play(
+        p_.model.get(), *p_.motion, sc_.internal_rate_hz, rate_hz_, tissue[0], tissue[1],
+        options_.model != nullptr ? options_.data : nullptr,
+        [&](const IdealImuPoint& upper, const IdealImuPoint& fore) {
+          measure[0]->Push(upper);
+          measure[1]->Push(fore);
+          if (!fresh_[0].empty() || !fresh_[1].empty()) Take(false);
+        },
+        [&](const TruthSample& t) { truth_.Push(t); });
+    measure[0]->Finish();
+    measure[1]->Finish();
+    Take(true);
+    ForLive([&](TrackerRun& t) { t.tracker->Finish(); });
+    PairLive(true);
+    run_.steps = pb_.steps;
+    p_.motion.reset();  // a long square's IK knots are tens of MB, and nothing after this plays
+  }
 
   // the run's own fit (the `calibration:` block) to the whole recording, and the trackers that
   // use it (tracker.calibrate), on the fitted unit's samples corrected by it
-  Json calibration;  // `calibration:` block (sim/calibration_run.h)
-  const bool cal_fore = sc.calibration.imu == "fore";
-  std::optional<tracker::AccelCalibration> fitted;
-  if (sc.calibration.enabled) {
-    calibration = RunCalibration(sc.calibration, cal_fore ? run.fore : run.upper,
-                                 drawn[cal_fore ? 1 : 0].acc, DeriveSeed(run.seed, 300), &fitted);
-  }
-  if (any_calibrate) {
+  void FitAndTrackCalibrated() {
+    const bool cal_fore = sc_.calibration.imu == "fore";
+    std::optional<tracker::AccelCalibration> fitted;
+    if (sc_.calibration.enabled) {
+      calibration_ = RunCalibration(sc_.calibration, cal_fore ? run_.fore : run_.upper,
+                                    drawn_[cal_fore ? 1 : 0].acc,
+                                    Seed(seed_stream::kCalibration), &fitted);
+    }
+    if (!any_calibrate_) return;
     // without a fit (status ill_conditioned or diverged) the tracker sees the samples
     // uncorrected, and metrics say so
-    calibration["applied"] = fitted.has_value();
+    calibration_["applied"] = fitted.has_value();
     if (fitted)
-      for (tracker::ImuSample& x : corrected[cal_fore ? 1 : 0]) CorrectAccelSample(*fitted, x, g);
-    for (auto& t : trackers) {
+      for (tracker::ImuSample& x : corrected_[cal_fore ? 1 : 0])
+        CorrectAccelSample(*fitted, x, kGravity_mps2);
+    for (auto& t : trackers_) {
       if (!t->cfg->calibrate) continue;
-      tracker::ArmTrack track = tracker::RunArmTracker(corrected[0], corrected[1], t->cfg->params);
+      tracker::ArmTrack track = tracker::RunArmTracker(corrected_[0], corrected_[1], t->cfg->params);
       t->waiting.assign(track.estimates.begin(), track.estimates.end());
       track.estimates = {};
-      t->Pair(truth, rate_hz, true);
+      t->Pair(truth_, rate_hz_, true);
       t->summary = std::move(track);
     }
   }
-  for (auto& t : trackers)
-    if (t->tracker) t->summary = t->tracker->summary();
-  if (!options.keep_series) run.upper.clear(), run.upper.shrink_to_fit(), run.fore.clear(), run.fore.shrink_to_fit();
-  if (csv_imu[0]) csv_imu[0]->Commit(), csv_imu[1]->Commit(), csv_timeseries->Commit();
 
-  const double wall_s =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  Json& m = run.metrics;
-  m["scenario"] = sc.name;
-  m["scenario_file"] = sc.file;
-  m["description"] = sc.description;
-  m["seed"] = run.seed;
-  m["tracker"] = TrackerBlock(sc.tracker);
-  m["imu"] = Json{{"upper",
-                   {{"rate_hz", sc.upper.rate_hz}, {"sensors", sc.upper.Description()},
-                    {"samples", samples[0]}}},
-                  {"fore",
-                   {{"rate_hz", sc.fore.rate_hz}, {"sensors", sc.fore.Description()},
-                    {"samples", samples[1]}}}};
-  for (auto [name, imu] : {std::pair{"upper", &sc.upper}, std::pair{"fore", &sc.fore}})
-    if (!imu->calibration_file.empty()) m["imu"][name]["calibration_file"] = imu->calibration_file;
-  for (int unit = 0; unit < 2; ++unit) {  // the injected mounting, segment ← sensor, w ≥ 0
-    Eigen::Quaterniond q = p.q_segment_sensor[unit];
-    if (q.w() < 0.0) q.coeffs() = -q.coeffs();
-    m["imu"][unit == 0 ? "upper" : "fore"]["mounting_true_wxyz"] = {q.w(), q.x(), q.y(), q.z()};
-  }
-  // the tracker's own blocks: score (the calibration posture is not scored: warmup_s counts from
-  // the motion's own start), then the constraint, alignment, filter and magnetic blocks
-  auto blocks = [&](const TrackerRun& t) {
-    return t.scorer.Blocks(t.summary, p.q_segment_sensor[0], p.q_segment_sensor[1]);
-  };
-  const Json main_blocks = blocks(*trackers.front());
-  for (auto it = main_blocks.begin(); it != main_blocks.end(); ++it) m[it.key()] = *it;
-  std::vector<Json> variant_blocks;  // with options.variant_metrics, one per compare: entry
-  if (!sc.compare.empty()) {
-    // every variant on the very same measured signals (sim/scenario.h, ComparisonEntry)
-    Json rows = Json::array();
-    for (std::size_t k = 0; k < sc.compare.size(); ++k) {
-      const TrackerRun& t = *trackers[k + 1];
-      rows.push_back(t.scorer.Row(sc.compare[k], t.summary));
-      if (options.variant_metrics) variant_blocks.push_back(blocks(t));
+  void WriteMetrics() {
+    const double wall_s =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - t0_).count();
+    Json& m = run_.metrics;
+    m["scenario"] = sc_.name;
+    m["scenario_file"] = sc_.file;
+    m["description"] = sc_.description;
+    m["seed"] = run_.seed;
+    m["tracker"] = TrackerBlock(sc_.tracker);
+    m["imu"] = Json{{"upper",
+                     {{"rate_hz", sc_.upper.rate_hz}, {"sensors", sc_.upper.Description()},
+                      {"samples", samples_[0]}}},
+                    {"fore",
+                     {{"rate_hz", sc_.fore.rate_hz}, {"sensors", sc_.fore.Description()},
+                      {"samples", samples_[1]}}}};
+    for (auto [name, imu] : {std::pair{"upper", &sc_.upper}, std::pair{"fore", &sc_.fore}})
+      if (!imu->calibration_file.empty()) m["imu"][name]["calibration_file"] = imu->calibration_file;
+    for (int unit = 0; unit < 2; ++unit) {  // the injected mounting, segment ← sensor, w ≥ 0
+      Eigen::Quaterniond q = p_.q_segment_sensor[unit];
+      if (q.w() < 0.0) q.coeffs() = -q.coeffs();
+      m["imu"][unit == 0 ? "upper" : "fore"]["mounting_true_wxyz"] = {q.w(), q.x(), q.y(), q.z()};
     }
-    m["comparison"] = rows;
-  }
-  m["timing"] = Json{{"wall_s", wall_s},
-                     {"simulated_s", pb.simulated_s},
-                     {"realtime_factor", wall_s > 0.0 ? pb.simulated_s / wall_s : 0.0},
-                     {"internal_rate_hz", sc.internal_rate_hz},
-                     {"internal_steps", pb.steps}};
-  if (sc.calibration.enabled) m["calibration"] = calibration;
-  if (!bench.is_null()) m["bench_calibration"] = bench;
-  run.failures = CheckExpectations(sc.expect, m);
-  m["expect"] = Json{{"passed", run.failures.empty()}, {"failures", run.failures}};
-  for (std::size_t k = 0; k < variant_blocks.size(); ++k) {
-    // the scenario-level blocks as they are, the tracker's own replaced by the variant's
-    Json v;
-    for (auto it = m.begin(); it != m.end(); ++it) {
-      if (it.key() == "tracker") {
-        v["tracker"] = TrackerBlock(sc.compare[k].tracker);
-      } else if (main_blocks.contains(it.key())) {
-        if (variant_blocks[k].contains(it.key())) v[it.key()] = variant_blocks[k][it.key()];
-      } else if (it.key() != "comparison" && it.key() != "expect") {
-        v[it.key()] = *it;
+    // the tracker's own blocks: score (the calibration posture is not scored: warmup_s counts from
+    // the motion's own start), then the constraint, alignment, filter and magnetic blocks
+    auto blocks = [&](const TrackerRun& t) {
+      return t.scorer.Blocks(t.summary, p_.q_segment_sensor[0], p_.q_segment_sensor[1]);
+    };
+    const Json main_blocks = blocks(*trackers_.front());
+    for (auto it = main_blocks.begin(); it != main_blocks.end(); ++it) m[it.key()] = *it;
+    std::vector<Json> variant_blocks;  // with options_.variant_metrics, one per compare: entry
+    if (!sc_.compare.empty()) {
+      // every variant on the very same measured signals (sim/scenario/scenario.h, ComparisonEntry)
+      Json rows = Json::array();
+      for (std::size_t k = 0; k < sc_.compare.size(); ++k) {
+        const TrackerRun& t = *trackers_[k + 1];
+        rows.push_back(t.scorer.Row(sc_.compare[k], t.summary));
+        if (options_.variant_metrics) variant_blocks.push_back(blocks(t));
       }
+      m["comparison"] = rows;
     }
-    for (auto it = variant_blocks[k].begin(); it != variant_blocks[k].end(); ++it)
-      if (!v.contains(it.key())) v[it.key()] = *it;
-    run.variant_metrics.push_back(std::move(v));
+    m["timing"] = Json{{"wall_s", wall_s},
+                       {"simulated_s", pb_.simulated_s},
+                       {"realtime_factor", wall_s > 0.0 ? pb_.simulated_s / wall_s : 0.0},
+                       {"internal_rate_hz", sc_.internal_rate_hz},
+                       {"internal_steps", pb_.steps}};
+    if (sc_.calibration.enabled) m["calibration"] = calibration_;
+    if (!bench_.is_null()) m["bench_calibration"] = bench_;
+    run_.failures = CheckExpectations(sc_.expect, m);
+    m["expect"] = Json{{"passed", run_.failures.empty()}, {"failures", run_.failures}};
+    for (std::size_t k = 0; k < variant_blocks.size(); ++k) {
+      // the scenario-level blocks as they are, the tracker's own replaced by the variant's
+      Json v;
+      for (auto it = m.begin(); it != m.end(); ++it) {
+        if (it.key() == "tracker") {
+          v["tracker"] = TrackerBlock(sc_.compare[k].tracker);
+        } else if (main_blocks.contains(it.key())) {
+          if (variant_blocks[k].contains(it.key())) v[it.key()] = variant_blocks[k][it.key()];
+        } else if (it.key() != "comparison" && it.key() != "expect") {
+          v[it.key()] = *it;
+        }
+      }
+      for (auto it = variant_blocks[k].begin(); it != variant_blocks[k].end(); ++it)
+        if (!v.contains(it.key())) v[it.key()] = *it;
+      run_.variant_metrics.push_back(std::move(v));
+    }
   }
-  return run;
+
+  const Scenario& sc_;
+  const RunOptions& options_;
+  const std::chrono::steady_clock::time_point t0_;
+  RunResult run_;
+  Prepared p_;
+  const double rate_hz_ = sc_.upper.rate_hz;  // the truth's and the estimates' rate
+  std::unique_ptr<SensorModel> part_[2];
+  ImuErrors drawn_[2];  // each unit's drawn instance (tolerances applied): the calibration's truth
+  Json bench_, calibration_;
+  std::optional<BenchCalibrationResult> bench_cal_[2];
+  std::vector<std::unique_ptr<TrackerRun>> trackers_;  // the scenario's own first, then compare:
+  bool any_calibrate_ = false, keep_raw_ = false;
+  std::optional<CsvStream> csv_imu_[2], csv_timeseries_;
+  std::vector<tracker::ImuSample> fresh_[2];      // each stream's newest samples, not yet taken
+  std::vector<tracker::ImuSample> corrected_[2];  // any_calibrate_: what the trackers saw
+  std::deque<tracker::ImuSample> upper_waiting_;  // until the forearm has passed its time
+  double fore_newest_s_ = -std::numeric_limits<double>::infinity();
+  std::size_t samples_[2] = {0, 0};
+  TruthWindow truth_;
+  PlaybackResult pb_;
+};
+
+}  // namespace
+
+void CheckScenarioRunnable(const Scenario& scenario) { Prepare(scenario, scenario.seed); }
+
+RunResult RunScenario(const Scenario& sc, std::optional<std::uint64_t> seed) {
+  RunOptions o;
+  o.seed = seed;
+  return RunScenario(sc, o);
+}
+
+RunResult RunScenario(const Scenario& sc, const RunOptions& options) {
+  return ScenarioRun(sc, options).Run();
 }
 
 std::vector<std::string> CheckExpectations(const std::vector<Expectation>& expect,
@@ -552,42 +501,6 @@ std::vector<std::string> CheckExpectations(const std::vector<Expectation>& expec
     }
   }
   return out;
-}
-
-std::string ImuCsv(const std::vector<tracker::ImuSample>& samples) {
-  std::string s = kImuCsvHeader;
-  s += '\n';
-  s.reserve(samples.size() * 200);
-  for (const auto& x : samples) AppendImuRow(s, x);
-  return s;
-}
-
-void WriteRunOutputs(const RunResult& run, const std::string& dir) {
-  CreateOutputFolder(dir);
-  std::error_code ec;
-  const bool streamed = !run.streamed_to.empty() && fs::equivalent(run.streamed_to, dir, ec);
-  if (!streamed) {
-    const std::string imu_header = std::string(kImuCsvHeader) + "\n";
-    for (const auto& [name, samples] :
-         {std::pair{"imu_upper.csv", &run.upper}, std::pair{"imu_fore.csv", &run.fore}}) {
-      const std::vector<tracker::ImuSample>& rows = *samples;  // a binding is not captured
-      WriteCsvAtomic((fs::path(dir) / name).string(), imu_header, rows.size(),
-                     [&rows](std::string& s, std::size_t i) { AppendImuRow(s, rows[i]); });
-    }
-    WriteCsvAtomic((fs::path(dir) / "timeseries.csv").string(), TimeseriesHeader(),
-                   run.truth.size(), [&](std::string& s, std::size_t i) {
-                     AppendTimeseriesRow(s, run.truth[i], run.estimate[i]);
-                   });
-  }
-  try {
-    if (run.metrics.contains("comparison"))
-      WriteFileAtomic((fs::path(dir) / "comparison.md").string(),
-                      ComparisonMarkdown(run.scenario.name, run.metrics["comparison"]));
-    // metrics last: its presence marks a complete run folder
-    WriteFileAtomic((fs::path(dir) / "metrics.json").string(), run.metrics.dump(2) + "\n");
-  } catch (const std::runtime_error& e) {
-    throw OutputError(e.what());
-  }
 }
 
 }  // namespace armsim::sim

@@ -10,6 +10,7 @@
 #include "sim/io/atomic_file.h"
 #include "sim/io/errors.h"
 #include "sim/run/run.h"
+#include "sim/metrics/metric_catalogue.h"
 
 namespace armsim::sim {
 namespace {

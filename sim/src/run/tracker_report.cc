@@ -193,26 +193,4 @@ std::string ComparisonMarkdown(const std::string& scenario_name, const Json& row
   return s;
 }
 
-const std::vector<std::string>& TrackMetricPaths() {
-  static const std::vector<std::string> paths = [] {
-    std::vector<std::string> out;
-    for (const char* k :
-         {"scored", "infeasible_before", "infeasible_after", "held", "projected",
-          "pseudo_updates", "violation_before_rms_deg", "violation_before_max_deg",
-          "violation_after_rms_deg", "violation_after_max_deg"})
-      out.push_back(std::string("constraints.") + k);
-    for (const char* seg : {"upper", "fore"}) {
-      for (const char* k : {"error_deg", "injected_deg", "separation_deg"})
-        out.push_back(std::string("alignment.") + seg + "." + k);
-      for (const char* k : {"samples", "rejected", "mag_rejected", "rest_samples"})
-        out.push_back(std::string("filter.") + seg + "." + k);
-      for (const char* k : {"disturbance_end_s", "max_heading_error_during_deg", "recovery_s",
-                            "heading_error_after_rms_deg", "flagged_samples"})
-        out.push_back(std::string("magnetic.") + seg + "." + k);
-    }
-    return out;
-  }();
-  return paths;
-}
-
 }  // namespace armsim::sim

@@ -8,7 +8,8 @@
 #include <string>
 #include <vector>
 
-#include "io/yaml_reader.h"
+#include "scenario/yaml_reader.h"
+#include "sim/io/one_line.h"
 #include "sim/scenario/scenario.h"
 #include "tracker/param_error.h"
 
@@ -23,8 +24,8 @@ using yaml_reader::MapReader;
 
 constexpr double kRadPerDeg = 3.14159265358979323846 / 180.0;
 
-/// A number as a message shows it (iostream's default: 6 significant digits).
-std::string Num(double v);
+/// A number as a message shows it: 6 significant digits.
+inline std::string Num(double v) { return FormatNumber(v, "%g"); }
 
 /// A field of a validated struct whose scenario key differs from its name: the key, the factor
 /// from the field's unit to the key's, and the key's unit for the quoted value.

@@ -4,7 +4,8 @@
 
 #include <string>
 
-#include "sim/run/scoring.h"
+#include "sim/metrics/scoring.h"
+#include "sim/metrics/metric_catalogue.h"
 
 namespace armsim::sim::scenario_blocks {
 namespace fs = std::filesystem;

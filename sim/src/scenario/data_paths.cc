@@ -4,7 +4,7 @@
 #include <filesystem>
 #include <system_error>
 
-#include "io/yaml_reader.h"
+#include "scenario/yaml_reader.h"
 
 #ifndef ARMSIM_SOURCE_DIR
 #define ARMSIM_SOURCE_DIR ""

@@ -213,7 +213,7 @@ void ReadImu(MapReader& r, ImuConfig& imu) {
     std::ifstream in(path);
     if (!in) r.Check(false, "calibration_file", "cannot open " + path);
     try {
-      // "PATH: not a calibration (need K [3][3] and b_g [3]): what" (sim/calibration_run.h)
+      // "PATH: not a calibration (need K [3][3] and b_g [3]): what" (sim/calibration/calibration_run.h)
       imu.accel_calibration = LoadAccelCalibrationJson(path);
       imu.calibration_file = path;
     } catch (const std::exception& e) {

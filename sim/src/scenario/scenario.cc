@@ -17,12 +17,6 @@ namespace fs = std::filesystem;
 
 namespace scenario_blocks {
 
-std::string Num(double v) {
-  std::ostringstream os;
-  os << v;
-  return os.str();
-}
-
 void FailAt(MapReader& r, const tracker::ParamError& e, std::initializer_list<KeyFor> keys) {
   std::string key = e.leaf();
   std::string message = e.requirement();

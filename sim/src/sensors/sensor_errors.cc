@@ -9,7 +9,7 @@
 #include <stdexcept>
 
 #include "sim/sensors/decimator.h"
-#include "sim/motion/motion.h"
+#include "sim/model/min_jerk.h"
 #include "tracker/param_error.h"
 
 namespace armsim::sim {
@@ -180,13 +180,13 @@ void DrawTolerances(TriadErrors& e, Rng& rng) {
 
 double GaussMarkovBankSigmaForBiasInstability(double b) {
   // a bank one decade apart has an Allan floor of 0.776·σ per process (measured in
-  // tests/sim/sensor_errors_test.cc): σ = 0.664 / 0.776 · B
+  // tests/sim/sensors/sensor_errors_test.cc): σ = 0.664 / 0.776 · B
   return b * 0.664 / 0.776;
 }
 
 double GaussMarkovSigmaForBiasInstability(double b) {
   // The Allan deviation of a first-order Gauss–Markov process of σ and correlation time T peaks
-  // at 0.6179·σ near τ = 1.89·T (verified by simulation in tests/sim/sensor_errors_test.cc).
+  // at 0.6179·σ near τ = 1.89·T (verified by simulation in tests/sim/sensors/sensor_errors_test.cc).
   // Matching that peak to the IEEE 952 floor 0.664·B gives σ = 0.664 / 0.6179 · B.
   constexpr double kFloorPerB = 0.664;
   constexpr double kPeakPerSigma = 0.6179;

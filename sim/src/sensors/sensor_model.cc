@@ -78,11 +78,4 @@ std::unique_ptr<MeasureStream> IdealSensorModel::Start(double input_rate_hz, std
   return std::make_unique<IdealStream>(input_rate_hz, n, output_rate_hz, out);
 }
 
-std::unique_ptr<SensorModel> MakeSensorModel(const std::string& name) {
-  if (name == "ideal") return std::make_unique<IdealSensorModel>();
-  return nullptr;
-}
-
-std::vector<std::string> SensorModelNames() { return {"ideal"}; }
-
 }  // namespace armsim::sim

@@ -11,9 +11,10 @@
 #include <sstream>
 
 #include "sim/io/atomic_file.h"
-#include "sim/run/scoring.h"
+#include "sim/metrics/scoring.h"
 #include "sim/sensors/sensor_model.h"
-#include "io/yaml_reader.h"
+#include "scenario/yaml_reader.h"
+#include "sim/metrics/metric_catalogue.h"
 
 namespace armsim::sim {
 namespace fs = std::filesystem;

@@ -252,7 +252,7 @@ TEST(FitAllan, ShortOrEmptyCurves) {
 // of the sampled process (AR(1), ρ = e^{−Δt/T}): with S_m the sum of m samples,
 //   σ²(m) = (Var S_m − Cov(S_m, S'_m)) / m²,
 //   Var S_m = σ²[m(1+ρ)/(1−ρ) − 2ρ(1−ρ^m)/(1−ρ)²],  Cov = σ²ρ(1−ρ^m)²/(1−ρ)²,
-// which tends to the continuous one as Δt/T → 0. The form in the brief,
+// which tends to the continuous one as Δt/T → 0. The form checked as `brief` below,
 // (2σ²T²/τ²)(τ/T − 3 + 4e^{−τ/T} − e^{−2τ/T}), doubles the constant and exponential terms: it is
 // negative for τ < 2.7·T (−2σ²T/τ as τ → 0) — wrong.
 TEST(GaussMarkov, ClosedFormAllanVariance) {

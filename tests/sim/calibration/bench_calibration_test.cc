@@ -12,6 +12,7 @@
 #include "sim/scenario/scenario.h"
 #include "test_util.h"
 #include "tracker/rotation.h"
+#include "sim/metrics/metric_catalogue.h"
 
 namespace armsim::sim {
 namespace {

@@ -7,6 +7,7 @@
 
 #include "sim/run/run.h"
 #include "test_util.h"
+#include "sim/metrics/metric_catalogue.h"
 
 namespace armsim::sim {
 namespace {

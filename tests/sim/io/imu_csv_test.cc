@@ -1,4 +1,4 @@
-// The CSV edge (apps/imu_csv.h): its own number parser gives exactly std::from_chars's doubles,
+// The CSV edge (sim/io/imu_csv.h): its own number parser gives exactly std::from_chars's doubles,
 // the streaming reader the same samples as ReadImuCsv, lenient mode keeps NaN rows and counts
 // them, and the reference reader's rules.
 #include "sim/io/imu_csv.h"

@@ -14,7 +14,7 @@
 namespace armsim::sim {
 namespace {
 
-// Whole chain with ideal sensors: the bounds (also the scenarios' expect: entries)
+// Whole chain with ideal sensors: almost exact (the same bounds as the scenarios' expect: entries)
 constexpr double kWristIdeal_cm = 0.3;
 constexpr double kElbowIdeal_cm = 0.2;
 constexpr double kOrientationIdeal_deg = 0.3;
@@ -40,10 +40,10 @@ TEST(RunScenario, PaperSquareIdealIsAlmostExact) {
   EXPECT_EQ(csv.substr(0, csv.find('\n')), kImuCsvHeader);
 }
 
-// The sensors measure while the arm plays (sim/sensor_model.h, MeasureStream). These rows were
-// written by the earlier implementation, which held the whole internal-rate record and measured
-// it afterwards: the streamed samples must be the same numbers, bit for bit, with every part of
-// the signal path that reads the record out of order — the parts' own filters (ADXL345,
+// The sensors measure while the arm plays (sim/sensors/sensor_model.h, MeasureStream). These rows
+// are those of the whole-record computation, which holds the whole internal-rate record and
+// measures it afterwards: the streamed samples must be the same numbers, bit for bit, with every
+// part of the signal path that reads the record out of order — the parts' own filters (ADXL345,
 // L3G4200D presets), jitter, clock offset and drift, and dropped samples.
 TEST(RunScenario, StreamedSensorsGiveTheWholeRecordSamples) {
   const std::string t = "imu.fore.timing.";
@@ -51,7 +51,7 @@ TEST(RunScenario, StreamedSensorsGiveTheWholeRecordSamples) {
       testing::SourcePath("scenarios/paper_square_sensor_errors.yaml"),
       {t + "jitter_s=0.003", t + "clock_drift_ppm=500", t + "clock_offset_s=0.02",
        t + "drop_probability=0.05", "imu.upper.timing.jitter_s=0.01",
-       // the rows were recorded with the posture's default 2 s holds (the file now holds 4 s)
+       // the rows are for the posture's default 2 s holds (the file's own are 4 s)
        "motion.calibration_posture=true"});
   const RunResult run = RunScenario(sc);
   ASSERT_EQ(run.upper.size(), 751u);

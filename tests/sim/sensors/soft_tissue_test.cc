@@ -452,7 +452,7 @@ TEST(SoftTissueRandom, ScenarioKeysAreValidated) {
   }
 }
 
-// the run: its seed picks the realisation (stream 500 + unit), and the IMU's true orientation
+// the run: its seed picks the realisation (stream seed_stream::kSoftTissue + unit), and the IMU's true orientation
 // moves on its segment by the requested RMS
 TEST(SoftTissueRandom, RunSeedGivesTheRealisation) {
   const std::vector<std::string> set = {"imu.upper.soft_tissue.random_rot_rms_deg=[4, 1, 1]",

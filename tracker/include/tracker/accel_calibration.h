@@ -4,7 +4,7 @@
 #include <string>
 #include <vector>
 
-/// Accelerometer static calibration (PAPER.md §1): the model, its parameterisations, the
+/// Accelerometer static calibration (the paper, §1): the model, its parameterisations, the
 /// magnitude objectives and the result type shared by the solvers in calib_solvers.h.
 ///
 /// Units: everything here is in g (standard gravity = 1). Pose averages are the mean specific
@@ -108,7 +108,7 @@ struct CalibDataCheckParams {
   double min_spread_ratio = 0.1;
   /// default 1e-8: reciprocal condition number of the (column-scaled) linear ellipsoid design
   double min_rcond = 1e-8;
-  void Validate() const;  ///< throws std::invalid_argument naming the field
+  void Validate() const;  ///< throws ParamError naming the field
 };
 
 struct CalibDataCheck {

@@ -10,7 +10,7 @@ namespace armsim::tracker {
 struct ArmGeometry {
   double upper_length_m = 0.30;  ///< shoulder → elbow, L1, m
   double fore_length_m = 0.30;   ///< elbow → wrist, L2, m
-  void Validate() const;         ///< throws std::invalid_argument naming the field
+  void Validate() const;         ///< throws ParamError naming the field
 };
 
 /// Joint positions in the world frame, relative to the (fixed) shoulder.

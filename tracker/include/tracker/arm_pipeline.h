@@ -115,7 +115,7 @@ struct ArmTrack {
 class ArmTracker {
  public:
   using Sink = std::function<void(const ArmEstimate&)>;
-  /// Validates params (std::invalid_argument naming the field).
+  /// Validates params (ParamError naming the field).
   ArmTracker(const ArmTrackerParams& params, Sink sink);
   ~ArmTracker();
   ArmTracker(const ArmTracker&) = delete;

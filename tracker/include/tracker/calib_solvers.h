@@ -6,7 +6,7 @@
 
 #include "tracker/accel_calibration.h"
 
-/// Accelerometer calibration solvers (PAPER.md §1, docs/calibration.md). All take pose averages
+/// Accelerometer calibration solvers (the paper, §1; docs/calibration.md). All take pose averages
 /// in g (one static pose each, sensor frame), return a CalibrationResult (status + message, never
 /// a silent number: degenerate pose sets give kIllConditioned) and are deterministic for a seed.
 /// Invalid params throw std::invalid_argument naming the field (before any work).
@@ -18,7 +18,7 @@ struct CalibSearchBox {
   double scale_halfwidth = 0.2;   ///< diagonal of K (or C) in [1 − w, 1 + w]; default 0.2
   double cross_halfwidth = 0.1;   ///< off-diagonal entries in [−w, w]; default 0.1
   double bias_halfwidth_g = 0.3;  ///< bias entries in [−w, w] g; default 0.3 g (ADXL345 ±0.25)
-  void Validate() const;          ///< throws std::invalid_argument naming the field
+  void Validate() const;          ///< throws ParamError naming the field
   /// Lower and upper bounds of the parameter vector of p.
   void Bounds(CalibParameterisation p, Eigen::VectorXd* lower, Eigen::VectorXd* upper) const;
 };

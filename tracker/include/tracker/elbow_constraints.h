@@ -18,7 +18,7 @@
 /// feasible set is carrying ∈ [nominal − tol, nominal + tol].
 namespace armsim::tracker {
 
-/// Feasible elbow angles, radians. Defaults: anatomical ranges (ANCHORS.md, models/arm.xml).
+/// Feasible elbow angles, radians. Defaults: anatomical ranges (elbow flexion 0–145°, pronation ≈ 80°, supination ≈ 85°; models/arm.xml).
 struct ElbowRanges {
   double flexion_min_rad = 0.0;
   double flexion_max_rad = 145.0 * kRadPerDeg;
@@ -26,7 +26,7 @@ struct ElbowRanges {
   double pronation_max_rad = 85.0 * kRadPerDeg;
   double carrying_nominal_rad = 0.0;                               ///< eq. (16): 0
   double carrying_tol_rad = 5.0 * kRadPerDeg;  ///< |carrying − nominal| ≤ tol
-  void Validate() const;  ///< throws std::invalid_argument naming the field
+  void Validate() const;  ///< throws ParamError naming the field
 };
 
 enum class ConstraintMode {

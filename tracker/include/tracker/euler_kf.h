@@ -45,7 +45,7 @@ struct EulerKfParams {
   double acc_gate_mps2 = 1.0;  ///< skip tilt update if | |a| − g | exceeds this; ≤ 0: never
   double gimbal_guard_rad = 80.0 * kRadPerDeg;  ///< above this |pitch| roll/heading are not updated
   double max_gap_s = 1.0;                       ///< a larger time step re-initialises from acc/mag
-  /// Throws std::invalid_argument naming the offending field.
+  /// Throws ParamError (tracker/param_error.h) naming the offending field.
   void Validate() const;
 };
 

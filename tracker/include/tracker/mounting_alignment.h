@@ -41,7 +41,7 @@ struct AlignmentParams {
   double acc_noise_mps2 = 0.03;
   double threshold_factor = 2.0;
   double gyr_noise_radps = 0.0;
-  void Validate() const;           ///< throws std::invalid_argument naming the field
+  void Validate() const;           ///< throws ParamError naming the field
 };
 
 struct MountingEstimate {

@@ -71,7 +71,7 @@ struct QuatFilterParams {
   double rest_min_s = 0.5;              ///< … for this long = at rest
   double rest_bias_noise_radps = 0.01;  ///< σ of one gyro sample read as the bias at rest, rad/s
   double max_gap_s = 1.0;               ///< a larger time step re-initialises from acc/mag
-  /// Throws std::invalid_argument naming the offending field.
+  /// Throws ParamError (tracker/param_error.h) naming the offending field.
   void Validate() const;
 };
 

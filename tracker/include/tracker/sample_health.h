@@ -29,7 +29,7 @@ struct SampleHealthParams {
   /// Consecutive identical samples (counting the first) that make a freeze. Real sensors carry
   /// noise in the last bits; four identical 9-channel samples in a row do not happen by chance.
   int frozen_samples = 4;
-  /// Throws std::invalid_argument naming the field.
+  /// Throws ParamError (tracker/param_error.h) naming the field.
   void Validate() const;
 };
 

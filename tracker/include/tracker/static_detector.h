@@ -24,7 +24,7 @@ struct StaticDetectorParams {
                                   ///< is 3σ² ± ~0.5σ² for a 25-sample window)
   double gyr_noise_radps = 0.0;  ///< σ of one gyro axis per sample, rad/s; ≤ 0: gyro not used
   double min_interval_s = 2.0;   ///< shortest interval reported (after trimming), s; default 2 s
-  void Validate() const;         ///< throws std::invalid_argument naming the field
+  void Validate() const;         ///< throws ParamError naming the field
 };
 
 struct StaticInterval {

@@ -41,7 +41,7 @@ struct MagAccelAlignmentParams {
   /// default 0.05: the rotation's observability (Observability::ratio, below) under this →
   /// kIllConditioned. Poses all turned about one axis give ≈ 0 (≈ 1e-5 at R = I, off the truth).
   double min_observability = 0.05;
-  void Validate() const;  ///< throws std::invalid_argument naming the field
+  void Validate() const;  ///< throws ParamError naming the field
 };
 
 /// How well a pose set determines a rotation, from the Jacobian of the residuals at the result,
@@ -128,7 +128,7 @@ struct GyroAlignmentParams {
   /// result; T's entries are dimensionless and alike, so unscaled) under this → kIllConditioned
   /// (e.g. every move about one axis: the other axes' scale is not seen)
   double min_rcond = 1e-3;
-  void Validate() const;  ///< throws std::invalid_argument naming the field
+  void Validate() const;  ///< throws ParamError naming the field
 };
 
 struct GyroAlignmentResult {

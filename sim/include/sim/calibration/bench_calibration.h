@@ -7,7 +7,7 @@
 #include <string>
 #include <vector>
 
-#include "sim/run/scoring.h"
+#include "sim/io/json.h"
 #include "sim/sensors/sensor_errors.h"
 #include "sim/sensors/sensor_model.h"
 #include "tracker/accel_calibration.h"
@@ -20,14 +20,14 @@
 /// to that unit's arm recording before the tracker sees it.
 ///
 /// The unit on the bench is the very instance on the arm: ErrorSensorModel(errors, unit_seed) with
-/// the arm's unit seed draws the same tolerances (sim/run.cc: DeriveSeed(seed, 100 + unit)); only
+/// the arm's unit seed draws the same tolerances (sim/run/seed_streams.h: kUnitTolerances); only
 /// its noise comes from a stream of its own. The bench signal is the sensor alone (no arm), turned
 /// about its own origin: specific force = −Rᵀg, field = RᵀB, rate = the slerp's body rate, exact.
 /// Magnetic disturbances (`mag.disturbances`, windows of the arm recording's time) are not on the
 /// bench; hard and soft iron set on the IMU travel with the unit and are fitted with it.
 namespace armsim::sim {
 
-/// The world of the harness (models/arm.xml, in NED: sim/frames.h): gravity (0, 0, g) and the
+/// The world of the harness (models/arm.xml, in NED: sim/model/frames.h): gravity (0, 0, g) and the
 /// field 27.56 µT north, 44.10 µT down (|B| = 52.0 µT, dip 58.0°).
 inline const Eigen::Vector3d kBenchGravityNed{0.0, 0.0, 9.80665};
 inline const Eigen::Vector3d kBenchFieldNed_uT{27.56, 0.0, 44.10};
@@ -55,7 +55,7 @@ struct BenchCalibrationConfig {
   /// output rate of the bench recording, Hz; 0 (default): the IMU's own `rate_hz`
   double rate_hz = 0.0;
   std::string solver = "lm";  ///< lm (upper9) | acor (upper9, squared) | aco_paper (its defaults)
-  /// Throws std::invalid_argument "field message" (the field is the scenario key).
+  /// Throws tracker::ParamError; the field is the scenario key.
   void Validate() const;
 };
 
@@ -127,7 +127,7 @@ BenchCalibrationResult RunBenchCalibration(const BenchCalibrationConfig& cfg,
                                            const Eigen::Vector3d& field = kBenchFieldNed_uT);
 
 /// The samples with their magnetometer corrected, m = |B|·C(m_m/|B| − b); time, gyro and
-/// accelerometer unchanged (mirrors ApplyAccelCalibration, sim/calibration_run.h).
+/// accelerometer unchanged (mirrors ApplyAccelCalibration, sim/calibration/calibration_run.h).
 std::vector<tracker::ImuSample> ApplyMagCalibration(const tracker::AccelCalibration& cal,
                                                     std::vector<tracker::ImuSample> samples,
                                                     double field_norm_uT);

@@ -5,13 +5,13 @@
 #include <string>
 #include <vector>
 
-#include "sim/run/scoring.h"
+#include "sim/io/json.h"
 #include "sim/sensors/sensor_errors.h"
 #include "tracker/accel_calibration.h"
 #include "tracker/imu_sample.h"
 #include "tracker/static_detector.h"
 
-/// The harness side of the accelerometer calibration (PAPER.md §1, docs/calibration.md "In the
+/// The harness side of the accelerometer calibration (the paper, §1; docs/calibration.md "In the
 /// harness"): after a run, the static intervals of one IMU's measured stream are detected, a
 /// solver of tracker/calib_solvers.h fits them, and the `calibration` block of metrics.json is
 /// built — raw and in-sample corrected magnitude statistics, k-fold held-out statistics, the floor
@@ -30,7 +30,7 @@ struct CalibrationConfig {
   int folds = 5;             ///< k of the k-fold held-out evaluation over poses, in [2, 50]
   tracker::StaticDetectorParams detector;  ///< window_s, acc_noise_mps2, threshold_factor, …
   /// The rules that combine keys (lm fits the squared residual only; folds in [2, 50]; the
-  /// detector's own checks). Throws std::invalid_argument "field: message".
+  /// detector's own checks). Throws tracker::ParamError.
   void Validate() const;
 };
 

@@ -32,4 +32,12 @@ inline std::string OneLine(std::string_view text) {
   return out;
 }
 
+/// `v` for a message, printf-style (`fmt` holds one floating-point conversion; default: 4
+/// significant digits, e.g. "0.04", "1.2e+04").
+inline std::string FormatNumber(double v, const char* fmt = "%.4g") {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, fmt, v);
+  return buf;
+}
+
 }  // namespace armsim::sim

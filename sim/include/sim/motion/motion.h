@@ -5,6 +5,8 @@
 #include <memory>
 #include <vector>
 
+#include "sim/model/min_jerk.h"
+
 /// Joint-space motions played back exactly: each motion gives q(t) and its analytic first and
 /// second derivatives, so the accelerations MuJoCo computes are those of the very trajectory the
 /// arm follows (kinematic playback; see docs/scenarios.md for the motion kinds).
@@ -96,11 +98,5 @@ class PrefixedMotion final : public Motion {
   std::unique_ptr<Motion> prefix_, inner_;
   double prefix_s_;
 };
-
-/// Minimum-jerk blend s(τ) = 10τ³ − 15τ⁴ + 6τ⁵ on [0, 1] and its derivatives with respect to τ.
-struct Blend {
-  double s, ds, dds;
-};
-Blend MinimumJerkBlend(double tau);
 
 }  // namespace armsim::sim

@@ -37,7 +37,7 @@ struct ElbowCyclesMotionSpec {
   double hold_end_s = 1.0;
 };
 
-/// `kind: wrist_path`: a task-space wrist path solved by inverse kinematics (sim/arm_ik.h).
+/// `kind: wrist_path`: a task-space wrist path solved by inverse kinematics (sim/model/arm_ik.h).
 /// Positions in the person frame: x forward, y left, z up, origin at the shoulder (= MuJoCo world
 /// axes).
 struct WristPathMotionSpec {

@@ -15,7 +15,7 @@
 /// Kinematic playback: at every internal step the motion's q, q̇, q̈ are written into mjData and
 /// mj_inverse computes the kinematics and the sensors (exact specific force, rate and field at the
 /// IMU sites). Ground truth is taken at the truth rate, in the tracker's world (NED, origin at the
-/// shoulder, sim/frames.h).
+/// shoulder, sim/model/frames.h).
 namespace armsim::sim {
 
 struct TruthSample {
@@ -36,7 +36,7 @@ struct PlaybackResult {
 
 /// Plays `motion` from t = 0 to its end at `internal_rate_hz` (an integer multiple of
 /// truth_rate_hz). `m` may have been edited (e.g. an IMU site moved) after loading. With
-/// soft-tissue parameters the IMU moves on its site (sim/soft_tissue.h): its signals and its true
+/// soft-tissue parameters the IMU moves on its site (sim/sensors/soft_tissue.h): its signals and its true
 /// orientation are then those of the displaced sensor.
 /// `data`: an mjData made for a model of m's sizes, reset and reused (a sweep worker keeps one);
 /// null: the playback makes its own.
@@ -52,7 +52,7 @@ using TruthSink = std::function<void(const TruthSample&)>;
 
 /// The streaming form: every internal step goes to `sink` as it is computed and is not kept
 /// (the result's upper and fore signals stay empty), so a run's memory does not grow with the
-/// internal rate (sim/run.cc feeds the sensor models' MeasureStreams). With a `truth_sink`, the
+/// internal rate (sim/src/run/run.cc feeds the sensor models' MeasureStreams). With a `truth_sink`, the
 /// truth goes there and the result's truth stays empty too.
 PlaybackResult Play(const mjModel* m, const Motion& motion, double internal_rate_hz,
                     double truth_rate_hz, const SoftTissueParams& tissue_upper,

@@ -8,12 +8,12 @@
 
 #include "sim/motion/playback.h"
 #include "sim/scenario/scenario.h"
-#include "sim/run/scoring.h"
+#include "sim/metrics/scoring.h"
 #include "tracker/arm_pipeline.h"
 
 /// One scenario run end to end: model → motion → playback → sensor models → tracker → score →
 /// expectations. The tracker sees only the measured IMU samples (with `tracker.calibrate`, those
-/// samples corrected by the run's own `calibration:` fit to them; sim/calibration_run.h).
+/// samples corrected by the run's own `calibration:` fit to them; sim/calibration/calibration_run.h).
 namespace armsim::sim {
 
 struct RunResult {

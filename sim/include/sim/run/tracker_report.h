@@ -7,10 +7,10 @@
 
 #include "sim/motion/playback.h"
 #include "sim/scenario/scenario.h"
-#include "sim/run/scoring.h"
+#include "sim/metrics/scoring.h"
 #include "tracker/arm_pipeline.h"
 
-/// What a tracker run reports beyond the error metrics of sim/scoring.h: its configuration, the
+/// What a tracker run reports beyond the error metrics of sim/metrics/scoring.h: its configuration, the
 /// constraint, alignment and filter blocks of metrics.json, the magnetic-disturbance recovery and
 /// the rows of the built-in comparison (docs/metrics.md).
 namespace armsim::sim {
@@ -19,7 +19,7 @@ namespace armsim::sim {
 Json TrackerBlock(const TrackerConfig& config);
 
 /// Everything one tracker's run reports, gathered an (estimate, truth) pair at a time, so a run
-/// never holds its pairs to score them: Score's blocks (sim/scoring.h), the `constraints`,
+/// never holds its pairs to score them: Score's blocks (sim/metrics/scoring.h), the `constraints`,
 /// `alignment`, `filter` and (when an IMU's field is disturbed) `magnetic` blocks, and its row of
 /// `comparison`. Pairs before warmup_s are left out of the statistics (the magnetic block, which
 /// times the recovery from the disturbance, sees them all).
@@ -60,7 +60,5 @@ class TrackScorer {
 /// comparison.md: the rows as a Markdown table.
 std::string ComparisonMarkdown(const std::string& scenario_name, const Json& rows);
 
-/// Every numeric path TrackBlocks can write (for `expect:`).
-const std::vector<std::string>& TrackMetricPaths();
 
 }  // namespace armsim::sim

@@ -28,7 +28,7 @@ struct ImuConfig {
       Eigen::Vector3d::Zero();  ///< mounting_deg: sensor rotation on
                                 ///< the segment, about its x, y, z (R = Rx·Ry·Rz)
   /// mounting_random_deg: a further rotation of this angle about an axis drawn from the run's
-  /// seed (sim/run.cc), after mounting_deg: q_segment_sensor = Rx·Ry·Rz · Rot(axis, angle)
+  /// seed (sim/src/run/run.cc), after mounting_deg: q_segment_sensor = Rx·Ry·Rz · Rot(axis, angle)
   double mounting_random_rad = 0.0;
   ImuErrors errors;              ///< accel / gyro / mag / timing blocks
   SoftTissueParams soft_tissue;  ///< soft_tissue: the sensor moving on the skin
@@ -38,7 +38,7 @@ struct ImuConfig {
   std::optional<tracker::AccelCalibration> accel_calibration;
   /// bench_calibration: before the run this very unit (same drawn tolerances) is turned through
   /// static poses on a bench and its accelerometer and magnetometer are fitted; the corrections
-  /// are applied to its samples before the tracker sees them (sim/bench_calibration.h)
+  /// are applied to its samples before the tracker sees them (sim/calibration/bench_calibration.h)
   BenchCalibrationConfig bench_calibration;
   std::string soft_tissue_preset = "none";
   std::string accel_preset = "ideal", gyro_preset = "ideal", mag_preset = "ideal";
@@ -106,7 +106,7 @@ struct Scenario {
   ImuConfig fore = ImuConfig::Named("imu_fore");
   TrackerConfig tracker;
   ArmConfig arm;
-  CalibrationConfig calibration;         ///< `calibration:` (sim/calibration_run.h)
+  CalibrationConfig calibration;         ///< `calibration:` (sim/calibration/calibration_run.h)
   std::vector<ComparisonEntry> compare;  ///< `compare:` — trackers run beside `tracker:`
   std::vector<Expectation> expect;
 };

@@ -68,7 +68,7 @@ struct TriadErrors {
   Eigen::Matrix3d Matrix() const;
   /// True when the triad adds nothing (the ideal part).
   bool IsIdeal() const;
-  /// Throws std::invalid_argument "field: message" for impossible values.
+  /// Throws tracker::ParamError for impossible values; the field is the scenario key.
   void Validate() const;
 };
 
@@ -88,7 +88,7 @@ struct ImuErrors {
 };
 
 /// A unit built from ImuErrors: draws its tolerances once (from `unit_seed`), then measures.
-/// Signal path per output sample: the anti-alias filter and decimation of sim/decimator.h,
+/// Signal path per output sample: the anti-alias filter and decimation of sim/sensors/decimator.h,
 /// evaluated at the unit's true sampling instant; K·x + b (+ g-sensitivity, hard/soft iron,
 /// disturbances); + white noise, Gauss–Markov bias and random walk; saturation; quantisation.
 class ErrorSensorModel final : public SensorModel {

@@ -10,7 +10,7 @@
 #include "tracker/imu_sample.h"
 
 /// The seam between the exact signals of the simulation and what a sensor reports.
-/// Every error model (issue: sensor error models) is a SensorModel; each draws its randomness
+/// Every error model (docs/sensor-models.md) is a SensorModel; each draws its randomness
 /// only from the run-owned generator it is handed, so a run is reproducible from its seed.
 namespace armsim::sim {
 
@@ -64,7 +64,7 @@ class SensorModel {
                                           Rng& rng) const;
 };
 
-/// A perfect part: the anti-alias filter and decimation of sim/decimator.h, nothing else.
+/// A perfect part: the anti-alias filter and decimation of sim/sensors/decimator.h, nothing else.
 class IdealSensorModel final : public SensorModel {
  public:
   std::string name() const override { return "ideal"; }
@@ -72,10 +72,5 @@ class IdealSensorModel final : public SensorModel {
                                        double output_rate_hz, Rng& rng,
                                        std::vector<tracker::ImuSample>& out) const override;
 };
-
-/// The model named in a scenario (`imu.*.sensor_model`), or nullptr for an unknown name.
-std::unique_ptr<SensorModel> MakeSensorModel(const std::string& name);
-/// Names MakeSensorModel knows.
-std::vector<std::string> SensorModelNames();
 
 }  // namespace armsim::sim

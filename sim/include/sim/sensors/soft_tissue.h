@@ -20,7 +20,7 @@
 ///    of a displacement d is a flat-spectrum sum of sinusoids of a given RMS (BandLimitedSignal),
 ///    added to the displacement and applied as q_site_sensor = exp(φ) ⊗ q_{1,2}.
 /// The offset's derivatives are exact for the trajectory integrated, so the sensor's signals are
-/// those of the sensor's own motion (sim/playback.cc composes them with the site's motion).
+/// those of the sensor's own motion (sim/src/motion/playback.cc composes them with the site's motion).
 namespace armsim::sim {
 
 struct SoftTissueParams {
@@ -39,7 +39,7 @@ struct SoftTissueParams {
   std::array<double, 2> random_band_hz{0.5, 5.0};  ///< [low, high] of the flat spectrum, Hz
   int random_components = 16;                      ///< sinusoids per axis
   /// seed of the random motion's frequencies and phases: not a scenario key; the run sets it to
-  /// DeriveSeed(run seed, 500 + unit) (unit 0 upper, 1 fore)
+  /// DeriveSeed(run seed, seed_stream::kSoftTissue + unit) (sim/run/seed_streams.h)
   std::uint64_t random_seed = 0;
   bool HasRandom() const {
     return (random_rot_rms_rad.array() != 0.0).any() || (random_disp_rms_m.array() != 0.0).any();
@@ -48,7 +48,7 @@ struct SoftTissueParams {
     return frequency_hz == 0.0 && slide_m_per_rad == 0.0 && twist_rad_per_rad == 0.0 &&
            !HasRandom();
   }
-  void Validate() const;  ///< throws std::invalid_argument "field ..."
+  void Validate() const;  ///< throws tracker::ParamError; the field is the scenario key
 };
 
 /// A flat-spectrum band-limited random signal, x(t) = Σᵢ A·sin(ωᵢt + φᵢ), i = 0 … N−1, with

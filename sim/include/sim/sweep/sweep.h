@@ -9,7 +9,7 @@
 /// A noise-parameter sweep (scenarios/sweeps/*.yaml, keys in docs/sweeps.md): a base scenario,
 /// axes of scenario keys with their values, how the axes combine, the repeats per point, and the
 /// tracker variants run on the very same signals. This module reads and expands the file; running
-/// it is apps/sweep_cmd.cc, its results sim/sweep_results.h.
+/// it is sim/sweep/sweep_runner.h, its results sim/sweep/sweep_results.h.
 namespace armsim::sim {
 
 /// One axis: a scenario key path (or several set to the same value, e.g. both IMUs' accelerometer

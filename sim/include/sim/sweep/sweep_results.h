@@ -7,7 +7,7 @@
 #include <string>
 #include <vector>
 
-#include "sim/run/scoring.h"
+#include "sim/metrics/scoring.h"
 #include "sim/sweep/sweep.h"
 
 /// A sweep's results on disk (docs/sweeps.md):

@@ -1,4 +1,5 @@
-#include "sim/run/scoring.h"
+#include "sim/metrics/scoring.h"
+#include "sim/metrics/metric_catalogue.h"
 
 #include <gtest/gtest.h>
 

@@ -1,4 +1,4 @@
-#include "sim/run/scoring.h"
+#include "sim/metrics/scoring.h"
 
 #include <algorithm>
 #include <cmath>
@@ -128,57 +128,6 @@ Json Score(const std::vector<TruthSample>& truth, const std::vector<tracker::Arm
   ScoreAccumulator acc(warmup_s);
   for (std::size_t i = 0; i < truth.size(); ++i) acc.Add(truth[i], est[i]);
   return acc.Result();
-}
-
-namespace {
-void Flatten(const Json& j, const std::string& prefix, std::vector<std::string>& out) {
-  for (auto it = j.begin(); it != j.end(); ++it) {
-    const std::string key = prefix.empty() ? it.key() : prefix + "." + it.key();
-    if (it->is_object())
-      Flatten(*it, key, out);
-    else if (it->is_number())
-      out.push_back(key);
-  }
-}
-}  // namespace
-
-const std::vector<std::string>& MetricPaths() {
-  static const std::vector<std::string> paths = [] {
-    // score a one-sample run: the shape of the output does not depend on the values
-    TruthSample t;
-    t.q_world_upper = t.q_world_fore = t.q_world_imu_upper = t.q_world_imu_fore =
-        Eigen::Quaterniond::Identity();
-    t.elbow_m = t.wrist_m = Eigen::Vector3d::Zero();
-    std::vector<std::string> out;
-    Flatten(Score({t}, {tracker::ArmEstimate{}}, 0.0), "", out);
-    for (const char* k : {"timing.wall_s", "timing.simulated_s", "timing.realtime_factor"})
-      out.push_back(k);
-    // written only by runs with a `calibration:` block (sim/calibration_run.h)
-    for (const std::string& k : CalibrationMetricPaths()) out.push_back(k);
-    // written only for IMUs with `bench_calibration` (sim/bench_calibration.h)
-    for (const std::string& k : BenchCalibrationMetricPaths()) out.push_back(k);
-    // constraints, alignment, filter and magnetic blocks (sim/tracker_report.h)
-    for (const std::string& k : TrackMetricPaths()) out.push_back(k);
-    return out;
-  }();
-  return paths;
-}
-
-bool IsKnownMetric(const std::string& dotted) {
-  const auto& p = MetricPaths();
-  return std::find(p.begin(), p.end(), dotted) != p.end();
-}
-
-const Json* FindMetric(const Json& metrics, const std::string& dotted) {
-  const Json* cur = &metrics;
-  std::stringstream ss(dotted);
-  for (std::string part; std::getline(ss, part, '.');) {
-    if (!cur->is_object()) return nullptr;
-    auto it = cur->find(part);
-    if (it == cur->end()) return nullptr;
-    cur = &*it;
-  }
-  return cur->is_number() ? cur : nullptr;
 }
 
 }  // namespace armsim::sim
