@@ -28,25 +28,29 @@ void PrintSummary(const AllanResult& r, const std::string& out_dir,
                   const std::vector<std::string>& plots) {
   const auto& c0 = r.axes.front().curve;
   std::printf("%s: %zu samples at %s Hz (%s s); %zu tau from %s s to %s s\n", r.input_path.c_str(),
-              r.n_samples, sim::FormatNumber(r.rate_hz, "%.6g").c_str(), sim::FormatNumber(r.duration_s, "%.1f").c_str(),
-              c0.tau_s.size(), c0.tau_s.empty() ? "-" : sim::FormatNumber(c0.tau_s.front()).c_str(),
+              r.n_samples, sim::FormatNumber(r.rate_hz, "%.6g").c_str(),
+              sim::FormatNumber(r.duration_s, "%.1f").c_str(), c0.tau_s.size(),
+              c0.tau_s.empty() ? "-" : sim::FormatNumber(c0.tau_s.front()).c_str(),
               c0.tau_s.empty() ? "-" : sim::FormatNumber(c0.tau_s.back()).c_str());
   std::printf("%-6s %-11s %-11s %-9s %-11s| %-13s %s\n", "axis", "N [u/rtHz]", "B [u]", "tau_B [s]",
               "K [u/rts]", "N", "B");
   for (const AllanAxis& a : r.axes) {
     const sim::AllanFit& f = a.fit;
     const bool gyr = a.unit == "radps";
-    const std::string n = sim::FormatNumber(f.white_density, "%.3e") + (f.white_density_is_bound ? "*" : "");
+    const std::string n =
+        sim::FormatNumber(f.white_density, "%.3e") + (f.white_density_is_bound ? "*" : "");
     const std::string b =
         sim::FormatNumber(f.bias_instability, "%.3e") + (f.bias_instability_is_bound ? "*" : "");
     const std::string k = f.random_walk_points > 0 ? sim::FormatNumber(f.random_walk, "%.3e") : "-";
-    const std::string n_conv = gyr ? sim::FormatNumber(f.white_density * kDegPerRad * 60.0) + " deg/rth"
-                                   : sim::FormatNumber(f.white_density * 60.0) + " m/s/rth";
-    const std::string b_conv = gyr ? sim::FormatNumber(f.bias_instability * kDegPerRad * 3600.0) + " deg/h"
-                                   : sim::FormatNumber(f.bias_instability / kStandardGravity_mps2 * 1e3) + " mg";
+    const std::string n_conv =
+        gyr ? sim::FormatNumber(f.white_density * kDegPerRad * 60.0) + " deg/rth"
+            : sim::FormatNumber(f.white_density * 60.0) + " m/s/rth";
+    const std::string b_conv =
+        gyr ? sim::FormatNumber(f.bias_instability * kDegPerRad * 3600.0) + " deg/h"
+            : sim::FormatNumber(f.bias_instability / kStandardGravity_mps2 * 1e3) + " mg";
     std::printf("%-6s %-11s %-11s %-9s %-11s| %-13s %s\n", a.name.c_str(), n.c_str(), b.c_str(),
-                sim::FormatNumber(f.bias_instability_tau_s, "%.3g").c_str(), k.c_str(), n_conv.c_str(),
-                b_conv.c_str());
+                sim::FormatNumber(f.bias_instability_tau_s, "%.3g").c_str(), k.c_str(),
+                n_conv.c_str(), b_conv.c_str());
   }
   std::printf("u = rad/s (gyr), m/s^2 (acc); * upper bound; - random walk not resolved\n");
   for (const std::string& note : r.notes) std::printf("note: %s\n", note.c_str());

@@ -5,7 +5,6 @@
 #include <string>
 #include <vector>
 
-
 /// `armsim allan IMU.csv [-o DIR] [--rate HZ]`: overlapping Allan deviation of the six inertial
 /// axes of a recording, with the IEEE Std 952 noise coefficients read off each curve.
 namespace armsim::apps {

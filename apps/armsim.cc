@@ -7,9 +7,9 @@
 #include <string>
 #include <vector>
 
-#include "allan_cmd.h"  // armsim allan
-#include "exit_codes.h"
+#include "allan_cmd.h"      // armsim allan
 #include "calibrate_cmd.h"  // armsim calibrate
+#include "exit_codes.h"
 #include "regress.h"
 #include "render_cmd.h"  // armsim render / plot / run --video
 #include "seed_study.h"  // armsim run --seeds
@@ -179,7 +179,8 @@ int main(int argc, char** argv) {
       names += (names.empty() ? "" : ", ") + sub->get_name();
     }
     if (!known) {
-      std::fprintf(stderr, "armsim: error: unknown command '%s' (commands: %s; see armsim --help)\n",
+      std::fprintf(stderr,
+                   "armsim: error: unknown command '%s' (commands: %s; see armsim --help)\n",
                    armsim::sim::OneLine(argv[1]).c_str(), names.c_str());
       return kBadInput;
     }

@@ -73,8 +73,8 @@ int RunCalibrate(const CalibrateCliState& st) {
     return kOutputFailed;
   }
   const std::string status = j.value("status", "unknown");
-  std::printf("%s: %zu samples, %d static poses, solver %s: %s\n", st.csv_path.c_str(),
-              samples, j.value("poses", 0), st.solver.c_str(), status.c_str());
+  std::printf("%s: %zu samples, %d static poses, solver %s: %s\n", st.csv_path.c_str(), samples,
+              j.value("poses", 0), st.solver.c_str(), status.c_str());
   if (j.contains("raw") && j.contains("corrected")) {
     std::printf("  |a| raw mean %.4f g std %.4f g -> corrected mean %.4f g std %.4f g",
                 j["raw"]["mean_g"].get<double>(), j["raw"]["std_g"].get<double>(),

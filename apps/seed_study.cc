@@ -14,9 +14,8 @@ int RunSeedStudy(const SeedStudyOptions& o) {
   sim::Scenario sc = sim::LoadScenario(o.scenario, o.overrides);
   if (o.compare && sc.compare.empty()) sc.compare = sim::DefaultComparison(sc.tracker);
   sim::SeedStudyOptions so;
-  so.out_dir = o.out_dir.empty()
-                   ? (std::filesystem::path("out") / (sc.name + "_seeds")).string()
-                   : o.out_dir;
+  so.out_dir = o.out_dir.empty() ? (std::filesystem::path("out") / (sc.name + "_seeds")).string()
+                                 : o.out_dir;
   so.first_seed = o.first_seed;
   so.count = o.count;
   if (!o.quiet) {

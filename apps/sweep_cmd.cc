@@ -182,7 +182,8 @@ int RunSweep(const SweepCliState& st) {
   o.shard = ParseShard(st.shard);
   o.dir = st.out_dir.empty() ? (fs::path("out") / "sweeps" / spec.name).string() : st.out_dir;
   o.resume = st.resume;
-  o.jobs = st.jobs > 0 ? st.jobs : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  o.jobs =
+      st.jobs > 0 ? st.jobs : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   const sim::Shard& shard = o.shard;
   std::unique_ptr<Progress> progress;
   std::size_t todo_count = 0;
@@ -248,8 +249,8 @@ int RunSweep(const SweepCliState& st) {
     return kIncomplete;
   }
   if (!st.quiet && run.todo > 0)
-    std::fprintf(stderr, "armsim sweep: %zu runs in %.2f s (%.1f runs/s, %d worker%s)\n",
-                 run.todo, run.wall_s, static_cast<double>(run.todo) / run.wall_s, run.jobs,
+    std::fprintf(stderr, "armsim sweep: %zu runs in %.2f s (%.1f runs/s, %d worker%s)\n", run.todo,
+                 run.wall_s, static_cast<double>(run.todo) / run.wall_s, run.jobs,
                  run.jobs == 1 ? "" : "s");
   // a shard's plots would show a share of the points: the merge draws them
   return Finish(spec, {o.dir}, shard, o.dir, plots, st.quiet, "sweep", /*merge=*/false, &early);

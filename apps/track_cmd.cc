@@ -12,10 +12,10 @@
 #include "sim/calibration/calibration_run.h"
 #include "sim/io/atomic_file.h"
 #include "sim/io/errors.h"
+#include "sim/io/one_line.h"
 #include "sim/track/arm_recording.h"
 #include "sim/track/single_imu.h"
 #include "tracker/variants.h"
-#include "sim/io/one_line.h"
 
 namespace armsim::apps {
 
@@ -80,7 +80,8 @@ int RunSingle(const TrackCliState& st) {
   const sim::BroadScore& score = res.score;
   const std::string json_path =
       st.score_json_path.empty() ? DefaultScorePath(st.out_path) : st.score_json_path;
-  sim::WriteFileAtomic(json_path, sim::SingleImuScoreJson(o, res, st.calibration_path).dump(2) + "\n");
+  sim::WriteFileAtomic(json_path,
+                       sim::SingleImuScoreJson(o, res, st.calibration_path).dump(2) + "\n");
   std::printf(
       "score against %s (BROAD metric, %zu of %zu movement rows): RMSE total %.3f°, heading "
       "%.3f°, inclination %.3f°\n",
@@ -205,7 +206,8 @@ int RunTrack(const TrackCliState& st) {
     if (single) {
       for (const CLI::Option* o : {st.opt_upper_length, st.opt_fore_length, st.opt_cal_upper,
                                    st.opt_cal_fore, st.opt_variant}) {
-        if (Given(o)) throw InputError(o->get_name() + " is for the arm (--upper/--fore), not --imu");
+        if (Given(o))
+          throw InputError(o->get_name() + " is for the arm (--upper/--fore), not --imu");
       }
       if (Given(st.opt_score_json) && !Given(st.opt_reference))
         throw InputError("--score-json needs --reference");
@@ -216,9 +218,10 @@ int RunTrack(const TrackCliState& st) {
     for (const CLI::Option* o :
          {st.opt_frame, st.opt_filter, st.opt_reference, st.opt_score_json}) {
       if (Given(o)) {
-        throw InputError(o->get_name() +
-                       " is for --imu; the arm (--upper/--fore) runs tracker::TrackArm and writes "
-                       "NED");
+        throw InputError(
+            o->get_name() +
+            " is for --imu; the arm (--upper/--fore) runs tracker::TrackArm and writes "
+            "NED");
       }
     }
     if (Given(st.opt_calibration)) {

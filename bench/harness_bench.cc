@@ -6,8 +6,8 @@
 #include <string>
 
 #include "sim/model/arm_model.h"
-#include "sim/motion/motion_builder.h"
 #include "sim/model/mujoco_model.h"
+#include "sim/motion/motion_builder.h"
 #include "sim/motion/playback.h"
 #include "sim/run/run.h"
 #include "sim/scenario/scenario.h"

@@ -9,7 +9,8 @@
 namespace armsim::render {
 namespace fs = std::filesystem;
 
-std::vector<std::string> WriteAllanPlot(const sim::AllanResult& result, const std::string& out_dir) {
+std::vector<std::string> WriteAllanPlot(const sim::AllanResult& result,
+                                        const std::string& out_dir) {
   const std::array<Rgb, 3> kAxis = {
       {{0.85f, 0.20f, 0.15f}, {0.15f, 0.62f, 0.20f}, {0.15f, 0.35f, 0.85f}}};
   std::vector<LogPanel> panels(2);

@@ -106,8 +106,8 @@ std::vector<std::string> PlotSweep(const sim::SweepSpec& spec, const sim::SweepT
         }
         fig.panels.push_back(std::move(panel));
       }
-      const fs::path out =
-          plots / (sim::FileSafe(spec.plot_metrics[m]) + "-vs-" + sim::FileSafe(spec.axes[a].name) + ".png");
+      const fs::path out = plots / (sim::FileSafe(spec.plot_metrics[m]) + "-vs-" +
+                                    sim::FileSafe(spec.axes[a].name) + ".png");
       figures.emplace_back(out.string(), std::move(fig));
       written.push_back(out.string());
     }
@@ -119,6 +119,5 @@ std::vector<std::string> PlotSweep(const sim::SweepSpec& spec, const sim::SweepT
   }
   return written;
 }
-
 
 }  // namespace armsim::render

@@ -1,5 +1,4 @@
 #include "tracker/arm_pipeline.h"
-#include "tracker/param_error.h"
 
 #include <gtest/gtest.h>
 
@@ -10,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "tracker/param_error.h"
 #include "tracker/rotation.h"
 
 namespace armsim::tracker {
@@ -180,7 +180,8 @@ TEST(ArmTrackerParamsTest, ValidatePrefixesTheField) {
 
   params = ArmTrackerParams{};
   params.geometry.fore_length_m = -0.3;
-  EXPECT_EQ(message(params).rfind("ArmTrackerParams.geometry.fore_length_m", 0), 0u) << message(params);
+  EXPECT_EQ(message(params).rfind("ArmTrackerParams.geometry.fore_length_m", 0), 0u)
+      << message(params);
   EXPECT_THROW(TrackArm(stream, stream, params), std::invalid_argument);
 
   params = ArmTrackerParams{};
@@ -195,7 +196,8 @@ TEST(ArmTrackerParamsTest, ValidatePrefixesTheField) {
 
   params = ArmTrackerParams{};
   params.smoothing_s = std::numeric_limits<double>::quiet_NaN();
-  EXPECT_EQ(message(params).rfind("ArmTrackerParams.smoothing_s must be", 0), 0u) << message(params);
+  EXPECT_EQ(message(params).rfind("ArmTrackerParams.smoothing_s must be", 0), 0u)
+      << message(params);
 }
 
 // A static pair whose elbow has a 12° third rotation: infeasible with the default ±5° band.
@@ -238,8 +240,8 @@ TEST(RunArmTrackerTest, ProjectMakesEveryOutputFeasible) {
   const InfeasiblePair bad;
   ArmTrackerParams params;
   params.constraint = ConstraintMode::kProject;
-  const ArmTrack track =
-      RunArmTracker(StaticStream(bad.q_world_upper, 20), StaticStream(bad.q_world_fore, 20), params);
+  const ArmTrack track = RunArmTracker(StaticStream(bad.q_world_upper, 20),
+                                       StaticStream(bad.q_world_fore, 20), params);
   EXPECT_EQ(track.projected, 20u);
   for (const ArmEstimate& e : track.estimates) {
     EXPECT_GT(e.violation_before_rad, 6.0 * kRadPerDeg);
@@ -412,11 +414,10 @@ TEST(ArmTrackerTest, MatchesTheTwoPassTrackerWhenTheUpperArmIsFaster) {
     std::size_t updates, infeasible;
     double sum_fore_w, sum_fore_x, sum_wrist;
   };
-  for (const Golden& g :
-       {Golden{ConstraintMode::kPseudoMeasurement, 5998, 5733, 681.90230560886812,
-               -62.779161403675843, 1097.1559458635054},
-        Golden{ConstraintMode::kProject, 5961, 5961, -388.49930082856224, 366.2531504344999,
-               254.13293100581501}}) {
+  for (const Golden& g : {Golden{ConstraintMode::kPseudoMeasurement, 5998, 5733, 681.90230560886812,
+                                 -62.779161403675843, 1097.1559458635054},
+                          Golden{ConstraintMode::kProject, 5961, 5961, -388.49930082856224,
+                                 366.2531504344999, 254.13293100581501}}) {
     SCOPED_TRACE(ToString(g.mode));
     ArmTrackerParams params;
     UseQuat(params);

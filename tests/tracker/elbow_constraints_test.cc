@@ -11,11 +11,10 @@
 #include <stdexcept>
 #include <string>
 
+#include "count_allocations.h"  // g_allocations
 #include "tracker/arm_kinematics.h"
 #include "tracker/quat_filter.h"
 #include "tracker/rotation.h"
-
-#include "count_allocations.h"  // g_allocations
 
 namespace armsim::tracker {
 namespace {

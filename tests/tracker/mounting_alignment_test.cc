@@ -3,8 +3,8 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/Geometry>
-#include <cmath>
 #include <algorithm>
+#include <cmath>
 #include <random>
 #include <stdexcept>
 #include <vector>
@@ -15,7 +15,7 @@ namespace armsim::tracker {
 namespace {
 
 constexpr double kGravity_mps2 = 9.80665;
-constexpr double kRate_hz = 25.0;  // the paper's rate
+constexpr double kRate_hz = 25.0;        // the paper's rate
 constexpr double kAccNoise_mps2 = 0.05;  // σ per axis per sample: above the ADXL345's ~0.02
 constexpr double kGyrNoise_radps = 0.01;
 constexpr double kMove_s = 1.5;  // the posture's moves (sim: motion.calibration_posture)
@@ -79,14 +79,16 @@ struct Recording {
     const double dt = 1.0 / kRate_hz;
     auto emit = [&](const Eigen::Quaterniond& q_world_segment, const Eigen::Vector3d& w_seg) {
       const double t = static_cast<double>(out.size()) * dt;
-      const Eigen::Quaterniond skin(Eigen::AngleAxisd(
-          wobble_deg * kRadPerDeg * std::sin(2.0 * kPi * wobble_hz * t), Eigen::Vector3d(1, 2, 3).normalized()));
+      const Eigen::Quaterniond skin(
+          Eigen::AngleAxisd(wobble_deg * kRadPerDeg * std::sin(2.0 * kPi * wobble_hz * t),
+                            Eigen::Vector3d(1, 2, 3).normalized()));
       const Eigen::Quaterniond q_world_sensor = q_world_segment * q_segment_sensor * skin;
       ImuSample s;
       s.t_s = t;
-      s.acc_mps2 = q_world_sensor.conjugate() * f_world +
-                   shake_mps2 * std::sin(2.0 * kPi * 1.7 * wobble_hz * t) * Eigen::Vector3d(0.6, -0.8, 0.0) +
-                   acc_noise_mps2 * Eigen::Vector3d(n(rng), n(rng), n(rng));
+      s.acc_mps2 =
+          q_world_sensor.conjugate() * f_world +
+          shake_mps2 * std::sin(2.0 * kPi * 1.7 * wobble_hz * t) * Eigen::Vector3d(0.6, -0.8, 0.0) +
+          acc_noise_mps2 * Eigen::Vector3d(n(rng), n(rng), n(rng));
       s.gyr_radps = q_segment_sensor.conjugate() * w_seg +
                     gyr_noise_radps * Eigen::Vector3d(n(rng), n(rng), n(rng));
       out.push_back(s);
@@ -144,7 +146,8 @@ TEST(SolveTwoVectorAlignment, TheCalibrationAxesAndNonUnitInputs) {
     const Eigen::Quaterniond q_seg_sensor = RandomRotation(rng);
     // specific-force means in m/s², not unit vectors
     const Eigen::Vector3d b1 = kGravity_mps2 * (q_seg_sensor.conjugate() * kUpSegmentHanging);
-    const Eigen::Vector3d b2 = 0.97 * kGravity_mps2 * (q_seg_sensor.conjugate() * kUpSegmentReference);
+    const Eigen::Vector3d b2 =
+        0.97 * kGravity_mps2 * (q_seg_sensor.conjugate() * kUpSegmentReference);
     const Eigen::Quaterniond q =
         SolveTwoVectorAlignment(kUpSegmentHanging, b1, kUpSegmentReference, b2);
     EXPECT_LT(AngleOf(q, q_seg_sensor), 1e-10) << trial;
@@ -188,8 +191,8 @@ TEST(SolveTwoVectorAlignment, ParallelPairsAreHandled) {
     const Eigen::Quaterniond q_true = RandomRotation(rng);
     const Eigen::Vector3d a = RandomUnit(rng), b = q_true.conjugate() * a;
     // the same pose twice: the direction is matched, the turn about it is not known
-    for (const auto& q : {SolveTwoVectorAlignment(a, b, a, b),
-                          SolveTwoVectorAlignment(a, b, 2.0 * a, 3.0 * b)}) {
+    for (const auto& q :
+         {SolveTwoVectorAlignment(a, b, a, b), SolveTwoVectorAlignment(a, b, 2.0 * a, 3.0 * b)}) {
       ASSERT_TRUE(q.coeffs().allFinite());
       EXPECT_NEAR(q.norm(), 1.0, 1e-12);
       EXPECT_LT((q * b - a).norm(), 1e-9) << trial;
@@ -211,8 +214,7 @@ TEST(SolveTwoVectorAlignment, ParallelPairsAreHandled) {
 TEST(SolveTwoVectorAlignment, ZeroOrNonFiniteInputThrows) {
   const Eigen::Vector3d x = Eigen::Vector3d::UnitX(), y = Eigen::Vector3d::UnitY();
   EXPECT_THROW(SolveTwoVectorAlignment(x, Eigen::Vector3d::Zero(), y, y), std::invalid_argument);
-  EXPECT_THROW(SolveTwoVectorAlignment(x, x, y, Eigen::Vector3d(NAN, 0, 0)),
-               std::invalid_argument);
+  EXPECT_THROW(SolveTwoVectorAlignment(x, x, y, Eigen::Vector3d(NAN, 0, 0)), std::invalid_argument);
 }
 
 TEST(SegmentFrame, OrientationAndSamplesAgree) {
@@ -318,7 +320,8 @@ TEST(EstimateMounting, HoldsTooShortAreNotValid) {
   // the same holds, long enough
   rec.hold_s = {2.0, 2.0};
   EXPECT_TRUE(
-      EstimateMounting(rec.Make(Eigen::Quaterniond::Identity(), 3), ParamsFor(kAccNoise_mps2)).valid);
+      EstimateMounting(rec.Make(Eigen::Quaterniond::Identity(), 3), ParamsFor(kAccNoise_mps2))
+          .valid);
 }
 
 TEST(EstimateMounting, OnePoseOnlyIsNotValid) {
@@ -335,9 +338,8 @@ TEST(EstimateMounting, OnePoseOnlyIsNotValid) {
 TEST(EstimateMounting, PosesTooSimilarAreNotValid) {
   Recording rec;
   // the arm raised only 30° instead of 90°
-  rec.poses = {Hanging(0.0),
-               Hanging(0.0) * Eigen::Quaterniond(Eigen::AngleAxisd(-30.0 * kRadPerDeg,
-                                                                   Eigen::Vector3d::UnitZ()))};
+  rec.poses = {Hanging(0.0), Hanging(0.0) * Eigen::Quaterniond(Eigen::AngleAxisd(
+                                                -30.0 * kRadPerDeg, Eigen::Vector3d::UnitZ()))};
   rec.hold_s = {2.0, 2.0};
   const MountingEstimate est =
       EstimateMounting(rec.Make(Eigen::Quaterniond::Identity(), 5), ParamsFor(kAccNoise_mps2));
@@ -352,15 +354,17 @@ TEST(EstimateMounting, OnlyTheSearchWindowIsLookedAt) {
   rec.hold_s = {2.0, 2.0};
   AlignmentParams params = ParamsFor(kAccNoise_mps2);
   params.search_s = 3.0;  // ends during the move: the reference pose is not seen
-  const MountingEstimate est = EstimateMounting(rec.Make(Eigen::Quaterniond::Identity(), 6), params);
+  const MountingEstimate est =
+      EstimateMounting(rec.Make(Eigen::Quaterniond::Identity(), 6), params);
   EXPECT_FALSE(est.valid);
   EXPECT_NE(est.message.find("only one pose"), std::string::npos) << est.message;
   EXPECT_FALSE(EstimateMounting({}, params).valid);
 }
 
 // A sensor on wobbling skin is never still (the variance detector finds no posture at 4× its
-// noise level; at 16× its holds bleed into the moves, 3.5° off), but its averaged "up" holds: the direction-hold fallback finds the posture, and
-// the wobble averages out over the holds to well under a degree.
+// noise level; at 16× its holds bleed into the moves, 3.5° off), but its averaged "up" holds: the
+// direction-hold fallback finds the posture, and the wobble averages out over the holds to well
+// under a degree.
 TEST(EstimateMounting, WobblingSkinFallsBackToDirectionHolds) {
   std::mt19937_64 rng(24);
   Recording rec;
@@ -378,7 +382,8 @@ TEST(EstimateMounting, WobblingSkinFallsBackToDirectionHolds) {
   ASSERT_TRUE(est.valid) << est.message;
   EXPECT_NE(est.message.find("direction holds"), std::string::npos) << est.message;
   EXPECT_LT(AngleOf(est.q_segment_sensor, q_true), 1.0 * kRadPerDeg) << est.message;
-  const std::vector<StaticInterval> holds = DetectDirectionHolds(samples, ParamsFor(kAccNoise_mps2));
+  const std::vector<StaticInterval> holds =
+      DetectDirectionHolds(samples, ParamsFor(kAccNoise_mps2));
   ASSERT_GE(holds.size(), 2u);
   EXPECT_LT(holds[0].t_begin_s, 0.5);
   EXPECT_GT(holds[1].t_begin_s, 2.0);
@@ -388,7 +393,8 @@ TEST(EstimateMounting, WobblingSkinFallsBackToDirectionHolds) {
 // and then 8 s of motion before a pose that happens to be 90° away, no posture.
 TEST(EstimateMounting, ASecondPoseLongAfterTheFirstIsNotThePosture) {
   Recording rec;
-  rec.poses = {Hanging(0.0), Hanging(0.0) * Eigen::Quaterniond(Eigen::AngleAxisd(0.3, Eigen::Vector3d::UnitX())),
+  rec.poses = {Hanging(0.0),
+               Hanging(0.0) * Eigen::Quaterniond(Eigen::AngleAxisd(0.3, Eigen::Vector3d::UnitX())),
                Reference(0.0)};
   rec.hold_s = {2.0, 0.0, 2.0};
   rec.tail_s = 1.0;

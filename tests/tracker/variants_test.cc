@@ -197,8 +197,7 @@ TEST(AblationsTest, ArmsimEachDiffersInExactlyTheStatedField) {
 TEST(AblationsTest, PaperHasNoPseudoMeasurementAndNoGyroBiasEntry) {
   const ArmTrackerParams base = Variant("paper");
   const std::vector<NamedTracker> ab = Ablations(base);
-  EXPECT_EQ(NamesOf(ab),
-            (std::vector<std::string>{"constraints: none", "constraints: project"}));
+  EXPECT_EQ(NamesOf(ab), (std::vector<std::string>{"constraints: none", "constraints: project"}));
   ASSERT_EQ(ab.size(), 2u);
   Choices none = ChoicesOf(base), project = ChoicesOf(base);
   none.constraint = ConstraintMode::kNone;
@@ -219,10 +218,10 @@ TEST(AblationsTest, AlignmentAndWarmStartAreTakenBackWhereUsed) {
   base.alignment = AlignmentMode::kPosture;
   base.warm_start_s = 2.0;
   const std::vector<NamedTracker> ab = Ablations(base);
-  ASSERT_EQ(NamesOf(ab), (std::vector<std::string>{"constraints: none", "constraints: reject",
-                                                   "constraints: pseudo_measurement",
-                                                   "no gyro-bias estimation", "no alignment",
-                                                   "no warm start", "no smoothing"}));
+  ASSERT_EQ(NamesOf(ab),
+            (std::vector<std::string>{"constraints: none", "constraints: reject",
+                                      "constraints: pseudo_measurement", "no gyro-bias estimation",
+                                      "no alignment", "no warm start", "no smoothing"}));
   Choices no_alignment = ChoicesOf(base), no_warm = ChoicesOf(base);
   no_alignment.alignment = AlignmentMode::kNone;
   no_warm.warm_start_s = 0.0;

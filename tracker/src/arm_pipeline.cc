@@ -52,7 +52,8 @@ class SegmentFilter {
   }
   // trace of the attitude covariance, rad² (the share of a projection each segment takes).
   double attitude_variance() const {
-    if (const auto* q = std::get_if<QuatFilter>(&filter_)) return q->state().P.topLeftCorner<3, 3>().trace();
+    if (const auto* q = std::get_if<QuatFilter>(&filter_))
+      return q->state().P.topLeftCorner<3, 3>().trace();
     return std::get<EulerKf>(filter_).state().P.trace();
   }
   QuatFilter* quat() { return std::get_if<QuatFilter>(&filter_); }
@@ -130,9 +131,7 @@ bool FilterKindFromString(const std::string& name, FilterKind& out) {
   if (name == "quat") return out = FilterKind::kQuatFilter, true;
   return false;
 }
-const char* ToString(FilterKind kind) {
-  return kind == FilterKind::kQuatFilter ? "quat" : "euler";
-}
+const char* ToString(FilterKind kind) { return kind == FilterKind::kQuatFilter ? "quat" : "euler"; }
 
 bool AlignmentModeFromString(const std::string& name, AlignmentMode& out) {
   if (name == "none") return out = AlignmentMode::kNone, true;
@@ -446,7 +445,8 @@ ArmTrack RunArmTracker(const std::vector<ImuSample>& upper, const std::vector<Im
   ArmTracker tracker(params, [&](const ArmEstimate& e) { estimates.push_back(e); });
   std::size_t next_fore = 0;
   for (const ImuSample& u : upper) {
-    while (next_fore < fore.size() && fore[next_fore].t_s <= u.t_s) tracker.AddFore(fore[next_fore++]);
+    while (next_fore < fore.size() && fore[next_fore].t_s <= u.t_s)
+      tracker.AddFore(fore[next_fore++]);
     tracker.AddUpper(u);
   }
   while (next_fore < fore.size()) tracker.AddFore(fore[next_fore++]);

@@ -12,8 +12,7 @@ namespace armsim::tracker {
 
 void AcoPaperParams::Validate() const {
   if (n_ants < 2) throw ParamError("AcoPaperParams", "n_ants", "must be >= 2");
-  if (!(rho > 0.0 && rho <= 1.0))
-    throw ParamError("AcoPaperParams", "rho", "must be in (0, 1]");
+  if (!(rho > 0.0 && rho <= 1.0)) throw ParamError("AcoPaperParams", "rho", "must be in (0, 1]");
   if (!(local_step > 0.0)) throw ParamError("AcoPaperParams", "local_step", "must be > 0");
   if (!(local_step_decay > 0.0 && local_step_decay <= 1.0)) {
     throw ParamError("AcoPaperParams", "local_step_decay", "must be in (0, 1]");

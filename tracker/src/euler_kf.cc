@@ -1,11 +1,12 @@
 #include "tracker/euler_kf.h"
-#include "tracker/param_error.h"
 
 #include <algorithm>
 #include <cmath>
 #include <sstream>
 #include <stdexcept>
 #include <string>
+
+#include "tracker/param_error.h"
 
 namespace armsim::tracker {
 namespace {

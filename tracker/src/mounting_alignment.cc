@@ -8,9 +8,9 @@
 #include <stdexcept>
 #include <string>
 
+#include "tracker/param_error.h"
 #include "tracker/rotation.h"
 #include "tracker/static_detector.h"
-#include "tracker/param_error.h"
 
 namespace armsim::tracker {
 namespace {
@@ -235,14 +235,16 @@ MountingEstimate EstimateMounting(const std::vector<ImuSample>& samples,
   const StaticInterval& first = *posture.first;
   if (posture.second == nullptr) {
     if (holds.size() == 1) {
-      out.message = Fmt("only one pose held still (%.2f…%.2f s) in the first %.1f s: the "
-                        "calibration posture needs two",
-                        first.t_begin_s, first.t_end_s, params.search_s);
+      out.message =
+          Fmt("only one pose held still (%.2f…%.2f s) in the first %.1f s: the "
+              "calibration posture needs two",
+              first.t_begin_s, first.t_end_s, params.search_s);
     } else {
-      out.message = Fmt("%.0f held poses, but none within %.1f s after the first is %.1f° or more "
-                        "from it (at most %.1f°): the two poses are too similar or too far apart",
-                        static_cast<double>(holds.size()), params.max_gap_s,
-                        params.min_separation_rad * kDegPerRad, posture.best_sep * kDegPerRad);
+      out.message =
+          Fmt("%.0f held poses, but none within %.1f s after the first is %.1f° or more "
+              "from it (at most %.1f°): the two poses are too similar or too far apart",
+              static_cast<double>(holds.size()), params.max_gap_s,
+              params.min_separation_rad * kDegPerRad, posture.best_sep * kDegPerRad);
     }
     out.separation_rad = posture.best_sep;
     return out;
@@ -254,12 +256,11 @@ MountingEstimate EstimateMounting(const std::vector<ImuSample>& samples,
       SolveTwoVectorAlignment(kUpSegmentHanging, up_1, kUpSegmentReference, up_2);
   out.end_s = second->t_end_s;
   out.separation_rad = AngleBetween(up_1, up_2);
-  out.residual_rad =
-      std::max(AngleBetween(kUpSegmentHanging, out.q_segment_sensor * up_1),
-               AngleBetween(kUpSegmentReference, out.q_segment_sensor * up_2));
+  out.residual_rad = std::max(AngleBetween(kUpSegmentHanging, out.q_segment_sensor * up_1),
+                              AngleBetween(kUpSegmentReference, out.q_segment_sensor * up_2));
   out.valid = true;
-  out.message = Fmt("hanging %.2f…%.2f s, reference %.2f…%.2f s", first.t_begin_s,
-                    first.t_end_s, second->t_begin_s, second->t_end_s) +
+  out.message = Fmt("hanging %.2f…%.2f s, reference %.2f…%.2f s", first.t_begin_s, first.t_end_s,
+                    second->t_begin_s, second->t_end_s) +
                 Fmt(", separation %.1f°, residual %.2f°", out.separation_rad * kDegPerRad,
                     out.residual_rad * kDegPerRad) +
                 std::string(", ") + detector + " holds";

@@ -1,9 +1,10 @@
 #include "tracker/sample_health.h"
-#include "tracker/param_error.h"
 
 #include <cmath>
 #include <stdexcept>
 #include <string>
+
+#include "tracker/param_error.h"
 
 namespace armsim::tracker {
 

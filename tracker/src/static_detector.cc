@@ -1,9 +1,10 @@
 #include "tracker/static_detector.h"
-#include "tracker/param_error.h"
 
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
+
+#include "tracker/param_error.h"
 
 namespace armsim::tracker {
 

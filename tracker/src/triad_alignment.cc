@@ -8,8 +8,8 @@
 #include <sstream>
 #include <stdexcept>
 
-#include "tracker/rotation.h"
 #include "tracker/param_error.h"
+#include "tracker/rotation.h"
 
 namespace armsim::tracker {
 
@@ -198,8 +198,7 @@ void MagAccelAlignmentParams::Validate() const {
     throw ParamError("MagAccelAlignmentParams", "max_iterations", "must be >= 1");
   if (!(initial_lambda > 0.0))
     throw ParamError("MagAccelAlignmentParams", "initial_lambda", "must be > 0");
-  if (!(step_tol >= 0.0))
-    throw ParamError("MagAccelAlignmentParams", "step_tol", "must be >= 0");
+  if (!(step_tol >= 0.0)) throw ParamError("MagAccelAlignmentParams", "step_tol", "must be >= 0");
   if (!(cost_rel_tol >= 0.0))
     throw ParamError("MagAccelAlignmentParams", "cost_rel_tol", "must be >= 0");
   if (min_poses < 5)
@@ -358,8 +357,7 @@ Eigen::Quaterniond IntegrateRates(const std::vector<double>& t_s,
 }
 
 void GyroAlignmentParams::Validate() const {
-  if (max_iterations < 1)
-    throw ParamError("GyroAlignmentParams", "max_iterations", "must be >= 1");
+  if (max_iterations < 1) throw ParamError("GyroAlignmentParams", "max_iterations", "must be >= 1");
   if (!(initial_lambda > 0.0))
     throw ParamError("GyroAlignmentParams", "initial_lambda", "must be > 0");
   if (!(step_tol >= 0.0)) throw ParamError("GyroAlignmentParams", "step_tol", "must be >= 0");

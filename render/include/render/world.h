@@ -4,7 +4,8 @@
 #include <Eigen/Geometry>
 
 /// From the run folder's frames back into MuJoCo's world, for drawing. The inverse of
-/// sim/model/frames.h: R_mj_ned = R_ned_mj = diag(−1, 1, −1) (a 180° turn about y is its own inverse).
+/// sim/model/frames.h: R_mj_ned = R_ned_mj = diag(−1, 1, −1) (a 180° turn about y is its own
+/// inverse).
 namespace armsim::render {
 
 /// q_mj_ned: maps NED vectors into the MuJoCo world.

@@ -120,41 +120,41 @@ AllanResult AnalyseImuAllanFile(const std::string& csv_path, std::optional<doubl
                                 int points_per_decade) {
   AllanResult result;
   try {
-  ImuCsvOptions csv_options;
-  csv_options.require_mag = false;  // only the inertial axes are analysed
-  ImuCsvReport report;
-  const std::vector<tracker::ImuSample> samples =
-      ReadImuCsv(csv_path, csv_options, &report);
-  CheckImuUnits(csv_path, samples, report);  // a recording in g or deg/s is refused
-  if (samples.size() < kMinSamples) {
-    throw InputError(csv_path + ": only " + std::to_string(samples.size()) +
-                             " samples; the Allan analysis needs at least " +
-                             std::to_string(kMinSamples));
-  }
-  const double median_rate = MedianRateHz(samples);
-  double rate = median_rate;
-  if (rate_hz) rate = *rate_hz;
-  result = AnalyseImuAllan(samples, rate, points_per_decade);
-  result.input_path = csv_path;
-  result.rate_from_option = rate_hz.has_value();
-  if (rate_hz && std::abs(rate / median_rate - 1.0) > kRateMismatchTol) {
-    result.notes.push_back("--rate " + FormatNumber(rate, "%.6g") +
-                           " Hz differs from the CSV's median rate " + FormatNumber(median_rate, "%.6g") +
-                           " Hz");
-  }
-  const double dt_med = 1.0 / median_rate;
-  std::size_t irregular = 0;
-  double largest = 0.0;
-  for (std::size_t i = 0; i + 1 < samples.size(); ++i) {
-    const double dt = samples[i + 1].t_s - samples[i].t_s;
-    if (std::abs(dt / dt_med - 1.0) > kIrregularStepTol) ++irregular;
-    largest = std::max(largest, dt);
-  }
-  if (irregular > 0) {
-    result.notes.push_back(std::to_string(irregular) + " time steps differ from the median " +
-                           FormatNumber(dt_med) + " s by more than 10 % (largest " + FormatNumber(largest) +
-                           " s): the Allan deviation assumes uniform sampling");
-  }
+    ImuCsvOptions csv_options;
+    csv_options.require_mag = false;  // only the inertial axes are analysed
+    ImuCsvReport report;
+    const std::vector<tracker::ImuSample> samples = ReadImuCsv(csv_path, csv_options, &report);
+    CheckImuUnits(csv_path, samples, report);  // a recording in g or deg/s is refused
+    if (samples.size() < kMinSamples) {
+      throw InputError(csv_path + ": only " + std::to_string(samples.size()) +
+                       " samples; the Allan analysis needs at least " +
+                       std::to_string(kMinSamples));
+    }
+    const double median_rate = MedianRateHz(samples);
+    double rate = median_rate;
+    if (rate_hz) rate = *rate_hz;
+    result = AnalyseImuAllan(samples, rate, points_per_decade);
+    result.input_path = csv_path;
+    result.rate_from_option = rate_hz.has_value();
+    if (rate_hz && std::abs(rate / median_rate - 1.0) > kRateMismatchTol) {
+      result.notes.push_back("--rate " + FormatNumber(rate, "%.6g") +
+                             " Hz differs from the CSV's median rate " +
+                             FormatNumber(median_rate, "%.6g") + " Hz");
+    }
+    const double dt_med = 1.0 / median_rate;
+    std::size_t irregular = 0;
+    double largest = 0.0;
+    for (std::size_t i = 0; i + 1 < samples.size(); ++i) {
+      const double dt = samples[i + 1].t_s - samples[i].t_s;
+      if (std::abs(dt / dt_med - 1.0) > kIrregularStepTol) ++irregular;
+      largest = std::max(largest, dt);
+    }
+    if (irregular > 0) {
+      result.notes.push_back(std::to_string(irregular) + " time steps differ from the median " +
+                             FormatNumber(dt_med) + " s by more than 10 % (largest " +
+                             FormatNumber(largest) +
+                             " s): the Allan deviation assumes uniform sampling");
+    }
   } catch (const InputError&) {
     throw;
   } catch (const std::exception& e) {  // the reader's and the unit check's one line

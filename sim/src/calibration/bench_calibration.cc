@@ -16,7 +16,8 @@ namespace armsim::sim {
 
 void BenchCalibrationConfig::Validate() const {
   if (!accel && !mag && !gyro)
-    throw tracker::ParamError("BenchCalibrationConfig", "accel", "must be true when mag and gyro are false (nothing to fit)");
+    throw tracker::ParamError("BenchCalibrationConfig", "accel",
+                              "must be true when mag and gyro are false (nothing to fit)");
   if (poses < 12 || poses > 500)
     throw tracker::ParamError("BenchCalibrationConfig", "poses", "must be in [12, 500]", poses);
   if (!std::isfinite(hold_s) || hold_s < 1.0 || hold_s > 60.0)
@@ -24,7 +25,8 @@ void BenchCalibrationConfig::Validate() const {
   if (!std::isfinite(move_s) || move_s < 0.2 || move_s > 30.0)
     throw tracker::ParamError("BenchCalibrationConfig", "move_s", "must be in [0.2, 30] s");
   if (!std::isfinite(rate_hz) || rate_hz < 0.0 || rate_hz > 1000.0)
-    throw tracker::ParamError("BenchCalibrationConfig", "rate_hz", "must be 0 (the IMU's own) or in (0, 1000] Hz");
+    throw tracker::ParamError("BenchCalibrationConfig", "rate_hz",
+                              "must be 0 (the IMU's own) or in (0, 1000] Hz");
   if (solver != "lm" && solver != "acor" && solver != "aco_paper")
     throw tracker::ParamError("BenchCalibrationConfig", "solver",
                               "unknown solver '" + solver + "' (known: lm, acor, aco_paper)");
@@ -231,8 +233,8 @@ BenchSignal BuildBenchSignal(const BenchCalibrationConfig& cfg, double internal_
     const double t0 = static_cast<double>(i) * period;
     s.poses.push_back({q[i], t0, t0 + cfg.hold_s});
   }
-  s.duration_s = static_cast<double>(cfg.poses) * cfg.hold_s +
-                 static_cast<double>(cfg.poses - 1) * cfg.move_s;
+  s.duration_s =
+      static_cast<double>(cfg.poses) * cfg.hold_s + static_cast<double>(cfg.poses - 1) * cfg.move_s;
   // the rotation vector of each move, in the frame of the pose it starts from (shortest way)
   std::vector<Eigen::Vector3d> phi(q.size(), Eigen::Vector3d::Zero());
   for (std::size_t i = 0; i + 1 < q.size(); ++i) {
@@ -300,8 +302,7 @@ AngleStats HeadingErrorInduced(const TriadErrors& unit_mag,
   std::vector<double> err;
   for (const Eigen::Quaterniond& q : q_world_sensor) {
     const Eigen::Vector3d m = K * (q.inverse() * field) + offset;
-    const Eigen::Vector3d d =
-        cal ? Eigen::Vector3d(undo * cal->Correct(m / field_norm_uT)) : m;
+    const Eigen::Vector3d d = cal ? Eigen::Vector3d(undo * cal->Correct(m / field_norm_uT)) : m;
     const Eigen::Vector3d w = q * d, h = w - w.dot(down) * down;
     err.push_back(std::atan2(h_true.cross(h).dot(down), h_true.dot(h)));
   }
@@ -433,8 +434,8 @@ BenchCalibrationResult RunBenchCalibration(const BenchCalibrationConfig& cfg,
     // the unit in the fit's units: m/|B|_used = (|B|/|B|_used)·K·S·B̂ + (h + b)/|B|_used
     const Eigen::Matrix3d K_eff = um.Matrix() * um.soft_iron;
     const Eigen::Vector3d offset = um.hard_iron + um.bias;
-    const AccelCalibration truth = AccelCalibration::FromK(
-        (field.norm() / res.mag_norm_uT) * K_eff, offset / res.mag_norm_uT);
+    const AccelCalibration truth =
+        AccelCalibration::FromK((field.norm() / res.mag_norm_uT) * K_eff, offset / res.mag_norm_uT);
     m["true"] = Json{{"K", MatrixJson(K_eff)}, {"b_uT", VectorJson(offset)}};
     const CalibrationResult fit = Fit(cfg.solver, normalised, noise_seed + 2);
     m["status"] = tracker::ToString(fit.status);
@@ -592,12 +593,12 @@ const std::vector<std::string>& BenchCalibrationMetricPaths() {
     std::vector<std::string> out;
     for (const char* who : {"upper", "fore"}) {
       const std::string p = std::string("bench_calibration.") + who + ".";
-      for (const char* k : {"duration_s", "coverage.up_covering_deg", "coverage.field_covering_deg"})
-        out.push_back(p + k);
       for (const char* k :
-           {"poses", "iterations", "raw.mean_g", "raw.std_g", "corrected.mean_g", "corrected.std_g",
-            "floor_g", "parameter_error.ctc_frobenius", "parameter_error.bias_g",
-            "axis_rotation_deg"})
+           {"duration_s", "coverage.up_covering_deg", "coverage.field_covering_deg"})
+        out.push_back(p + k);
+      for (const char* k : {"poses", "iterations", "raw.mean_g", "raw.std_g", "corrected.mean_g",
+                            "corrected.std_g", "floor_g", "parameter_error.ctc_frobenius",
+                            "parameter_error.bias_g", "axis_rotation_deg"})
         out.push_back(p + "accel." + k);
       for (const char* k :
            {"poses", "iterations", "field_norm_uT", "raw.mean_uT", "raw.std_uT",

@@ -1,7 +1,5 @@
 #include "sim/io/atomic_file.h"
 
-#include "sim/io/errors.h"
-
 #include <fcntl.h>
 #include <unistd.h>
 
@@ -11,6 +9,8 @@
 #include <cmath>
 #include <cstring>
 #include <stdexcept>
+
+#include "sim/io/errors.h"
 
 namespace armsim::sim {
 
@@ -22,7 +22,8 @@ std::string TempName(const std::string& path) {
 }
 }  // namespace
 
-AtomicFileWriter::AtomicFileWriter(std::string path) : path_(std::move(path)), tmp_(TempName(path_)) {
+AtomicFileWriter::AtomicFileWriter(std::string path)
+    : path_(std::move(path)), tmp_(TempName(path_)) {
   fd_ = ::open(tmp_.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
   if (fd_ < 0) throw OutputError(path_ + ": cannot write: " + std::strerror(errno));
   buffer_.reset(new char[kCapacity]);
@@ -71,9 +72,7 @@ char* AtomicFileWriter::Reserve(std::size_t bytes) {
   return buffer_.get() + used_;
 }
 
-void AtomicFileWriter::Advance(char* end) {
-  used_ = static_cast<std::size_t>(end - buffer_.get());
-}
+void AtomicFileWriter::Advance(char* end) { used_ = static_cast<std::size_t>(end - buffer_.get()); }
 
 void AtomicFileWriter::Commit() {
   Flush();

@@ -609,8 +609,9 @@ void ImuUnitsCheck::Add(const tracker::ImuSample& s, std::size_t line) {
       throw ImuUnitsError(path_ + ":" + std::to_string(run_line_) + ": columns " +
                           (*short_ ? "gx,gy,gz" : "gyr_x_radps,gyr_y_radps,gyr_z_radps") +
                           ": |angular rate| stays above " + FormatNumber(kDegPerSecondLimit_radps) +
-                          " for " + FormatNumber(s.t_s - run_t_, "%.2f") + " s from this line (up to " +
-                          FormatNumber(peak_) + "): expected rad/s; these look like deg/s (multiply by pi/180)");
+                          " for " + FormatNumber(s.t_s - run_t_, "%.2f") +
+                          " s from this line (up to " + FormatNumber(peak_) +
+                          "): expected rad/s; these look like deg/s (multiply by pi/180)");
     }
   } else {
     run_ = 0;
@@ -628,11 +629,11 @@ void ImuUnitsCheck::Finish() {
   std::string hint;
   if (median >= 0.5 && median <= 2.0) hint = "; these look like g (multiply by 9.80665)";
   if (median >= 500.0 && median <= 2000.0) hint = "; these look like mg (multiply by 0.00980665)";
-  throw ImuUnitsError(path_ + ": columns " +
-                      (*short_ ? "ax,ay,az" : "acc_x_mps2,acc_y_mps2,acc_z_mps2") +
-                      ": the median |specific force| is " + FormatNumber(median) +
-                      ", expected m/s² (about 9.81 at rest; plausible " + FormatNumber(kAccMedianMin_mps2) +
-                      "–" + FormatNumber(kAccMedianMax_mps2) + ")" + hint);
+  throw ImuUnitsError(
+      path_ + ": columns " + (*short_ ? "ax,ay,az" : "acc_x_mps2,acc_y_mps2,acc_z_mps2") +
+      ": the median |specific force| is " + FormatNumber(median) +
+      ", expected m/s² (about 9.81 at rest; plausible " + FormatNumber(kAccMedianMin_mps2) + "–" +
+      FormatNumber(kAccMedianMax_mps2) + ")" + hint);
 }
 
 void CheckImuUnits(const std::string& path, const std::vector<tracker::ImuSample>& samples,

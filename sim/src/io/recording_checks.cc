@@ -53,10 +53,10 @@ std::string NonFiniteWarning(const std::string& path, const ImuCsvReport& report
 std::string GapWarning(const std::string& path, const GapStats& g, double median_step_s) {
   if (g.count == 0) return {};
   return path + ":" + std::to_string(g.first_line) + ": " + std::to_string(g.count) + " gap" +
-         (g.count == 1 ? "" : "s") + " in time (step > " + FormatNumber(kGapFactor) + " × the median " +
-         FormatNumber(median_step_s) + " s; the first " + FormatNumber(g.first_s) +
-         " s before this line, the largest " + FormatNumber(g.largest_s) + " s): the rows after them " +
-         "carry flag 2";
+         (g.count == 1 ? "" : "s") + " in time (step > " + FormatNumber(kGapFactor) +
+         " × the median " + FormatNumber(median_step_s) + " s; the first " +
+         FormatNumber(g.first_s) + " s before this line, the largest " + FormatNumber(g.largest_s) +
+         " s): the rows after them " + "carry flag 2";
 }
 
 std::vector<std::string> FaultWarnings(const std::string& path, const FaultStats& f) {
@@ -66,10 +66,10 @@ std::vector<std::string> FaultWarnings(const std::string& path, const FaultStats
   std::vector<std::string> out;
   for (int i = 0; i < 3; ++i) {
     if (f.count[i] == 0) continue;
-    out.push_back(path + ":" + std::to_string(f.first_line[i]) + ": " +
-                  std::to_string(f.count[i]) + " row" + (f.count[i] == 1 ? "" : "s") + " " +
-                  kWhat[i] + " (first here): the filter still uses them; their output rows carry " +
-                  "flag " + std::to_string(kFaultFlags[i]));
+    out.push_back(path + ":" + std::to_string(f.first_line[i]) + ": " + std::to_string(f.count[i]) +
+                  " row" + (f.count[i] == 1 ? "" : "s") + " " + kWhat[i] +
+                  " (first here): the filter still uses them; their output rows carry " + "flag " +
+                  std::to_string(kFaultFlags[i]));
   }
   return out;
 }

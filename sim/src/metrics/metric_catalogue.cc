@@ -14,10 +14,9 @@ namespace {
 const std::vector<std::string>& TrackMetricPaths() {
   static const std::vector<std::string> paths = [] {
     std::vector<std::string> out;
-    for (const char* k :
-         {"scored", "infeasible_before", "infeasible_after", "held", "projected",
-          "pseudo_updates", "violation_before_rms_deg", "violation_before_max_deg",
-          "violation_after_rms_deg", "violation_after_max_deg"})
+    for (const char* k : {"scored", "infeasible_before", "infeasible_after", "held", "projected",
+                          "pseudo_updates", "violation_before_rms_deg", "violation_before_max_deg",
+                          "violation_after_rms_deg", "violation_after_max_deg"})
       out.push_back(std::string("constraints.") + k);
     for (const char* seg : {"upper", "fore"}) {
       for (const char* k : {"error_deg", "injected_deg", "separation_deg"})

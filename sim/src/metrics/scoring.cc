@@ -9,7 +9,6 @@
 
 #include "sim/calibration/bench_calibration.h"
 #include "sim/calibration/calibration_run.h"
-#include "sim/run/tracker_report.h"
 #include "tracker/rotation.h"
 
 namespace armsim::sim {

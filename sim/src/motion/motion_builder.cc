@@ -196,9 +196,9 @@ std::unique_ptr<Motion> WithCalibrationPosture(const mjModel* m, std::unique_ptr
       const int id = arm.jnt_id[j];
       const double lo = m->jnt_range[2 * id], hi = m->jnt_range[2 * id + 1];
       if (m->jnt_limited[id] && ((*pose)[j] < lo - 1e-12 || (*pose)[j] > hi + 1e-12))
-        throw MotionError(std::string("calibration_posture: joint '") + kArmJointNames[j] + "' " +
-                          Fmt("%g° is outside its range %.1f…%.1f°", (*pose)[j] / kRad,
-                              lo / kRad, hi / kRad));
+        throw MotionError(
+            std::string("calibration_posture: joint '") + kArmJointNames[j] + "' " +
+            Fmt("%g° is outside its range %.1f…%.1f°", (*pose)[j] / kRad, lo / kRad, hi / kRad));
     }
   }
   Eigen::VectorXd start(kArmDof), qd(kArmDof), qdd(kArmDof);

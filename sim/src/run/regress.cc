@@ -56,7 +56,8 @@ std::vector<std::string> CollectScenarios(const std::vector<std::string>& inputs
   return files;
 }
 
-RegressOutcome RunRegressScenario(const std::string& file, const std::vector<std::string>& overrides,
+RegressOutcome RunRegressScenario(const std::string& file,
+                                  const std::vector<std::string>& overrides,
                                   const std::string& out_dir) {
   RegressOutcome o;
   o.file = file;
@@ -113,11 +114,10 @@ std::string JUnitReport(const std::vector<RegressOutcome>& outs, double total_s)
   return x;
 }
 
-std::vector<RegressOutcome> RunRegression(const std::vector<std::string>& files,
-                                          const std::vector<std::string>& overrides,
-                                          const std::string& out_dir, int jobs,
-                                          const std::function<void(std::size_t done,
-                                                                   const RegressOutcome&)>& on_done) {
+std::vector<RegressOutcome> RunRegression(
+    const std::vector<std::string>& files, const std::vector<std::string>& overrides,
+    const std::string& out_dir, int jobs,
+    const std::function<void(std::size_t done, const RegressOutcome&)>& on_done) {
   std::vector<RegressOutcome> outs(files.size());
   std::atomic<std::size_t> next{0};
   std::mutex done_mu;

@@ -14,6 +14,7 @@
 #include "run/run_csv.h"
 #include "sim/calibration/bench_calibration.h"
 #include "sim/calibration/calibration_run.h"
+#include "sim/metrics/metric_catalogue.h"
 #include "sim/model/arm_model.h"
 #include "sim/model/frames.h"
 #include "sim/model/mujoco_model.h"
@@ -23,7 +24,6 @@
 #include "sim/sensors/sensor_errors.h"
 #include "sim/sensors/sensor_model.h"
 #include "tracker/rotation.h"
-#include "sim/metrics/metric_catalogue.h"
 
 namespace armsim::sim {
 namespace fs = std::filesystem;
@@ -70,7 +70,8 @@ Prepared Prepare(const Scenario& sc, std::uint64_t seed, const mjModel* shared =
     // the sensor's mounting rotation on its segment:
     // q_segment_sensor = q_site · Rx·Ry·Rz (mounting_deg) · Rot(random axis, mounting_random_deg)
     int unit = 0;
-    for (auto [imu, site] : {std::pair{&sc.upper, arm.site_imu_upper}, std::pair{&sc.fore, arm.site_imu_fore}}) {
+    for (auto [imu, site] :
+         {std::pair{&sc.upper, arm.site_imu_upper}, std::pair{&sc.fore, arm.site_imu_fore}}) {
       mjtNum* qs = p.model->site_quat + 4 * site;
       const Eigen::Vector3d& r = imu->mounting_rad;
       Eigen::Quaterniond q_mount = Eigen::AngleAxisd(r.x(), Eigen::Vector3d::UnitX()) *
@@ -78,7 +79,8 @@ Prepared Prepare(const Scenario& sc, std::uint64_t seed, const mjModel* shared =
                                    Eigen::AngleAxisd(r.z(), Eigen::Vector3d::UnitZ());
       // the axis from a stream of its own per IMU: --seed changes it
       if (imu->mounting_random_rad > 0.0)
-        q_mount = q_mount * RandomMounting(imu->mounting_random_rad, DeriveSeed(seed, seed_stream::kMountingAxis + unit));
+        q_mount = q_mount * RandomMounting(imu->mounting_random_rad,
+                                           DeriveSeed(seed, seed_stream::kMountingAxis + unit));
       if (!r.isZero(0.0) || imu->mounting_random_rad > 0.0) {
         const Eigen::Quaterniond q = (tracker::QuatFromWxyz(qs) * q_mount).normalized();
         tracker::QuatToWxyz(q, qs);
@@ -105,11 +107,12 @@ Prepared Prepare(const Scenario& sc, std::uint64_t seed, const mjModel* shared =
         p.motion->Evaluate(t, q, qd, qdd);
         if (q[kElbowCarrying] < lo || q[kElbowCarrying] > hi) {
           char buf[200];
-          std::snprintf(buf, sizeof buf,
-                        "arm.laxity_rms_deg: the carrying hinge reaches %.1f° at t = %.2f s, outside "
-                        "its range %.0f…%.0f°",
-                        q[kElbowCarrying] * tracker::kDegPerRad, t, lo * tracker::kDegPerRad,
-                        hi * tracker::kDegPerRad);
+          std::snprintf(
+              buf, sizeof buf,
+              "arm.laxity_rms_deg: the carrying hinge reaches %.1f° at t = %.2f s, outside "
+              "its range %.0f…%.0f°",
+              q[kElbowCarrying] * tracker::kDegPerRad, t, lo * tracker::kDegPerRad,
+              hi * tracker::kDegPerRad);
           throw MotionError(buf);
         }
       }
@@ -354,9 +357,9 @@ class ScenarioRun {
     const bool cal_fore = sc_.calibration.imu == "fore";
     std::optional<tracker::AccelCalibration> fitted;
     if (sc_.calibration.enabled) {
-      calibration_ = RunCalibration(sc_.calibration, cal_fore ? run_.fore : run_.upper,
-                                    drawn_[cal_fore ? 1 : 0].acc,
-                                    Seed(seed_stream::kCalibration), &fitted);
+      calibration_ =
+          RunCalibration(sc_.calibration, cal_fore ? run_.fore : run_.upper,
+                         drawn_[cal_fore ? 1 : 0].acc, Seed(seed_stream::kCalibration), &fitted);
     }
     if (!any_calibrate_) return;
     // without a fit (status ill_conditioned or diverged) the tracker sees the samples
@@ -367,7 +370,8 @@ class ScenarioRun {
         CorrectAccelSample(*fitted, x, kGravity_mps2);
     for (auto& t : trackers_) {
       if (!t->cfg->calibrate) continue;
-      tracker::ArmTrack track = tracker::RunArmTracker(corrected_[0], corrected_[1], t->cfg->params);
+      tracker::ArmTrack track =
+          tracker::RunArmTracker(corrected_[0], corrected_[1], t->cfg->params);
       t->waiting.assign(track.estimates.begin(), track.estimates.end());
       track.estimates = {};
       t->Pair(truth_, rate_hz_, true);
@@ -385,13 +389,16 @@ class ScenarioRun {
     m["seed"] = run_.seed;
     m["tracker"] = TrackerBlock(sc_.tracker);
     m["imu"] = Json{{"upper",
-                     {{"rate_hz", sc_.upper.rate_hz}, {"sensors", sc_.upper.Description()},
+                     {{"rate_hz", sc_.upper.rate_hz},
+                      {"sensors", sc_.upper.Description()},
                       {"samples", samples_[0]}}},
                     {"fore",
-                     {{"rate_hz", sc_.fore.rate_hz}, {"sensors", sc_.fore.Description()},
+                     {{"rate_hz", sc_.fore.rate_hz},
+                      {"sensors", sc_.fore.Description()},
                       {"samples", samples_[1]}}}};
     for (auto [name, imu] : {std::pair{"upper", &sc_.upper}, std::pair{"fore", &sc_.fore}})
-      if (!imu->calibration_file.empty()) m["imu"][name]["calibration_file"] = imu->calibration_file;
+      if (!imu->calibration_file.empty())
+        m["imu"][name]["calibration_file"] = imu->calibration_file;
     for (int unit = 0; unit < 2; ++unit) {  // the injected mounting, segment ← sensor, w ≥ 0
       Eigen::Quaterniond q = p_.q_segment_sensor[unit];
       if (q.w() < 0.0) q.coeffs() = -q.coeffs();

@@ -1,5 +1,3 @@
-#include "sim/run/run.h"
-
 #include <filesystem>
 #include <stdexcept>
 #include <string>
@@ -11,6 +9,7 @@
 #include "sim/io/atomic_file.h"
 #include "sim/io/errors.h"
 #include "sim/model/arm_model.h"
+#include "sim/run/run.h"
 #include "sim/run/tracker_report.h"
 #include "tracker/rotation.h"
 

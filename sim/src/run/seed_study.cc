@@ -9,8 +9,8 @@
 
 #include "sim/io/atomic_file.h"
 #include "sim/io/errors.h"
-#include "sim/run/run.h"
 #include "sim/metrics/metric_catalogue.h"
+#include "sim/run/run.h"
 
 namespace armsim::sim {
 namespace {
@@ -52,7 +52,7 @@ constexpr const char* kRowMetrics[] = {"wrist_rmse_cm", "elbow_rmse_cm", "upper_
 
 SeedStudy RunSeedStudy(const Scenario& sc, const SeedStudyOptions& o) {
   const std::string& out_dir = o.out_dir;
-  std::map<std::string, std::vector<double>> metrics;              // dotted path → per seed
+  std::map<std::string, std::vector<double>> metrics;  // dotted path → per seed
   std::map<std::string, std::map<std::string, std::vector<double>>> rows;  // variant → metric
   std::vector<std::string> row_order;
   SeedStudy study;
@@ -78,8 +78,9 @@ SeedStudy RunSeedStudy(const Scenario& sc, const SeedStudyOptions& o) {
     }
     for (const std::string& f : run.failures)
       failures.push_back("seed " + std::to_string(seed) + ": " + f);
-    WriteFileAtomic((fs::path(out_dir) / "seeds" / ("seed_" + std::to_string(seed) + ".json")).string(),
-                    run.metrics.dump(2) + "\n");
+    WriteFileAtomic(
+        (fs::path(out_dir) / "seeds" / ("seed_" + std::to_string(seed) + ".json")).string(),
+        run.metrics.dump(2) + "\n");
   }
 
   Json summary;
@@ -93,9 +94,9 @@ SeedStudy RunSeedStudy(const Scenario& sc, const SeedStudyOptions& o) {
 
   std::string& md = study.markdown;
   md = "# " + sc.name + " over " + std::to_string(o.count) + " seeds (" +
-                   std::to_string(o.first_seed) + "…" +
-                   std::to_string(o.first_seed + static_cast<std::uint64_t>(o.count) - 1) +
-                   "): median / worst\n\n";
+       std::to_string(o.first_seed) + "…" +
+       std::to_string(o.first_seed + static_cast<std::uint64_t>(o.count) - 1) +
+       "): median / worst\n\n";
   char buf[512];
   md += "| metric | median | worst |\n|---|---|---|\n";
   for (const auto& h : kHeadline) {
@@ -105,8 +106,9 @@ SeedStudy RunSeedStudy(const Scenario& sc, const SeedStudyOptions& o) {
     md += buf;
   }
   if (!row_order.empty()) {
-    md += "\n| tracker | wrist cm median | wrist cm worst | elbow cm median | elbow cm worst | upper "
-          "deg median | fore deg median |\n|---|---|---|---|---|---|---|\n";
+    md +=
+        "\n| tracker | wrist cm median | wrist cm worst | elbow cm median | elbow cm worst | upper "
+        "deg median | fore deg median |\n|---|---|---|---|---|---|---|\n";
     for (const std::string& name : row_order) {
       auto& r = rows[name];
       const Spread w = SpreadOf(r["wrist_rmse_cm"]), e = SpreadOf(r["elbow_rmse_cm"]);

@@ -1,10 +1,9 @@
 #include "sim/run/tracker_report.h"
 
-#include <variant>
-
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <variant>
 
 #include "tracker/rotation.h"
 
@@ -17,8 +16,7 @@ Json MountingBlock(const tracker::MountingEstimate& est, const Eigen::Quaternion
   Json j;
   j["valid"] = est.valid;
   j["message"] = est.message;
-  const Eigen::Quaterniond used =
-      est.valid ? est.q_segment_sensor : Eigen::Quaterniond::Identity();
+  const Eigen::Quaterniond used = est.valid ? est.q_segment_sensor : Eigen::Quaterniond::Identity();
   j["error_deg"] = truth.angularDistance(used) * kDegPerRad;
   // the segment orientation the tracker reports is the true one ⊗ Exp(e), e in the segment frame:
   // q_ws·used⁻¹ = (q_ws·truth⁻¹)·(truth·used⁻¹)
@@ -144,7 +142,8 @@ Json TrackScorer::ConstraintsBlock(const tracker::ArmTrack& track) const {
               {"violation_after_max_deg", c.max_after}};
 }
 
-Json TrackScorer::Blocks(const tracker::ArmTrack& track, const Eigen::Quaterniond& true_upper_sensor,
+Json TrackScorer::Blocks(const tracker::ArmTrack& track,
+                         const Eigen::Quaterniond& true_upper_sensor,
                          const Eigen::Quaterniond& true_fore_sensor) const {
   Json j = score_.Result();
   j["constraints"] = ConstraintsBlock(track);

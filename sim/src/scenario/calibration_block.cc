@@ -1,11 +1,10 @@
-#include "scenario/blocks.h"
-
 #include <yaml-cpp/yaml.h>
 
 #include <string>
 
-#include "sim/metrics/scoring.h"
+#include "scenario/blocks.h"
 #include "sim/metrics/metric_catalogue.h"
+#include "sim/metrics/scoring.h"
 
 namespace armsim::sim::scenario_blocks {
 namespace fs = std::filesystem;
@@ -17,7 +16,8 @@ void ReadCalibration(MapReader& r, CalibrationConfig& c) {
     std::string o;
     r.Get("objective", o);
     tracker::CalibObjective v{};
-    r.Check(tracker::FromString(o, v), "objective", "unknown objective '" + o + "' (known: signed, abs, squared)");
+    r.Check(tracker::FromString(o, v), "objective",
+            "unknown objective '" + o + "' (known: signed, abs, squared)");
     c.objective = v;
   }
   if (r.Has("parameterisation")) {
@@ -29,7 +29,8 @@ void ReadCalibration(MapReader& r, CalibrationConfig& c) {
     c.parameterisation = v;
   }
   r.Get("imu", c.imu);
-  r.Check(c.imu == "upper" || c.imu == "fore", "imu", "unknown imu '" + c.imu + "' (known: upper, fore)");
+  r.Check(c.imu == "upper" || c.imu == "fore", "imu",
+          "unknown imu '" + c.imu + "' (known: upper, fore)");
   r.Get("folds", c.folds);
   tracker::StaticDetectorParams& d = c.detector;
   r.Get("window_s", d.window_s);
@@ -39,7 +40,6 @@ void ReadCalibration(MapReader& r, CalibrationConfig& c) {
   r.Get("min_interval_s", d.min_interval_s);
   ValidateAt(r, [&] { c.Validate(); });
 }
-
 
 void ReadExpect(const Context& ctx, const YAML::Node& list, std::vector<Expectation>& out) {
   if (!list.IsSequence()) ctx.Fail(list, "expect", "expected a list of {metric, min, max}");
@@ -67,6 +67,5 @@ void ReadExpect(const Context& ctx, const YAML::Node& list, std::vector<Expectat
     out.push_back(e);
   }
 }
-
 
 }  // namespace armsim::sim::scenario_blocks

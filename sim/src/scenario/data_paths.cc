@@ -23,7 +23,8 @@ namespace {
 /// installed tree, wherever it was installed), else the configured install prefix.
 fs::path DataFile(const fs::path& in_source, const fs::path& installed) {
   const std::string src_dir = ARMSIM_SOURCE_DIR;
-  if (!src_dir.empty() && Exists(fs::path(src_dir) / in_source)) return fs::path(src_dir) / in_source;
+  if (!src_dir.empty() && Exists(fs::path(src_dir) / in_source))
+    return fs::path(src_dir) / in_source;
   std::error_code ec;
   const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
   if (!ec) {
@@ -44,6 +45,5 @@ std::string DefaultModelPath() {
   if (const char* env = std::getenv("ARMSIM_MODEL"); env && *env) return env;
   return DataFile("models/arm.xml", "models/arm.xml").string();
 }
-
 
 }  // namespace armsim::sim

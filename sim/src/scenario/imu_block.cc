@@ -1,5 +1,3 @@
-#include "scenario/blocks.h"
-
 #include <yaml-cpp/yaml.h>
 
 #include <Eigen/LU>
@@ -9,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "scenario/blocks.h"
 #include "sim/calibration/calibration_run.h"
 #include "sim/scenario/data_paths.h"
 
@@ -20,9 +19,12 @@ namespace {
 enum class TriadKind { kAccelerometer, kGyroscope, kMagnetometer };
 const char* KindName(TriadKind k) {
   switch (k) {
-    case TriadKind::kAccelerometer: return "accelerometer";
-    case TriadKind::kGyroscope: return "gyroscope";
-    default: return "magnetometer";
+    case TriadKind::kAccelerometer:
+      return "accelerometer";
+    case TriadKind::kGyroscope:
+      return "gyroscope";
+    default:
+      return "magnetometer";
   }
 }
 
@@ -42,16 +44,19 @@ void GetMatrix(MapReader& r, const char* key, Eigen::Matrix3d& out) {
   const YAML::Node n = r.At(key);
   if (!n.IsSequence() || n.size() != 3) r.ctx().Fail(n, r.Key(key), "expected 3 rows of 3 numbers");
   for (int i = 0; i < 3; ++i) {
-    if (!n[i].IsSequence() || n[i].size() != 3) r.ctx().Fail(n[i], r.Key(key), "expected 3 rows of 3 numbers");
-    for (int j = 0; j < 3; ++j) out(i, j) = r.Number(n[i][j], r.Key(key) + "[" + std::to_string(i) + "][" + std::to_string(j) + "]");
+    if (!n[i].IsSequence() || n[i].size() != 3)
+      r.ctx().Fail(n[i], r.Key(key), "expected 3 rows of 3 numbers");
+    for (int j = 0; j < 3; ++j)
+      out(i, j) =
+          r.Number(n[i][j], r.Key(key) + "[" + std::to_string(i) + "][" + std::to_string(j) + "]");
   }
 }
 
 void ReadTriadKeys(MapReader& r, TriadErrors& e, TriadKind kind);
 
 /// Loads presets/<name>.yaml into e (a preset is a triad block plus `kind:`).
-void LoadPreset(const Context& ctx, const YAML::Node& at, const std::string& key, const std::string& name,
-                TriadKind kind, TriadErrors& e) {
+void LoadPreset(const Context& ctx, const YAML::Node& at, const std::string& key,
+                const std::string& name, TriadKind kind, TriadErrors& e) {
   if (name == "ideal") {
     e = TriadErrors{};
     return;
@@ -78,7 +83,9 @@ void LoadPreset(const Context& ctx, const YAML::Node& at, const std::string& key
   std::string pkind;
   pr.Get("kind", pkind);
   if (pkind != KindName(kind))
-    ctx.Fail(at, key, "preset '" + name + "' is a " + (pkind.empty() ? "part of no kind" : pkind) + ", not a " + KindName(kind));
+    ctx.Fail(at, key,
+             "preset '" + name + "' is a " + (pkind.empty() ? "part of no kind" : pkind) +
+                 ", not a " + KindName(kind));
   e = TriadErrors{};
   ReadTriadKeys(pr, e, kind);
 }
@@ -88,8 +95,10 @@ void ReadTriadKeys(MapReader& r, TriadErrors& e, TriadKind kind) {
   if (r.Has("misalignment_deg")) {
     const YAML::Node n = r.At("misalignment_deg");
     if (!n.IsSequence() || n.size() != 6)
-      r.ctx().Fail(n, r.Key("misalignment_deg"), "expected 6 angles [t_xy, t_xz, t_yx, t_yz, t_zx, t_zy]");
-    for (int i = 0; i < 6; ++i) e.misalignment_rad[i] = r.Number(n[i], r.Key("misalignment_deg")) * kRadPerDeg;
+      r.ctx().Fail(n, r.Key("misalignment_deg"),
+                   "expected 6 angles [t_xy, t_xz, t_yx, t_yz, t_zx, t_zy]");
+    for (int i = 0; i < 6; ++i)
+      e.misalignment_rad[i] = r.Number(n[i], r.Key("misalignment_deg")) * kRadPerDeg;
   }
   if (r.Has("K")) {
     Eigen::Matrix3d K;
@@ -122,7 +131,9 @@ void ReadTriadKeys(MapReader& r, TriadErrors& e, TriadKind kind) {
     GetMatrix(r, "soft_iron", e.soft_iron);
     if (r.Has("disturbances")) {
       const YAML::Node list = r.At("disturbances");
-      if (!list.IsSequence()) r.ctx().Fail(list, r.Key("disturbances"), "expected a list of {start_s, end_s, ramp_s, field}");
+      if (!list.IsSequence())
+        r.ctx().Fail(list, r.Key("disturbances"),
+                     "expected a list of {start_s, end_s, ramp_s, field}");
       for (std::size_t i = 0; i < list.size(); ++i) {
         MapReader d(r.ctx(), list[i], r.Key("disturbances") + "[" + std::to_string(i) + "]");
         TriadErrors::Disturbance dist;
@@ -138,7 +149,8 @@ void ReadTriadKeys(MapReader& r, TriadErrors& e, TriadKind kind) {
 }
 
 /// `accel: adxl345` or `accel: {preset: adxl345, bias: [...], ...}`.
-void ReadTriad(MapReader& parent, const char* key, TriadKind kind, TriadErrors& e, std::string& preset) {
+void ReadTriad(MapReader& parent, const char* key, TriadKind kind, TriadErrors& e,
+               std::string& preset) {
   if (!parent.Has(key)) return;
   const YAML::Node n = parent.At(key);
   const Context& ctx = parent.ctx();
@@ -192,13 +204,15 @@ void ReadImu(MapReader& r, ImuConfig& imu) {
   }
   if (r.Has("mounting_deg")) {
     r.Get("mounting_deg", imu.mounting_rad);
-    r.Check((imu.mounting_rad.array().abs() <= 180.0).all(), "mounting_deg", "must be within ±180°");
+    r.Check((imu.mounting_rad.array().abs() <= 180.0).all(), "mounting_deg",
+            "must be within ±180°");
     imu.mounting_rad *= kRadPerDeg;
   }
   if (r.Has("mounting_random_deg")) {
     double deg = 0.0;
     r.Get("mounting_random_deg", deg);
-    r.Check(deg >= 0.0 && deg <= 90.0, "mounting_random_deg", "must be in [0, 90]° (got " + Num(deg) + ")");
+    r.Check(deg >= 0.0 && deg <= 90.0, "mounting_random_deg",
+            "must be in [0, 90]° (got " + Num(deg) + ")");
     imu.mounting_random_rad = deg * kRadPerDeg;
   }
   r.Check(imu.rate_hz > 0.0 && imu.rate_hz <= 1000.0, "rate_hz", "must be in (0, 1000] Hz");
@@ -209,11 +223,14 @@ void ReadImu(MapReader& r, ImuConfig& imu) {
     r.Get("calibration_file", imu.calibration_file);
     const fs::path cp(imu.calibration_file);
     const std::string path =
-        cp.is_absolute() ? cp.string() : (fs::path(r.ctx().file()).parent_path() / cp).lexically_normal().string();
+        cp.is_absolute()
+            ? cp.string()
+            : (fs::path(r.ctx().file()).parent_path() / cp).lexically_normal().string();
     std::ifstream in(path);
     if (!in) r.Check(false, "calibration_file", "cannot open " + path);
     try {
-      // "PATH: not a calibration (need K [3][3] and b_g [3]): what" (sim/calibration/calibration_run.h)
+      // "PATH: not a calibration (need K [3][3] and b_g [3]): what"
+      // (sim/calibration/calibration_run.h)
       imu.accel_calibration = LoadAccelCalibrationJson(path);
       imu.calibration_file = path;
     } catch (const std::exception& e) {
@@ -222,17 +239,19 @@ void ReadImu(MapReader& r, ImuConfig& imu) {
   }
   if (r.Has("bench_calibration")) {
     ReadBenchCalibration(r, imu.bench_calibration);
-    r.Check(!(imu.bench_calibration.enabled && imu.bench_calibration.accel && imu.accel_calibration),
-            "bench_calibration",
-            "corrects the accelerometer, and calibration_file already does: it would be corrected "
-            "twice (set bench_calibration: {accel: false} to leave the accelerometer to the file)");
+    r.Check(
+        !(imu.bench_calibration.enabled && imu.bench_calibration.accel && imu.accel_calibration),
+        "bench_calibration",
+        "corrects the accelerometer, and calibration_file already does: it would be corrected "
+        "twice (set bench_calibration: {accel: false} to leave the accelerometer to the file)");
   }
   if (r.Has("soft_tissue")) {
     const YAML::Node n = r.At("soft_tissue");
     SoftTissueParams& st = imu.soft_tissue;
     auto preset = [&](const YAML::Node& at, const std::string& key, const std::string& name) {
       if (!SoftTissuePreset(name, st))
-        r.ctx().Fail(at, key, "unknown soft-tissue preset '" + name + "' (known: none, upper_arm, forearm)");
+        r.ctx().Fail(at, key,
+                     "unknown soft-tissue preset '" + name + "' (known: none, upper_arm, forearm)");
       imu.soft_tissue_preset = name;
     };
     if (n.IsScalar()) {
@@ -263,8 +282,9 @@ void ReadImu(MapReader& r, ImuConfig& imu) {
         st.random_rot_rms_rad = deg * kRadPerDeg;
       }
       if (t.Has("random_disp_rms_mm") && t.Has("random_disp_rms_3d_mm"))
-        t.Check(false, "random_disp_rms_3d_mm",
-                "give random_disp_rms_mm (per axis) or random_disp_rms_3d_mm (3-D total), not both");
+        t.Check(
+            false, "random_disp_rms_3d_mm",
+            "give random_disp_rms_mm (per axis) or random_disp_rms_3d_mm (3-D total), not both");
       if (t.Has("random_disp_rms_mm")) {
         Eigen::Vector3d mm = Eigen::Vector3d::Zero();
         t.Get("random_disp_rms_mm", mm);
@@ -299,6 +319,5 @@ void ReadImu(MapReader& r, ImuConfig& imu) {
     ValidateAt(t, [&] { tm.Validate(); });
   }
 }
-
 
 }  // namespace armsim::sim::scenario_blocks

@@ -1,9 +1,9 @@
-#include "scenario/blocks.h"
-
 #include <yaml-cpp/yaml.h>
 
 #include <cmath>
 #include <string>
+
+#include "scenario/blocks.h"
 
 namespace armsim::sim::scenario_blocks {
 namespace fs = std::filesystem;

@@ -158,7 +158,8 @@ Scenario LoadScenario(const std::string& path, const std::vector<std::string>& o
           std::string("imu.") + (imu == &sc.upper ? "upper" : "fore") + ".rate_hz";
       const YAML::Node& croot = root;
       ctx.Fail(croot["imu"] ? croot["imu"] : croot, key,
-               "must divide sim.internal_rate_hz (" + scenario_blocks::Num(sc.internal_rate_hz) + ") exactly");
+               "must divide sim.internal_rate_hz (" + scenario_blocks::Num(sc.internal_rate_hz) +
+                   ") exactly");
     }
   }
   if (top.Has("arm")) {
@@ -167,14 +168,19 @@ Scenario LoadScenario(const std::string& path, const std::vector<std::string>& o
     r.Get("laxity_rms_deg", a.laxity_rms_deg);
     if (r.Has("laxity_band_hz")) {
       const YAML::Node n = r.At("laxity_band_hz");
-      if (!n.IsSequence() || n.size() != 2) ctx.Fail(n, "arm.laxity_band_hz", "expected [low, high] in Hz");
-      a.laxity_band_hz = {r.Number(n[0], "arm.laxity_band_hz"), r.Number(n[1], "arm.laxity_band_hz")};
+      if (!n.IsSequence() || n.size() != 2)
+        ctx.Fail(n, "arm.laxity_band_hz", "expected [low, high] in Hz");
+      a.laxity_band_hz = {r.Number(n[0], "arm.laxity_band_hz"),
+                          r.Number(n[1], "arm.laxity_band_hz")};
     }
     r.Get("laxity_components", a.laxity_components);
-    r.Check(a.laxity_rms_deg >= 0.0 && a.laxity_rms_deg <= 5.0, "laxity_rms_deg", "must be in [0, 5]°");
-    r.Check(a.laxity_band_hz[0] > 0.0 && a.laxity_band_hz[1] >= a.laxity_band_hz[0] && a.laxity_band_hz[1] <= 20.0,
+    r.Check(a.laxity_rms_deg >= 0.0 && a.laxity_rms_deg <= 5.0, "laxity_rms_deg",
+            "must be in [0, 5]°");
+    r.Check(a.laxity_band_hz[0] > 0.0 && a.laxity_band_hz[1] >= a.laxity_band_hz[0] &&
+                a.laxity_band_hz[1] <= 20.0,
             "laxity_band_hz", "must satisfy 0 < low ≤ high ≤ 20 Hz");
-    r.Check(a.laxity_components >= 1 && a.laxity_components <= 100, "laxity_components", "must be in [1, 100]");
+    r.Check(a.laxity_components >= 1 && a.laxity_components <= 100, "laxity_components",
+            "must be in [1, 100]");
   }
   if (top.Has("tracker")) {
     MapReader r(ctx, top.Node("tracker"), "tracker");
@@ -191,7 +197,8 @@ Scenario LoadScenario(const std::string& path, const std::vector<std::string>& o
     if (imu.accel_calibration) {
       const YAML::Node& croot = root;
       ctx.Fail(croot["tracker"], "tracker.calibrate",
-               "imu." + sc.calibration.imu + " already has a calibration_file: it would be corrected twice");
+               "imu." + sc.calibration.imu +
+                   " already has a calibration_file: it would be corrected twice");
     }
   }
   if (top.Has("compare")) {
@@ -218,9 +225,10 @@ Scenario LoadScenario(const std::string& path, const std::vector<std::string>& o
   }
   {  // the run's own fit (tracker.calibrate) is to the measured samples: not on top of a bench fit
     const ImuConfig& imu = sc.calibration.imu == "fore" ? sc.fore : sc.upper;
-    const bool calibrates = sc.tracker.calibrate ||
-                            std::any_of(sc.compare.begin(), sc.compare.end(),
-                                        [](const ComparisonEntry& c) { return c.tracker.calibrate; });
+    const bool calibrates =
+        sc.tracker.calibrate ||
+        std::any_of(sc.compare.begin(), sc.compare.end(),
+                    [](const ComparisonEntry& c) { return c.tracker.calibrate; });
     if (calibrates && imu.bench_calibration.enabled && imu.bench_calibration.accel) {
       const YAML::Node& croot = root;
       ctx.Fail(croot["imu"][sc.calibration.imu]["bench_calibration"],

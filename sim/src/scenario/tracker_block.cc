@@ -1,11 +1,10 @@
-#include "scenario/blocks.h"
-
 #include <yaml-cpp/yaml.h>
 
 #include <optional>
 #include <string>
 #include <variant>
 
+#include "scenario/blocks.h"
 #include "tracker/variants.h"
 
 namespace armsim::sim::scenario_blocks {
@@ -17,7 +16,8 @@ namespace {
 void GetRangeDeg(MapReader& r, const char* key, double& lo_rad, double& hi_rad) {
   if (!r.Has(key)) return;
   const YAML::Node n = r.At(key);
-  if (!n.IsSequence() || n.size() != 2) r.ctx().Fail(n, r.Key(key), "expected [low, high] in degrees");
+  if (!n.IsSequence() || n.size() != 2)
+    r.ctx().Fail(n, r.Key(key), "expected [low, high] in degrees");
   lo_rad = r.Number(n[0], r.Key(key) + "[0]") * kRadPerDeg;
   hi_rad = r.Number(n[1], r.Key(key) + "[1]") * kRadPerDeg;
 }
@@ -141,13 +141,12 @@ void ReadTracker(MapReader& r, TrackerConfig& t) {
   else
     r.Check(false, "integration",
             "unknown integration '" + integration + "' (known: first_order, trapezoidal)");
-  ValidateAt(
-      r,
-      [&] {
-        kf.Validate();
-        t.params.geometry.Validate();
-      },
-      {{"gimbal_guard_rad", "gimbal_guard_deg", kDegPerRad, "°"}});
+  ValidateAt(r,
+             [&] {
+               kf.Validate();
+               t.params.geometry.Validate();
+             },
+             {{"gimbal_guard_rad", "gimbal_guard_deg", kDegPerRad, "°"}});
   if (r.Has("quat")) {
     MapReader qr(r.ctx(), r.Node("quat"), r.Key("quat"));
     ReadQuatFilter(qr, q);

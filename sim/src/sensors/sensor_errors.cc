@@ -8,8 +8,8 @@
 #include <sstream>
 #include <stdexcept>
 
-#include "sim/sensors/decimator.h"
 #include "sim/model/min_jerk.h"
+#include "sim/sensors/decimator.h"
 #include "tracker/param_error.h"
 
 namespace armsim::sim {
@@ -117,11 +117,12 @@ double DisturbanceWeight(const TriadErrors::Disturbance& d, double t) {
 /// the same draws now, which costs each draw twice but holds nothing.
 class PartFilter {
  public:
-  PartFilter(double rate_hz, double bandwidth_hz, const Eigen::Vector3d& density,
-             std::size_t n, std::size_t buffer_limit, Rng& rng)
+  PartFilter(double rate_hz, double bandwidth_hz, const Eigen::Vector3d& density, std::size_t n,
+             std::size_t buffer_limit, Rng& rng)
       : alpha_(1.0 - std::exp(-2.0 * 3.14159265358979323846 * bandwidth_hz / rate_hz)),
         // K acts on x, so noise in the sensor's output unit is referred to its input by K ≈ I
-        sigma_(density * std::sqrt(rate_hz)), y_(n) {
+        sigma_(density * std::sqrt(rate_hz)),
+        y_(n) {
     std::normal_distribution<double> normal(0.0, 1.0);
     if (n <= buffer_limit) {
       noise_.resize(n, Eigen::Vector3d::Zero());
@@ -186,8 +187,9 @@ double GaussMarkovBankSigmaForBiasInstability(double b) {
 
 double GaussMarkovSigmaForBiasInstability(double b) {
   // The Allan deviation of a first-order Gauss–Markov process of σ and correlation time T peaks
-  // at 0.6179·σ near τ = 1.89·T (verified by simulation in tests/sim/sensors/sensor_errors_test.cc).
-  // Matching that peak to the IEEE 952 floor 0.664·B gives σ = 0.664 / 0.6179 · B.
+  // at 0.6179·σ near τ = 1.89·T (verified by simulation in
+  // tests/sim/sensors/sensor_errors_test.cc). Matching that peak to the IEEE 952 floor 0.664·B
+  // gives σ = 0.664 / 0.6179 · B.
   constexpr double kFloorPerB = 0.664;
   constexpr double kPeakPerSigma = 0.6179;
   return b * kFloorPerB / kPeakPerSigma;
@@ -236,16 +238,20 @@ void TriadErrors::Validate() const {
   RequireNonNegative(check, "misalignment_tolerance_deg", misalignment_tolerance_rad);
   if (misalignment_tolerance_rad >= kHalfPi)
     throw tracker::ParamError("TriadErrors", "misalignment_tolerance_deg", "must be < 90°");
-  if (!std::isfinite(overflow_value)) throw tracker::ParamError("TriadErrors", "overflow_value", "must be finite");
+  if (!std::isfinite(overflow_value))
+    throw tracker::ParamError("TriadErrors", "overflow_value", "must be finite");
   if (!std::isfinite(bandwidth_hz) || bandwidth_hz < 0.0 || bandwidth_hz > 2000.0)
     throw tracker::ParamError("TriadErrors", "bandwidth_hz", "must be in [0, 2000] Hz");
   if (!std::isfinite(bandwidth_odr_ratio) || bandwidth_odr_ratio < 0.0 ||
       bandwidth_odr_ratio > 10.0)
     throw tracker::ParamError("TriadErrors", "bandwidth_odr_ratio", "must be in [0, 10]");
   if (bandwidth_hz > 0.0 && bandwidth_odr_ratio > 0.0)
-    throw tracker::ParamError("TriadErrors", "bandwidth_hz", "and bandwidth_odr_ratio exclude each other");
-  if (!g_sensitivity.allFinite()) throw tracker::ParamError("TriadErrors", "g_sensitivity", "must be finite");
-  if (!hard_iron.allFinite()) throw tracker::ParamError("TriadErrors", "hard_iron", "must be finite");
+    throw tracker::ParamError("TriadErrors", "bandwidth_hz",
+                              "and bandwidth_odr_ratio exclude each other");
+  if (!g_sensitivity.allFinite())
+    throw tracker::ParamError("TriadErrors", "g_sensitivity", "must be finite");
+  if (!hard_iron.allFinite())
+    throw tracker::ParamError("TriadErrors", "hard_iron", "must be finite");
   if (!soft_iron.allFinite() || std::abs(soft_iron.determinant()) < 1e-9)
     throw tracker::ParamError("TriadErrors", "soft_iron", "must be finite and invertible");
   for (const auto& d : disturbances) {
@@ -295,11 +301,18 @@ class ErrorStream final : public MeasureStream {
  public:
   ErrorStream(const ImuErrors& unit, double input_rate_hz, std::size_t n, double output_rate_hz,
               std::size_t noise_buffer_limit, Rng& rng, std::vector<tracker::ImuSample>& out)
-      : unit_(unit), dec_(input_rate_hz, output_rate_hz), input_rate_hz_(input_rate_hz),
-        output_rate_hz_(output_rate_hz), n_(n), n_out_(dec_.OutputCount(n)),
+      : unit_(unit),
+        dec_(input_rate_hz, output_rate_hz),
+        input_rate_hz_(input_rate_hz),
+        output_rate_hz_(output_rate_hz),
+        n_(n),
+        n_out_(dec_.OutputCount(n)),
         duration_s_(n == 0 ? 0.0 : static_cast<double>(n - 1) / input_rate_hz),
-        acc_(unit_.acc, output_rate_hz, rng), gyr_(unit_.gyr, output_rate_hz, rng),
-        mag_(unit_.mag, output_rate_hz, rng), rng_(rng), out_(out),
+        acc_(unit_.acc, output_rate_hz, rng),
+        gyr_(unit_.gyr, output_rate_hz, rng),
+        mag_(unit_.mag, output_rate_hz, rng),
+        rng_(rng),
+        out_(out),
         raw_{SlidingSeries(n), SlidingSeries(n), SlidingSeries(n)} {
     const TriadErrors* triads[3] = {&unit_.acc, &unit_.gyr, &unit_.mag};
     for (int j = 0; j < 3; ++j) {  // parts with their own filter: sampled without the FIR
@@ -314,7 +327,8 @@ class ErrorStream final : public MeasureStream {
   }
 
   void Push(const IdealImuPoint& x) override {
-    if (raw_[0].received() == n_) throw std::logic_error("sensor stream: more samples than declared");
+    if (raw_[0].received() == n_)
+      throw std::logic_error("sensor stream: more samples than declared");
     raw_[0].Push(x.acc_mps2), raw_[1].Push(x.gyr_radps), raw_[2].Push(x.mag_uT);
     const Eigen::Vector3d* in[3] = {&x.acc_mps2, &x.gyr_radps, &x.mag_uT};
     for (int j = 0; j < 3; ++j)
@@ -322,7 +336,8 @@ class ErrorStream final : public MeasureStream {
     Drain();
   }
   void Finish() override {
-    if (raw_[0].received() != n_) throw std::logic_error("sensor stream: fewer samples than declared");
+    if (raw_[0].received() != n_)
+      throw std::logic_error("sensor stream: fewer samples than declared");
     Drain();
   }
 
@@ -405,8 +420,8 @@ class ErrorStream final : public MeasureStream {
 std::unique_ptr<MeasureStream> ErrorSensorModel::Start(double input_rate_hz, std::size_t n,
                                                        double output_rate_hz, Rng& rng,
                                                        std::vector<tracker::ImuSample>& out) const {
-  return std::make_unique<ErrorStream>(unit_, input_rate_hz, n, output_rate_hz,
-                                       noise_buffer_limit_, rng, out);
+  return std::make_unique<ErrorStream>(unit_, input_rate_hz, n, output_rate_hz, noise_buffer_limit_,
+                                       rng, out);
 }
 
 }  // namespace armsim::sim

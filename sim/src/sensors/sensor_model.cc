@@ -15,9 +15,10 @@ std::uint64_t DeriveSeed(std::uint64_t seed, std::uint64_t stream) {
 }
 
 std::vector<tracker::ImuSample> SensorModel::Measure(const IdealImuSignal& ideal,
-                                                    double output_rate_hz, Rng& rng) const {
+                                                     double output_rate_hz, Rng& rng) const {
   std::vector<tracker::ImuSample> out;
-  const std::unique_ptr<MeasureStream> s = Start(ideal.rate_hz, ideal.size(), output_rate_hz, rng, out);
+  const std::unique_ptr<MeasureStream> s =
+      Start(ideal.rate_hz, ideal.size(), output_rate_hz, rng, out);
   for (std::size_t i = 0; i < ideal.size(); ++i)
     s->Push({ideal.gyr_radps[i], ideal.acc_mps2[i], ideal.mag_uT[i]});
   s->Finish();
@@ -32,8 +33,14 @@ class IdealStream final : public MeasureStream {
  public:
   IdealStream(double input_rate_hz, std::size_t n, double output_rate_hz,
               std::vector<tracker::ImuSample>& out)
-      : dec_(input_rate_hz, output_rate_hz), n_(n), n_out_(dec_.OutputCount(n)),
-        output_rate_hz_(output_rate_hz), out_(out), gyr_(n), acc_(n), mag_(n) {
+      : dec_(input_rate_hz, output_rate_hz),
+        n_(n),
+        n_out_(dec_.OutputCount(n)),
+        output_rate_hz_(output_rate_hz),
+        out_(out),
+        gyr_(n),
+        acc_(n),
+        mag_(n) {
     out_.reserve(out_.size() + n_out_);
   }
   void Push(const IdealImuPoint& x) override {

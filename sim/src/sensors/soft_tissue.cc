@@ -196,8 +196,8 @@ bool SoftTissuePreset(const std::string& name, SoftTissueParams& out) {
     p.frequency_hz = 10.0;
     p.damping_ratio = 0.5;
     p.rocking_rad_per_m = 0.5 * kDeg * 1e3;  // 0.5°/mm
-    p.slide_m_per_rad = 0.1e-3 / kDeg;        // 0.1 mm/° → 9 mm over 90° of flexion
-    p.twist_rad_per_rad = 0.05;               // 4.5° over 90° of flexion
+    p.slide_m_per_rad = 0.1e-3 / kDeg;       // 0.1 mm/° → 9 mm over 90° of flexion
+    p.twist_rad_per_rad = 0.05;              // 4.5° over 90° of flexion
     out = p;
     return true;
   }

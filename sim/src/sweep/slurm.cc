@@ -27,7 +27,7 @@ SlurmScripts WriteSlurmScripts(const SlurmOptions& st) {
   if (st.array < 1 ||
       static_cast<std::size_t>(st.array) > std::max<std::size_t>(1, spec.RunCount()))
     throw ScenarioError("--array " + std::to_string(st.array) + ": must be in [1, " +
-                             std::to_string(spec.RunCount()) + "] (the sweep's runs)");
+                        std::to_string(spec.RunCount()) + "] (the sweep's runs)");
   std::error_code ec;
   const std::string& armsim = st.armsim_path;
   const std::string sweep = fs::absolute(st.sweep_file).lexically_normal().string();
@@ -101,8 +101,8 @@ SlurmScripts WriteSlurmScripts(const SlurmOptions& st) {
   WriteFileAtomic((sdir / "merge.sbatch").string(), merge);
   WriteFileAtomic((sdir / "submit.sh").string(), submit);
   for (const char* f : {"shards.sbatch", "merge.sbatch", "submit.sh"}) {
-    fs::permissions(sdir / f, fs::perms::owner_exec | fs::perms::group_exec,
-                    fs::perm_options::add, ec);
+    fs::permissions(sdir / f, fs::perms::owner_exec | fs::perms::group_exec, fs::perm_options::add,
+                    ec);
     if (ec) throw OutputError((sdir / f).string() + ": cannot make executable: " + ec.message());
   }
   return SlurmScripts{sdir.string(), spec.RunCount()};

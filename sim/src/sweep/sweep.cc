@@ -10,11 +10,11 @@
 #include <set>
 #include <sstream>
 
+#include "scenario/yaml_reader.h"
 #include "sim/io/atomic_file.h"
+#include "sim/metrics/metric_catalogue.h"
 #include "sim/metrics/scoring.h"
 #include "sim/sensors/sensor_model.h"
-#include "scenario/yaml_reader.h"
-#include "sim/metrics/metric_catalogue.h"
 
 namespace armsim::sim {
 namespace fs = std::filesystem;

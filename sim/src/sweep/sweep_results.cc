@@ -283,8 +283,7 @@ RepeatStats StatsOf(std::vector<double> v) {
 }
 
 SweepTally WriteSweepTables(const SweepSpec& spec, const std::vector<std::string>& dirs,
-                            const Shard& expected, const std::string& out_dir,
-                            bool write_journal) {
+                            const Shard& expected, const std::string& out_dir, bool write_journal) {
   const std::size_t total = spec.RunCount();
   const std::vector<std::string> names = spec.VariantNames();
   // pass 1: where each run's line is (the first journal holding it wins), and the metric columns
@@ -339,7 +338,8 @@ SweepTally WriteSweepTables(const SweepSpec& spec, const std::vector<std::string
   AtomicFileWriter results((fs::path(out_dir) / "results.csv").string());
   AtomicFileWriter summary((fs::path(out_dir) / "summary.csv").string());
   std::unique_ptr<AtomicFileWriter> journal;
-  if (write_journal) journal = std::make_unique<AtomicFileWriter>((fs::path(out_dir) / kJournal).string());
+  if (write_journal)
+    journal = std::make_unique<AtomicFileWriter>((fs::path(out_dir) / kJournal).string());
   std::string head = "run,point,repeat,seed";
   std::string shead = "point";
   for (const SweepAxis& a : spec.axes) Cell(head, CsvField(a.name)), Cell(shead, CsvField(a.name));

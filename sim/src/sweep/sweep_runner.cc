@@ -29,8 +29,8 @@ SweepRunSummary RunSweepRuns(const SweepSpec& spec, const SweepRunOptions& opt) 
   const Shard& shard = opt.shard;
   const fs::path journal_path = fs::path(dir) / "journal.jsonl";
   if (!opt.resume && (fs::exists(journal_path) || fs::exists(fs::path(dir) / "sweep.json")))
-    throw ScenarioError(
-        dir + ": already holds a sweep; --resume continues it, or choose another folder");
+    throw ScenarioError(dir +
+                        ": already holds a sweep; --resume continues it, or choose another folder");
   // the base model, compiled once and shared read-only by the workers — loaded before anything is
   // written, so that a model that does not compile leaves no folder behind (each run copies it to
   // place its IMU sites: sim/run/run.h, RunOptions::model)

@@ -8,11 +8,11 @@
 #include <filesystem>
 #include <fstream>
 
+#include "sim/metrics/metric_catalogue.h"
 #include "sim/run/run.h"
 #include "sim/scenario/scenario.h"
 #include "test_util.h"
 #include "tracker/rotation.h"
-#include "sim/metrics/metric_catalogue.h"
 
 namespace armsim::sim {
 namespace {
@@ -38,7 +38,8 @@ std::string TempScenario(const std::string& name, const std::string& imu_fore,
   std::ofstream out(path);
   out << "model: " << testing::SourcePath("models/arm.xml") << "\n"
       << "motion: {kind: elbow_cycles, count: 1, period_s: 2}\n"
-      << "imu:\n  fore:\n" << imu_fore << top;
+      << "imu:\n  fore:\n"
+      << imu_fore << top;
   return path;
 }
 
@@ -133,8 +134,9 @@ TEST(BenchCalibration, MeasuresTheVeryUnitOfTheArm) {
   const std::uint64_t seed = DeriveSeed(7, 101);
   const BenchCalibrationResult r = RunBenchCalibration(BenchCalibrationConfig{}, e, seed, 9, 25.0);
   const ErrorSensorModel arm(e, seed);
-  for (auto [a, b] : {std::pair{&r.unit.acc, &arm.unit().acc}, std::pair{&r.unit.gyr, &arm.unit().gyr},
-                      std::pair{&r.unit.mag, &arm.unit().mag}}) {
+  for (auto [a, b] :
+       {std::pair{&r.unit.acc, &arm.unit().acc}, std::pair{&r.unit.gyr, &arm.unit().gyr},
+        std::pair{&r.unit.mag, &arm.unit().mag}}) {
     EXPECT_EQ(a->bias, b->bias);
     EXPECT_EQ(a->scale, b->scale);
     EXPECT_EQ(a->misalignment_rad, b->misalignment_rad);
@@ -151,8 +153,8 @@ TEST(BenchCalibration, MeasuresTheVeryUnitOfTheArm) {
 TEST(BenchCalibration, RecoversTheInjectedAccelBiasAndScaleWithinTheNoise) {
   const ImuErrors e = PaperParts();
   for (std::uint64_t s = 1; s <= 10; ++s) {
-    const BenchCalibrationResult r =
-        RunBenchCalibration(BenchCalibrationConfig{}, e, DeriveSeed(s, 100), DeriveSeed(s, 500), 25.0);
+    const BenchCalibrationResult r = RunBenchCalibration(
+        BenchCalibrationConfig{}, e, DeriveSeed(s, 100), DeriveSeed(s, 500), 25.0);
     ASSERT_TRUE(r.accel.has_value()) << s;
     const Json& m = r.metrics;
     const double n = At(m, "accel.poses");
@@ -184,8 +186,8 @@ TEST(BenchCalibration, CorrectedAdxl345InducesLessThanAThirdOfADegreeOfTilt) {
   const ImuErrors e = PaperParts();
   double worst_fit = 0.0, worst_raw = 1e9;
   for (std::uint64_t s = 1; s <= 10; ++s) {
-    const BenchCalibrationResult r =
-        RunBenchCalibration(BenchCalibrationConfig{}, e, DeriveSeed(s, 100), DeriveSeed(s, 500), 25.0);
+    const BenchCalibrationResult r = RunBenchCalibration(
+        BenchCalibrationConfig{}, e, DeriveSeed(s, 100), DeriveSeed(s, 500), 25.0);
     const Json& m = r.metrics;
     const double fit = At(m, "accel.tilt_error.fit.max_deg");
     const double corrected = At(m, "accel.tilt_error.corrected.max_deg");
@@ -205,13 +207,13 @@ TEST(BenchCalibration, CorrectedAdxl345InducesLessThanAThirdOfADegreeOfTilt) {
 TEST(BenchCalibration, CorrectedHmc5883lInducesLessThanHalfADegreeOfHeading) {
   const ImuErrors e = PaperParts();
   for (std::uint64_t s = 1; s <= 10; ++s) {
-    const BenchCalibrationResult r =
-        RunBenchCalibration(BenchCalibrationConfig{}, e, DeriveSeed(s, 101), DeriveSeed(s, 501), 25.0);
+    const BenchCalibrationResult r = RunBenchCalibration(
+        BenchCalibrationConfig{}, e, DeriveSeed(s, 101), DeriveSeed(s, 501), 25.0);
     ASSERT_TRUE(r.mag.has_value()) << s;
     const Json& m = r.metrics;
     EXPECT_LT(At(m, "mag.heading_error.fit.max_deg"), 0.5) << s;
-    EXPECT_LT(At(m, "mag.heading_error.corrected.max_deg"),
-              At(m, "mag.heading_error.raw.max_deg")) << s;
+    EXPECT_LT(At(m, "mag.heading_error.corrected.max_deg"), At(m, "mag.heading_error.raw.max_deg"))
+        << s;
     // the corrected field has the magnitude the bench measured on average, whatever the unit's
     // scale: heading does not need the field's strength
     EXPECT_NEAR(At(m, "mag.corrected.mean_uT"), At(m, "mag.field_norm_uT"), 0.01);
@@ -227,8 +229,8 @@ TEST(BenchCalibration, RecoversTheGyroZeroRateOffset) {
   const double alpha = 1.0 - std::exp(-2.0 * 3.14159265358979 * 12.5 / 1000.0);
   const double sigma = e.gyr.noise_density[0] * std::sqrt(1000.0 * alpha / (2.0 - alpha));
   for (std::uint64_t s = 1; s <= 10; ++s) {
-    const BenchCalibrationResult r =
-        RunBenchCalibration(BenchCalibrationConfig{}, e, DeriveSeed(s, 100), DeriveSeed(s, 500), 25.0);
+    const BenchCalibrationResult r = RunBenchCalibration(
+        BenchCalibrationConfig{}, e, DeriveSeed(s, 100), DeriveSeed(s, 500), 25.0);
     ASSERT_TRUE(r.gyro_bias_radps.has_value());
     const Json& m = r.metrics;
     const double n = At(m, "gyro.samples");
@@ -462,8 +464,8 @@ TEST(BenchCalibrationScenario, ErrorsPointAtTheKey) {
   m = message("file", "    calibration_file: " + cal + "\n    bench_calibration: true\n");
   EXPECT_NE(m.find("imu.fore.bench_calibration: corrects the accelerometer"), std::string::npos)
       << m;
-  EXPECT_EQ(message("file_mag", "    calibration_file: " + cal +
-                                    "\n    bench_calibration: {accel: false}\n"),
+  EXPECT_EQ(message("file_mag",
+                    "    calibration_file: " + cal + "\n    bench_calibration: {accel: false}\n"),
             "no error");
   m = message("calibrate", "    bench_calibration: true\n",
               "calibration: {imu: fore}\ntracker: {calibrate: true}\n");

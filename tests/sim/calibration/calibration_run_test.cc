@@ -5,9 +5,9 @@
 #include <filesystem>
 #include <fstream>
 
+#include "sim/metrics/metric_catalogue.h"
 #include "sim/run/run.h"
 #include "test_util.h"
-#include "sim/metrics/metric_catalogue.h"
 
 namespace armsim::sim {
 namespace {
@@ -55,12 +55,12 @@ TEST(CalibrationRun, EveryRegisteredPathIsWrittenAndKnown) {
     EXPECT_NE(FindMetric(m, p), nullptr) << p;
     EXPECT_TRUE(IsKnownMetric(p)) << p;
   }
-  for (const char* p : {"calibration.raw.mean_g", "calibration.raw.std_g",
-                        "calibration.corrected.mean_g", "calibration.corrected.std_g",
-                        "calibration.heldout.std_g", "calibration.floor_g",
-                        "calibration.parameter_error.ctc_frobenius",
-                        "calibration.parameter_error.bias_g", "calibration.iterations",
-                        "calibration.evaluations", "calibration.time_s", "calibration.poses"})
+  for (const char* p :
+       {"calibration.raw.mean_g", "calibration.raw.std_g", "calibration.corrected.mean_g",
+        "calibration.corrected.std_g", "calibration.heldout.std_g", "calibration.floor_g",
+        "calibration.parameter_error.ctc_frobenius", "calibration.parameter_error.bias_g",
+        "calibration.iterations", "calibration.evaluations", "calibration.time_s",
+        "calibration.poses"})
     EXPECT_TRUE(IsKnownMetric(p)) << p;
   EXPECT_TRUE(m["calibration"]["status"].is_string());
   EXPECT_TRUE(m["calibration"]["solver"].is_string());
@@ -74,8 +74,8 @@ TEST(CalibrationRun, TrueParametersGiveTheFloorAndTheFitIsClose) {
 
 TEST(CalibrationRun, IdealSensorNeedsNoCorrection) {
   // the same poses, ideal accelerometer: raw magnitudes are 1 g up to filtering
-  const Scenario sc = LoadScenario(testing::SourcePath(kScenario),
-                                   {"imu.fore.accel=ideal", "expect=[]"});
+  const Scenario sc =
+      LoadScenario(testing::SourcePath(kScenario), {"imu.fore.accel=ideal", "expect=[]"});
   const Json m = RunCalibration(sc.calibration, RunScenario(sc).fore, TriadErrors{}, 1);
   EXPECT_EQ(m["poses"].get<int>(), 26);
   EXPECT_LT(m["raw"]["std_g"].get<double>(), 1e-3);
@@ -137,7 +137,8 @@ TEST(CalibrationRun, BadKeyInAFileGivesFileLineColumn) {
 }
 
 TEST(CalibrationRun, ApplyAccelCalibrationCorrectsOnlyTheAccelerometer) {
-  const Eigen::Matrix3d K = (Eigen::Matrix3d() << 1.05, 0.02, 0, -0.01, 0.97, 0.03, 0, 0, 1.02).finished();
+  const Eigen::Matrix3d K =
+      (Eigen::Matrix3d() << 1.05, 0.02, 0, -0.01, 0.97, 0.03, 0, 0, 1.02).finished();
   const Eigen::Vector3d b(0.02, -0.05, 0.1);  // g
   const auto cal = tracker::AccelCalibration::FromK(K, b);
   tracker::ImuSample s;
@@ -163,24 +164,27 @@ TEST(CalibrationRun, TrackerCalibrateCorrectsTheForearmBeforeTracking) {
   EXPECT_FALSE(raw.metrics["calibration"].contains("applied"));
   // the recorded stream is the measured one; only the tracker's input is corrected
   ASSERT_EQ(cal.fore.size(), raw.fore.size());
-  for (std::size_t i = 0; i < raw.fore.size(); i += 97) EXPECT_EQ(cal.fore[i].acc_mps2, raw.fore[i].acc_mps2);
+  for (std::size_t i = 0; i < raw.fore.size(); i += 97)
+    EXPECT_EQ(cal.fore[i].acc_mps2, raw.fore[i].acc_mps2);
   // measured on this scenario (seed 1): raw 13.95°, calibrated 3.25°, ideal accelerometer 0.50°.
   // The rest is the rotation a magnitude-only fit cannot see (5.5° here, docs/calibration.md).
   const double raw_deg = At(raw.metrics, "orientation.fore.rmse_deg");
   const double cal_deg = At(cal.metrics, "orientation.fore.rmse_deg");
   EXPECT_GT(raw_deg, 10.0);
   EXPECT_LT(cal_deg, 4.0);
-  EXPECT_LT(At(cal.metrics, "position.wrist.rmse_3d_cm"), 0.5 * At(raw.metrics, "position.wrist.rmse_3d_cm"));
+  EXPECT_LT(At(cal.metrics, "position.wrist.rmse_3d_cm"),
+            0.5 * At(raw.metrics, "position.wrist.rmse_3d_cm"));
   // the upper arm is untouched
-  EXPECT_EQ(At(cal.metrics, "orientation.upper.rmse_deg"), At(raw.metrics, "orientation.upper.rmse_deg"));
+  EXPECT_EQ(At(cal.metrics, "orientation.upper.rmse_deg"),
+            At(raw.metrics, "orientation.upper.rmse_deg"));
 }
 
 TEST(CalibrationRun, TrackerCalibrateWithoutAFitTracksUncorrected) {
   // one pose only: ill_conditioned, nothing to apply
-  const Scenario sc = LoadScenario(
-      testing::SourcePath(kScenario),
-      {"tracker.calibrate=true", "expect=[]",
-       "motion.keyframes=[{joints_deg: {elbow_flexion: 10}, hold_s: 5}]"});
+  const Scenario sc =
+      LoadScenario(testing::SourcePath(kScenario),
+                   {"tracker.calibrate=true", "expect=[]",
+                    "motion.keyframes=[{joints_deg: {elbow_flexion: 10}, hold_s: 5}]"});
   const RunResult run = RunScenario(sc);
   EXPECT_EQ(run.metrics["calibration"]["status"], "ill_conditioned");
   EXPECT_FALSE(run.metrics["calibration"]["applied"].get<bool>());

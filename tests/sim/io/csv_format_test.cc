@@ -133,10 +133,10 @@ TEST(WriteFixedTest, SixDecimals) {
   EXPECT_EQ(Fixed(0.25, 6), "0.250000");
   EXPECT_EQ(Fixed(1.23456789, 6), "1.234568");
   EXPECT_EQ(Fixed(-1.23456789, 6), "-1.234568");
-  EXPECT_EQ(Fixed(0.0000005, 6), "0.000001");    // 5e-7 · 1e6 is exactly 0.5: rounds up
+  EXPECT_EQ(Fixed(0.0000005, 6), "0.000001");  // 5e-7 · 1e6 is exactly 0.5: rounds up
   EXPECT_EQ(Fixed(-0.0000005, 6), "-0.000001");
   EXPECT_EQ(Fixed(0.0000015, 6), "0.000002");
-  EXPECT_EQ(Fixed(0.9999995, 6), "1.000000");    // the carry reaches the whole part
+  EXPECT_EQ(Fixed(0.9999995, 6), "1.000000");  // the carry reaches the whole part
   EXPECT_EQ(Fixed(99999.99999999, 6), "100000.000000");
   EXPECT_EQ(Fixed(123456789.125, 6), "123456789.125000");
 }

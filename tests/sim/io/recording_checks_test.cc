@@ -31,9 +31,9 @@ bool EndsWith(const std::string& s, const std::string& suffix) {
 // ---- TrackFlag ----
 
 TEST(TrackFlagTest, BitsAreDistinctPowersOfTwo) {
-  const unsigned flags[] = {kFlagNotFinite,    kFlagGap,           kFlagNotInitialised,
-                            kFlagInitialised,  kFlagAccSkipped,    kFlagHeadingSkipped,
-                            kFlagMagDisturbed, kFlagAtRest,        kFlagSaturated,
+  const unsigned flags[] = {kFlagNotFinite,    kFlagGap,        kFlagNotInitialised,
+                            kFlagInitialised,  kFlagAccSkipped, kFlagHeadingSkipped,
+                            kFlagMagDisturbed, kFlagAtRest,     kFlagSaturated,
                             kFlagFrozen,       kFlagAllZero};
   unsigned expected = 1u;
   for (const unsigned f : flags) {
@@ -228,8 +228,7 @@ TEST(GapWarningTest, SeveralGapsNameTheFirstAndTheLargest) {
   g.Add(1.5, 90);
   const std::string w = GapWarning("rec.csv", g, 0.04);
   EXPECT_TRUE(StartsWith(w, "rec.csv:30: 2 gaps in time (step > 5 × the median 0.04 s;")) << w;
-  EXPECT_NE(w.find("the first 0.2 s before this line, the largest 1.5 s"), std::string::npos)
-      << w;
+  EXPECT_NE(w.find("the first 0.2 s before this line, the largest 1.5 s"), std::string::npos) << w;
 }
 
 TEST(FaultWarningsTest, EmptyWhenNone) { EXPECT_TRUE(FaultWarnings("rec.csv", {}).empty()); }

@@ -1,11 +1,12 @@
 #include "sim/metrics/scoring.h"
-#include "sim/metrics/metric_catalogue.h"
 
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <stdexcept>
 #include <vector>
+
+#include "sim/metrics/metric_catalogue.h"
 
 namespace armsim::sim {
 namespace {

@@ -35,9 +35,12 @@ State At(const Motion& m, double t) {
 
 KeyframesMotionSpec SomeKeyframes() {
   KeyframesMotionSpec k;
-  k.keyframes.push_back({{{"shoulder_flexion", 40.0}, {"elbow_flexion", 70.0},
-                          {"forearm_pronation", 30.0}, {"shoulder_abduction", 10.0}},
-                         1.0, 0.5});
+  k.keyframes.push_back({{{"shoulder_flexion", 40.0},
+                          {"elbow_flexion", 70.0},
+                          {"forearm_pronation", 30.0},
+                          {"shoulder_abduction", 10.0}},
+                         1.0,
+                         0.5});
   k.keyframes.push_back({{{"elbow_flexion", 120.0}}, 1.2, 0.3});
   return k;
 }
@@ -80,8 +83,7 @@ TEST(CalibrationPosture, DurationPosesAndTheShiftedMotion) {
 TEST(CalibrationPosture, ContinuousAtTheJoinsAndDerivativesAgree) {
   ModelPtr m = testing::ArmModelForTest();
   // every kind: their start poses differ (keyframes: a flexed elbow; the square: from IK)
-  std::vector<MotionSpec> specs = {SomeKeyframes(), ElbowCyclesMotionSpec{},
-                                   WristPathMotionSpec{}};
+  std::vector<MotionSpec> specs = {SomeKeyframes(), ElbowCyclesMotionSpec{}, WristPathMotionSpec{}};
   for (const MotionSpec& spec : specs) {
     const auto motion = BuildMotion(m.get(), spec, CalibrationPostureSpec{true});
     const double eps = 1e-7;
@@ -142,10 +144,10 @@ TEST_F(PostureScenario, KeysDefaultsAndErrors) {
   EXPECT_NEAR(s.fore.mounting_random_rad, 12.5 * kRad, 1e-15);
   EXPECT_DOUBLE_EQ(s.upper.mounting_random_rad, 0.0);
   // every kind takes it
-  for (const char* kind : {"keyframes\n  keyframes: [{joints_deg: {elbow_flexion: 30}}]",
-                           "wrist_path"}) {
-    const Scenario k = LoadScenario(Write(std::string("motion:\n  kind: ") + kind +
-                                          "\n  calibration_posture: true\n"));
+  for (const char* kind :
+       {"keyframes\n  keyframes: [{joints_deg: {elbow_flexion: 30}}]", "wrist_path"}) {
+    const Scenario k = LoadScenario(
+        Write(std::string("motion:\n  kind: ") + kind + "\n  calibration_posture: true\n"));
     EXPECT_TRUE(k.calibration_posture.enabled) << kind;
   }
   EXPECT_NE(ErrorOf(std::string(kMinimal) + "  calibration_posture: yes please\n")
@@ -201,10 +203,9 @@ double AngleDeg(const Eigen::Quaterniond& a, const Eigen::Quaterniond& b) {
 }
 
 TEST(CalibrationPostureRun, MountingIsInjectedReportedAndRecovered) {
-  const std::vector<std::string> set = {"motion.calibration_posture=true",
-                                        "imu.upper.mounting_random_deg=10",
-                                        "imu.fore.mounting_random_deg=15",
-                                        "imu.fore.mounting_deg=[0, 0, 5]"};
+  const std::vector<std::string> set = {
+      "motion.calibration_posture=true", "imu.upper.mounting_random_deg=10",
+      "imu.fore.mounting_random_deg=15", "imu.fore.mounting_deg=[0, 0, 5]"};
   const Scenario sc = LoadScenario(testing::SourcePath("scenarios/paper_elbow_flexion.yaml"), set);
   const RunResult run = RunScenario(sc);
   const Eigen::Quaterniond q_upper = MountingOf(run.metrics, "upper");

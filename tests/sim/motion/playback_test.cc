@@ -15,7 +15,8 @@ namespace {
 
 constexpr double kPi = 3.14159265358979323846;
 constexpr double kG = 9.80665;
-// mj_inverse reproduces analytic kinematics to rounding (~1e-14 m/s² with qpos, qvel, qacc set before it)
+// mj_inverse reproduces analytic kinematics to rounding (~1e-14 m/s² with qpos, qvel, qacc set
+// before it)
 constexpr double kSignalTol = 1e-9;
 constexpr double kRad = kPi / 180.0;
 

@@ -1,4 +1,3 @@
-#include "sim/run/comparison.h"
 #include "sim/run/run.h"
 
 #include <gtest/gtest.h>
@@ -9,6 +8,7 @@
 #include <iterator>
 #include <string>
 
+#include "sim/run/comparison.h"
 #include "test_util.h"
 
 namespace armsim::sim {
@@ -47,12 +47,12 @@ TEST(RunScenario, PaperSquareIdealIsAlmostExact) {
 // L3G4200D presets), jitter, clock offset and drift, and dropped samples.
 TEST(RunScenario, StreamedSensorsGiveTheWholeRecordSamples) {
   const std::string t = "imu.fore.timing.";
-  const Scenario sc = LoadScenario(
-      testing::SourcePath("scenarios/paper_square_sensor_errors.yaml"),
-      {t + "jitter_s=0.003", t + "clock_drift_ppm=500", t + "clock_offset_s=0.02",
-       t + "drop_probability=0.05", "imu.upper.timing.jitter_s=0.01",
-       // the rows are for the posture's default 2 s holds (the file's own are 4 s)
-       "motion.calibration_posture=true"});
+  const Scenario sc =
+      LoadScenario(testing::SourcePath("scenarios/paper_square_sensor_errors.yaml"),
+                   {t + "jitter_s=0.003", t + "clock_drift_ppm=500", t + "clock_offset_s=0.02",
+                    t + "drop_probability=0.05", "imu.upper.timing.jitter_s=0.01",
+                    // the rows are for the posture's default 2 s holds (the file's own are 4 s)
+                    "motion.calibration_posture=true"});
   const RunResult run = RunScenario(sc);
   ASSERT_EQ(run.upper.size(), 751u);
   ASSERT_EQ(run.fore.size(), 719u);  // 5 % dropped
@@ -90,8 +90,8 @@ TEST(RunScenario, StreamedRunWritesWhatAKeptRunWrites) {
   errors.compare = DefaultComparison(errors.tracker);
   Scenario calibration = LoadScenario(testing::SourcePath("scenarios/paper_calibration.yaml"),
                                       {"tracker.calibrate=true"});
-  const auto scratch = std::filesystem::temp_directory_path() /
-                       ("armsim_run_test_" + std::to_string(::getpid()));
+  const auto scratch =
+      std::filesystem::temp_directory_path() / ("armsim_run_test_" + std::to_string(::getpid()));
   for (const Scenario* sc : {&errors, &calibration}) {
     SCOPED_TRACE(sc->name);
     const auto kept_dir = scratch / (sc->name + "_kept"), streamed_dir = scratch / sc->name;

@@ -55,7 +55,8 @@ TEST(Scenarios, PaperSquareValues) {
   EXPECT_DOUBLE_EQ(w.side_m, 0.25);
   EXPECT_EQ(w.laps, 2);
   EXPECT_DOUBLE_EQ(sc.upper.rate_hz, 25.0);
-  EXPECT_EQ(std::get<tracker::EulerKfParams>(sc.tracker.params.fore).heading, tracker::HeadingMode::kTiltCompensated);
+  EXPECT_EQ(std::get<tracker::EulerKfParams>(sc.tracker.params.fore).heading,
+            tracker::HeadingMode::kTiltCompensated);
   EXPECT_TRUE(fs::exists(sc.model));
 }
 
@@ -65,7 +66,8 @@ TEST_F(ScenarioFile, DefaultsAndOverrides) {
   EXPECT_EQ(sc.seed, 7u);
   EXPECT_DOUBLE_EQ(sc.fore.rate_hz, 50.0);
   EXPECT_DOUBLE_EQ(sc.upper.rate_hz, 25.0);
-  EXPECT_EQ(std::get<tracker::EulerKfParams>(sc.tracker.params.upper).heading, tracker::HeadingMode::kPaper);
+  EXPECT_EQ(std::get<tracker::EulerKfParams>(sc.tracker.params.upper).heading,
+            tracker::HeadingMode::kPaper);
   EXPECT_EQ(std::get<ElbowCyclesMotionSpec>(sc.motion).count, 4);
 }
 
@@ -86,7 +88,8 @@ TEST_F(ScenarioFile, ArmsimVariantDefaultsAndOverrides) {
                     "tracker.quat.mag_ref_settle_s=1", "tracker.quat.acc_lp_tau_s=1"});
   EXPECT_DOUBLE_EQ(off.tracker.params.warm_start_s, 5.0);
   EXPECT_DOUBLE_EQ(off.tracker.params.smoothing_s, 0.2);
-  EXPECT_DOUBLE_EQ(std::get<tracker::QuatFilterParams>(off.tracker.params.upper).mag_ref_settle_s, 1.0);
+  EXPECT_DOUBLE_EQ(std::get<tracker::QuatFilterParams>(off.tracker.params.upper).mag_ref_settle_s,
+                   1.0);
   EXPECT_DOUBLE_EQ(std::get<tracker::QuatFilterParams>(off.tracker.params.fore).acc_lp_tau_s, 1.0);
 
   EXPECT_NE(ErrorOf(std::string(kMinimal) + "tracker: {variant: armsim, smoothing_s: -1}\n")
@@ -111,8 +114,9 @@ TEST_F(ScenarioFile, WrongTypesAndRanges) {
   EXPECT_NE(
       ErrorOf(std::string(kMinimal) + "  period_s: .nan\n").find("motion.period_s: must be finite"),
       std::string::npos);
-  EXPECT_NE(ErrorOf(std::string(kMinimal) + "  count: 0\n").find("motion.count: must be in [1, 100000]"),
-            std::string::npos);
+  EXPECT_NE(
+      ErrorOf(std::string(kMinimal) + "  count: 0\n").find("motion.count: must be in [1, 100000]"),
+      std::string::npos);
   EXPECT_NE(
       ErrorOf(std::string(kMinimal) + "  count: 1.5\n").find("motion.count: expected an integer"),
       std::string::npos);

@@ -56,7 +56,8 @@ TEST(Decimator, WindowOfTheRecordFiltersLikeTheWholeRecord) {
   for (std::size_t i = 0; i < x.size(); ++i) x[i] = Eigen::Vector3d(std::sin(0.01 * i), i, 1.0);
   const auto half = static_cast<std::size_t>(d.half_width());
   for (std::size_t k : {0u, 1u, 40u, 99u, 100u}) {
-    const std::size_t c = k * static_cast<std::size_t>(d.factor()), lo = c > half ? c - half : 0, hi = std::min(c + half, x.size() - 1);
+    const std::size_t c = k * static_cast<std::size_t>(d.factor()), lo = c > half ? c - half : 0,
+                      hi = std::min(c + half, x.size() - 1);
     const SeriesView window{x.data() + lo, lo, hi - lo + 1, x.size()};
     EXPECT_EQ(d.At(window, k), d.At(x, k)) << k;  // bit for bit
     const SeriesView short_by_one{x.data() + lo + 1, lo + 1, hi - lo, x.size()};

@@ -194,8 +194,8 @@ TEST(SensorErrors, StreamEmitsEachSampleOnceItsInputHasArrived) {
   parts.timing.jitter_s = 1e-3;
   const ErrorSensorModel errors(parts, 7);
   const IdealSensorModel ideal;
-  for (const SensorModel* model : {static_cast<const SensorModel*>(&ideal),
-                                   static_cast<const SensorModel*>(&errors)}) {
+  for (const SensorModel* model :
+       {static_cast<const SensorModel*>(&ideal), static_cast<const SensorModel*>(&errors)}) {
     const double rate = 25.0;
     const long half = 8 * 40, jitter_reach = model == &ideal ? 0 : 12;  // samples at 1 kHz
     Rng rng(3), rng_whole(3);
@@ -205,7 +205,8 @@ TEST(SensorErrors, StreamEmitsEachSampleOnceItsInputHasArrived) {
       stream->Push({s.gyr_radps[i], s.acc_mps2[i], s.mag_uT[i]});
       // every tick whose input (at most half + 2 + the jitter's 12 σ past it) is in was measured
       const long ready = (static_cast<long>(i) - half - 2 - jitter_reach) / 40 + 1;
-      ASSERT_GE(static_cast<long>(out.size()), std::min<long>(ready, 501) - 1) << model->name() << i;
+      ASSERT_GE(static_cast<long>(out.size()), std::min<long>(ready, 501) - 1)
+          << model->name() << i;
     }
     stream->Finish();
     const auto whole = model->Measure(s, rate, rng_whole);

@@ -452,8 +452,8 @@ TEST(SoftTissueRandom, ScenarioKeysAreValidated) {
   }
 }
 
-// the run: its seed picks the realisation (stream seed_stream::kSoftTissue + unit), and the IMU's true orientation
-// moves on its segment by the requested RMS
+// the run: its seed picks the realisation (stream seed_stream::kSoftTissue + unit), and the IMU's
+// true orientation moves on its segment by the requested RMS
 TEST(SoftTissueRandom, RunSeedGivesTheRealisation) {
   const std::vector<std::string> set = {"imu.upper.soft_tissue.random_rot_rms_deg=[4, 1, 1]",
                                         "imu.fore.soft_tissue.random_rot_rms_deg=[2, 0.5, 0.5]"};

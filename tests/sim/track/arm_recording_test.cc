@@ -5,7 +5,6 @@
 #include "sim/track/arm_recording.h"
 
 #include <gtest/gtest.h>
-
 #include <unistd.h>
 
 #include <cmath>
@@ -80,8 +79,7 @@ bool Contains(const std::string& s, const std::string& part) {
 }
 
 tracker::ArmTrackerParams TiltCompensated() {
-  const std::optional<tracker::ArmTrackerParams> p =
-      tracker::ArmTrackerVariant("tilt_compensated");
+  const std::optional<tracker::ArmTrackerParams> p = tracker::ArmTrackerVariant("tilt_compensated");
   EXPECT_TRUE(p.has_value());
   return p.value_or(tracker::ArmTrackerParams{});
 }
@@ -221,8 +219,8 @@ TEST_F(ArmRecordingTest, InvalidParamsAreAnInputError) {
   const ImuRecording upper = LoadImuRecording(Write("upper.csv", StaticImuCsv()), "");
   tracker::ArmTrackerParams params = TiltCompensated();
   params.smoothing_s = -1.0;  // ParamError, a std::invalid_argument
-  const std::string what = InputErrorOf(
-      [&] { TrackArmRecording(upper, upper, params, (dir_ / "out").string()); });
+  const std::string what =
+      InputErrorOf([&] { TrackArmRecording(upper, upper, params, (dir_ / "out").string()); });
   EXPECT_EQ(what, "tracking the arm: ArmTrackerParams.smoothing_s must be in [0, 10] s (got -1)");
   EXPECT_FALSE(fs::exists(dir_ / "out"));  // refused before the folder is made
 }

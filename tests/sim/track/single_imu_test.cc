@@ -6,7 +6,6 @@
 #include "sim/track/single_imu.h"
 
 #include <gtest/gtest.h>
-
 #include <unistd.h>
 
 #include <cmath>
@@ -190,11 +189,11 @@ void CheckStaticRun(const SingleImuOptions& o) {
 
   const std::vector<std::string> w = res.Warnings("rec.csv");
   ASSERT_EQ(w.size(), 2u);
-  EXPECT_TRUE(StartsWith(w[0], "rec.csv:52: 1 row with NaN/Inf values (first here, column "
-                               "'acc_x_mps2')"))
+  EXPECT_TRUE(StartsWith(w[0],
+                         "rec.csv:52: 1 row with NaN/Inf values (first here, column "
+                         "'acc_x_mps2')"))
       << w[0];
-  EXPECT_TRUE(StartsWith(w[1], "rec.csv:152: 1 gap in time (step > 5 × the median 0.01 s"))
-      << w[1];
+  EXPECT_TRUE(StartsWith(w[1], "rec.csv:152: 1 gap in time (step > 5 × the median 0.01 s")) << w[1];
 }
 
 TEST_F(SingleImuTest, FilterNames) {
@@ -278,12 +277,13 @@ TEST_F(SingleImuTest, ReferenceWithAnotherRowCountThrowsInputError) {
 // ---- LoadOrientationReference ----
 
 TEST_F(SingleImuTest, ReferenceCountsMovementAndScorableRowsAndNormalises) {
-  const OrientationReference ref = LoadOrientationReference(
-      Write("ref.csv", "t,qw,qx,qy,qz,movement\n"
-                       "0.00,1.2,0,0,0,1\n"     // norm 1.2: usable, normalised
-                       "0.01,2,0,0,0,1\n"       // norm 2: not usable
-                       "0.02,nan,nan,nan,nan,1\n"
-                       "0.03,0,1,0,0,0\n"));
+  const OrientationReference ref =
+      LoadOrientationReference(Write("ref.csv",
+                                     "t,qw,qx,qy,qz,movement\n"
+                                     "0.00,1.2,0,0,0,1\n"  // norm 1.2: usable, normalised
+                                     "0.01,2,0,0,0,1\n"    // norm 2: not usable
+                                     "0.02,nan,nan,nan,nan,1\n"
+                                     "0.03,0,1,0,0,0\n"));
   EXPECT_EQ(ref.csv.rows.size(), 4u);
   EXPECT_EQ(ref.movement, 3u);
   EXPECT_EQ(ref.scorable, 1u);

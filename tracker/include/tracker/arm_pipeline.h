@@ -48,10 +48,10 @@ struct ArmTrackerParams {
   SegmentFilterParams fore = EulerKfParams{};   ///< the forearm IMU's filter
   ArmGeometry geometry;                         ///< segment lengths
   ConstraintMode constraint = ConstraintMode::kNone;
-  ElbowRanges ranges;                 ///< the feasible elbow (reject, project, pseudo_measurement)
-  PseudoMeasurementParams pseudo;     ///< pseudo_measurement only
+  ElbowRanges ranges;              ///< the feasible elbow (reject, project, pseudo_measurement)
+  PseudoMeasurementParams pseudo;  ///< pseudo_measurement only
   AlignmentMode alignment = AlignmentMode::kNone;
-  AlignmentParams alignment_params;   ///< posture only
+  AlignmentParams alignment_params;  ///< posture only
   /// quat filter: the first warm_start_s seconds of each stream are held and each filter is
   /// warm-started on them (QuatFilter's WarmStart: forward, back, then the output from the
   /// start), so that the start is tracked with the bias and heading learned from those seconds
@@ -77,8 +77,8 @@ struct ArmEstimate {
   double t_s = 0.0;
   Eigen::Quaterniond q_world_upper = Eigen::Quaterniond::Identity();  ///< segment → NED
   Eigen::Quaterniond q_world_fore = Eigen::Quaterniond::Identity();   ///< segment → NED
-  ArmPose pose;        ///< elbow and wrist, world frame, relative to the shoulder
-  ElbowAngles angles;  ///< from q_upper_fore
+  ArmPose pose;                       ///< elbow and wrist, world frame, relative to the shoulder
+  ElbowAngles angles;                 ///< from q_upper_fore
   double violation_before_rad = 0.0;  ///< constraint violation of the filters' pair (CheckElbow)
   double violation_after_rad = 0.0;   ///< … of the pair output (after reject / project)
   bool held = false;                  ///< reject: this sample repeats the last feasible pair
@@ -90,7 +90,7 @@ struct ArmEstimate {
 struct SegmentReport {
   MountingEstimate mounting;  ///< alignment = posture (valid = false and identity otherwise)
   std::uint64_t samples = 0, rejected = 0;  ///< filter counters (tracker/*_kf.h, quat_filter.h)
-  std::uint64_t mag_rejected = 0, rest_samples = 0;            ///< quat filter only
+  std::uint64_t mag_rejected = 0, rest_samples = 0;          ///< quat filter only
   Eigen::Vector3d gyr_bias_radps = Eigen::Vector3d::Zero();  ///< final estimate (quat filter)
 };
 

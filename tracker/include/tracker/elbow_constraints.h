@@ -18,15 +18,16 @@
 /// feasible set is carrying ∈ [nominal − tol, nominal + tol].
 namespace armsim::tracker {
 
-/// Feasible elbow angles, radians. Defaults: anatomical ranges (elbow flexion 0–145°, pronation ≈ 80°, supination ≈ 85°; models/arm.xml).
+/// Feasible elbow angles, radians. Defaults: anatomical ranges (elbow flexion 0–145°, pronation ≈
+/// 80°, supination ≈ 85°; models/arm.xml).
 struct ElbowRanges {
   double flexion_min_rad = 0.0;
   double flexion_max_rad = 145.0 * kRadPerDeg;
   double pronation_min_rad = -80.0 * kRadPerDeg;
   double pronation_max_rad = 85.0 * kRadPerDeg;
-  double carrying_nominal_rad = 0.0;                               ///< eq. (16): 0
+  double carrying_nominal_rad = 0.0;           ///< eq. (16): 0
   double carrying_tol_rad = 5.0 * kRadPerDeg;  ///< |carrying − nominal| ≤ tol
-  void Validate() const;  ///< throws ParamError naming the field
+  void Validate() const;                       ///< throws ParamError naming the field
 };
 
 enum class ConstraintMode {
@@ -83,7 +84,8 @@ CarryingMeasurement CarryingWithJacobian(const Eigen::Quaterniond& q_world_upper
                                          const Eigen::Quaterniond& q_world_fore);
 
 struct PseudoMeasurementParams {
-  double noise_rad = 5.0 * kRadPerDeg;  ///< σ of ω in eq. (16), as an angle (= the default ±5° band)
+  double noise_rad =
+      5.0 * kRadPerDeg;      ///< σ of ω in eq. (16), as an angle (= the default ±5° band)
   bool clamp_ranges = true;  ///< also project flexion/pronation back into range afterwards
   void Validate() const;
 };

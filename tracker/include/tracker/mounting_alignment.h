@@ -24,10 +24,10 @@ inline const Eigen::Vector3d kUpSegmentHanging(-1.0, 0.0, 0.0);    ///< pose 1: 
 inline const Eigen::Vector3d kUpSegmentReference(0.0, -1.0, 0.0);  ///< pose 2: −Y up
 
 struct AlignmentParams {
-  double search_s = 15.0;          ///< only the first search_s seconds are looked at
-  double window_s = 0.5;           ///< static-detector window (tracker/static_detector.h)
-  double min_static_s = 1.0;       ///< a pose must be held at least this long
-  double min_separation_rad = 1.0; ///< the two poses' up directions must differ by ≥ this (57°)
+  double search_s = 15.0;           ///< only the first search_s seconds are looked at
+  double window_s = 0.5;            ///< static-detector window (tracker/static_detector.h)
+  double min_static_s = 1.0;        ///< a pose must be held at least this long
+  double min_separation_rad = 1.0;  ///< the two poses' up directions must differ by ≥ this (57°)
   /// the second pose must start within this long after the first ends: the posture is one raise
   /// of the arm, and a still moment later in the task (a corner of a path) is not its second pose
   double max_gap_s = 5.0;
@@ -41,14 +41,14 @@ struct AlignmentParams {
   double acc_noise_mps2 = 0.03;
   double threshold_factor = 2.0;
   double gyr_noise_radps = 0.0;
-  void Validate() const;           ///< throws ParamError naming the field
+  void Validate() const;  ///< throws ParamError naming the field
 };
 
 struct MountingEstimate {
   bool valid = false;
   std::string message;  ///< why not valid, or what was used
   Eigen::Quaterniond q_segment_sensor = Eigen::Quaterniond::Identity();
-  double end_s = 0.0;  ///< end of the second pose's interval
+  double end_s = 0.0;           ///< end of the second pose's interval
   double separation_rad = 0.0;  ///< angle between the two poses' up directions in the sensor frame
   /// misfit of the two pairs (non-orthogonality of the poses): the larger of the angles between
   /// each segment axis and its rotated measurement, = |separation − 90°| / 2
@@ -67,8 +67,9 @@ MountingEstimate EstimateMounting(const std::vector<ImuSample>& samples,
 
 /// Holds of the accelerometer's direction: intervals of at least min_static_s + window_s (the
 /// average smears each end by half a window) where the specific force averaged over window_s
-/// (centred) stays within direction_tol_rad of the interval's mean direction. For sensors that are never still (soft tissue, laxity) yet hold a pose on average.
-/// Each interval's acc_mean_mps2 is the plain mean of its samples.
+/// (centred) stays within direction_tol_rad of the interval's mean direction. For sensors that are
+/// never still (soft tissue, laxity) yet hold a pose on average. Each interval's acc_mean_mps2 is
+/// the plain mean of its samples.
 std::vector<StaticInterval> DetectDirectionHolds(const std::vector<ImuSample>& samples,
                                                  const AlignmentParams& params = {});
 
@@ -83,7 +84,8 @@ Eigen::Quaterniond SolveTwoVectorAlignment(const Eigen::Vector3d& up_segment_1,
                                            const Eigen::Vector3d& up_segment_2,
                                            const Eigen::Vector3d& up_sensor_2);
 
-/// The segment's orientation from the sensor's: q_world_segment = q_world_sensor ⊗ q_segment_sensor⁻¹
+/// The segment's orientation from the sensor's: q_world_segment = q_world_sensor ⊗
+/// q_segment_sensor⁻¹
 /// (= q_world_sensor ⊗ q_sensor_segment).
 Eigen::Quaterniond SegmentOrientation(const Eigen::Quaterniond& q_world_sensor,
                                       const Eigen::Quaterniond& q_segment_sensor);

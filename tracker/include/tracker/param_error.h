@@ -48,8 +48,7 @@ class ParamCheck {
   /// lo < value < hi (finite); `interval` is how the message writes it, e.g. "(0, 1)".
   void InOpen(const char* field, double value, double lo, double hi, const char* interval) const;
   /// lo ≤ value ≤ hi (finite); `interval` as above, e.g. "[0, 1]".
-  void InClosed(const char* field, double value, double lo, double hi,
-                const char* interval) const;
+  void InClosed(const char* field, double value, double lo, double hi, const char* interval) const;
   /// value ≥ min for a count.
   void AtLeast(const char* field, long long value, long long min) const;
 

@@ -117,7 +117,7 @@ struct QuatFilterState {
   bool mag_raw_bad = false;
   // Flags for the newest sample.
   bool at_rest = false;
-  double rest_time_s = 0.0;  ///< how long the rest condition has held
+  double rest_time_s = 0.0;                               ///< how long the rest condition has held
   Eigen::Vector3d rest_gyr_lp = Eigen::Vector3d::Zero();  ///< low-passed readings, sensor frame
   Eigen::Vector3d rest_acc_lp = Eigen::Vector3d::Zero();
   Eigen::Vector3d rest_mag_lp = Eigen::Vector3d::Zero();

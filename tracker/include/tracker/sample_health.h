@@ -18,7 +18,7 @@ enum SampleFault : std::uint32_t {
   /// all nine channels bit-identical over frozen_samples samples; a gyro reading exactly 0 on all
   /// axes (a noise-free simulated part at rest) is never called frozen
   kFrozen = 2u,
-  kAllZero = 4u,    ///< all nine channels exactly 0 (an accelerometer never reads 0 on earth)
+  kAllZero = 4u,  ///< all nine channels exactly 0 (an accelerometer never reads 0 on earth)
 };
 
 struct SampleHealthParams {

@@ -21,9 +21,9 @@ inline constexpr double kBiasInstabilityFactor = 0.6642824702679601;
 /// correlation time T: σ_max = kGaussMarkovPeakRatio·σ_GM at τ = kGaussMarkovPeakTauOverT·T
 /// (the literature's "0.437" is the same peak per √(q_c·T) = √2·σ_GM). The curve has a peak, not
 /// a floor: it falls again as σ_GM·√(2T/τ) for τ ≫ T. Maximum of GaussMarkovAllanVariance,
-/// checked against simulation in tests/sim/analysis/allan_test.cc. A datasheet bias instability B becomes
-/// the height of that peak, 0.664·B, with σ_GM = B·kBiasInstabilityFactor/kGaussMarkovPeakRatio
-/// ≈ 1.076·B and T = τ_B/1.893.
+/// checked against simulation in tests/sim/analysis/allan_test.cc. A datasheet bias instability B
+/// becomes the height of that peak, 0.664·B, with σ_GM =
+/// B·kBiasInstabilityFactor/kGaussMarkovPeakRatio ≈ 1.076·B and T = τ_B/1.893.
 inline constexpr double kGaussMarkovPeakRatio = 0.61736;
 inline constexpr double kGaussMarkovPeakTauOverT = 1.8926;
 

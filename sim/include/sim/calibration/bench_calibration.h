@@ -49,9 +49,9 @@ struct BenchCalibrationConfig {
   /// the next one's (tracker/triad_alignment.h). The fit removes the mean rate over the holds
   /// (the bench's zero-rate offset); the arm recording gets ω = T·ω_m, or T·(ω_m − b) with `gyro`
   bool gyro_misalignment = true;
-  int poses = 26;        ///< held orientations, in [12, 500]
-  double hold_s = 2.0;   ///< each held this long, s, in [1, 60]
-  double move_s = 1.0;   ///< minimum-jerk slerp between holds, s, in [0.2, 30]
+  int poses = 26;       ///< held orientations, in [12, 500]
+  double hold_s = 2.0;  ///< each held this long, s, in [1, 60]
+  double move_s = 1.0;  ///< minimum-jerk slerp between holds, s, in [0.2, 30]
   /// output rate of the bench recording, Hz; 0 (default): the IMU's own `rate_hz`
   double rate_hz = 0.0;
   std::string solver = "lm";  ///< lm (upper9) | acor (upper9, squared) | aco_paper (its defaults)
@@ -61,7 +61,7 @@ struct BenchCalibrationConfig {
 
 /// One held pose of the bench session.
 struct BenchPose {
-  Eigen::Quaterniond q_world_sensor;  ///< sensor → world
+  Eigen::Quaterniond q_world_sensor;      ///< sensor → world
   double t_begin_s = 0.0, t_end_s = 0.0;  ///< the hold (exactly static inside, ends included)
 };
 
@@ -103,9 +103,9 @@ struct BenchCalibrationResult {
   /// strength (and heading does not need it): the corrected field has this magnitude.
   double mag_norm_uT = 0.0;
   double gravity_mps2 = 9.80665;
-  ImuErrors unit;                       ///< the drawn instance the bench measured
+  ImuErrors unit;                           ///< the drawn instance the bench measured
   std::vector<tracker::ImuSample> samples;  ///< the bench recording as the unit output it
-  Json metrics;                         ///< the `bench_calibration.<which>` block of metrics.json
+  Json metrics;  ///< the `bench_calibration.<which>` block of metrics.json
 };
 
 /// Runs the session for one unit: builds the bench signal (internal rate: the smallest multiple of

@@ -9,8 +9,8 @@ namespace armsim::sim {
 
 /// Writes `content` to `path` so that a reader never sees a partial file: the bytes go to a
 /// temporary file in the same folder, are flushed to disk, and the temporary is renamed over
-/// `path`. On any failure the temporary is removed and OutputError (sim/io/errors.h) names the path and the
-/// reason (e.g. "No space left on device"); an existing `path` is then left untouched.
+/// `path`. On any failure the temporary is removed and OutputError (sim/io/errors.h) names the path
+/// and the reason (e.g. "No space left on device"); an existing `path` is then left untouched.
 void WriteFileAtomic(const std::string& path, const std::string& content);
 
 /// The streaming form of WriteFileAtomic, for outputs too large to hold in memory, and the one
@@ -20,7 +20,8 @@ void WriteFileAtomic(const std::string& path, const std::string& content);
 /// OutputError naming `path` and the reason.
 ///
 /// Two ways to write: Write(text), or formatting straight into the buffer without a std::string
-/// per value (sim/io/csv_format.h): `char* p = w.Reserve(n); p = WriteFixed(p, x, 6); w.Advance(p);`
+/// per value (sim/io/csv_format.h): `char* p = w.Reserve(n); p = WriteFixed(p, x, 6);
+/// w.Advance(p);`
 class AtomicFileWriter {
  public:
   static constexpr std::size_t kCapacity = std::size_t{1} << 20;  ///< buffer, bytes

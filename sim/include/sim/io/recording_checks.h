@@ -7,9 +7,10 @@
 
 #include "sim/io/imu_csv.h"
 
-/// Checks on a user's IMU recording, row by row: gaps in time, faulty rows (tracker/sample_health.h)
-/// and NaN/Inf rows. Each check counts what it saw; the *Warning functions say it in one line
-/// naming the file and the first line concerned (empty when there is nothing to say).
+/// Checks on a user's IMU recording, row by row: gaps in time, faulty rows
+/// (tracker/sample_health.h) and NaN/Inf rows. Each check counts what it saw; the *Warning
+/// functions say it in one line naming the file and the first line concerned (empty when there is
+/// nothing to say).
 namespace armsim::sim {
 
 /// A time step longer than this many median steps is a gap.

@@ -74,5 +74,4 @@ class ScoreAccumulator {
 Json Score(const std::vector<TruthSample>& truth, const std::vector<tracker::ArmEstimate>& est,
            double warmup_s);
 
-
 }  // namespace armsim::sim

@@ -7,8 +7,8 @@
 #include <vector>
 
 #include "sim/model/arm_model.h"
-#include "sim/motion/motion.h"
 #include "sim/model/mujoco_model.h"
+#include "sim/motion/motion.h"
 #include "sim/sensors/sensor_model.h"
 #include "sim/sensors/soft_tissue.h"
 
@@ -36,10 +36,9 @@ struct PlaybackResult {
 
 /// Plays `motion` from t = 0 to its end at `internal_rate_hz` (an integer multiple of
 /// truth_rate_hz). `m` may have been edited (e.g. an IMU site moved) after loading. With
-/// soft-tissue parameters the IMU moves on its site (sim/sensors/soft_tissue.h): its signals and its true
-/// orientation are then those of the displaced sensor.
-/// `data`: an mjData made for a model of m's sizes, reset and reused (a sweep worker keeps one);
-/// null: the playback makes its own.
+/// soft-tissue parameters the IMU moves on its site (sim/sensors/soft_tissue.h): its signals and
+/// its true orientation are then those of the displaced sensor. `data`: an mjData made for a model
+/// of m's sizes, reset and reused (a sweep worker keeps one); null: the playback makes its own.
 PlaybackResult Play(const mjModel* m, const Motion& motion, double internal_rate_hz,
                     double truth_rate_hz, const SoftTissueParams& tissue_upper = {},
                     const SoftTissueParams& tissue_fore = {}, mjData* data = nullptr);
@@ -52,8 +51,8 @@ using TruthSink = std::function<void(const TruthSample&)>;
 
 /// The streaming form: every internal step goes to `sink` as it is computed and is not kept
 /// (the result's upper and fore signals stay empty), so a run's memory does not grow with the
-/// internal rate (sim/src/run/run.cc feeds the sensor models' MeasureStreams). With a `truth_sink`, the
-/// truth goes there and the result's truth stays empty too.
+/// internal rate (sim/src/run/run.cc feeds the sensor models' MeasureStreams). With a `truth_sink`,
+/// the truth goes there and the result's truth stays empty too.
 PlaybackResult Play(const mjModel* m, const Motion& motion, double internal_rate_hz,
                     double truth_rate_hz, const SoftTissueParams& tissue_upper,
                     const SoftTissueParams& tissue_fore, mjData* data, const PlaybackSink& sink,

@@ -23,15 +23,15 @@ std::vector<std::string> CollectScenarios(const std::vector<std::string>& inputs
 
 /// Runs one scenario with `overrides` (--set); writes its run folder into `out_dir`/NAME unless
 /// `out_dir` is empty. Never throws: an error is the outcome's.
-RegressOutcome RunRegressScenario(const std::string& file, const std::vector<std::string>& overrides,
+RegressOutcome RunRegressScenario(const std::string& file,
+                                  const std::vector<std::string>& overrides,
                                   const std::string& out_dir);
 
 /// Runs every file on `jobs` threads; `on_done` (serialised) after each, with the count done.
-std::vector<RegressOutcome> RunRegression(const std::vector<std::string>& files,
-                                          const std::vector<std::string>& overrides,
-                                          const std::string& out_dir, int jobs,
-                                          const std::function<void(std::size_t done,
-                                                                   const RegressOutcome&)>& on_done);
+std::vector<RegressOutcome> RunRegression(
+    const std::vector<std::string>& files, const std::vector<std::string>& overrides,
+    const std::string& out_dir, int jobs,
+    const std::function<void(std::size_t done, const RegressOutcome&)>& on_done);
 
 /// JUnit XML of the outcomes (one testsuite "armsim.regress", a testcase per scenario).
 std::string JUnitReport(const std::vector<RegressOutcome>& outcomes, double total_s);

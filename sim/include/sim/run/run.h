@@ -6,14 +6,15 @@
 #include <string>
 #include <vector>
 
+#include "sim/metrics/scoring.h"
 #include "sim/motion/playback.h"
 #include "sim/scenario/scenario.h"
-#include "sim/metrics/scoring.h"
 #include "tracker/arm_pipeline.h"
 
 /// One scenario run end to end: model → motion → playback → sensor models → tracker → score →
 /// expectations. The tracker sees only the measured IMU samples (with `tracker.calibrate`, those
-/// samples corrected by the run's own `calibration:` fit to them; sim/calibration/calibration_run.h).
+/// samples corrected by the run's own `calibration:` fit to them;
+/// sim/calibration/calibration_run.h).
 namespace armsim::sim {
 
 struct RunResult {
@@ -25,7 +26,7 @@ struct RunResult {
   std::vector<tracker::ArmEstimate> estimate;  ///< the scenario's own tracker's
   /// the series were written to this folder as the run went (RunOptions::stream_dir)
   std::string streamed_to;
-  Json metrics;                       ///< the whole metrics.json
+  Json metrics;  ///< the whole metrics.json
   /// with RunOptions::variant_metrics: per `compare:` entry, the whole metrics object as that
   /// tracker would have written it as the scenario's own (scenario-level blocks shared)
   std::vector<Json> variant_metrics;

@@ -5,14 +5,14 @@
 #include <utility>
 #include <vector>
 
+#include "sim/metrics/scoring.h"
 #include "sim/motion/playback.h"
 #include "sim/scenario/scenario.h"
-#include "sim/metrics/scoring.h"
 #include "tracker/arm_pipeline.h"
 
-/// What a tracker run reports beyond the error metrics of sim/metrics/scoring.h: its configuration, the
-/// constraint, alignment and filter blocks of metrics.json, the magnetic-disturbance recovery and
-/// the rows of the built-in comparison (docs/metrics.md).
+/// What a tracker run reports beyond the error metrics of sim/metrics/scoring.h: its configuration,
+/// the constraint, alignment and filter blocks of metrics.json, the magnetic-disturbance recovery
+/// and the rows of the built-in comparison (docs/metrics.md).
 namespace armsim::sim {
 
 /// The `tracker` block: variant, filter, constraint mode, alignment, integration.
@@ -59,6 +59,5 @@ class TrackScorer {
 
 /// comparison.md: the rows as a Markdown table.
 std::string ComparisonMarkdown(const std::string& scenario_name, const Json& rows);
-
 
 }  // namespace armsim::sim

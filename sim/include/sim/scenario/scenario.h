@@ -9,8 +9,8 @@
 
 #include "sim/calibration/bench_calibration.h"
 #include "sim/calibration/calibration_run.h"
-#include "sim/motion/motion_spec.h"
 #include "sim/io/errors.h"
+#include "sim/motion/motion_spec.h"
 #include "sim/sensors/sensor_errors.h"
 #include "sim/sensors/soft_tissue.h"
 #include "tracker/accel_calibration.h"
@@ -120,6 +120,5 @@ inline double ScoredFrom(const Scenario& sc) {
 /// Reads and checks a scenario. `overrides` are "dotted.key=value" strings applied on top of the
 /// file before it is checked (value parsed as YAML). Throws ScenarioError.
 Scenario LoadScenario(const std::string& path, const std::vector<std::string>& overrides = {});
-
 
 }  // namespace armsim::sim

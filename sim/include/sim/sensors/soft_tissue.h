@@ -1,12 +1,11 @@
 #pragma once
 
-#include <string>
-
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 #include <array>
 #include <cstdint>
 #include <random>
+#include <string>
 #include <vector>
 
 /// Soft-tissue artefact: the IMU sits on skin and muscle, not on the bone, so it moves relative to
@@ -20,7 +19,8 @@
 ///    of a displacement d is a flat-spectrum sum of sinusoids of a given RMS (BandLimitedSignal),
 ///    added to the displacement and applied as q_site_sensor = exp(φ) ⊗ q_{1,2}.
 /// The offset's derivatives are exact for the trajectory integrated, so the sensor's signals are
-/// those of the sensor's own motion (sim/src/motion/playback.cc composes them with the site's motion).
+/// those of the sensor's own motion (sim/src/motion/playback.cc composes them with the site's
+/// motion).
 namespace armsim::sim {
 
 struct SoftTissueParams {

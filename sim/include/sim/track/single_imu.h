@@ -42,11 +42,11 @@ struct BroadScore {
 const std::vector<std::string>& SingleImuFilterNames();
 
 struct SingleImuOptions {
-  std::string imu_path;            ///< the recording (sim/io/imu_csv.h columns, mag required)
-  std::string out_path;            ///< OUT.csv, written atomically
-  std::string filter = "quat";     ///< one of SingleImuFilterNames()
-  bool enu = true;                 ///< output world frame ENU (else NED)
-  const OrientationReference* reference = nullptr;       ///< scored against when given
+  std::string imu_path;         ///< the recording (sim/io/imu_csv.h columns, mag required)
+  std::string out_path;         ///< OUT.csv, written atomically
+  std::string filter = "quat";  ///< one of SingleImuFilterNames()
+  bool enu = true;              ///< output world frame ENU (else NED)
+  const OrientationReference* reference = nullptr;         ///< scored against when given
   const tracker::AccelCalibration* calibration = nullptr;  ///< applied before the filter
   /// called every 10^6 rows with the rows tracked so far and the seconds taken
   std::function<void(std::size_t rows, double seconds)> progress;
