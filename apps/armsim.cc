@@ -18,6 +18,7 @@
 #include "sim/run/run.h"
 #include "sweep_cmd.h"  // armsim sweep
 #include "track_cmd.h"  // armsim track
+#include "tracker/variants.h"
 
 namespace {
 
@@ -128,9 +129,11 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(1, 10000));
   bool compare = false;
   run->add_flag("--compare", compare,
-                "Also run the scenario's compare: trackers (or, without that list, the paper, "
-                "tilt_compensated, armsim and ablations of the scenario's tracker) on the same "
-                "signals; writes metrics.json's comparison and comparison.md");
+                "Also run the scenario's compare: trackers (or, without that list, the named "
+                "variants " +
+                    armsim::tracker::ArmTrackerVariantList() +
+                    " and ablations of the scenario's tracker) on the same signals; writes "
+                    "metrics.json's comparison and comparison.md");
 
   std::vector<std::string> vfiles;
   CLI::App* validate = app.add_subcommand("validate", "Check scenario files without running them");

@@ -181,9 +181,8 @@ void AddTrackCommand(CLI::App& app, TrackCliState& st) {
                         ->group(arm);
   st.opt_variant =
       c->add_option("--variant", st.variant,
-                    "The arm's tracker, as a scenario's tracker.variant: armsim (default: "
-                    "quaternion filter, project, smoothing) | tilt_compensated | paper "
-                    "(docs/scenarios.md)")
+                    "The arm's tracker, as a scenario's tracker.variant (default armsim): " +
+                        tracker::ArmTrackerVariantList() + " (docs/tracker.md)")
           ->check(CLI::IsMember(tracker::ArmTrackerVariantNames()))
           ->group(arm);
   c->add_option("-o,--out", st.out_path,

@@ -7,6 +7,7 @@
 #include <fstream>
 #include <sstream>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "scenario/blocks.h"
@@ -26,6 +27,13 @@ void FailAt(MapReader& r, const tracker::ParamError& e, std::initializer_list<Ke
     if (key == k.field) {
       key = k.key, scale = k.scale, unit = k.unit;
       break;
+    }
+  }
+  if (std::string(unit) == "°") {  // the library's bounds in radians, as the file's degrees
+    for (const auto& [rad, deg] :
+         {std::pair{"2*pi", "360°"}, std::pair{"pi/2", "90°"}, std::pair{"pi", "180°"}}) {
+      for (auto at = message.find(rad); at != std::string::npos; at = message.find(rad, at))
+        message.replace(at, std::string(rad).size(), deg);
     }
   }
   if (e.got()) message += " (got " + Num(*e.got() * scale) + unit + ")";

@@ -71,6 +71,35 @@ TEST_F(ScenarioFile, DefaultsAndOverrides) {
   EXPECT_EQ(std::get<ElbowCyclesMotionSpec>(sc.motion).count, 4);
 }
 
+// A library ParamError lands at the scenario's own key, in the file's unit: the field travels
+// typed (tracker/param_error.h), radians become the key's degrees, nested fields their leaf.
+TEST_F(ScenarioFile, ParamErrorsNameTheKeyInItsUnit) {
+  const std::string file = Write(kMinimal);
+  struct Case {
+    const char* set;
+    const char* message;
+  };
+  for (const Case& c : {
+           Case{"tracker.gimbal_guard_deg=120",
+                "--set tracker.gimbal_guard_deg: must be in (0, 90°) (got 120°)"},
+           Case{"tracker.tilt_noise_rad=-1", "--set tracker.tilt_noise_rad: must be > 0 (got -1)"},
+           Case{"tracker.quat.mag_dip_tol_deg=100",
+                "--set tracker.quat.mag_dip_tol_deg: must be < 90° (got 100°)"},
+           Case{"tracker.constraints.carrying_tol_deg=-1",
+                "--set tracker.constraints.carrying_tol_deg: must be >= 0 (got -1°)"},
+           Case{"tracker.quat.mag_norm_tol=2",
+                "--set tracker.quat.mag_norm_tol: must be in (0, 1) (got 2)"},
+       }) {
+    SCOPED_TRACE(c.set);
+    try {
+      LoadScenario(file, {c.set});
+      ADD_FAILURE() << "no error";
+    } catch (const ScenarioError& e) {
+      EXPECT_EQ(std::string(e.what()), c.message);
+    }
+  }
+}
+
 TEST_F(ScenarioFile, ArmsimVariantDefaultsAndOverrides) {
   const Scenario sc = LoadScenario(Write(std::string(kMinimal) + "tracker: {variant: armsim}\n"));
   const tracker::ArmTrackerParams& p = sc.tracker.params;
