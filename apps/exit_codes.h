@@ -12,5 +12,9 @@ constexpr int kNoCalibration = 1;
 constexpr int kBadInput = 2;
 /// An output could not be written (nothing half-written is left).
 constexpr int kOutputFailed = 3;
+/// sweep: incomplete (runs missing from a merge, or interrupted by SIGINT/SIGTERM: --resume).
+constexpr int kIncomplete = 4;
+/// sweep: kRunsFailed + n when n runs failed (n capped at 63), each recorded with its message.
+constexpr int kRunsFailed = 64;
 
 }  // namespace armsim::apps

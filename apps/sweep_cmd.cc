@@ -26,9 +26,6 @@ namespace {
 
 namespace fs = std::filesystem;
 using Clock = std::chrono::steady_clock;
-// sweep-only statuses beside exit_codes.h: a sweep interrupted or incomplete, and 64 + n when n
-// runs failed
-constexpr int kIncomplete = 4, kRunsFailed = 64;
 
 int FailedStatus(std::size_t failed) {
   if (failed == 0) return kOk;

@@ -9,6 +9,7 @@
 #include "sim/model/min_jerk.h"
 #include "tracker/calib_solvers.h"
 #include "tracker/param_error.h"
+#include "tracker/rotation.h"
 #include "tracker/static_detector.h"
 #include "tracker/triad_alignment.h"
 
@@ -38,8 +39,8 @@ using tracker::AccelCalibration;
 using tracker::CalibrationResult;
 using tracker::CalibStatus;
 
-constexpr double kPi = 3.14159265358979323846;
-constexpr double kDeg = 180.0 / kPi;
+using tracker::kPi;
+constexpr double kDeg = tracker::kDegPerRad;
 
 /// n unit directions on a Fibonacci sphere (z from +1 to −1, golden-angle azimuth steps).
 std::vector<Eigen::Vector3d> Fibonacci(int n) {

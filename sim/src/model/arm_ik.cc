@@ -4,13 +4,15 @@
 #include <cmath>
 #include <cstdio>
 
+#include "tracker/rotation.h"
+
 namespace armsim::sim {
 namespace {
 
 constexpr int kSolved = 4;  // shoulder flexion, abduction, rotation, elbow flexion
 constexpr double kTol_m = 1e-10;
 constexpr int kMaxIter = 50;
-constexpr double kRadToDeg = 57.29577951308232;
+constexpr double kRadToDeg = tracker::kDegPerRad;
 
 std::string Format(const char* fmt, double a, double b = 0.0, double c = 0.0) {
   char buf[256];

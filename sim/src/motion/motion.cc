@@ -5,9 +5,11 @@
 #include <random>
 #include <stdexcept>
 
+#include "tracker/rotation.h"
+
 namespace armsim::sim {
 namespace {
-constexpr double kPi = 3.14159265358979323846;
+using tracker::kPi;
 }  // namespace
 
 MinimumJerkMotion::MinimumJerkMotion(std::vector<Waypoint> waypoints)

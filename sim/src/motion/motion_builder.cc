@@ -4,11 +4,12 @@
 #include <cstdio>
 
 #include "sim/model/arm_ik.h"
+#include "tracker/rotation.h"
 
 namespace armsim::sim {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
+using tracker::kPi;
 constexpr double kRad = kPi / 180.0;
 
 std::string Fmt(const char* fmt, double a, double b = 0.0, double c = 0.0) {

@@ -12,6 +12,7 @@
 #include "sim/io/one_line.h"
 #include "sim/scenario/scenario.h"
 #include "tracker/param_error.h"
+#include "tracker/rotation.h"
 
 namespace armsim::sim::scenario_blocks {
 
@@ -22,7 +23,8 @@ using yaml_reader::IsFile;
 using yaml_reader::Join;
 using yaml_reader::MapReader;
 
-constexpr double kRadPerDeg = 3.14159265358979323846 / 180.0;
+using tracker::kDegPerRad;
+using tracker::kRadPerDeg;
 
 /// A number as a message shows it: 6 significant digits.
 inline std::string Num(double v) { return FormatNumber(v, "%g"); }
@@ -35,7 +37,6 @@ struct KeyFor {
   double scale = 1.0;
   const char* unit = "";
 };
-constexpr double kDegPerRad = 180.0 / 3.14159265358979323846;
 
 /// A ParamError as a ScenarioError at `r`'s key for the error's field: the field's own name
 /// (nested fields by their last part), or the key `keys` gives it.

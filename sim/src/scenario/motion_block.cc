@@ -38,8 +38,8 @@ void ReadElbowCycles(MapReader& r, ElbowCyclesMotionSpec& s) {
   r.Check(s.posture_deg.count("elbow_flexion") == 0, "posture_deg",
           "elbow_flexion is set by flexion_min_deg/flexion_max_deg, not the posture");
   r.Check(s.flexion_max_deg > s.flexion_min_deg, "flexion_max_deg", "must exceed flexion_min_deg");
-  // the upper ends keep the motion's length finite and its time stamps exact (a period of
-  // 1e300 s used to surface as "waypoint times must increase")
+  // the upper ends keep the motion's length finite and its time stamps exact (with a period of
+  // 1e300 s, t + period rounds to t and the waypoint times stop increasing)
   r.Check(s.count >= 1 && s.count <= 100000, "count", "must be in [1, 100000]");
   r.Check(s.period_s > 0.0 && s.period_s <= 3600.0, "period_s", "must be in (0, 3600] s");
   r.Check(s.hold_start_s >= 0.0 && s.hold_start_s <= 3600.0, "hold_start_s",

@@ -5,9 +5,11 @@
 #include <complex>
 #include <stdexcept>
 
+#include "tracker/rotation.h"
+
 namespace armsim::sim {
 namespace {
-constexpr double kPi = 3.14159265358979323846;
+using tracker::kPi;
 }
 
 Decimator::Decimator(double input_rate_hz, double output_rate_hz, double span_periods)

@@ -11,6 +11,7 @@
 #include "sim/model/min_jerk.h"
 #include "sim/sensors/decimator.h"
 #include "tracker/param_error.h"
+#include "tracker/rotation.h"
 
 namespace armsim::sim {
 namespace {
@@ -119,7 +120,7 @@ class PartFilter {
  public:
   PartFilter(double rate_hz, double bandwidth_hz, const Eigen::Vector3d& density, std::size_t n,
              std::size_t buffer_limit, Rng& rng)
-      : alpha_(1.0 - std::exp(-2.0 * 3.14159265358979323846 * bandwidth_hz / rate_hz)),
+      : alpha_(1.0 - std::exp(-2.0 * tracker::kPi * bandwidth_hz / rate_hz)),
         // K acts on x, so noise in the sensor's output unit is referred to its input by K ≈ I
         sigma_(density * std::sqrt(rate_hz)),
         y_(n) {

@@ -5,10 +5,11 @@
 #include <string>
 
 #include "tracker/param_error.h"
+#include "tracker/rotation.h"
 
 namespace armsim::sim {
 namespace {
-constexpr double kTwoPi = 6.283185307179586;
+constexpr double kTwoPi = 2.0 * tracker::kPi;
 
 void Require(bool ok, const char* field, const char* what) {
   if (!ok) throw tracker::ParamError("SoftTissueParams", field, what);
@@ -186,7 +187,7 @@ bool SoftTissuePreset(const std::string& name, SoftTissueParams& out) {
   // 2005, Gait & Posture 21:341; review: Leardini et al. 2005, Gait & Posture 21:212), and
   // wobbling-mass frequencies of the order of 10 Hz (Pain & Challis 2001). Less on the forearm,
   // whose sensor sits near the bony wrist.
-  constexpr double kDeg = 3.14159265358979323846 / 180.0;
+  constexpr double kDeg = tracker::kRadPerDeg;
   SoftTissueParams p;
   if (name == "none") {
     out = p;
