@@ -11,6 +11,7 @@
 #include "sim/analysis/allan_report.h"
 #include "sim/io/atomic_file.h"
 #include "sim/io/errors.h"
+#include "sim/io/file_names.h"
 #include "sim/io/one_line.h"
 
 namespace armsim::apps {
@@ -81,6 +82,16 @@ void AddAllanCommand(CLI::App& app, AllanCliState& state) {
 }
 
 int RunAllan(const AllanCliState& state) {
+  // the default folder goes beside the input, which a stream (/dev/stdin, a pipe) has not
+  std::error_code ec;
+  if (state.out_dir.empty() && fs::exists(state.csv_path, ec) &&
+      !sim::CanPlaceOutputBeside(state.csv_path)) {
+    std::fprintf(stderr,
+                 "armsim allan: error: %s: not a regular file, so there is no folder beside it "
+                 "for the results: give -o DIR\n",
+                 state.csv_path.c_str());
+    return kBadInput;
+  }
   AllanResult result;
   try {
     if (state.rate_hz && (!std::isfinite(*state.rate_hz) || *state.rate_hz <= 0.0)) {

@@ -13,6 +13,7 @@
 #include "regress.h"
 #include "render_cmd.h"  // armsim render / plot / run --video
 #include "seed_study.h"  // armsim run --seeds
+#include "sim/io/file_names.h"
 #include "sim/io/one_line.h"
 #include "sim/run/comparison.h"
 #include "sim/run/run.h"
@@ -35,7 +36,8 @@ int CmdRun(const std::string& file, std::string out_dir, std::optional<std::uint
   armsim::sim::Scenario sc = armsim::sim::LoadScenario(file, overrides);
   // --compare: the scenario's own `compare:` list, else the built-in variants and ablations
   if (compare && sc.compare.empty()) sc.compare = armsim::sim::DefaultComparison(sc.tracker);
-  if (out_dir.empty()) out_dir = (fs::path("out") / sc.name).string();
+  // the default folder comes from the name, a label: never a path out of out/
+  if (out_dir.empty()) out_dir = (fs::path("out") / armsim::sim::SafeFolderName(sc.name)).string();
   if (!quiet) std::fprintf(stderr, "armsim: running %s (%s) ...\n", sc.name.c_str(), file.c_str());
   // the CSVs are written as the run goes, and its series are not held (an hour stays flat)
   armsim::sim::RunOptions options;

@@ -3,10 +3,12 @@
 #include <cstdio>
 #include <filesystem>
 #include <stdexcept>
+#include <system_error>
 
 #include "exit_codes.h"
 #include "sim/calibration/calibration_run.h"
 #include "sim/io/atomic_file.h"
+#include "sim/io/file_names.h"
 
 namespace armsim::apps {
 namespace fs = std::filesystem;
@@ -39,6 +41,16 @@ void AddCalibrateCommand(CLI::App& app, CalibrateCliState& st) {
 }
 
 int RunCalibrate(const CalibrateCliState& st) {
+  // the default file goes beside the input, which a stream (/dev/stdin, a pipe) has not
+  std::error_code ec;
+  if (st.out_path.empty() && fs::exists(st.csv_path, ec) &&
+      !sim::CanPlaceOutputBeside(st.csv_path)) {
+    std::fprintf(stderr,
+                 "armsim calibrate: error: %s: not a regular file, so there is no folder beside "
+                 "it for the calibration: give -o FILE\n",
+                 st.csv_path.c_str());
+    return kBadInput;
+  }
   sim::Json j;
   try {
     sim::CalibrationConfig cfg;

@@ -16,6 +16,13 @@ int Regress(const RegressOptions& opt) {
     std::fprintf(stderr, "armsim regress: no scenario files found\n");
     return kBadInput;
   }
+  if (!opt.out_dir.empty()) {
+    if (const std::string clash = sim::DuplicateRunFolders(files, opt.overrides); !clash.empty()) {
+      std::fprintf(stderr, "armsim regress: error: -o %s: %s\n", opt.out_dir.c_str(),
+                   clash.c_str());
+      return kBadInput;
+    }
+  }
   const std::vector<sim::RegressOutcome> outs = sim::RunRegression(
       files, opt.overrides, opt.out_dir, opt.jobs,
       [&](std::size_t done, const sim::RegressOutcome& o) {

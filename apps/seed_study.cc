@@ -5,6 +5,7 @@
 
 #include "exit_codes.h"
 #include "sim/io/errors.h"
+#include "sim/io/file_names.h"
 #include "sim/run/comparison.h"
 #include "sim/run/seed_study.h"
 
@@ -14,8 +15,10 @@ int RunSeedStudy(const SeedStudyOptions& o) {
   sim::Scenario sc = sim::LoadScenario(o.scenario, o.overrides);
   if (o.compare && sc.compare.empty()) sc.compare = sim::DefaultComparison(sc.tracker);
   sim::SeedStudyOptions so;
-  so.out_dir = o.out_dir.empty() ? (std::filesystem::path("out") / (sc.name + "_seeds")).string()
-                                 : o.out_dir;
+  so.out_dir =
+      o.out_dir.empty()
+          ? (std::filesystem::path("out") / sim::SafeFolderName(sc.name + "_seeds")).string()
+          : o.out_dir;
   so.first_seed = o.first_seed;
   so.count = o.count;
   if (!o.quiet) {

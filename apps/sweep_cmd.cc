@@ -16,6 +16,7 @@
 #include "render/sweep_figures.h"
 #include "render/sweep_plot.h"
 #include "sim/io/errors.h"
+#include "sim/io/file_names.h"
 #include "sim/sweep/slurm.h"
 #include "sim/sweep/sweep.h"
 #include "sim/sweep/sweep_results.h"
@@ -177,7 +178,9 @@ int RunSweep(const SweepCliState& st) {
   const sim::SweepSpec spec = sim::LoadSweep(st.sweep_file);
   sim::SweepRunOptions o;
   o.shard = ParseShard(st.shard);
-  o.dir = st.out_dir.empty() ? (fs::path("out") / "sweeps" / spec.name).string() : st.out_dir;
+  o.dir = st.out_dir.empty()
+              ? (fs::path("out") / "sweeps" / sim::SafeFolderName(spec.name)).string()
+              : st.out_dir;
   o.resume = st.resume;
   o.jobs =
       st.jobs > 0 ? st.jobs : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));

@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <optional>
 #include <string>
+#include <system_error>
 #include <utility>
 
 #include "exit_codes.h"
@@ -32,6 +33,13 @@ double Seconds(std::chrono::steady_clock::time_point t0) {
 
 void Warn(const std::string& what) {
   std::fprintf(stderr, "armsim track: warning: %s\n", what.c_str());
+}
+
+// true when both paths name one existing file (a link, ./x and x, …)
+bool SameFile(const std::string& a, const std::string& b) {
+  if (a.empty() || b.empty()) return false;
+  std::error_code ec;
+  return std::filesystem::equivalent(a, b, ec) && !ec;
 }
 
 std::string DefaultScorePath(const std::string& out_path) {
@@ -210,6 +218,21 @@ int RunTrack(const TrackCliState& st) {
       }
       if (Given(st.opt_score_json) && !Given(st.opt_reference))
         throw InputError("--score-json needs --reference");
+      const std::string score_path =
+          st.reference_path.empty()
+              ? std::string()
+              : (st.score_json_path.empty() ? DefaultScorePath(st.out_path) : st.score_json_path);
+      for (const auto& [option, input] :
+           {std::pair{"--imu", &st.imu_path}, std::pair{"--reference", &st.reference_path},
+            std::pair{"--calibration", &st.calibration_path}}) {
+        for (const auto& [output, path] :
+             {std::pair{"-o", &st.out_path}, std::pair{"--score-json", &score_path}}) {
+          if (SameFile(*input, *path)) {
+            throw InputError(std::string(output) + " " + *path + ": is the " + option +
+                             " input; an output never replaces an input (choose another file)");
+          }
+        }
+      }
       return RunSingle(st);
     }
     if (!Given(st.opt_upper) || !Given(st.opt_fore))
@@ -227,6 +250,16 @@ int RunTrack(const TrackCliState& st) {
       throw InputError(
           "--calibration is for --imu; give the arm's IMUs --calibration-upper and "
           "--calibration-fore");
+    }
+    const std::string arm_csv = (std::filesystem::path(st.out_path) / "arm.csv").string();
+    for (const auto& [option, input] :
+         {std::pair{"--upper", &st.upper_path}, std::pair{"--fore", &st.fore_path},
+          std::pair{"--calibration-upper", &st.calibration_upper_path},
+          std::pair{"--calibration-fore", &st.calibration_fore_path}}) {
+      if (SameFile(*input, arm_csv)) {
+        throw InputError("-o " + st.out_path + ": its arm.csv is the " + option +
+                         " input; an output never replaces an input (choose another folder)");
+      }
     }
     return RunArm(st);
   } catch (const InputError& e) {

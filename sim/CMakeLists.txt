@@ -6,6 +6,7 @@ add_library(armsim_sim
   src/calibration/calibration_run.cc
   src/io/atomic_file.cc
   src/io/csv_format.cc
+  src/io/file_names.cc
   src/io/imu_csv.cc
   src/io/recording_checks.cc
   src/metrics/metric_catalogue.cc

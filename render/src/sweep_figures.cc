@@ -9,6 +9,8 @@
 #include <map>
 #include <utility>
 
+#include "sim/io/file_names.h"
+
 namespace armsim::render {
 namespace {
 

@@ -76,3 +76,10 @@ set_tests_properties(apps.long_run PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 600 LA
 add_test(NAME apps.faults
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/faults_test.sh $<TARGET_FILE:armsim> ${PROJECT_SOURCE_DIR})
 set_tests_properties(apps.faults PROPERTIES TIMEOUT 300 LABELS cli)
+
+# Outputs stay where the user put them: hostile scenario names, duplicate names under regress -o,
+# an output that is an input (track), stream inputs without -o (allan, calibrate).
+add_test(NAME apps.outputs_in_place
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/outputs_in_place_test.sh $<TARGET_FILE:armsim>
+                 ${PROJECT_SOURCE_DIR})
+set_tests_properties(apps.outputs_in_place PROPERTIES TIMEOUT 300 LABELS cli)

@@ -157,6 +157,14 @@ case_ "$C" "unknown option" 2 "--frobnicate" -- "$armsim" run "$sq" --frobnicate
 case_ "$C" "bad option value" 2 "--jobs" -- "$armsim" regress "$sq" --jobs zero
 case_ "$C" "unknown subcommand" 2 "'fly'" -- "$armsim" fly
 case_ "$C" "bad --set" 2 "--set" -- "$armsim" validate "$sq" --set imu.fore.gyro.no_such=1
+C="output place"
+sed "s|^model: .*|model: $src/models/arm.xml|" "$sq" >twin.yaml  # another of the same name
+case_ "$C" "two scenarios of one name, regress -o" 2 twin.yaml -- "$armsim" regress "$sq" twin.yaml -o out_twins
+cp imu_nan.csv in_out.csv
+case_ "$C" "track -o is the input" 2 in_out.csv -- "$armsim" track --imu in_out.csv -o in_out.csv -q
+mkfifo stream.fifo
+case_ "$C" "allan on a stream without -o" 2 stream.fifo -- "$armsim" allan stream.fifo
+case_ "$C" "calibrate on a stream without -o" 2 stream.fifo -- "$armsim" calibrate stream.fifo
 
 if [ "$mode" = --markdown ]; then
   printf '%s\n' "| input | badness | command | exit | message (stderr) |" "|---|---|---|---|---|"

@@ -5,9 +5,11 @@
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
+#include <map>
 #include <mutex>
 #include <thread>
 
+#include "sim/io/file_names.h"
 #include "sim/run/run.h"
 
 namespace armsim::sim {
@@ -67,7 +69,8 @@ RegressOutcome RunRegressScenario(const std::string& file,
     o.name = sc.name;
     RunOptions options;
     options.keep_series = false;  // the CSVs are written as the run goes, or not at all
-    if (!out_dir.empty()) options.stream_dir = (fs::path(out_dir) / sc.name).string();
+    if (!out_dir.empty())
+      options.stream_dir = (fs::path(out_dir) / SafeFolderName(sc.name)).string();
     const RunResult run = RunScenario(sc, options);
     if (!out_dir.empty()) WriteRunOutputs(run, options.stream_dir);
     const Json& m = run.metrics;
@@ -112,6 +115,25 @@ std::string JUnitReport(const std::vector<RegressOutcome>& outs, double total_s)
   }
   x += "  </testsuite>\n</testsuites>\n";
   return x;
+}
+
+std::string DuplicateRunFolders(const std::vector<std::string>& files,
+                                const std::vector<std::string>& overrides) {
+  std::map<std::string, std::string> by_folder;  // run folder → the first file that takes it
+  for (const std::string& file : files) {
+    std::string name;
+    try {
+      name = LoadScenario(file, overrides).name;
+    } catch (const std::exception&) {
+      continue;
+    }
+    const auto [it, fresh] = by_folder.emplace(SafeFolderName(name), file);
+    if (!fresh) {
+      return it->second + " and " + file + " are both named '" + name +
+             "' (one run folder each: rename one)";
+    }
+  }
+  return "";
 }
 
 std::vector<RegressOutcome> RunRegression(

@@ -6,6 +6,7 @@
 
 #include "sim/io/atomic_file.h"
 #include "sim/io/errors.h"
+#include "sim/io/file_names.h"
 #include "sim/sweep/sweep.h"
 
 namespace armsim::sim {

@@ -376,10 +376,4 @@ std::string SweepFingerprint(const SweepSpec& spec) {
   return buf;
 }
 
-std::string FileSafe(std::string s) {
-  for (char& c : s)
-    if (!(std::isalnum(static_cast<unsigned char>(c)) || c == '.' || c == '_' || c == '-')) c = '_';
-  return s;
-}
-
 }  // namespace armsim::sim

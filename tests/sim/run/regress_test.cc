@@ -11,6 +11,8 @@
 #include <string>
 #include <vector>
 
+#include "test_util.h"
+
 namespace armsim::sim {
 namespace {
 namespace fs = std::filesystem;
@@ -160,6 +162,22 @@ TEST_F(RegressFilesTest, UnreadableScenarioIsAnErrorOutcome) {
   EXPECT_TRUE(o.error);
   EXPECT_FALSE(o.error_message.empty());
   EXPECT_FALSE(fs::exists(dir_ / "out" / "bad"));  // nothing ran, nothing written
+}
+
+// Two scenarios of one name would share a run folder under -o: refused before anything runs
+// (names are compared as the folders they become). A file that does not load is left to its run.
+TEST_F(RegressFilesTest, DuplicateNamesShareNoRunFolder) {
+  const std::string square = testing::SourcePath("scenarios/paper_square.yaml");
+  const std::string bad = Write("bad.yaml", "name: bad\nno_such_key: 1\n");
+  EXPECT_EQ(DuplicateRunFolders({square, bad}, {}), "");
+  const std::string named = Write("named.yaml", std::string("name: paper_square\n") +
+                                                    "motion: {kind: elbow_cycles}\n");
+  const std::string clash = DuplicateRunFolders({square, bad, named}, {});
+  EXPECT_NE(clash.find(square + " and " + named + " are both named 'paper_square'"),
+            std::string::npos)
+      << clash;
+  // --set name applies to every scenario: all of them clash
+  EXPECT_NE(DuplicateRunFolders({square, named}, {"name=x"}), "");
 }
 
 }  // namespace

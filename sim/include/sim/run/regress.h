@@ -27,6 +27,12 @@ RegressOutcome RunRegressScenario(const std::string& file,
                                   const std::vector<std::string>& overrides,
                                   const std::string& out_dir);
 
+/// With a results folder, two scenarios of one name would write the same run folder: the first
+/// such pair as "A and B are both named 'N' (one run folder each: rename one)", or "" when every
+/// name is distinct. Files that do not load are skipped (their run reports the error).
+std::string DuplicateRunFolders(const std::vector<std::string>& files,
+                                const std::vector<std::string>& overrides);
+
 /// Runs every file on `jobs` threads; `on_done` (serialised) after each, with the count done.
 std::vector<RegressOutcome> RunRegression(
     const std::vector<std::string>& files, const std::vector<std::string>& overrides,

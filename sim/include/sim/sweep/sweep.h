@@ -84,7 +84,5 @@ Scenario SweepScenario(const SweepSpec& spec, const SweepRun& run);
 /// sweep.
 std::string SweepFingerprint(const SweepSpec& spec);
 
-/// A sweep label made safe for a file name: [A-Za-z0-9._-] kept, anything else '_'.
-std::string FileSafe(std::string label);
 
 }  // namespace armsim::sim

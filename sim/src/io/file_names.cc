@@ -1,0 +1,35 @@
+#include "sim/io/file_names.h"
+
+#include <cctype>
+#include <filesystem>
+#include <iterator>
+#include <system_error>
+
+namespace armsim::sim {
+
+std::string FileSafe(std::string_view label) {
+  std::string s(label);
+  for (char& c : s)
+    if (!(std::isalnum(static_cast<unsigned char>(c)) || c == '.' || c == '_' || c == '-')) c = '_';
+  return s;
+}
+
+std::string SafeFolderName(std::string_view label) {
+  std::string s = FileSafe(label);
+  if (s.empty()) return "_";
+  if (s.front() == '.') s.front() = '_';  // ".", "..", ".hidden": none is a plain folder name
+  return s;
+}
+
+bool CanPlaceOutputBeside(const std::string& input) {
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(input, ec)) return false;
+  const std::filesystem::path folder =
+      std::filesystem::absolute(input, ec).lexically_normal().parent_path();
+  if (ec) return false;
+  const auto top = folder.begin() == folder.end() ? std::filesystem::path()
+                                                  : *std::next(folder.begin());  // after "/"
+  return top != "dev" && top != "proc";
+}
+
+}  // namespace armsim::sim

@@ -1,0 +1,69 @@
+#!/usr/bin/env bash
+# Outputs stay where the user put them (docs/errors.md): a scenario's name is a label, never a
+# path out of out/ or regress's -o; two scenarios of one name cannot share a run folder; an
+# output never replaces an input (track); a stream input (/dev/stdin, a FIFO) gets no output
+# folder "beside" it (allan, calibrate need -o). Usage: outputs_in_place_test.sh ARMSIM SOURCE_DIR
+set -uo pipefail
+armsim=$1
+src=$(cd "$2" && pwd)
+source "$(dirname "${BASH_SOURCE[0]}")/../cli_lib.sh"
+
+# a one-lap square, named so that its default folder would leave out/ (and delete a
+# metrics.json there)
+mkdir -p "$tmp/work/a/b" "$tmp/victim"
+echo '{"keep": true}' >"$tmp/victim/metrics.json"
+cat >"$tmp/work/a/b/escape.yaml" <<YAML
+name: ../../../victim
+model: $src/models/arm.xml
+motion: {kind: elbow_cycles, count: 1, period_s: 1.0}
+YAML
+(cd "$tmp/work" && "$armsim" run a/b/escape.yaml -q >"$tmp/out" 2>"$tmp/err")
+rc=$?
+check "run with a hostile name exits 0" test "$rc" -eq 0
+check "the victim's metrics.json is untouched" grep -q '"keep": true' "$tmp/victim/metrics.json"
+check "the run went into out/ under a safe name" test -f "$tmp/work/out/_._.._.._victim/metrics.json"
+check "nothing beside out/" test "$(ls "$tmp/work")" = "$(printf 'a\nout')"
+
+# regress -o: the same hostile name stays inside DIR; two scenarios of one name are refused
+run "$armsim" regress "$tmp/work/a/b/escape.yaml" -o "$tmp/reg"
+check "regress -o keeps the run inside DIR" test -f "$tmp/reg/_._.._.._victim/metrics.json"
+cp "$tmp/work/a/b/escape.yaml" "$tmp/work/a/twin.yaml"
+run "$armsim" regress "$tmp/work/a/b/escape.yaml" "$tmp/work/a/twin.yaml" -o "$tmp/reg2"
+check "regress -o with two scenarios of one name exits 2" test "$rc" -eq 2
+check "... naming both files" grep -q "escape.yaml and .*twin.yaml are both named" "$tmp/err"
+check "... before running any" test ! -e "$tmp/reg2"
+
+# track: -o (or the score file) that is an input is refused and the input kept
+"$armsim" run "$src/scenarios/paper_square.yaml" -o "$tmp/rec" -q >/dev/null 2>&1
+cp "$tmp/rec/imu_upper.csv" "$tmp/in.csv"
+cp "$tmp/in.csv" "$tmp/in.orig"
+run "$armsim" track --imu "$tmp/in.csv" -o "$tmp/in.csv" -q
+check "track -o INPUT exits 2" test "$rc" -eq 2
+check "... says so" grep -q "is the --imu input" "$tmp/err"
+check "... and the input is unchanged" cmp -s "$tmp/in.csv" "$tmp/in.orig"
+ln -s "$tmp/in.csv" "$tmp/link.csv"
+run "$armsim" track --imu "$tmp/in.csv" -o "$tmp/link.csv" -q
+check "track -o LINK-TO-INPUT exits 2" test "$rc" -eq 2
+check "... and the input is unchanged" cmp -s "$tmp/in.csv" "$tmp/in.orig"
+mkdir -p "$tmp/armout"
+cp "$tmp/rec/imu_fore.csv" "$tmp/armout/arm.csv"
+run "$armsim" track --upper "$tmp/rec/imu_upper.csv" --fore "$tmp/armout/arm.csv" -o "$tmp/armout" -q
+check "track arm whose arm.csv is an input exits 2" test "$rc" -eq 2
+check "... and the input is unchanged" cmp -s "$tmp/armout/arm.csv" "$tmp/rec/imu_fore.csv"
+
+# allan / calibrate on a stream: -o is required (nothing is created beside /dev/stdin or a FIFO)
+mkfifo "$tmp/fifo"
+run timeout 10 "$armsim" allan "$tmp/fifo"
+check "allan FIFO without -o exits 2 at once" test "$rc" -eq 2
+check "... naming -o" grep -q "give -o DIR" "$tmp/err"
+check "... and creates nothing" test ! -e "$tmp/fifo_allan"
+run timeout 10 "$armsim" calibrate "$tmp/fifo"
+check "calibrate FIFO without -o exits 2 at once" test "$rc" -eq 2
+check "... and creates nothing" test ! -e "$tmp/fifo_cal.json"
+run bash -c "\"$armsim\" allan /dev/stdin < \"$tmp/in.csv\""
+check "allan /dev/stdin without -o exits 2" test "$rc" -eq 2
+check "... and creates no /dev/stdin_allan" test ! -e /dev/stdin_allan
+run bash -c "\"$armsim\" allan /dev/stdin -o \"$tmp/al\" < \"$tmp/in.csv\""
+check "allan /dev/stdin -o DIR works" test -f "$tmp/al/allan_fit.json"
+
+finish
