@@ -170,8 +170,8 @@ TEST_F(RegressFilesTest, DuplicateNamesShareNoRunFolder) {
   const std::string square = testing::SourcePath("scenarios/paper_square.yaml");
   const std::string bad = Write("bad.yaml", "name: bad\nno_such_key: 1\n");
   EXPECT_EQ(DuplicateRunFolders({square, bad}, {}), "");
-  const std::string named = Write("named.yaml", std::string("name: paper_square\n") +
-                                                    "motion: {kind: elbow_cycles}\n");
+  const std::string named =
+      Write("named.yaml", std::string("name: paper_square\n") + "motion: {kind: elbow_cycles}\n");
   const std::string clash = DuplicateRunFolders({square, bad, named}, {});
   EXPECT_NE(clash.find(square + " and " + named + " are both named 'paper_square'"),
             std::string::npos)

@@ -84,5 +84,4 @@ Scenario SweepScenario(const SweepSpec& spec, const SweepRun& run);
 /// sweep.
 std::string SweepFingerprint(const SweepSpec& spec);
 
-
 }  // namespace armsim::sim
