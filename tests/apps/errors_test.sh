@@ -165,6 +165,7 @@ case_ "$C" "track -o is the input" 2 in_out.csv -- "$armsim" track --imu in_out.
 mkfifo stream.fifo
 case_ "$C" "allan on a stream without -o" 2 stream.fifo -- "$armsim" allan stream.fifo
 case_ "$C" "calibrate on a stream without -o" 2 stream.fifo -- "$armsim" calibrate stream.fifo
+case_ "$C" "a control character in a Slurm header value" 2 "--partition" -- "$armsim" sweep slurm "$src/scenarios/sweeps/smoke.yaml" -o out_slurm --partition "$(printf 'gpu\tx')"
 
 if [ "$mode" = --markdown ]; then
   printf '%s\n' "| input | badness | command | exit | message (stderr) |" "|---|---|---|---|---|"

@@ -66,4 +66,17 @@ check "... and creates no /dev/stdin_allan" test ! -e /dev/stdin_allan
 run bash -c "\"$armsim\" allan /dev/stdin -o \"$tmp/al\" < \"$tmp/in.csv\""
 check "allan /dev/stdin -o DIR works" test -f "$tmp/al/allan_fit.json"
 
+# sweep slurm: hostile values never run as commands; the scripts run with a stub sbatch
+mkdir -p "$tmp/bin"
+printf '#!/bin/bash\necho 42\n' >"$tmp/bin/sbatch"
+chmod +x "$tmp/bin/sbatch"
+run "$armsim" sweep slurm "$src/scenarios/sweeps/smoke.yaml" -o "$tmp/sl\$(touch $tmp/pwned1)" -q
+check "slurm -o with \$(...) exits 0" test "$rc" -eq 0
+run env PATH="$tmp/bin:$PATH" bash "$tmp/sl\$(touch $tmp/pwned1)/slurm/submit.sh"
+check "submit.sh runs with a stub sbatch" test "$rc" -eq 0
+check "... and runs no \$(...) of the folder name" test ! -e "$tmp/pwned1"
+run "$armsim" sweep slurm "$src/scenarios/sweeps/smoke.yaml" -o "$tmp/sl2" --partition "$(printf 'gpu\ntouch %s' "$tmp/pwned2")"
+check "slurm --partition with a newline exits 2" test "$rc" -eq 2
+check "... writes no script" test ! -e "$tmp/sl2/slurm/shards.sbatch"
+
 finish

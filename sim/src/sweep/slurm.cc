@@ -7,6 +7,7 @@
 #include "sim/io/atomic_file.h"
 #include "sim/io/errors.h"
 #include "sim/io/file_names.h"
+#include "sim/io/one_line.h"
 #include "sim/sweep/sweep.h"
 
 namespace armsim::sim {
@@ -29,6 +30,24 @@ SlurmScripts WriteSlurmScripts(const SlurmOptions& st) {
       static_cast<std::size_t>(st.array) > std::max<std::size_t>(1, spec.RunCount()))
     throw ScenarioError("--array " + std::to_string(st.array) + ": must be in [1, " +
                         std::to_string(spec.RunCount()) + "] (the sweep's runs)");
+  // every value below lands in a shell script or an #SBATCH line: no control character (a newline
+  // would start a command line of its own), and no blank in an #SBATCH value (sbatch splits there)
+  const auto refuse = [](const char* option, const std::string& value, bool blank_too) {
+    for (const char c : value) {
+      const auto u = static_cast<unsigned char>(c);
+      if (u < 0x20 || u == 0x7f || (blank_too && c == ' '))
+        throw ScenarioError(std::string(option) + " " + OneLine(value) + ": must not hold " +
+                            (u == ' ' ? "a blank" : "a control character") +
+                            " (it is written into the Slurm scripts)");
+    }
+  };
+  refuse("sweep file", st.sweep_file, false);
+  refuse("-o", st.out_dir, false);
+  refuse("--armsim", st.armsim_path, false);
+  refuse("--partition", st.partition, true);
+  refuse("--account", st.account, true);
+  refuse("--time", st.time_limit, true);
+  refuse("--mem", st.mem, true);
   std::error_code ec;
   const std::string& armsim = st.armsim_path;
   const std::string sweep = fs::absolute(st.sweep_file).lexically_normal().string();
@@ -94,10 +113,9 @@ SlurmScripts WriteSlurmScripts(const SlurmOptions& st) {
   submit += "merge=\"${merge%%;*}\"\n";
   submit += "echo \"${array}\"\n";
   submit += "echo \"${merge}\"\n";
+  // the folder single-quoted beside the double-quoted text: a `$(…)` in it stays text
   submit += "echo \"armsim: submitted shards as job ${array} (array 1-" + n +
-            ") and the merge as job ${merge}; "
-            "results in " +
-            out + "/\" >&2\n";
+            ") and the merge as job ${merge}; results in \"" + Quote(out + "/") + " >&2\n";
   WriteFileAtomic((sdir / "shards.sbatch").string(), shards);
   WriteFileAtomic((sdir / "merge.sbatch").string(), merge);
   WriteFileAtomic((sdir / "submit.sh").string(), submit);

@@ -8,9 +8,11 @@
 
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <initializer_list>
 #include <sstream>
 #include <string>
+#include <vector>
 
 #include "sim/io/errors.h"
 #include "sim/sweep/sweep.h"
@@ -109,6 +111,34 @@ TEST_F(SlurmTest, ASingleQuoteInThePathIsQuotedForBash) {
   // 'it'\''s': close the quote, an escaped quote, reopen
   EXPECT_NE(Read(fs::path(s.dir) / "shards.sbatch").find("'/opt/o'\\''brien/armsim' sweep "),
             std::string::npos);
+}
+
+// A newline in a value would be a command line of its own in the scripts, a blank would split an
+// #SBATCH line: refused before anything is written.
+TEST_F(SlurmTest, ControlCharactersAndBlanksInHeaderValuesAreRefused) {
+  for (const auto& set : std::vector<std::function<void(SlurmOptions&)>>{
+           [](SlurmOptions& o) { o.partition = "gpu\ntouch /tmp/pwned"; },
+           [](SlurmOptions& o) { o.account = "a b"; },
+           [](SlurmOptions& o) { o.time_limit = "01:00:00\r"; },
+           [](SlurmOptions& o) { o.mem = "2G\n"; },
+           [](SlurmOptions& o) { o.armsim_path = "/bin/armsim\nrm -rf ~"; },
+           [this](SlurmOptions& o) { o.out_dir = (dir_ / "out\nx").string(); },
+       }) {
+    SlurmOptions o = Options(2);
+    set(o);
+    EXPECT_THROW(WriteSlurmScripts(o), ScenarioError);
+    EXPECT_FALSE(fs::exists(dir_ / "out" / "slurm"));
+  }
+}
+
+// submit.sh names the results folder single-quoted: a `$(...)` in it is text, not a command.
+TEST_F(SlurmTest, SubmitScriptQuotesTheResultsFolder) {
+  SlurmOptions o = Options(2);
+  o.out_dir = (dir_ / "out$(touch pwned)").string();
+  const SlurmScripts s = WriteSlurmScripts(o);
+  const std::string submit = Read(fs::path(s.dir) / "submit.sh");
+  const std::string out = fs::absolute(o.out_dir).lexically_normal().string();
+  EXPECT_NE(submit.find("results in \"'" + out + "/' >&2\n"), std::string::npos) << submit;
 }
 
 TEST_F(SlurmTest, OptionalHeadersAppearWhenGiven) {
