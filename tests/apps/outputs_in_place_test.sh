@@ -79,4 +79,20 @@ run "$armsim" sweep slurm "$src/scenarios/sweeps/smoke.yaml" -o "$tmp/sl2" --par
 check "slurm --partition with a newline exits 2" test "$rc" -eq 2
 check "... writes no script" test ! -e "$tmp/sl2/slurm/shards.sbatch"
 
+# SIGTERM (SIGINT likewise, where it is not ignored) during a run: the temporaries of the streamed CSVs are removed, the folder holds no
+# metrics.json (it does not look complete)
+"$armsim" run "$src/scenarios/paper_square.yaml" --set motion.laps=400 -o "$tmp/killed" -q \
+  >/dev/null 2>&1 &
+pid=$!
+for _ in $(seq 100); do  # until the run has its streams open
+  ls "$tmp/killed"/*.tmp.* >/dev/null 2>&1 && break
+  sleep 0.05
+done
+check "the run streams into temporaries" bash -c "ls '$tmp/killed'/*.tmp.* >/dev/null 2>&1"
+kill -TERM "$pid"
+wait "$pid"
+check "SIGTERM ends the run" test "$?" -ne 0
+check "... and leaves no temporary" bash -c "! ls '$tmp/killed'/*.tmp.* >/dev/null 2>&1"
+check "... and no metrics.json" test ! -e "$tmp/killed/metrics.json"
+
 finish

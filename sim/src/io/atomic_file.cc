@@ -7,7 +7,13 @@
 #include <cerrno>
 #include <charconv>
 #include <cmath>
+#include <csignal>
+#include <cstdint>
+#include <cstdio>
 #include <cstring>
+#include <filesystem>
+#include <mutex>
+#include <random>
 #include <stdexcept>
 
 #include "sim/io/errors.h"
@@ -15,17 +21,94 @@
 namespace armsim::sim {
 
 namespace {
-// the temporary's name: unique per process and per writer (threads may write beside each other)
-std::string TempName(const std::string& path) {
-  static std::atomic<unsigned> counter{0};
-  return path + ".tmp." + std::to_string(::getpid()) + "." + std::to_string(counter++);
+
+// The temporaries alive in this process, for the SIGINT/SIGTERM handler to remove: a fixed table
+// written before a slot is marked used, so that the handler only reads (async-signal-safe).
+constexpr int kSlots = 64;
+constexpr std::size_t kMaxPath = 4096;
+char g_tmp_paths[kSlots][kMaxPath];
+std::atomic<bool> g_tmp_used[kSlots];
+
+extern "C" void RemoveTemporariesAndDie(int sig) {
+  for (int i = 0; i < kSlots; ++i)
+    if (g_tmp_used[i].load(std::memory_order_acquire)) ::unlink(g_tmp_paths[i]);
+  std::signal(sig, SIG_DFL);
+  std::raise(sig);
 }
+
+// Installs the handler for SIGINT and SIGTERM where nobody else handles them (a sweep installs
+// its own, which lets the runs under way finish and commit).
+void InstallCleanupOnce() {
+  static std::once_flag once;
+  std::call_once(once, [] {
+    for (int sig : {SIGINT, SIGTERM}) {
+      struct sigaction old {};
+      if (::sigaction(sig, nullptr, &old) == 0 && old.sa_handler == SIG_DFL) {
+        struct sigaction act {};
+        act.sa_handler = RemoveTemporariesAndDie;
+        sigemptyset(&act.sa_mask);
+        ::sigaction(sig, &act, nullptr);
+      }
+    }
+  });
+}
+
+int Register(const std::string& tmp) {
+  if (tmp.size() >= kMaxPath) return -1;
+  static std::mutex mutex;  // slots are claimed one writer at a time; the handler never locks
+  std::lock_guard<std::mutex> lock(mutex);
+  for (int i = 0; i < kSlots; ++i) {
+    if (g_tmp_used[i].load(std::memory_order_relaxed)) continue;
+    std::memcpy(g_tmp_paths[i], tmp.c_str(), tmp.size() + 1);
+    g_tmp_used[i].store(true, std::memory_order_release);
+    return i;
+  }
+  return -1;  // more writers than slots: this one is not removed on a signal
+}
+
+void Unregister(int slot) {
+  if (slot >= 0) g_tmp_used[slot].store(false, std::memory_order_release);
+}
+
+// A temporary beside `path`, created exclusively (O_EXCL: an existing name, a planted symlink
+// included, is never opened) under an unpredictable name; honours the umask like any new file.
+int CreateTemporary(const std::string& path, std::string& tmp) {
+  static std::mutex mutex;
+  static std::mt19937_64 rng{std::random_device{}() ^ static_cast<std::uint64_t>(::getpid()) << 32};
+  for (int attempt = 0; attempt < 100; ++attempt) {
+    std::uint64_t r;
+    {
+      std::lock_guard<std::mutex> lock(mutex);
+      r = rng();
+    }
+    char suffix[24];
+    std::snprintf(suffix, sizeof suffix, ".tmp.%012llx",
+                  static_cast<unsigned long long>(r & 0xffffffffffffull));
+    tmp = path;  // appended piecewise: g++ 12 warns (-Wrestrict) on path + suffix
+    tmp += suffix;
+    const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_NOFOLLOW | O_CLOEXEC, 0644);
+    if (fd >= 0 || errno != EEXIST) return fd;
+  }
+  return -1;
+}
+
+// the folder's entry for the rename reaches the disk too
+void SyncFolderOf(const std::string& path) {
+  std::filesystem::path dir = std::filesystem::path(path).parent_path();
+  if (dir.empty()) dir = std::filesystem::path(".");
+  const int fd = ::open(dir.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
+  if (fd < 0) return;
+  ::fsync(fd);  // best effort: some file systems refuse fsync on a folder
+  ::close(fd);
+}
+
 }  // namespace
 
-AtomicFileWriter::AtomicFileWriter(std::string path)
-    : path_(std::move(path)), tmp_(TempName(path_)) {
-  fd_ = ::open(tmp_.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+AtomicFileWriter::AtomicFileWriter(std::string path) : path_(std::move(path)) {
+  InstallCleanupOnce();
+  fd_ = CreateTemporary(path_, tmp_);
   if (fd_ < 0) throw OutputError(path_ + ": cannot write: " + std::strerror(errno));
+  slot_ = Register(tmp_);
   buffer_.reset(new char[kCapacity]);
 }
 
@@ -34,6 +117,7 @@ AtomicFileWriter::~AtomicFileWriter() {
     ::close(fd_);
     ::unlink(tmp_.c_str());
   }
+  Unregister(slot_);
 }
 
 void AtomicFileWriter::Flush() {
@@ -89,6 +173,9 @@ void AtomicFileWriter::Commit() {
     ::unlink(tmp_.c_str());
     throw OutputError(path_ + ": rename failed: " + std::strerror(err));
   }
+  Unregister(slot_);
+  slot_ = -1;
+  SyncFolderOf(path_);
 }
 
 void WriteFileAtomic(const std::string& path, const std::string& content) {

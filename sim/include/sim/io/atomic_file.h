@@ -19,6 +19,11 @@ void WriteFileAtomic(const std::string& path, const std::string& content);
 /// failure), it removes the temporary and leaves an existing `path` untouched. Errors throw
 /// OutputError naming `path` and the reason.
 ///
+/// The temporary is created exclusively under an unpredictable name (`<path>.tmp.<random>`,
+/// O_EXCL | O_NOFOLLOW: a file or symlink planted beside `path` is never written through), the
+/// folder is synced after the rename, and SIGINT / SIGTERM remove the temporaries of every writer
+/// still open (where the program installed no handler of its own) before the process ends.
+///
 /// Two ways to write: Write(text), or formatting straight into the buffer without a std::string
 /// per value (sim/io/csv_format.h): `char* p = w.Reserve(n); p = WriteFixed(p, x, 6);
 /// w.Advance(p);`
@@ -46,6 +51,7 @@ class AtomicFileWriter {
   std::unique_ptr<char[]> buffer_;
   std::size_t used_ = 0, written_ = 0;
   int fd_ = -1;
+  int slot_ = -1;  // in the table of temporaries a SIGINT/SIGTERM removes (-1: none)
 };
 
 /// Shortest text that reads back as exactly `v` ("nan"/"inf" for non-finite values).
