@@ -56,6 +56,38 @@ void EnsureParentFolder(const std::string& path) {
     throw OutputError(path + ": cannot create folder " + parent.string() + ": " + ec.message());
 }
 
+void CheckMp4Complete(const std::string& file) {
+  std::ifstream in(file, std::ios::binary);
+  std::error_code ec;
+  const std::uintmax_t size = fs::file_size(file, ec);
+  if (!in || ec) throw OutputError(file + ": cannot read the encoded video back");
+  std::uintmax_t at = 0;
+  bool moov = false;
+  while (at < size) {
+    unsigned char h[16];
+    in.seekg(static_cast<std::streamoff>(at));
+    if (size - at < 8 || !in.read(reinterpret_cast<char*>(h), 8)) break;
+    std::uintmax_t box = (std::uintmax_t{h[0]} << 24) | (std::uintmax_t{h[1]} << 16) |
+                         (std::uintmax_t{h[2]} << 8) | h[3];
+    if (box == 1) {  // a 64-bit size follows the type
+      if (size - at < 16 || !in.read(reinterpret_cast<char*>(h + 8), 8)) break;
+      box = 0;
+      for (int i = 8; i < 16; ++i) box = (box << 8) | h[i];
+    } else if (box == 0) {  // to the end of the file
+      box = size - at;
+    }
+    if (box < 8 || box > size - at) break;
+    moov |= std::string(reinterpret_cast<const char*>(h + 4), 4) == "moov";
+    at += box;
+  }
+  if (at != size || !moov) {
+    throw OutputError(file + ": ffmpeg exited 0 but the MP4 is incomplete (" +
+                      (at != size ? "a box is cut short at byte " + std::to_string(at)
+                                  : std::string("no moov box")) +
+                      "; is the disk full?)");
+  }
+}
+
 void MoveIntoPlace(const std::string& from, const std::string& to) {
   std::error_code ec;
   fs::rename(from, to, ec);

@@ -1,7 +1,9 @@
 #include <cstdio>
 #include <filesystem>
+#include <memory>
 
 #include "render/ffmpeg.h"
+#include "sim/io/errors.h"
 
 namespace armsim::render {
 namespace {
@@ -28,21 +30,26 @@ std::vector<std::string> VideoArgs(const std::string& path, const std::string& p
           "-pix_fmt", "yuv420p", "-movflags", "+faststart", "-f", "mp4", partial};
 }
 
+// the folder first, then ffmpeg's output: a fresh file of ours, never a name planted beside path
+std::unique_ptr<sim::TemporaryFile> Partial(const std::string& path) {
+  EnsureParentFolder(path);
+  try {
+    return std::make_unique<sim::TemporaryFile>(path);
+  } catch (const sim::OutputError& e) {
+    throw OutputError(e.what());
+  }
+}
+
 }  // namespace
 
 VideoEncoder::VideoEncoder(const std::string& path, int width, int height, double fps,
                            const H264Settings& h264)
     : path_(path),
-      partial_(path + ".partial"),
+      partial_(Partial(path)),
       frame_bytes_(static_cast<std::size_t>(width) * height * 3),
-      pipe_(VideoArgs(path, partial_, width, height, fps, h264), path) {}
+      pipe_(VideoArgs(path, partial_->path(), width, height, fps, h264), path) {}
 
-VideoEncoder::~VideoEncoder() {
-  if (!done_) {
-    std::error_code ec;
-    std::filesystem::remove(partial_, ec);
-  }
-}
+VideoEncoder::~VideoEncoder() = default;  // partial_ removes the temporary unless it was moved
 
 void VideoEncoder::AddFrame(const std::uint8_t* rgb_top_down) {
   pipe_.Write(rgb_top_down, frame_bytes_);
@@ -52,7 +59,12 @@ void VideoEncoder::AddFrame(const std::uint8_t* rgb_top_down) {
 void VideoEncoder::Finish() {
   if (frames_ == 0) throw OutputError(path_ + ": no frames to encode");
   pipe_.Finish();
-  MoveIntoPlace(partial_, path_);
+  CheckMp4Complete(partial_->path());
+  try {
+    partial_->MoveIntoPlace();
+  } catch (const sim::OutputError& e) {
+    throw OutputError(e.what());
+  }
   done_ = true;
 }
 

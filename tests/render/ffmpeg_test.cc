@@ -2,8 +2,10 @@
 
 #include <gtest/gtest.h>
 
+#include <cstdint>
 #include <cstdlib>
 #include <fstream>
+#include <string>
 
 #include "test_util.h"
 
@@ -76,6 +78,59 @@ TEST(FfmpegTest, EncodesAVideoAndLeavesNoPartialFile) {
   EXPECT_EQ(enc.frames(), 10);
   EXPECT_GT(fs::file_size(out), 500u);
   EXPECT_FALSE(fs::exists(out + ".partial"));
+}
+
+// The encoder's output is a fresh temporary of ours: a file or symlink planted at the old fixed
+// name (<out>.partial) is never written through; nothing is left beside the video.
+TEST(FfmpegTest, APlantedPartialNameIsNotFollowed) {
+  const fs::path dir = ScratchDir() / "planted";
+  fs::create_directories(dir);
+  const fs::path victim = dir / "victim.txt", out = dir / "v.mp4";
+  std::ofstream(victim) << "precious\n";
+  fs::create_symlink(victim, dir / "v.mp4.partial");
+  VideoEncoder enc(out.string(), 64, 48, 25.0);
+  for (int k = 0; k < 5; ++k) enc.AddFrame(Gradient(64, 48, k).data());
+  enc.Finish();
+  std::ifstream in(victim);
+  std::string text;
+  std::getline(in, text);
+  EXPECT_EQ(text, "precious");
+  EXPECT_NO_THROW(CheckMp4Complete(out.string()));
+  std::size_t entries = 0;
+  for (const auto& e : fs::directory_iterator(dir)) ++entries, (void)e;
+  EXPECT_EQ(entries, 3u);  // victim, the planted link, the video
+}
+
+// Whole MP4s pass; one cut short (a full disk: the moov box never written, or a box cut) fails.
+TEST(Mp4Check, TopLevelBoxesMustCoverTheFileAndHoldMoov) {
+  const fs::path dir = ScratchDir() / "mp4";
+  fs::create_directories(dir);
+  auto box = [](std::uint32_t size, const char* type, std::size_t payload) {
+    std::string b;
+    for (int shift = 24; shift >= 0; shift -= 8) b += static_cast<char>((size >> shift) & 0xff);
+    b += std::string(type, 4);
+    b += std::string(payload, '\0');
+    return b;
+  };
+  auto file = [&](const std::string& name, const std::string& bytes) {
+    const fs::path p = dir / name;
+    std::ofstream(p, std::ios::binary) << bytes;
+    return p.string();
+  };
+  const std::string whole = box(16, "ftyp", 8) + box(8, "moov", 0) + box(12, "mdat", 4);
+  EXPECT_NO_THROW(CheckMp4Complete(file("whole.mp4", whole)));
+  EXPECT_THROW(CheckMp4Complete(file("cut.mp4", whole.substr(0, whole.size() - 3))), OutputError);
+  EXPECT_THROW(CheckMp4Complete(file("nomoov.mp4", box(16, "ftyp", 8) + box(12, "mdat", 4))),
+               OutputError);
+  EXPECT_THROW(CheckMp4Complete(file("empty.mp4", "")), OutputError);
+  // a real encode is whole; the same file without its last byte is not
+  const std::string real = (dir / "real.mp4").string();
+  VideoEncoder enc(real, 64, 48, 25.0);
+  for (int k = 0; k < 5; ++k) enc.AddFrame(Gradient(64, 48, k).data());
+  enc.Finish();
+  EXPECT_NO_THROW(CheckMp4Complete(real));
+  fs::resize_file(real, fs::file_size(real) - 1);
+  EXPECT_THROW(CheckMp4Complete(real), OutputError);
 }
 
 TEST(FfmpegTest, OddSizeIsRefused) {

@@ -2,13 +2,17 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <memory>
 #include <stdexcept>
 #include <string>
 #include <vector>
 
+#include "sim/io/atomic_file.h"
+
 /// Encoding through the `ffmpeg` command: raw RGB frames go down a pipe to ffmpeg's stdin
 /// (linking libavcodec would be no faster; see docs/rendering.md). Output files appear whole or
-/// not at all: ffmpeg writes "<path>.partial", which is renamed over <path> on success.
+/// not at all: ffmpeg writes a temporary created for it exclusively beside <path>
+/// (sim::TemporaryFile), which is renamed over <path> once ffmpeg exited 0 and the MP4 is whole.
 namespace armsim::render {
 
 /// An output could not be written: ffmpeg missing or failed, folder not writable. what() is one
@@ -75,7 +79,8 @@ class VideoEncoder {
   int frames() const { return frames_; }
 
  private:
-  std::string path_, partial_;
+  std::string path_;
+  std::unique_ptr<sim::TemporaryFile> partial_;  // what ffmpeg writes, renamed over path_
   std::size_t frame_bytes_;
   FfmpegPipe pipe_;
   int frames_ = 0;
@@ -87,6 +92,9 @@ void WritePng(const std::string& path, const std::uint8_t* rgb_top_down, int wid
 
 /// Creates the folder that will hold `path`; throws OutputError naming it.
 void EnsureParentFolder(const std::string& path);
+/// Throws OutputError unless `file` is a whole MP4: its top-level boxes cover it exactly and one
+/// of them is `moov` (an encoder that ran out of disk can exit 0 and leave neither).
+void CheckMp4Complete(const std::string& file);
 /// Renames `from` over `to`; throws OutputError.
 void MoveIntoPlace(const std::string& from, const std::string& to);
 

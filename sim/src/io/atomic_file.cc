@@ -178,6 +178,30 @@ void AtomicFileWriter::Commit() {
   SyncFolderOf(path_);
 }
 
+TemporaryFile::TemporaryFile(std::string path) : path_(std::move(path)) {
+  InstallCleanupOnce();
+  const int fd = CreateTemporary(path_, tmp_);
+  if (fd < 0) throw OutputError(path_ + ": cannot write: " + std::strerror(errno));
+  ::close(fd);
+  slot_ = Register(tmp_);
+}
+
+TemporaryFile::~TemporaryFile() {
+  if (!moved_) ::unlink(tmp_.c_str());
+  Unregister(slot_);
+}
+
+void TemporaryFile::MoveIntoPlace() {
+  if (::rename(tmp_.c_str(), path_.c_str()) != 0) {
+    const int err = errno;
+    throw OutputError(path_ + ": cannot move the finished file into place: " + std::strerror(err));
+  }
+  moved_ = true;
+  Unregister(slot_);
+  slot_ = -1;
+  SyncFolderOf(path_);
+}
+
 void WriteFileAtomic(const std::string& path, const std::string& content) {
   AtomicFileWriter w(path);
   w.Write(content);

@@ -54,6 +54,25 @@ class AtomicFileWriter {
   int slot_ = -1;  // in the table of temporaries a SIGINT/SIGTERM removes (-1: none)
 };
 
+/// A fresh file beside `path` for a writer that is another program (ffmpeg): created
+/// exclusively under an unpredictable name (`<path>.tmp.<random>`, as AtomicFileWriter's), empty,
+/// removed by the destructor — and on SIGINT/SIGTERM — unless MoveIntoPlace() renamed it over
+/// `path`. Errors throw OutputError naming `path`.
+class TemporaryFile {
+ public:
+  explicit TemporaryFile(std::string path);
+  ~TemporaryFile();
+  TemporaryFile(const TemporaryFile&) = delete;
+  TemporaryFile& operator=(const TemporaryFile&) = delete;
+  const std::string& path() const { return tmp_; }  ///< the temporary's name
+  void MoveIntoPlace();
+
+ private:
+  std::string path_, tmp_;
+  int slot_ = -1;
+  bool moved_ = false;
+};
+
 /// Shortest text that reads back as exactly `v` ("nan"/"inf" for non-finite values).
 std::string FormatDouble(double v);
 
