@@ -84,7 +84,7 @@ check "... writes no script" test ! -e "$tmp/sl2/slurm/shards.sbatch"
 "$armsim" run "$src/scenarios/paper_square.yaml" --set motion.laps=400 -o "$tmp/killed" -q \
   >/dev/null 2>&1 &
 pid=$!
-for _ in $(seq 100); do  # until the run has its streams open
+for _ in $(seq 600); do  # until the run has its streams open (slow under sanitizers)
   ls "$tmp/killed"/*.tmp.* >/dev/null 2>&1 && break
   sleep 0.05
 done
