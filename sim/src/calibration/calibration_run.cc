@@ -33,7 +33,7 @@ using tracker::CalibParameterisation;
 using tracker::CalibrationResult;
 using tracker::CalibStatus;
 
-constexpr double kGravity = 9.80665;  // the model's |g| (models/arm.xml), m/s²
+constexpr double kGravity = kStandardGravity_mps2;  // the model's |g| (models/arm.xml)
 
 CalibObjective EffectiveObjective(const CalibrationConfig& c) {
   if (c.objective) return *c.objective;

@@ -13,6 +13,13 @@ constexpr unsigned kFaultFlags[3] = {kFlagSaturated, kFlagFrozen, kFlagAllZero};
 
 }  // namespace
 
+ImuCsvOptions TrackedRecordingCsvOptions() {
+  ImuCsvOptions opt;
+  opt.require_mag = true;
+  opt.allow_nonfinite = true;
+  return opt;
+}
+
 unsigned FaultStats::Add(std::uint32_t faults, std::size_t line) {
   unsigned flags = 0u;
   for (int i = 0; i < 3; ++i) {

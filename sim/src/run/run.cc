@@ -35,7 +35,7 @@ using run_csv::CreateOutputFolder;
 using run_csv::CsvStream;
 using run_csv::TimeseriesHeader;
 
-constexpr double kGravity_mps2 = 9.80665;  // the unit of the fits: g, as in PoseAveragesG
+constexpr double kGravity_mps2 = kStandardGravity_mps2;  // the unit of the fits: g
 
 struct Prepared {
   ModelPtr model;

@@ -16,7 +16,7 @@
 namespace armsim::sim {
 namespace {
 
-constexpr double kGravity_mps2 = 9.80665;
+constexpr double kGravity_mps2 = kStandardGravity_mps2;  // calibrations are in g
 
 }  // namespace
 
@@ -28,11 +28,8 @@ const char* const kArmCsvHeader =
 ImuRecording LoadImuRecording(const std::string& path, const std::string& calibration_path) {
   ImuRecording r;
   r.path = path;
-  ImuCsvOptions opt;
-  opt.require_mag = true;
-  opt.allow_nonfinite = true;  // NaN/Inf rows are flagged, not fatal
   try {
-    r.samples = ReadImuCsv(path, opt, &r.report);
+    r.samples = ReadImuCsv(path, TrackedRecordingCsvOptions(), &r.report);
     CheckImuUnits(path, r.samples, r.report);
   } catch (const std::runtime_error& e) {  // the reader's and ImuUnitsError's one line
     throw InputError(e.what());

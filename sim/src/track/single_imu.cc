@@ -8,6 +8,7 @@
 #include <stdexcept>
 #include <utility>
 
+#include "sim/calibration/calibration_run.h"
 #include "sim/io/atomic_file.h"
 #include "sim/io/csv_format.h"
 #include "sim/io/errors.h"
@@ -22,16 +23,9 @@ namespace {
 
 using tracker::ImuSample;
 
-constexpr double kGravity_mps2 = 9.80665;
+constexpr double kGravity_mps2 = kStandardGravity_mps2;  // calibrations are in g
 constexpr double kReferenceTimeTol_s = 1e-6;    // reference and IMU rows pair at equal times
 constexpr std::size_t kProgressRows = 1000000;  // a progress call per this many rows
-
-ImuCsvOptions TrackCsvOptions() {
-  ImuCsvOptions opt;
-  opt.require_mag = true;
-  opt.allow_nonfinite = true;  // NaN/Inf rows are flagged, not fatal
-  return opt;
-}
 
 std::uint64_t AccUpdates(const tracker::EulerKfState& s) { return s.tilt_updates; }
 unsigned FilterFlags(const tracker::EulerKfState&) { return 0u; }
@@ -155,7 +149,7 @@ Pass TrackPass(Filter& filter, const SingleImuOptions& o, double known_median_s)
   };
   try {
     ForEachImuSample(
-        o.imu_path, TrackCsvOptions(), &res.report,
+        o.imu_path, TrackedRecordingCsvOptions(), &res.report,
         [&](const ImuSample& s, std::size_t line) {
           units.Add(s, line);
           if (res.rows++ == 0)

@@ -109,24 +109,7 @@ TEST(JUnitReport, NoOutcomesIsAnEmptySuite) {
   EXPECT_EQ(Count(x, "<testcase "), 0u);
 }
 
-/// A scratch folder per test, removed afterwards.
-class RegressFilesTest : public ::testing::Test {
- protected:
-  void SetUp() override {
-    dir_ = fs::temp_directory_path() /
-           ("armsim_regress_" + std::to_string(::getpid()) + "_" +
-            ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
-  std::string Write(const std::string& name, const std::string& text) {
-    const fs::path p = dir_ / name;
-    std::ofstream(p) << text;
-    return p.string();
-  }
-  fs::path dir_;
-};
+using RegressFilesTest = testing::ScratchTest;  // a scratch folder per test
 
 TEST_F(RegressFilesTest, FolderGivesItsYamlFilesSorted) {
   const std::string b = Write("b.yaml", "name: b\n");

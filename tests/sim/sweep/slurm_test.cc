@@ -25,22 +25,8 @@ namespace fs = std::filesystem;
 constexpr std::size_t kSmokeRuns = 8;  // scenarios/sweeps/smoke.yaml: 2 × 2 points × 2 repeats
 
 /// A scratch folder per test, removed afterwards.
-class SlurmTest : public ::testing::Test {
+class SlurmTest : public testing::ScratchTest {
  protected:
-  void SetUp() override {
-    dir_ = fs::temp_directory_path() /
-           ("armsim_slurm_" + std::to_string(::getpid()) + "_" +
-            ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
-  static std::string Read(const fs::path& p) {
-    std::ifstream in(p);
-    std::stringstream s;
-    s << in.rdbuf();
-    return s.str();
-  }
   SlurmOptions Options(int array) const {
     SlurmOptions o;
     o.sweep_file = testing::SourcePath("scenarios/sweeps/smoke.yaml");
@@ -51,7 +37,6 @@ class SlurmTest : public ::testing::Test {
   }
   // the results folder as the scripts name it (absolute, normalised)
   std::string OutAbs() const { return fs::absolute(dir_ / "out").lexically_normal().string(); }
-  fs::path dir_;
 };
 
 TEST_F(SlurmTest, WritesThreeOwnerExecutableScripts) {

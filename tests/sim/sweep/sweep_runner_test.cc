@@ -35,22 +35,8 @@ struct Calls {
 };
 
 /// A scratch folder per test, removed afterwards.
-class SweepRunnerTest : public ::testing::Test {
+class SweepRunnerTest : public testing::ScratchTest {
  protected:
-  void SetUp() override {
-    dir_ = fs::temp_directory_path() /
-           ("armsim_sweep_runner_" + std::to_string(::getpid()) + "_" +
-            ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
-  static std::string Read(const fs::path& p) {
-    std::ifstream in(p);
-    std::stringstream s;
-    s << in.rdbuf();
-    return s.str();
-  }
   static SweepSpec Smoke() { return LoadSweep(testing::SourcePath("scenarios/sweeps/smoke.yaml")); }
   /// Options for `sub` under the scratch folder, every callback counted into `calls`.
   SweepRunOptions Options(const std::string& sub, Calls& calls) const {
@@ -81,7 +67,6 @@ class SweepRunnerTest : public ::testing::Test {
   static std::size_t Lines(const std::string& text) {
     return static_cast<std::size_t>(std::count(text.begin(), text.end(), '\n'));
   }
-  fs::path dir_;
 };
 
 TEST_F(SweepRunnerTest, RunsEverySmokeRunThenRefusesTheFolderUnlessResumed) {

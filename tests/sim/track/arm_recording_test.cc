@@ -19,10 +19,15 @@
 #include <vector>
 
 #include "sim/io/errors.h"
+#include "test_util.h"
 #include "tracker/variants.h"
 
 namespace armsim::sim {
 namespace {
+
+using testing::Contains;
+using testing::ReadLines;
+using testing::Split;
 
 namespace fs = std::filesystem;
 
@@ -56,50 +61,14 @@ std::string StaticImuCsv(int nan_from = kRows) {
   return s;
 }
 
-std::vector<std::string> Split(const std::string& line) {
-  std::vector<std::string> out;
-  std::size_t start = 0;
-  for (;;) {
-    const std::size_t comma = line.find(',', start);
-    out.push_back(line.substr(start, comma - start));
-    if (comma == std::string::npos) return out;
-    start = comma + 1;
-  }
-}
-
-std::vector<std::string> ReadLines(const fs::path& path) {
-  std::ifstream in(path);
-  std::vector<std::string> out;
-  for (std::string line; std::getline(in, line);) out.push_back(line);
-  return out;
-}
-
-bool Contains(const std::string& s, const std::string& part) {
-  return s.find(part) != std::string::npos;
-}
-
 tracker::ArmTrackerParams TiltCompensated() {
   const std::optional<tracker::ArmTrackerParams> p = tracker::ArmTrackerVariant("tilt_compensated");
   EXPECT_TRUE(p.has_value());
   return p.value_or(tracker::ArmTrackerParams{});
 }
 
-class ArmRecordingTest : public ::testing::Test {
+class ArmRecordingTest : public testing::ScratchTest {
  protected:
-  void SetUp() override {
-    dir_ = fs::temp_directory_path() /
-           ("armsim_arm_recording_test_" + std::to_string(::getpid()) + "_" +
-            ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
-
-  std::string Write(const std::string& name, const std::string& text) {
-    const std::string path = (dir_ / name).string();
-    std::ofstream(path, std::ios::binary) << text;
-    return path;
-  }
   template <typename F>
   static std::string InputErrorOf(F&& f) {
     try {
@@ -110,8 +79,6 @@ class ArmRecordingTest : public ::testing::Test {
     ADD_FAILURE() << "no InputError";
     return "";
   }
-
-  fs::path dir_;
 };
 
 TEST_F(ArmRecordingTest, LoadReturnsTheSamplesAndNoWarnings) {

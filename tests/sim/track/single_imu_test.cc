@@ -18,10 +18,15 @@
 
 #include "sim/io/errors.h"
 #include "sim/io/recording_checks.h"
+#include "test_util.h"
 #include "tracker/rotation.h"
 
 namespace armsim::sim {
 namespace {
+
+using testing::Contains;
+using testing::ReadLines;
+using testing::Split;
 
 namespace fs = std::filesystem;
 
@@ -75,49 +80,17 @@ std::string ReferenceText(int rows, int movement_from, int nan_row) {
   return s;
 }
 
-std::vector<std::string> Split(const std::string& line) {
-  std::vector<std::string> out;
-  std::size_t start = 0;
-  for (;;) {
-    const std::size_t comma = line.find(',', start);
-    out.push_back(line.substr(start, comma - start));
-    if (comma == std::string::npos) return out;
-    start = comma + 1;
-  }
-}
-
-std::vector<std::string> ReadLines(const fs::path& path) {
-  std::ifstream in(path);
-  std::vector<std::string> out;
-  for (std::string line; std::getline(in, line);) out.push_back(line);
-  return out;
-}
-
 bool StartsWith(const std::string& s, const std::string& prefix) {
   return s.compare(0, prefix.size(), prefix) == 0;
 }
 
-bool Contains(const std::string& s, const std::string& part) {
-  return s.find(part) != std::string::npos;
-}
-
-class SingleImuTest : public ::testing::Test {
+class SingleImuTest : public testing::ScratchTest {
  protected:
   void SetUp() override {
-    dir_ = fs::temp_directory_path() /
-           ("armsim_single_imu_test_" + std::to_string(::getpid()) + "_" +
-            ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
+    ScratchTest::SetUp();
     imu_ = Write("rec.csv", StaticImuCsv());
   }
-  void TearDown() override { fs::remove_all(dir_); }
 
-  std::string Write(const std::string& name, const std::string& text) {
-    const std::string path = (dir_ / name).string();
-    std::ofstream(path, std::ios::binary) << text;
-    return path;
-  }
   SingleImuOptions Options(const std::string& filter, const std::string& out_name) const {
     SingleImuOptions o;
     o.imu_path = imu_;

@@ -18,6 +18,9 @@
 /// set by the true injected errors, and the parameter error in its identifiable form.
 namespace armsim::sim {
 
+/// 1 g, m/s²: the unit of every accelerometer fit (pose averages and calibration files are in g).
+constexpr double kStandardGravity_mps2 = 9.80665;
+
 /// The scenario's `calibration:` block (docs/scenarios.md). Keys are the field names.
 struct CalibrationConfig {
   bool enabled = false;       ///< a `calibration:` block is present
@@ -48,10 +51,10 @@ Json RunCalibration(const CalibrationConfig& cfg, const std::vector<tracker::Imu
 /// time, gyro and magnetometer unchanged.
 std::vector<tracker::ImuSample> ApplyAccelCalibration(const tracker::AccelCalibration& cal,
                                                       std::vector<tracker::ImuSample> samples,
-                                                      double gravity_mps2 = 9.80665);
+                                                      double gravity_mps2 = kStandardGravity_mps2);
 /// ApplyAccelCalibration of one sample, in place.
 void CorrectAccelSample(const tracker::AccelCalibration& cal, tracker::ImuSample& sample,
-                        double gravity_mps2 = 9.80665);
+                        double gravity_mps2 = kStandardGravity_mps2);
 
 /// Reads an `armsim calibrate` result (or any JSON with "K": [[3]×3] and "b_g": [3], the paper's
 /// eq. 3 in g). Throws std::runtime_error with one line: "PATH: cannot open: REASON", or

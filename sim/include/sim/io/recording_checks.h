@@ -46,6 +46,10 @@ struct GapStats {
   void Add(double dt_s, std::size_t line);
 };
 
+/// How a recording to be tracked is read: the magnetometer required, NaN/Inf rows kept (they are
+/// flagged, not fatal).
+ImuCsvOptions TrackedRecordingCsvOptions();
+
 /// The median of `v`, which it reorders; 0 for an empty v.
 double MedianInPlace(std::vector<double>& v);
 
