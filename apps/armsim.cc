@@ -42,12 +42,15 @@ int CmdRun(const std::string& file, std::string out_dir, std::optional<std::uint
   // the CSVs are written as the run goes, and its series are not held (an hour stays flat)
   armsim::sim::RunOptions options;
   options.seed = seed;
-  options.stream_dir = out_dir;
   options.keep_series = false;
   armsim::sim::RunResult run;
   try {
+    // locked for the run; its files appear together at the end, replacing the previous run's
+    // (and that run's video) whole, and a run that fails leaves the previous one as it was
+    armsim::sim::OutputFolder folder(out_dir);
+    options.out = &folder;
     run = armsim::sim::RunScenario(sc, options);
-    armsim::sim::WriteRunOutputs(run, out_dir);
+    armsim::sim::WriteRunOutputs(run, folder, {"video.mp4"});
   } catch (const armsim::sim::OutputError& e) {
     std::fprintf(stderr, "armsim run: error: %s\n", e.what());
     return kOutputFailed;

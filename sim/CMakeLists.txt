@@ -8,6 +8,7 @@ add_library(armsim_sim
   src/io/csv_format.cc
   src/io/file_names.cc
   src/io/imu_csv.cc
+  src/io/output_folder.cc
   src/io/recording_checks.cc
   src/metrics/metric_catalogue.cc
   src/metrics/scoring.cc

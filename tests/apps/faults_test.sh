@@ -2,8 +2,8 @@
 # Faults (docs/errors.md, "Faults"): a full disk, an encoder that dies mid-video and a run killed
 # half-way. Each command
 # must exit 3 with one line naming the file it could not write, and leave nothing that looks
-# complete: no metrics.json in a run folder whose files did not all fit, no video.mp4 at the
-# output path, no summary.csv of a sweep whose tables did not fit.
+# complete: a run folder whose new files did not all fit keeps its earlier run (or none), no
+# video.mp4 at the output path, no summary.csv of a sweep whose tables did not fit.
 # The full-disk cases need a small tmpfs (root and permission to mount); where mounting is not
 # allowed they are skipped with a message, and the ffmpeg case still runs.
 # Usage: faults_test.sh ARMSIM SOURCE_DIR
@@ -50,8 +50,9 @@ ARMSIM_FFMPEG=$dir/bin/ffmpeg expect3 "render, ffmpeg killed" video.mp4 -- \
 [ ! -e "$dir/run/video.mp4" ] || fail "render, ffmpeg killed: video.mp4 exists"
 ls "$dir/run" | grep -q 'video.mp4' && fail "render, ffmpeg killed: a partial video.mp4* is left"
 
-# ---- a run killed half-way, over a folder that held a complete run: the streamed CSVs are
-# still temporaries and the old metrics.json is gone, so the folder does not look complete
+# ---- a run killed half-way (SIGKILL: nothing can clean up), over a folder that held a complete
+# run: the new run's CSVs are still temporaries, the earlier run is whole and renders; the next
+# run into the folder removes the dead run's temporaries
 checks=$((checks + 1))
 cp -r "$dir/run" "$dir/killed"
 "$armsim" run "$src/scenarios/paper_square_full.yaml" --set motion.laps=80 -o "$dir/killed" -q \
@@ -65,10 +66,15 @@ for _ in $(seq 1 300); do
 done
 kill -9 $pid 2>/dev/null || fail "run, killed: it ended before it was killed (make it longer)"
 wait $pid 2>/dev/null
-[ ! -e "$dir/killed/metrics.json" ] || fail "run, killed: metrics.json is there"
-"$armsim" render "$dir/killed" -o "$dir/killed.mp4" >/dev/null 2>"$dir/stderr" &&
-  fail "run, killed: render took the folder"
-echo "run, killed while writing: no metrics.json; render: $(head -1 "$dir/stderr")"
+diff -r -x '*.tmp.*' "$dir/run" "$dir/killed" >/dev/null ||
+  fail "run, killed: the earlier run in the folder was changed"
+"$armsim" render "$dir/killed" -o "$dir/killed.mp4" >/dev/null 2>"$dir/stderr" ||
+  fail "run, killed: the earlier run no longer renders: $(head -1 "$dir/stderr")"
+"$armsim" run "$src/scenarios/paper_elbow_flexion.yaml" -o "$dir/killed" -q >/dev/null 2>&1 ||
+  fail "run, killed: a new run into the folder failed"
+! ls "$dir/killed"/*.tmp.* >/dev/null 2>&1 ||
+  fail "run, killed: the next run left the dead run's temporaries"
+echo "run, killed while writing: the earlier run is whole and renders; the next run cleans up"
 
 # ---- a full disk
 mkdir -p "$tiny"

@@ -2,7 +2,8 @@
 # Outputs stay where the user put them (docs/errors.md): a scenario's name is a label, never a
 # path out of out/ or regress's -o; two scenarios of one name cannot share a run folder; an
 # output never replaces an input (track); a stream input (/dev/stdin, a FIFO) gets no output
-# folder "beside" it (allan, calibrate need -o). Usage: outputs_in_place_test.sh ARMSIM SOURCE_DIR
+# folder "beside" it (allan, calibrate need -o); a run that fails or is interrupted leaves the
+# folder's earlier run whole, and a folder being written refuses a second writer. Usage: outputs_in_place_test.sh ARMSIM SOURCE_DIR
 set -uo pipefail
 armsim=$1
 src=$(cd "$2" && pwd)
@@ -79,8 +80,11 @@ run "$armsim" sweep slurm "$src/scenarios/sweeps/smoke.yaml" -o "$tmp/sl2" --par
 check "slurm --partition with a newline exits 2" test "$rc" -eq 2
 check "... writes no script" test ! -e "$tmp/sl2/slurm/shards.sbatch"
 
-# SIGTERM (SIGINT likewise, where it is not ignored) during a run: the temporaries of the streamed CSVs are removed, the folder holds no
-# metrics.json (it does not look complete)
+# SIGTERM (SIGINT likewise, where it is not ignored) during a run into the folder of an earlier
+# complete run: the new run's temporaries are removed and the earlier run is left whole
+"$armsim" run "$src/scenarios/paper_square.yaml" -o "$tmp/killed" -q >/dev/null 2>&1
+mkdir -p "$tmp/before"
+cp "$tmp/killed"/* "$tmp/before/"
 "$armsim" run "$src/scenarios/paper_square.yaml" --set motion.laps=400 -o "$tmp/killed" -q \
   >/dev/null 2>&1 &
 pid=$!
@@ -93,6 +97,23 @@ kill -TERM "$pid"
 wait "$pid"
 check "SIGTERM ends the run" test "$?" -ne 0
 check "... and leaves no temporary" bash -c "! ls '$tmp/killed'/*.tmp.* >/dev/null 2>&1"
-check "... and no metrics.json" test ! -e "$tmp/killed/metrics.json"
+check "... and the earlier run whole, file for file" diff -r "$tmp/before" "$tmp/killed"
+
+# two runs into one folder at once: the second is refused (exit 2), the first's folder untouched
+flock "$tmp/killed" bash -c 'for _ in $(seq 600); do [ -e "$0" ] && exit; sleep 0.05; done' \
+  "$tmp/release" &
+holder=$!
+for _ in $(seq 100); do  # until flock(1) holds the folder's lock
+  flock -n "$tmp/killed" true 2>/dev/null || break
+  sleep 0.05
+done
+run "$armsim" run "$src/scenarios/paper_square.yaml" -o "$tmp/killed" -q
+check "a run into a folder another process writes exits 2" test "$rc" -eq 2
+check "... saying so" grep -q "another armsim process is writing this folder" "$tmp/err"
+check "... and leaves the folder as it was" diff -r "$tmp/before" "$tmp/killed"
+run "$armsim" sweep "$src/scenarios/sweeps/smoke.yaml" -o "$tmp/killed" -q
+check "a sweep into it exits 2 too" test "$rc" -eq 2
+touch "$tmp/release"
+wait "$holder"
 
 finish

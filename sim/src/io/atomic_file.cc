@@ -113,10 +113,8 @@ AtomicFileWriter::AtomicFileWriter(std::string path) : path_(std::move(path)) {
 }
 
 AtomicFileWriter::~AtomicFileWriter() {
-  if (fd_ >= 0) {
-    ::close(fd_);
-    ::unlink(tmp_.c_str());
-  }
+  if (fd_ >= 0) ::close(fd_);
+  if (fd_ >= 0 || closed_) ::unlink(tmp_.c_str());
   Unregister(slot_);
 }
 
@@ -159,20 +157,25 @@ char* AtomicFileWriter::Reserve(std::size_t bytes) {
 void AtomicFileWriter::Advance(char* end) { used_ = static_cast<std::size_t>(end - buffer_.get()); }
 
 void AtomicFileWriter::Commit() {
+  Close();
+  MoveIntoPlace();
+}
+
+void AtomicFileWriter::Close() {
+  if (fd_ < 0) throw OutputError(path_ + ": closed twice");
   Flush();
   if (::fsync(fd_) != 0) throw OutputError(path_ + ": fsync failed: " + std::strerror(errno));
   const int fd = fd_;
   fd_ = -1;
-  if (::close(fd) != 0) {
-    const int err = errno;
-    ::unlink(tmp_.c_str());
-    throw OutputError(path_ + ": close failed: " + std::strerror(err));
-  }
-  if (::rename(tmp_.c_str(), path_.c_str()) != 0) {
-    const int err = errno;
-    ::unlink(tmp_.c_str());
-    throw OutputError(path_ + ": rename failed: " + std::strerror(err));
-  }
+  closed_ = true;  // from here the destructor removes the temporary by name
+  if (::close(fd) != 0) throw OutputError(path_ + ": close failed: " + std::strerror(errno));
+}
+
+void AtomicFileWriter::MoveIntoPlace() {
+  if (!closed_) throw OutputError(path_ + ": moved into place before it was closed");
+  if (::rename(tmp_.c_str(), path_.c_str()) != 0)
+    throw OutputError(path_ + ": rename failed: " + std::strerror(errno));
+  closed_ = false;
   Unregister(slot_);
   slot_ = -1;
   SyncFolderOf(path_);

@@ -69,10 +69,13 @@ RegressOutcome RunRegressScenario(const std::string& file,
     o.name = sc.name;
     RunOptions options;
     options.keep_series = false;  // the CSVs are written as the run goes, or not at all
-    if (!out_dir.empty())
-      options.stream_dir = (fs::path(out_dir) / SafeFolderName(sc.name)).string();
+    std::optional<OutputFolder> folder;
+    if (!out_dir.empty()) {
+      folder.emplace((fs::path(out_dir) / SafeFolderName(sc.name)).string());
+      options.out = &*folder;
+    }
     const RunResult run = RunScenario(sc, options);
-    if (!out_dir.empty()) WriteRunOutputs(run, options.stream_dir);
+    if (folder) WriteRunOutputs(run, *folder, {"video.mp4"});
     const Json& m = run.metrics;
     o.failures = run.failures;
     o.wrist_cm = m["position"]["wrist"]["rmse_3d_cm"].get<double>();

@@ -31,7 +31,6 @@ namespace {
 
 using run_csv::AppendImuRow;
 using run_csv::AppendTimeseriesRow;
-using run_csv::CreateOutputFolder;
 using run_csv::CsvStream;
 using run_csv::TimeseriesHeader;
 
@@ -194,7 +193,7 @@ class ScenarioRun {
     if (!options_.keep_series) {
       run_.upper.clear(), run_.upper.shrink_to_fit(), run_.fore.clear(), run_.fore.shrink_to_fit();
     }
-    if (csv_imu_[0]) csv_imu_[0]->Commit(), csv_imu_[1]->Commit(), csv_timeseries_->Commit();
+    if (csv_imu_[0]) csv_imu_[0]->Finish(), csv_imu_[1]->Finish(), csv_timeseries_->Finish();
     WriteMetrics();
     return std::move(run_);
   }
@@ -263,16 +262,13 @@ class ScenarioRun {
 
   // outputs written as the run goes
   void OpenStreams() {
-    if (options_.stream_dir.empty()) return;
-    const fs::path dir(options_.stream_dir);
-    CreateOutputFolder(options_.stream_dir);
-    std::error_code ec;  // the folder's old results are being replaced: it no longer looks complete
-    fs::remove(dir / "metrics.json", ec);
+    if (!options_.out) return;
+    OutputFolder& out = *options_.out;
     const std::string header = std::string(kImuCsvHeader) + "\n";
-    csv_imu_[0].emplace((dir / "imu_upper.csv").string(), header);
-    csv_imu_[1].emplace((dir / "imu_fore.csv").string(), header);
-    csv_timeseries_.emplace((dir / "timeseries.csv").string(), TimeseriesHeader());
-    run_.streamed_to = options_.stream_dir;
+    csv_imu_[0].emplace(out.Stage("imu_upper.csv"), header);
+    csv_imu_[1].emplace(out.Stage("imu_fore.csv"), header);
+    csv_timeseries_.emplace(out.Stage("timeseries.csv"), TimeseriesHeader());
+    run_.streamed_to = out.dir();
   }
 
   template <class F>

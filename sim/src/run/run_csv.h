@@ -8,6 +8,7 @@
 #include <utility>
 
 #include "sim/io/atomic_file.h"
+#include "sim/io/output_folder.h"
 #include "sim/motion/playback.h"
 #include "tracker/arm_pipeline.h"
 #include "tracker/imu_sample.h"
@@ -20,19 +21,20 @@ void AppendImuRow(std::string& s, const tracker::ImuSample& x);
 std::string TimeseriesHeader();
 void AppendTimeseriesRow(std::string& s, const TruthSample& t, const tracker::ArmEstimate& e);
 
-/// A CSV written a block of rows at a time into an AtomicFileWriter: a long run's CSV is never
-/// held whole in memory (an hour at 25 Hz is ~60 MB of text), and one that is not committed
-/// leaves no file. Failures throw OutputError naming the file.
+/// A CSV written a block of rows at a time into a staged writer (OutputFolder::Stage): a long
+/// run's CSV is never held whole in memory (an hour at 25 Hz is ~60 MB of text), and it appears
+/// in the folder only when the folder is published. Failures throw OutputError naming the file.
 class CsvStream {
  public:
-  CsvStream(const std::string& path, std::string header) : w_(path), block_(std::move(header)) {}
+  CsvStream(AtomicFileWriter& w, std::string header) : w_(w), block_(std::move(header)) {}
   std::string& text() { return block_; }  ///< append a row, then call RowDone
   void RowDone() {
     if (block_.size() >= (1u << 16)) Flush();
   }
-  void Commit() {
+  /// the last rows written and the file closed (moved in by OutputFolder::Publish)
+  void Finish() {
     Flush();
-    w_.Commit();
+    w_.Close();
   }
 
  private:
@@ -40,20 +42,17 @@ class CsvStream {
     w_.Write(block_);
     block_.clear();
   }
-  AtomicFileWriter w_;
+  AtomicFileWriter& w_;
   std::string block_;
 };
 
-/// Writes `rows` rows through `append(text, i)` into `path` atomically.
+/// Writes `rows` rows through `append(text, i)` into the staged writer `w`.
 template <typename AppendRow>
-void WriteCsvAtomic(const std::string& path, const std::string& header, std::size_t rows,
-                    AppendRow&& append) {
-  CsvStream csv(path, header);
+void WriteCsv(AtomicFileWriter& w, const std::string& header, std::size_t rows,
+              AppendRow&& append) {
+  CsvStream csv(w, header);
   for (std::size_t i = 0; i < rows; ++i) append(csv.text(), i), csv.RowDone();
-  csv.Commit();
+  csv.Finish();
 }
-
-/// Creates `dir` (and its parents); throws OutputError.
-void CreateOutputFolder(const std::string& dir);
 
 }  // namespace armsim::sim::run_csv

@@ -85,19 +85,12 @@ void AppendTimeseriesRow(std::string& s, const TruthSample& t, const tracker::Ar
   s += '\n';
 }
 
-void CreateOutputFolder(const std::string& dir) {
-  std::error_code ec;
-  fs::create_directories(dir, ec);
-  if (ec) throw OutputError(dir + ": cannot create output folder: " + ec.message());
-}
-
 }  // namespace run_csv
 
 using run_csv::AppendImuRow;
 using run_csv::AppendTimeseriesRow;
-using run_csv::CreateOutputFolder;
 using run_csv::TimeseriesHeader;
-using run_csv::WriteCsvAtomic;
+using run_csv::WriteCsv;
 
 std::string ImuCsv(const std::vector<tracker::ImuSample>& samples) {
   std::string s = kImuCsvHeader;
@@ -107,32 +100,37 @@ std::string ImuCsv(const std::vector<tracker::ImuSample>& samples) {
   return s;
 }
 
-void WriteRunOutputs(const RunResult& run, const std::string& dir) {
-  CreateOutputFolder(dir);
+void WriteRunOutputs(const RunResult& run, OutputFolder& folder,
+                     const std::vector<std::string>& stale) {
   std::error_code ec;
-  const bool streamed = !run.streamed_to.empty() && fs::equivalent(run.streamed_to, dir, ec);
+  const bool streamed =
+      !run.streamed_to.empty() && fs::equivalent(run.streamed_to, folder.dir(), ec);
   if (!streamed) {
     const std::string imu_header = std::string(kImuCsvHeader) + "\n";
     for (const auto& [name, samples] :
          {std::pair{"imu_upper.csv", &run.upper}, std::pair{"imu_fore.csv", &run.fore}}) {
       const std::vector<tracker::ImuSample>& rows = *samples;  // a binding is not captured
-      WriteCsvAtomic((fs::path(dir) / name).string(), imu_header, rows.size(),
-                     [&rows](std::string& s, std::size_t i) { AppendImuRow(s, rows[i]); });
+      WriteCsv(folder.Stage(name), imu_header, rows.size(),
+               [&rows](std::string& s, std::size_t i) { AppendImuRow(s, rows[i]); });
     }
-    WriteCsvAtomic((fs::path(dir) / "timeseries.csv").string(), TimeseriesHeader(),
-                   run.truth.size(), [&](std::string& s, std::size_t i) {
-                     AppendTimeseriesRow(s, run.truth[i], run.estimate[i]);
-                   });
+    WriteCsv(folder.Stage("timeseries.csv"), TimeseriesHeader(), run.truth.size(),
+             [&](std::string& s, std::size_t i) {
+               AppendTimeseriesRow(s, run.truth[i], run.estimate[i]);
+             });
   }
-  try {
-    if (run.metrics.contains("comparison"))
-      WriteFileAtomic((fs::path(dir) / "comparison.md").string(),
-                      ComparisonMarkdown(run.scenario.name, run.metrics["comparison"]));
-    // metrics last: its presence marks a complete run folder
-    WriteFileAtomic((fs::path(dir) / "metrics.json").string(), run.metrics.dump(2) + "\n");
-  } catch (const std::runtime_error& e) {
-    throw OutputError(e.what());
-  }
+  if (run.metrics.contains("comparison"))
+    folder.Stage("comparison.md")
+        .Write(ComparisonMarkdown(run.scenario.name, run.metrics["comparison"]));
+  // metrics last: its presence marks a complete run folder
+  folder.Stage("metrics.json").Write(run.metrics.dump(2) + "\n");
+  std::vector<std::string> gone = stale;
+  gone.push_back("comparison.md");  // an earlier run's, when this one compared nothing
+  folder.Publish(gone);
+}
+
+void WriteRunOutputs(const RunResult& run, const std::string& dir) {
+  OutputFolder folder(dir);
+  WriteRunOutputs(run, folder);
 }
 
 }  // namespace armsim::sim

@@ -8,6 +8,7 @@
 #include <system_error>
 
 #include "sim/io/atomic_file.h"
+#include "sim/io/output_folder.h"
 #include "sim/io/errors.h"
 #include "sim/metrics/metric_catalogue.h"
 #include "sim/run/run.h"
@@ -60,6 +61,7 @@ SeedStudy RunSeedStudy(const Scenario& sc, const SeedStudyOptions& o) {
   std::error_code ec;
   fs::create_directories(fs::path(out_dir) / "seeds", ec);
   if (ec) throw OutputError(out_dir + ": cannot create output folder: " + ec.message());
+  const FolderLock lock(out_dir);  // one study at a time writes the folder
   for (int k = 0; k < o.count; ++k) {
     const std::uint64_t seed = o.first_seed + static_cast<std::uint64_t>(k);
     if (o.progress) o.progress(seed, k, o.count);

@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "sim/io/atomic_file.h"
+#include "sim/io/output_folder.h"
 #include "sim/io/errors.h"
 #include "sim/model/mujoco_model.h"
 #include "sim/run/run.h"
@@ -47,6 +48,7 @@ SweepRunSummary RunSweepRuns(const SweepSpec& spec, const SweepRunOptions& opt) 
   std::error_code ec;
   fs::create_directories(dir, ec);
   if (ec) throw OutputError(dir + ": cannot create output folder: " + ec.message());
+  const FolderLock lock(dir);  // one sweep at a time writes a folder's journal and plan
   WriteOrCheckPlan(spec, dir, shard);
   std::unique_ptr<SweepJournal> journal;
   try {

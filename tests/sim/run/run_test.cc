@@ -100,15 +100,17 @@ TEST(RunScenario, StreamedRunWritesWhatAKeptRunWrites) {
 
     std::filesystem::create_directories(streamed_dir);
     std::ofstream(streamed_dir / "metrics.json") << "{\"stale\": true}\n";
+    OutputFolder folder(streamed_dir.string());
     RunOptions o;
-    o.stream_dir = streamed_dir.string();
+    o.out = &folder;
     o.keep_series = false;
     const RunResult streamed = RunScenario(*sc, o);
-    // the old results are gone before the new ones are complete
-    EXPECT_FALSE(std::filesystem::exists(streamed_dir / "metrics.json"));
+    // until the folder is published it holds the previous run, and none of the new files
+    EXPECT_EQ(FileText(streamed_dir / "metrics.json"), "{\"stale\": true}\n");
+    EXPECT_FALSE(std::filesystem::exists(streamed_dir / "timeseries.csv"));
     EXPECT_TRUE(streamed.upper.empty() && streamed.fore.empty() && streamed.truth.empty() &&
                 streamed.estimate.empty());
-    WriteRunOutputs(streamed, streamed_dir.string());
+    WriteRunOutputs(streamed, folder);
     for (const char* f : {"imu_upper.csv", "imu_fore.csv", "timeseries.csv"})
       EXPECT_EQ(FileText(streamed_dir / f), FileText(kept_dir / f)) << f;
     auto untimed = [](Json m) {

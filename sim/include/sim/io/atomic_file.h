@@ -42,7 +42,15 @@ class AtomicFileWriter {
   void Advance(char* end);
   /// Bytes written so far (flushed or buffered).
   std::size_t bytes() const { return written_ + used_; }
+  /// Close() then MoveIntoPlace().
   void Commit();
+  /// Flushes, fsyncs and closes the temporary; it stays a temporary (removed by the destructor
+  /// and on a signal) until MoveIntoPlace. For outputs that must appear together (OutputFolder).
+  void Close();
+  /// Renames the closed temporary over `path` and syncs the folder.
+  void MoveIntoPlace();
+  const std::string& path() const { return path_; }
+  bool open() const { return fd_ >= 0; }  ///< not yet closed
 
  private:
   void Flush();
@@ -51,6 +59,7 @@ class AtomicFileWriter {
   std::unique_ptr<char[]> buffer_;
   std::size_t used_ = 0, written_ = 0;
   int fd_ = -1;
+  bool closed_ = false;  // Close()d, not yet moved into place
   int slot_ = -1;  // in the table of temporaries a SIGINT/SIGTERM removes (-1: none)
 };
 

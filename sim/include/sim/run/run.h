@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "sim/io/output_folder.h"
 #include "sim/metrics/scoring.h"
 #include "sim/motion/playback.h"
 #include "sim/scenario/scenario.h"
@@ -24,7 +25,7 @@ struct RunResult {
   std::vector<tracker::ImuSample> upper, fore;
   std::vector<TruthSample> truth;              ///< paired with estimate, one to one
   std::vector<tracker::ArmEstimate> estimate;  ///< the scenario's own tracker's
-  /// the series were written to this folder as the run went (RunOptions::stream_dir)
+  /// the series were staged in this folder as the run went (RunOptions::out)
   std::string streamed_to;
   Json metrics;  ///< the whole metrics.json
   /// with RunOptions::variant_metrics: per `compare:` entry, the whole metrics object as that
@@ -44,11 +45,11 @@ struct RunOptions {
   mjData* data = nullptr;
   /// also the full metrics of every compare: entry (RunResult::variant_metrics)
   bool variant_metrics = false;
-  /// A folder (created if missing) that imu_upper.csv, imu_fore.csv and timeseries.csv are
-  /// written into as the run goes, each atomically (a run that fails leaves none of them, and
-  /// a metrics.json already there is removed first); WriteRunOutputs then adds comparison.md
-  /// and metrics.json. Empty: nothing is written during the run.
-  std::string stream_dir;
+  /// A results folder that imu_upper.csv, imu_fore.csv and timeseries.csv are staged in as the
+  /// run goes (sim/io/output_folder.h); WriteRunOutputs then stages comparison.md and
+  /// metrics.json and publishes them all. A run that fails leaves the folder's previous run as
+  /// it was. Null: nothing is written during the run.
+  OutputFolder* out = nullptr;
   /// Keep the series in RunResult (upper, fore, truth, estimate). false: the run holds only a
   /// few samples of them at a time (the trackers, the scoring and the CSVs take them as they
   /// come), so its memory does not grow with its length — except in runs with a
@@ -72,9 +73,13 @@ void CheckScenarioRunnable(const Scenario& scenario);
 std::vector<std::string> CheckExpectations(const std::vector<Expectation>& expect,
                                            const Json& metrics);
 
-/// Writes metrics.json, timeseries.csv, imu_upper.csv, imu_fore.csv (unless the run streamed
-/// them to `dir` already) and comparison.md into `dir` (created if missing), each atomically,
-/// metrics.json last. Throws OutputError naming the file on failure.
+/// Stages metrics.json, timeseries.csv, imu_upper.csv, imu_fore.csv (unless the run staged them
+/// in `folder` already) and comparison.md in `folder` and publishes it: the folder's previous
+/// run is replaced whole, metrics.json last; `stale` names more files of the previous run to
+/// remove (a video rendered from it). Throws OutputError naming the file on failure.
+void WriteRunOutputs(const RunResult& run, OutputFolder& folder,
+                     const std::vector<std::string>& stale = {});
+/// The same into `dir`, created if missing and locked while it is written (FolderBusyError).
 void WriteRunOutputs(const RunResult& run, const std::string& dir);
 
 /// The IMU CSV header of `armsim track` and imu_*.csv.
