@@ -17,6 +17,7 @@
 #include "sim/io/one_line.h"
 #include "sim/run/comparison.h"
 #include "sim/run/run.h"
+#include "sim/scenario/run_size.h"
 #include "sweep_cmd.h"  // armsim sweep
 #include "track_cmd.h"  // armsim track
 #include "tracker/variants.h"
@@ -31,18 +32,34 @@ using armsim::apps::kExpectFailed;
 using armsim::apps::kOk;
 using armsim::apps::kOutputFailed;
 
+// --max-duration S, --max-memory MB (sim/scenario/run_size.h)
+armsim::sim::RunLimits Limits(double max_duration_s, double max_memory_mb) {
+  armsim::sim::RunLimits l;
+  l.max_duration_s = max_duration_s;
+  l.max_memory_bytes = max_memory_mb * 1e6;
+  return l;
+}
+
 int CmdRun(const std::string& file, std::string out_dir, std::optional<std::uint64_t> seed,
-           const std::vector<std::string>& overrides, bool quiet, bool video, bool compare) {
+           const std::vector<std::string>& overrides, bool quiet, bool video, bool compare,
+           const armsim::sim::RunLimits& limits) {
   armsim::sim::Scenario sc = armsim::sim::LoadScenario(file, overrides);
+  armsim::sim::CheckRunSize(sc, limits);
   // --compare: the scenario's own `compare:` list, else the built-in variants and ablations
   if (compare && sc.compare.empty()) sc.compare = armsim::sim::DefaultComparison(sc.tracker);
   // the default folder comes from the name, a label: never a path out of out/
   if (out_dir.empty()) out_dir = (fs::path("out") / armsim::sim::SafeFolderName(sc.name)).string();
-  if (!quiet) std::fprintf(stderr, "armsim: running %s (%s) ...\n", sc.name.c_str(), file.c_str());
+  if (!quiet) {  // what the run will take, before it starts
+    const armsim::sim::RunSize z = armsim::sim::EstimateRunSize(sc);
+    std::fprintf(stderr, "armsim: running %s (%s): %.4g s simulated, about %s to write ...\n",
+                 sc.name.c_str(), file.c_str(), z.simulated_s,
+                 armsim::sim::FormatBytes(z.output_bytes).c_str());
+  }
   // the CSVs are written as the run goes, and its series are not held (an hour stays flat)
   armsim::sim::RunOptions options;
   options.seed = seed;
   options.keep_series = false;
+  options.limits = limits;
   armsim::sim::RunResult run;
   try {
     // locked for the run; its files appear together at the end, replacing the previous run's
@@ -85,14 +102,19 @@ int CmdRun(const std::string& file, std::string out_dir, std::optional<std::uint
   return kOk;
 }
 
-int CmdValidate(const std::vector<std::string>& files, const std::vector<std::string>& overrides) {
+int CmdValidate(const std::vector<std::string>& files, const std::vector<std::string>& overrides,
+                const armsim::sim::RunLimits& limits) {
   int status = kOk;
   for (const auto& f : files) {
     try {
       const armsim::sim::Scenario sc = armsim::sim::LoadScenario(f, overrides);
-      armsim::sim::CheckScenarioRunnable(sc);
-      std::printf("%s: ok (%s, %zu expectations)\n", f.c_str(), sc.motion_kind.c_str(),
-                  sc.expect.size());
+      armsim::sim::CheckScenarioRunnable(sc, limits);
+      const armsim::sim::RunSize z = armsim::sim::EstimateRunSize(sc);
+      std::printf("%s: ok (%s, %zu expectations; %.4g s simulated, about %s to write, %s of "
+                  "memory)\n",
+                  f.c_str(), sc.motion_kind.c_str(), sc.expect.size(), z.simulated_s,
+                  armsim::sim::FormatBytes(z.output_bytes).c_str(),
+                  armsim::sim::FormatBytes(z.memory_bytes).c_str());
     } catch (const ScenarioError& e) {
       std::fprintf(stderr, "%s\n", e.what());
       status = kBadInput;
@@ -141,10 +163,25 @@ int main(int argc, char** argv) {
                     "metrics.json's comparison and comparison.md");
 
   std::vector<std::string> vfiles;
-  CLI::App* validate = app.add_subcommand("validate", "Check scenario files without running them");
+  CLI::App* validate = app.add_subcommand(
+      "validate",
+      "Check scenario files without running them; print what each run will take (simulated "
+      "time, output, memory)");
   validate->add_option("scenarios", vfiles, "Scenario files")->required();
   validate->add_option("--set", overrides, "Override a scenario key: key.path=value (repeatable)")
       ->allow_extra_args(false);
+  // the run-size limits (docs/scenarios.md, "Run size"): checked before anything is built
+  const armsim::sim::RunLimits default_limits;
+  double max_duration_s = default_limits.max_duration_s;
+  double max_memory_mb = default_limits.max_memory_bytes / 1e6;
+  for (CLI::App* sub : {run, validate}) {
+    sub->add_option("--max-duration", max_duration_s,
+                    "Refuse a run that would simulate more than S seconds (default 14400: 4 h)")
+        ->check(CLI::Range(1.0, 1e7));
+    sub->add_option("--max-memory", max_memory_mb,
+                    "Refuse a run estimated to need more than MB megabytes (default 4295)")
+        ->check(CLI::Range(10.0, 1e7));
+  }
 
   armsim::apps::RegressOptions ropt;
   CLI::App* regress = app.add_subcommand(
@@ -214,13 +251,15 @@ int main(int argc, char** argv) {
       so.first_seed = seed.value_or(armsim::sim::LoadScenario(file, overrides).seed);
       return armsim::apps::RunSeedStudy(so);
     }
-    if (*run) return CmdRun(file, out_dir, seed, overrides, quiet, video, compare);
+    if (*run)
+      return CmdRun(file, out_dir, seed, overrides, quiet, video, compare,
+                    Limits(max_duration_s, max_memory_mb));
     if (const auto rc = armsim::apps::RunRenderCommands(render_cli)) return *rc;
     if (*allan_cli.command) return armsim::apps::RunAllan(allan_cli);
     if (*calibrate_cli.command) return armsim::apps::RunCalibrate(calibrate_cli);
     if (*track_cli.command) return armsim::apps::RunTrack(track_cli);
     if (*sweep_cli.command) return armsim::apps::RunSweepCommand(sweep_cli, argv[0]);
-    if (*validate) return CmdValidate(vfiles, overrides);
+    if (*validate) return CmdValidate(vfiles, overrides, Limits(max_duration_s, max_memory_mb));
     if (*regress) {
       if (ropt.inputs.empty()) ropt.inputs.push_back("scenarios");
       return armsim::apps::Regress(ropt);

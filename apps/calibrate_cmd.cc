@@ -6,6 +6,7 @@
 #include <system_error>
 
 #include "exit_codes.h"
+#include "sim/io/json.h"
 #include "sim/calibration/calibration_run.h"
 #include "sim/io/atomic_file.h"
 #include "sim/io/file_names.h"
@@ -79,7 +80,7 @@ int RunCalibrate(const CalibrateCliState& st) {
                                     .string()
                               : st.out_path;
   try {
-    sim::WriteFileAtomic(out, j.dump(2) + "\n");
+    sim::WriteFileAtomic(out, sim::DumpJson(j) + "\n");
   } catch (const std::exception& e) {
     std::fprintf(stderr, "armsim calibrate: error: %s\n", e.what());
     return kOutputFailed;

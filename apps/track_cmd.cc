@@ -10,6 +10,7 @@
 #include <utility>
 
 #include "exit_codes.h"
+#include "sim/io/json.h"
 #include "sim/calibration/calibration_run.h"
 #include "sim/io/atomic_file.h"
 #include "sim/io/errors.h"
@@ -89,7 +90,7 @@ int RunSingle(const TrackCliState& st) {
   const std::string json_path =
       st.score_json_path.empty() ? DefaultScorePath(st.out_path) : st.score_json_path;
   sim::WriteFileAtomic(json_path,
-                       sim::SingleImuScoreJson(o, res, st.calibration_path).dump(2) + "\n");
+                       sim::DumpJson(sim::SingleImuScoreJson(o, res, st.calibration_path)) + "\n");
   std::printf(
       "score against %s (BROAD metric, %zu of %zu movement rows): RMSE total %.3f°, heading "
       "%.3f°, inclination %.3f°\n",

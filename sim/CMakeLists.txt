@@ -5,6 +5,7 @@ add_library(armsim_sim
   src/calibration/bench_calibration.cc
   src/calibration/calibration_run.cc
   src/io/atomic_file.cc
+  src/io/chunked_reader.cc
   src/io/csv_format.cc
   src/io/file_names.cc
   src/io/imu_csv.cc
@@ -29,6 +30,7 @@ add_library(armsim_sim
   src/scenario/data_paths.cc
   src/scenario/imu_block.cc
   src/scenario/motion_block.cc
+  src/scenario/run_size.cc
   src/scenario/scenario.cc
   src/scenario/tracker_block.cc
   src/sensors/decimator.cc

@@ -1,3 +1,4 @@
+#include "sim/io/json.h"
 #include "sim/analysis/allan_report.h"
 
 #include <algorithm>
@@ -113,7 +114,7 @@ std::string AllanFitJson(const AllanResult& r) {
   }
   j["axes"] = axes;
   j["notes"] = r.notes;
-  return j.dump(2) + "\n";
+  return DumpJson(j) + "\n";
 }
 
 AllanResult AnalyseImuAllanFile(const std::string& csv_path, std::optional<double> rate_hz,

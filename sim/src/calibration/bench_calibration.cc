@@ -12,6 +12,7 @@
 #include "tracker/rotation.h"
 #include "tracker/static_detector.h"
 #include "tracker/triad_alignment.h"
+#include "sim/io/one_line.h"
 
 namespace armsim::sim {
 
@@ -25,12 +26,12 @@ void BenchCalibrationConfig::Validate() const {
     throw tracker::ParamError("BenchCalibrationConfig", "hold_s", "must be in [1, 60] s");
   if (!std::isfinite(move_s) || move_s < 0.2 || move_s > 30.0)
     throw tracker::ParamError("BenchCalibrationConfig", "move_s", "must be in [0.2, 30] s");
-  if (!std::isfinite(rate_hz) || rate_hz < 0.0 || rate_hz > 1000.0)
+  if (!std::isfinite(rate_hz) || (rate_hz != 0.0 && (rate_hz < 1.0 || rate_hz > 1000.0)))
     throw tracker::ParamError("BenchCalibrationConfig", "rate_hz",
-                              "must be 0 (the IMU's own) or in (0, 1000] Hz");
+                              "must be 0 (the IMU's own) or in [1, 1000] Hz");
   if (solver != "lm" && solver != "acor" && solver != "aco_paper")
     throw tracker::ParamError("BenchCalibrationConfig", "solver",
-                              "unknown solver '" + solver + "' (known: lm, acor, aco_paper)");
+                              "unknown solver " + Quoted(solver) + " (known: lm, acor, aco_paper)");
 }
 
 namespace {

@@ -18,7 +18,7 @@ namespace armsim::sim {
 void CalibrationConfig::Validate() const {
   const tracker::ParamCheck check("CalibrationConfig");
   check.Require(solver == "lm" || solver == "acor" || solver == "aco_paper", "solver",
-                "unknown solver '" + solver + "' (known: lm, acor, aco_paper)");
+                "unknown solver " + Quoted(solver) + " (known: lm, acor, aco_paper)");
   check.Require(solver != "lm" || !objective || *objective == tracker::CalibObjective::kSquared,
                 "objective",
                 std::string("solver lm minimises squared only (got '") +

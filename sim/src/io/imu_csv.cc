@@ -22,6 +22,7 @@
 #include <stdexcept>
 #include <string_view>
 
+#include "sim/io/chunked_reader.h"
 #include "sim/io/one_line.h"
 
 namespace armsim::sim {
@@ -61,74 +62,9 @@ std::vector<std::string_view> Split(std::string_view line) {
   std::string msg = path;
   if (line > 0) msg += ":" + std::to_string(line);
   msg += ": ";
-  if (!column.empty()) msg += "column '" + column + "': ";
+  if (!column.empty()) msg += "column " + Quoted(column) + ": ";
   throw std::runtime_error(sim::OneLine(msg + what));
 }
-
-// The whole file in memory: a regular file is mapped (no copy), anything else (a pipe) read in
-// growing chunks.
-class FileBuffer {
- public:
-  FileBuffer() = default;
-  FileBuffer(const FileBuffer&) = delete;
-  FileBuffer& operator=(const FileBuffer&) = delete;
-  ~FileBuffer() {
-    if (mapped_ != nullptr) ::munmap(mapped_, size_);
-  }
-  const char* data() const {
-    return mapped_ != nullptr ? static_cast<const char*>(mapped_) : read_.get();
-  }
-  std::size_t size() const { return size_; }
-
-  void Load(const std::string& path) {
-    namespace fs = std::filesystem;
-    std::error_code ec;
-    if (fs::is_directory(path, ec)) Fail(path, 0, "", "is a directory, not a CSV file");
-    const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
-    if (fd < 0) Fail(path, 0, "", std::string("cannot open: ") + std::strerror(errno));
-    struct stat st {};
-    if (::fstat(fd, &st) == 0 && S_ISREG(st.st_mode)) {
-      size_ = static_cast<std::size_t>(st.st_size);
-      if (size_ == 0) {
-        ::close(fd);
-        return;
-      }
-      void* m = ::mmap(nullptr, size_, PROT_READ, MAP_PRIVATE | MAP_POPULATE, fd, 0);
-      if (m != MAP_FAILED) {
-        mapped_ = m;
-        ::madvise(m, size_, MADV_SEQUENTIAL);
-        ::close(fd);
-        return;
-      }
-      size_ = 0;  // cannot map: read it instead
-    }
-    std::size_t capacity = 1 << 16;
-    read_.reset(new char[capacity]);  // not value-initialised: the bytes are overwritten
-    for (;;) {
-      if (size_ == capacity) {
-        std::unique_ptr<char[]> bigger(new char[2 * capacity]);
-        std::memcpy(bigger.get(), read_.get(), size_);
-        read_ = std::move(bigger);
-        capacity *= 2;
-      }
-      const ssize_t n = ::read(fd, read_.get() + size_, capacity - size_);
-      if (n < 0) {
-        if (errno == EINTR) continue;
-        const int err = errno;
-        ::close(fd);
-        Fail(path, 0, "", std::string("read error: ") + std::strerror(err));
-      }
-      if (n == 0) break;
-      size_ += static_cast<std::size_t>(n);
-    }
-    ::close(fd);
-  }
-
- private:
-  void* mapped_ = nullptr;
-  std::unique_ptr<char[]> read_;
-  std::size_t size_ = 0;
-};
 
 bool IsSpace(char c) { return c == ' ' || c == '\t'; }
 
@@ -235,15 +171,29 @@ enum class CellProblem { kNone, kEmpty, kNotNumber, kOutOfRange, kNotFinite };
 template <std::size_t N, class OnReserve, class OnRow>
 void ParseCsv(const std::string& path, const std::array<Field, N>& fields, const char* empty_hint,
               bool* short_style_out, OnReserve&& on_reserve, OnRow&& on_row) {
-  FileBuffer file;
-  file.Load(path);
-  const char* p = file.data();
-  const char* const end = p + file.size();
+  // read in bounded windows of whole lines (ChunkedReader): the header is checked before more
+  // than a chunk is read, and memory does not grow with the input
+  ChunkedReader in(path);
+  const char* p = nullptr;
+  const char* end = nullptr;
+  std::size_t line_no = 0;
+  std::string_view prev_time_text;  // a view into the window, or into prev_time_store
+  std::string prev_time_store;
+  std::string header_store;
+  const auto more = [&]() {  // true while there are lines: the next window once this one is read
+    if (p < end) return true;
+    if (prev_time_text.data() != prev_time_store.data()) {  // about to be overwritten
+      prev_time_store.assign(prev_time_text);
+      prev_time_text = prev_time_store;
+    }
+    const std::string_view w = in.Next(line_no + 1);
+    p = w.data(), end = w.data() + w.size();
+    return p < end;
+  };
 
   // header: the first non-blank line
-  std::size_t line_no = 0;
   std::string_view header_line;
-  while (p < end) {
+  while (more()) {
     const char* nl =
         static_cast<const char*>(std::memchr(p, '\n', static_cast<std::size_t>(end - p)));
     const char* le = nl != nullptr ? nl : end;
@@ -251,7 +201,8 @@ void ParseCsv(const std::string& path, const std::array<Field, N>& fields, const
     const std::string_view line(p, static_cast<std::size_t>(le - p));
     p = nl != nullptr ? nl + 1 : end;
     if (!Trim(line).empty()) {
-      header_line = line;
+      header_store.assign(line);  // the window moves on; the names are kept
+      header_line = header_store;
       break;
     }
   }
@@ -307,20 +258,19 @@ void ParseCsv(const std::string& path, const std::array<Field, N>& fields, const
   // rows: an upper estimate from the first data line's length (half of it per row), for the
   // caller's reserve(): address space the rows do not use is never touched, a reallocation would
   // copy everything read so far
-  {
+  if (in.file_size() && more()) {  // a stream has no size: its rows are not estimated
     const char* nl =
         static_cast<const char*>(std::memchr(p, '\n', static_cast<std::size_t>(end - p)));
     const std::size_t first_len = nl != nullptr ? static_cast<std::size_t>(nl - p) + 1 : 0;
-    if (first_len > 0)
-      on_reserve(static_cast<std::size_t>(end - p) / std::max<std::size_t>(first_len / 2, 8) + 16);
+    const std::size_t left = *in.file_size();  // an upper bound of what is left
+    if (first_len > 0) on_reserve(left / std::max<std::size_t>(first_len / 2, 8) + 16);
   }
 
   std::array<double, N> v{};
   std::size_t rows = 0;
   std::size_t prev_line = 0;
   double prev_time = 0.0;
-  std::string_view prev_time_text;
-  while (p < end) {
+  while (more()) {
     ++line_no;
     int first_nonfinite = -1;
     std::string_view time_text;
@@ -439,12 +389,12 @@ void ParseCsv(const std::string& path, const std::array<Field, N>& fields, const
         case CellProblem::kEmpty:
           Fail(path, line_no, name_of(problem_field), "empty value");
         case CellProblem::kOutOfRange:
-          Fail(path, line_no, name_of(problem_field), "'" + cell + "' is out of range");
+          Fail(path, line_no, name_of(problem_field), Quoted(cell) + " is out of range");
         case CellProblem::kNotNumber:
-          Fail(path, line_no, name_of(problem_field), "'" + cell + "' is not a number");
+          Fail(path, line_no, name_of(problem_field), Quoted(cell) + " is not a number");
         case CellProblem::kNotFinite:
           Fail(path, line_no, name_of(problem_field),
-               "'" + cell + "' is not a finite number" +
+               Quoted(cell) + " is not a finite number" +
                    (problem_field == 0 && lenient_anywhere ? " (a time must be finite)" : ""));
       }
     }
@@ -456,6 +406,9 @@ void ParseCsv(const std::string& path, const std::array<Field, N>& fields, const
            "time " + std::string(time_text) + " s does not increase (line " +
                std::to_string(prev_line) + " has " + std::string(prev_time_text) + " s)");
     }
+    if (static_cast<std::size_t>(next - p) > ChunkedReader::kMaxLine + 2)
+      Fail(path, line_no, "",
+           "line longer than " + std::to_string(ChunkedReader::kMaxLine) + " bytes");
     on_row(v, line_no, first_nonfinite);
     ++rows;
     prev_time = v[0];

@@ -1,4 +1,5 @@
 #include "sim/model/mujoco_model.h"
+#include "sim/io/one_line.h"
 
 #include <array>
 #include <filesystem>
@@ -56,7 +57,7 @@ DataPtr MakeData(const mjModel* m) {
 int RequireId(const mjModel* m, mjtObj type, const std::string& name) {
   int id = mj_name2id(m, type, name.c_str());
   if (id < 0)
-    throw std::runtime_error(std::string("model has no ") + ObjName(type) + " '" + name + "'");
+    throw std::runtime_error(std::string("model has no ") + ObjName(type) + " " + Quoted(name));
   return id;
 }
 

@@ -5,6 +5,7 @@
 
 #include "sim/model/arm_ik.h"
 #include "tracker/rotation.h"
+#include "sim/io/one_line.h"
 
 namespace armsim::sim {
 namespace {
@@ -23,12 +24,12 @@ void ApplyJoints(const mjModel* m, const ArmModel& arm, const JointAnglesDeg& jo
                  Eigen::VectorXd& q, const std::string& where) {
   for (const auto& [name, deg] : joints) {
     const int j = ArmModel::JointIndex(name);
-    if (j < 0) throw MotionError(where + ": unknown joint '" + name + "'");
+    if (j < 0) throw MotionError(where + ": unknown joint " + Quoted(name));
     const int id = arm.jnt_id[j];
     const double lo = m->jnt_range[2 * id], hi = m->jnt_range[2 * id + 1];
     const double rad = deg * kRad;
     if (m->jnt_limited[id] && (rad < lo - 1e-12 || rad > hi + 1e-12))
-      throw MotionError(where + ": joint '" + name + "' " +
+      throw MotionError(where + ": joint " + Quoted(name) + " " +
                         Fmt("%g° is outside its range %.1f…%.1f°", deg, lo / kRad, hi / kRad));
     q[j] = rad;
   }
@@ -82,10 +83,10 @@ std::unique_ptr<Motion> Build(const mjModel* m, const ElbowCyclesMotionSpec& spe
 }
 
 std::unique_ptr<Motion> Build(const mjModel* m, const WristPathMotionSpec& spec) {
-  if (spec.path != "square") throw MotionError("wrist_path: unknown path '" + spec.path + "'");
+  if (spec.path != "square") throw MotionError("wrist_path: unknown path " + Quoted(spec.path));
   ArmIk ik(m);
   const double moving_s = spec.laps * spec.lap_time_s + spec.ramp_s;
-  const int n = std::max(2, static_cast<int>(std::ceil(moving_s * spec.ik_rate_hz)) + 1);
+  const int n = static_cast<int>(IkKnotCount(spec));
   const double dt = moving_s / (n - 1);
   std::vector<Eigen::VectorXd> knots;
   knots.reserve(n);
@@ -174,6 +175,35 @@ double SquarePathDistance(const WristPathMotionSpec& spec, double t_s) {
 
 std::unique_ptr<Motion> BuildMotion(const mjModel* m, const MotionSpec& spec) {
   return std::visit([m](const auto& s) { return Build(m, s); }, spec);
+}
+
+namespace {
+
+double Duration(const KeyframesMotionSpec& spec) {  // as Build(KeyframesMotionSpec) lays it out
+  double t = 0.0;
+  std::size_t waypoints = 0;
+  for (std::size_t i = 0; i < spec.keyframes.size(); ++i) {
+    if (i > 0) t += spec.keyframes[i].move_s;
+    ++waypoints;
+    if (spec.keyframes[i].hold_s > 0.0) t += spec.keyframes[i].hold_s, ++waypoints;
+  }
+  return waypoints == 1 ? 1.0 : t;
+}
+double Duration(const ElbowCyclesMotionSpec& spec) {
+  return spec.hold_start_s + spec.count * spec.period_s + spec.hold_end_s;
+}
+double Duration(const WristPathMotionSpec& spec) {
+  return spec.hold_start_s + spec.laps * spec.lap_time_s + spec.ramp_s + spec.hold_end_s;
+}
+
+}  // namespace
+
+double MotionDurationS(const MotionSpec& spec, const CalibrationPostureSpec& posture) {
+  return posture.duration_s() + std::visit([](const auto& s) { return Duration(s); }, spec);
+}
+
+double IkKnotCount(const WristPathMotionSpec& spec) {
+  return std::max(2.0, std::ceil((spec.laps * spec.lap_time_s + spec.ramp_s) * spec.ik_rate_hz) + 1);
 }
 
 Eigen::VectorXd HangingPose() { return Eigen::VectorXd::Zero(kArmDof); }

@@ -178,6 +178,7 @@ class ScenarioRun {
       : sc_(sc), options_(options), t0_(std::chrono::steady_clock::now()) {
     run_.scenario = sc;
     run_.seed = options.seed.value_or(sc.seed);
+    CheckRunSize(sc, options.limits);  // before anything of that size is built
     p_ = Prepare(sc, run_.seed, options.model);
   }
 
@@ -469,7 +470,10 @@ class ScenarioRun {
 
 }  // namespace
 
-void CheckScenarioRunnable(const Scenario& scenario) { Prepare(scenario, scenario.seed); }
+void CheckScenarioRunnable(const Scenario& scenario, const RunLimits& limits) {
+  CheckRunSize(scenario, limits);
+  Prepare(scenario, scenario.seed);
+}
 
 RunResult RunScenario(const Scenario& sc, std::optional<std::uint64_t> seed) {
   RunOptions o;

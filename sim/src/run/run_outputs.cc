@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "run/run_csv.h"
+#include "sim/io/json.h"
 #include "sim/io/atomic_file.h"
 #include "sim/io/errors.h"
 #include "sim/model/arm_model.h"
@@ -122,7 +123,7 @@ void WriteRunOutputs(const RunResult& run, OutputFolder& folder,
     folder.Stage("comparison.md")
         .Write(ComparisonMarkdown(run.scenario.name, run.metrics["comparison"]));
   // metrics last: its presence marks a complete run folder
-  folder.Stage("metrics.json").Write(run.metrics.dump(2) + "\n");
+  folder.Stage("metrics.json").Write(DumpJson(run.metrics) + "\n");
   std::vector<std::string> gone = stale;
   gone.push_back("comparison.md");  // an earlier run's, when this one compared nothing
   folder.Publish(gone);

@@ -1,3 +1,4 @@
+#include "sim/io/json.h"
 #include "sim/run/seed_study.h"
 
 #include <algorithm>
@@ -82,7 +83,7 @@ SeedStudy RunSeedStudy(const Scenario& sc, const SeedStudyOptions& o) {
       failures.push_back("seed " + std::to_string(seed) + ": " + f);
     WriteFileAtomic(
         (fs::path(out_dir) / "seeds" / ("seed_" + std::to_string(seed) + ".json")).string(),
-        run.metrics.dump(2) + "\n");
+        DumpJson(run.metrics) + "\n");
   }
 
   Json summary;
@@ -123,7 +124,7 @@ SeedStudy RunSeedStudy(const Scenario& sc, const SeedStudyOptions& o) {
   md += failures.empty() ? "\nEvery seed met every expectation.\n"
                          : "\n" + std::to_string(failures.size()) + " expectation(s) missed.\n";
   WriteFileAtomic((fs::path(out_dir) / "seeds.md").string(), md);
-  WriteFileAtomic((fs::path(out_dir) / "seeds.json").string(), summary.dump(2) + "\n");
+  WriteFileAtomic((fs::path(out_dir) / "seeds.json").string(), DumpJson(summary) + "\n");
   return study;
 }
 

@@ -5,6 +5,7 @@
 #include "scenario/blocks.h"
 #include "sim/metrics/metric_catalogue.h"
 #include "sim/metrics/scoring.h"
+#include "sim/io/one_line.h"
 
 namespace armsim::sim::scenario_blocks {
 namespace fs = std::filesystem;
@@ -17,7 +18,7 @@ void ReadCalibration(MapReader& r, CalibrationConfig& c) {
     r.Get("objective", o);
     tracker::CalibObjective v{};
     r.Check(tracker::FromString(o, v), "objective",
-            "unknown objective '" + o + "' (known: signed, abs, squared)");
+            "unknown objective " + Quoted(o) + " (known: signed, abs, squared)");
     c.objective = v;
   }
   if (r.Has("parameterisation")) {
@@ -25,12 +26,12 @@ void ReadCalibration(MapReader& r, CalibrationConfig& c) {
     r.Get("parameterisation", p);
     tracker::CalibParameterisation v{};
     r.Check(tracker::FromString(p, v), "parameterisation",
-            "unknown parameterisation '" + p + "' (known: full12, upper9)");
+            "unknown parameterisation " + Quoted(p) + " (known: full12, upper9)");
     c.parameterisation = v;
   }
   r.Get("imu", c.imu);
   r.Check(c.imu == "upper" || c.imu == "fore", "imu",
-          "unknown imu '" + c.imu + "' (known: upper, fore)");
+          "unknown imu " + Quoted(c.imu) + " (known: upper, fore)");
   r.Get("folds", c.folds);
   tracker::StaticDetectorParams& d = c.detector;
   r.Get("window_s", d.window_s);
@@ -62,7 +63,7 @@ void ReadExpect(const Context& ctx, const YAML::Node& list, std::vector<Expectat
     r.Finish();  // a misspelt "max" should say so, not "needs min or max"
     if (!r.Has("metric")) r.Check(false, "metric", "required");
     r.Check(IsKnownMetric(e.metric), "metric",
-            "unknown metric '" + e.metric + "' (see docs/metrics.md)");
+            "unknown metric " + Quoted(e.metric) + " (see docs/metrics.md)");
     if (!e.min && !e.max) r.Check(false, "max", "an expectation needs min or max");
     out.push_back(e);
   }

@@ -10,6 +10,7 @@
 #include "scenario/blocks.h"
 #include "sim/calibration/calibration_run.h"
 #include "sim/scenario/data_paths.h"
+#include "sim/io/one_line.h"
 
 namespace armsim::sim::scenario_blocks {
 namespace fs = std::filesystem;
@@ -70,7 +71,7 @@ void LoadPreset(const Context& ctx, const YAML::Node& at, const std::string& key
     std::sort(names.begin(), names.end());
     std::string known = "ideal";
     for (const auto& n : names) known += ", " + n;
-    ctx.Fail(at, key, "unknown preset '" + name + "' (known: " + known + ")");
+    ctx.Fail(at, key, "unknown preset " + Quoted(name) + " (known: " + known + ")");
   }
   const Context pctx(file.string());
   YAML::Node root;
@@ -84,7 +85,7 @@ void LoadPreset(const Context& ctx, const YAML::Node& at, const std::string& key
   pr.Get("kind", pkind);
   if (pkind != KindName(kind))
     ctx.Fail(at, key,
-             "preset '" + name + "' is a " + (pkind.empty() ? "part of no kind" : pkind) +
+             "preset " + Quoted(name) + " is a " + (pkind.empty() ? "part of no kind" : pkind) +
                  ", not a " + KindName(kind));
   e = TriadErrors{};
   ReadTriadKeys(pr, e, kind);
@@ -215,7 +216,9 @@ void ReadImu(MapReader& r, ImuConfig& imu) {
             "must be in [0, 90]° (got " + Num(deg) + ")");
     imu.mounting_random_rad = deg * kRadPerDeg;
   }
-  r.Check(imu.rate_hz > 0.0 && imu.rate_hz <= 1000.0, "rate_hz", "must be in (0, 1000] Hz");
+  // below 1 Hz no MEMS part delivers, and the anti-alias decimator's span (±8 output periods at
+  // the internal rate) grows without bound
+  r.Check(imu.rate_hz >= 1.0 && imu.rate_hz <= 1000.0, "rate_hz", "must be in [1, 1000] Hz");
   ReadTriad(r, "accel", TriadKind::kAccelerometer, imu.errors.acc, imu.accel_preset);
   ReadTriad(r, "gyro", TriadKind::kGyroscope, imu.errors.gyr, imu.gyro_preset);
   ReadTriad(r, "mag", TriadKind::kMagnetometer, imu.errors.mag, imu.mag_preset);
@@ -251,7 +254,7 @@ void ReadImu(MapReader& r, ImuConfig& imu) {
     auto preset = [&](const YAML::Node& at, const std::string& key, const std::string& name) {
       if (!SoftTissuePreset(name, st))
         r.ctx().Fail(at, key,
-                     "unknown soft-tissue preset '" + name + "' (known: none, upper_arm, forearm)");
+                     "unknown soft-tissue preset " + Quoted(name) + " (known: none, upper_arm, forearm)");
       imu.soft_tissue_preset = name;
     };
     if (n.IsScalar()) {

@@ -4,6 +4,7 @@
 #include <string>
 
 #include "scenario/blocks.h"
+#include "sim/io/one_line.h"
 
 namespace armsim::sim::scenario_blocks {
 namespace fs = std::filesystem;
@@ -62,7 +63,7 @@ void ReadWristPath(MapReader& r, WristPathMotionSpec& s) {
   r.Get("pronation_deg", s.pronation_deg);
   r.Get("carrying_deg", s.carrying_deg);
   r.Get("ik_rate_hz", s.ik_rate_hz);
-  r.Check(s.path == "square", "path", "unknown path '" + s.path + "' (known: square)");
+  r.Check(s.path == "square", "path", "unknown path " + Quoted(s.path) + " (known: square)");
   r.Check(s.side_m > 0.0 && s.side_m <= 1.0, "side_m", "must be in (0, 1] m");
   r.Check(s.corner_radius_m >= 0.0 && s.corner_radius_m < 0.5 * s.side_m, "corner_radius_m",
           "must be in [0, side_m/2)");

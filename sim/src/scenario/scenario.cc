@@ -12,6 +12,7 @@
 
 #include "scenario/blocks.h"
 #include "sim/scenario/data_paths.h"
+#include "sim/io/one_line.h"
 
 namespace armsim::sim {
 namespace fs = std::filesystem;
@@ -77,7 +78,7 @@ void ApplyOverride(YAML::Node root, const std::string& text, Context& ctx) {
   for (std::size_t i = 0; i + 1 < parts.size(); ++i) {
     YAML::Node next = chain.back()[parts[i]];
     if (next && !next.IsMap())
-      throw ScenarioError("--set " + path + ": '" + parts[i] + "' is not a mapping");
+      throw ScenarioError("--set " + path + ": " + Quoted(parts[i]) + " is not a mapping");
     if (!next) {
       chain.back()[parts[i]] = YAML::Node(YAML::NodeType::Map);
       next = chain.back()[parts[i]];
@@ -220,7 +221,7 @@ Scenario LoadScenario(const std::string& path, const std::vector<std::string>& o
       r.Get("name", c.name);
       if (c.name.empty()) r.Check(false, "name", "required (a label for the comparison table)");
       for (const ComparisonEntry& other : sc.compare)
-        r.Check(other.name != c.name, "name", "duplicate name '" + c.name + "'");
+        r.Check(other.name != c.name, "name", "duplicate name " + Quoted(c.name));
       // a complete tracker block of its own: nothing is inherited from `tracker:`
       if (r.Has("tracker")) {
         MapReader t(ctx, r.Node("tracker"), key + ".tracker");

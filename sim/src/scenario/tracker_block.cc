@@ -6,6 +6,7 @@
 
 #include "scenario/blocks.h"
 #include "tracker/variants.h"
+#include "sim/io/one_line.h"
 
 namespace armsim::sim::scenario_blocks {
 namespace fs = std::filesystem;
@@ -68,7 +69,7 @@ void ReadConstraints(MapReader& r, TrackerConfig& t) {
     std::string mode;
     r.Get("mode", mode);
     r.Check(tracker::ConstraintModeFromString(mode, t.params.constraint), "mode",
-            "unknown mode '" + mode + "' (known: none, reject, project, pseudo_measurement)");
+            "unknown mode " + Quoted(mode) + " (known: none, reject, project, pseudo_measurement)");
   }
   tracker::ElbowRanges& g = t.params.ranges;
   GetRangeDeg(r, "flexion_deg", g.flexion_min_rad, g.flexion_max_rad);
@@ -98,7 +99,7 @@ void ReadTracker(MapReader& r, TrackerConfig& t) {
   r.Get("variant", t.variant);
   const std::optional<tracker::ArmTrackerParams> preset = tracker::ArmTrackerVariant(t.variant);
   r.Check(preset.has_value(), "variant",
-          "unknown variant '" + t.variant + "' (known: " + tracker::ArmTrackerVariantList() + ")");
+          "unknown variant " + Quoted(t.variant) + " (known: " + tracker::ArmTrackerVariantList() + ")");
   t.params = *preset;
   // the keys below tune either filter; `filter:` (default: the variant's) picks the one that runs
   tracker::FilterKind kind = tracker::KindOf(t.params.upper);
@@ -110,7 +111,7 @@ void ReadTracker(MapReader& r, TrackerConfig& t) {
     std::string f;
     r.Get("filter", f);
     r.Check(tracker::FilterKindFromString(f, kind), "filter",
-            "unknown filter '" + f + "' (known: euler, quat)");
+            "unknown filter " + Quoted(f) + " (known: euler, quat)");
   }
   if (r.Has("heading")) {
     std::string h;
@@ -120,7 +121,7 @@ void ReadTracker(MapReader& r, TrackerConfig& t) {
     else if (h == "tilt_compensated")
       kf.heading = tracker::HeadingMode::kTiltCompensated;
     else
-      r.Check(false, "heading", "unknown heading '" + h + "' (known: paper, tilt_compensated)");
+      r.Check(false, "heading", "unknown heading " + Quoted(h) + " (known: paper, tilt_compensated)");
   }
   std::string integration = "trapezoidal";
   r.Get("integration", integration);
@@ -140,7 +141,7 @@ void ReadTracker(MapReader& r, TrackerConfig& t) {
     kf.integration = tracker::GyroIntegration::kTrapezoidal;
   else
     r.Check(false, "integration",
-            "unknown integration '" + integration + "' (known: first_order, trapezoidal)");
+            "unknown integration " + Quoted(integration) + " (known: first_order, trapezoidal)");
   ValidateAt(r,
              [&] {
                kf.Validate();
@@ -166,7 +167,7 @@ void ReadTracker(MapReader& r, TrackerConfig& t) {
     std::string a;
     r.Get("alignment", a);
     r.Check(tracker::AlignmentModeFromString(a, t.params.alignment), "alignment",
-            "unknown alignment '" + a + "' (known: none, posture)");
+            "unknown alignment " + Quoted(a) + " (known: none, posture)");
   }
   ValidateAt(r, [&] { t.params.Validate(); }, {{"constraint", "constraints"}});
 }

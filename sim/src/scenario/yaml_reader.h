@@ -17,6 +17,7 @@
 #include "sim/model/arm_model.h"
 #include "sim/motion/motion_spec.h"
 #include "sim/scenario/scenario.h"
+#include "sim/io/one_line.h"
 
 namespace armsim::sim::yaml_reader {
 
@@ -121,7 +122,7 @@ class MapReader {
     else if (s == "false")
       out = false;
     else
-      ctx_.Fail(n, Key(key), "expected true or false, got '" + s + "'");
+      ctx_.Fail(n, Key(key), "expected true or false, got " + Quoted(s));
   }
   /// A seed: a non-negative integer that a double holds exactly (≤ 2^53).
   void GetSeed(const char* key, std::uint64_t& out) {
@@ -165,10 +166,10 @@ class MapReader {
     const double v = std::strtod(s.c_str(), &end);
     static const std::set<std::string> kYamlNonFinite = {
         ".nan", ".NaN", ".NAN", ".inf", ".Inf", ".INF", "-.inf", "-.Inf", "-.INF", "+.inf"};
-    if (kYamlNonFinite.count(s)) ctx_.Fail(n, key, "must be finite, got '" + s + "'");
+    if (kYamlNonFinite.count(s)) ctx_.Fail(n, key, "must be finite, got " + Quoted(s));
     if (s.empty() || end == s.c_str() || *end != '\0')
-      ctx_.Fail(n, key, "expected a number, got '" + s + "'");
-    if (!std::isfinite(v)) ctx_.Fail(n, key, "must be finite, got '" + s + "'");
+      ctx_.Fail(n, key, "expected a number, got " + Quoted(s));
+    if (!std::isfinite(v)) ctx_.Fail(n, key, "must be finite, got " + Quoted(s));
     return v;
   }
 

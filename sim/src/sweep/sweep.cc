@@ -15,6 +15,7 @@
 #include "sim/metrics/metric_catalogue.h"
 #include "sim/metrics/scoring.h"
 #include "sim/sensors/sensor_model.h"
+#include "sim/io/one_line.h"
 
 namespace armsim::sim {
 namespace fs = std::filesystem;
@@ -95,7 +96,7 @@ SweepAxis ReadAxis(const Context& ctx, const YAML::Node& node, const std::string
                     k.find("..") == std::string::npos && k.find('=') == std::string::npos &&
                     k.find_first_of(" \t") == std::string::npos;
     r.Check(ok, a.keys.size() == 1 ? "key" : "keys",
-            "'" + k + "' is not a dotted scenario key path (e.g. imu.upper.gyro.noise_density)");
+            Quoted(k) + " is not a dotted scenario key path (e.g. imu.upper.gyro.noise_density)");
   }
   a.name = a.keys.front();
   r.Get("name", a.name);
@@ -263,13 +264,13 @@ SweepSpec LoadSweep(const std::string& path) {
       const std::string key = "axes[" + std::to_string(i) + "]";
       spec.axes.push_back(ReadAxis(ctx, axes[i], key));
       if (!names.insert(spec.axes.back().name).second)
-        ctx.Fail(axes[i], key + ".name", "duplicate axis name '" + spec.axes.back().name + "'");
+        ctx.Fail(axes[i], key + ".name", "duplicate axis name " + Quoted(spec.axes.back().name) + "");
       for (const std::string& k : spec.axes.back().keys)
-        if (!keys.insert(k).second) ctx.Fail(axes[i], key, "key '" + k + "' is on two axes");
+        if (!keys.insert(k).second) ctx.Fail(axes[i], key, "key " + Quoted(k) + " is on two axes");
     }
     std::string mode = "grid";
     top.Get("mode", mode);
-    top.Check(mode == "grid" || mode == "zip", "mode", "expected grid or zip, got '" + mode + "'");
+    top.Check(mode == "grid" || mode == "zip", "mode", "expected grid or zip, got " + Quoted(mode));
     spec.zip = mode == "zip";
     if (spec.zip)
       for (std::size_t i = 1; i < spec.axes.size(); ++i)
@@ -295,7 +296,7 @@ SweepSpec LoadSweep(const std::string& path) {
         v.Check(!sv.name.empty() && sv.name.find_first_of(",\"\n") == std::string::npos, "name",
                 "required, without commas, quotes or newlines");
         if (!seen.insert(sv.name).second)
-          v.Check(false, "name", "duplicate variant '" + sv.name + "'");
+          v.Check(false, "name", "duplicate variant " + Quoted(sv.name));
         if (!v.Has("tracker")) v.Check(false, "tracker", "required: a tracker mapping");
         const YAML::Node t = v.Node("tracker");
         if (!t.IsMap())
@@ -314,14 +315,14 @@ SweepSpec LoadSweep(const std::string& path) {
           const std::string m = list[i].IsScalar() ? list[i].Scalar() : "";
           if (!IsKnownMetric(m))
             ctx.Fail(list[i], "plot.metrics[" + std::to_string(i) + "]",
-                     "unknown metric '" + m + "' (docs/metrics.md)");
+                     "unknown metric " + Quoted(m) + " (docs/metrics.md)");
           spec.plot_metrics.push_back(m);
         }
       }
       p.Get("band", spec.band);
       p.Get("log_y", spec.plot_log_y);
       p.Check(spec.band == "iqr" || spec.band == "minmax" || spec.band == "std", "band",
-              "expected iqr, minmax or std, got '" + spec.band + "'");
+              "expected iqr, minmax or std, got " + Quoted(spec.band));
     }
   }
   if (spec.plot_metrics.empty())

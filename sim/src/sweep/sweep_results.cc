@@ -1,3 +1,4 @@
+#include "sim/io/json.h"
 #include "sim/sweep/sweep_results.h"
 
 #include <fcntl.h>
@@ -171,7 +172,7 @@ void SweepJournal::Append(const SweepRecord& r) {
     variants.push_back(Json{{"name", name}, {"metrics", metrics}});
   j["variants"] = variants;
   j["wall_s"] = r.wall_s;
-  const std::string line = j.dump() + "\n";
+  const std::string line = DumpJson(j, -1) + "\n";
   std::lock_guard<std::mutex> lock(mutex_);
   struct stat st {};
   const off_t before = ::fstat(fd_, &st) == 0 ? st.st_size : -1;
@@ -207,7 +208,7 @@ void WriteOrCheckPlan(const SweepSpec& spec, const std::string& dir, const Shard
                           shard.Text());
     return;
   }
-  WriteFileAtomic(path, PlanJson(spec, shard).dump(2) + "\n");
+  WriteFileAtomic(path, DumpJson(PlanJson(spec, shard)) + "\n");
 }
 
 SweepPlan ReadPlan(const std::string& dir) {

@@ -1,3 +1,4 @@
+#include "sim/io/json.h"
 #include "sim/sweep/sweep_runner.h"
 
 #include <algorithm>
@@ -161,7 +162,7 @@ SweepSpec WriteMergedPlan(const std::vector<std::string>& dirs, const std::strin
     Json j = Json::parse(in);
     j["shard"] = "1/1";
     j["runs_in_shard"] = j["runs"];
-    WriteFileAtomic(plan_path, j.dump(2) + "\n");
+    WriteFileAtomic(plan_path, DumpJson(j) + "\n");
   }
   return plans[0].spec;
 }

@@ -1,22 +1,31 @@
 #pragma once
 
+#include <algorithm>
+#include <cstddef>
 #include <cstdio>
 #include <string>
 #include <string_view>
 
 namespace armsim::sim {
 
+/// The most bytes of an error message (OneLine's default cap): a message quotes its input in
+/// pieces (Quoted), and no input, however large, makes a line longer than this.
+inline constexpr std::size_t kMaxMessageBytes = 2048;
+/// The most bytes of one quoted piece of input (Quoted).
+inline constexpr std::size_t kMaxQuotedBytes = 80;
+
 /// `text` with its control characters written out (\n, \r, \t, other bytes below 0x20 and DEL as
 /// \xNN), so that an error message quoting the input (a key, a column name, a YAML parser's
 /// "unknown escape character") stays one line whatever the file held. Bytes from 0x80 up (UTF-8)
-/// are kept.
-inline std::string OneLine(std::string_view text) {
+/// are kept. Longer than `max_bytes` (as written out), it is cut there and says how much was cut.
+inline std::string OneLine(std::string_view text, std::size_t max_bytes = kMaxMessageBytes) {
   std::string out;
-  out.reserve(text.size());
-  for (const char ch : text) {
-    const auto c = static_cast<unsigned char>(ch);
+  out.reserve(std::min(text.size(), max_bytes) + 32);
+  std::size_t i = 0;
+  for (; i < text.size() && out.size() < max_bytes; ++i) {
+    const auto c = static_cast<unsigned char>(text[i]);
     if (c >= 0x20 && c != 0x7f) {
-      out += ch;
+      out += text[i];
     } else if (c == '\n') {
       out += "\\n";
     } else if (c == '\r') {
@@ -29,7 +38,23 @@ inline std::string OneLine(std::string_view text) {
       out += hex;
     }
   }
+  if (i < text.size()) {
+    // not inside a UTF-8 sequence: back to the start of the last character
+    while (!out.empty() && (static_cast<unsigned char>(out.back()) & 0xC0) == 0x80) out.pop_back();
+    if (!out.empty() && static_cast<unsigned char>(out.back()) >= 0xC0) out.pop_back();
+    out += "… (";
+    out += std::to_string(text.size());
+    out += " bytes in all)";
+  }
   return out;
+}
+
+/// A piece of the input quoted in a message: 'text', at most kMaxQuotedBytes of it.
+inline std::string Quoted(std::string_view text) {
+  std::string q(1, '\'');  // appended piecewise: g++ 12 warns (-Wrestrict) on "'" + s + "'"
+  q += OneLine(text, kMaxQuotedBytes);
+  q += '\'';
+  return q;
 }
 
 /// `v` for a message, printf-style (`fmt` holds one floating-point conversion; default: 4

@@ -9,6 +9,7 @@
 #include "sim/io/output_folder.h"
 #include "sim/metrics/scoring.h"
 #include "sim/motion/playback.h"
+#include "sim/scenario/run_size.h"
 #include "sim/scenario/scenario.h"
 #include "tracker/arm_pipeline.h"
 
@@ -55,6 +56,8 @@ struct RunOptions {
   /// come), so its memory does not grow with its length — except in runs with a
   /// `calibration:` block, whose fit needs the whole recording.
   bool keep_series = true;
+  /// checked before anything is built (CheckRunSize): a run over them throws ScenarioError
+  RunLimits limits;
 };
 
 RunResult RunScenario(const Scenario& scenario, const RunOptions& options);
@@ -64,9 +67,9 @@ RunResult RunScenario(const Scenario& scenario, const RunOptions& options);
 /// motion block; a model that does not load throws ScenarioError naming the model file.
 RunResult RunScenario(const Scenario& scenario, std::optional<std::uint64_t> seed = std::nullopt);
 
-/// Builds everything a run needs without playing it (used by `armsim validate`). Throws like
-/// RunScenario.
-void CheckScenarioRunnable(const Scenario& scenario);
+/// Checks the run's size against `limits` (sim/scenario/run_size.h) and builds everything a run
+/// needs without playing it (used by `armsim validate`). Throws like RunScenario.
+void CheckScenarioRunnable(const Scenario& scenario, const RunLimits& limits = {});
 
 /// Checks the scenario's `expect:` entries against metrics; one message per miss, e.g.
 /// "position.wrist.rmse_3d_cm = 0.42 > max 0.3 (scenarios/x.yaml:30:5)".

@@ -1,0 +1,82 @@
+#include "sim/io/chunked_reader.h"
+
+#include <fcntl.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <cstring>
+#include <utility>
+
+#include "sim/io/errors.h"
+
+namespace armsim::sim {
+namespace {
+// room for a chunk after the longest partial line carried over from the last window
+constexpr std::size_t kCapacity = ChunkedReader::kChunk + ChunkedReader::kMaxLine + 1;
+}  // namespace
+
+ChunkedReader::ChunkedReader(std::string path) : path_(std::move(path)) {
+  fd_ = ::open(path_.c_str(), O_RDONLY | O_CLOEXEC | O_NOCTTY);
+  if (fd_ < 0) throw InputError(path_ + ": cannot open: " + std::strerror(errno));
+  struct stat st {};
+  if (::fstat(fd_, &st) == 0) {
+    if (S_ISDIR(st.st_mode)) {
+      ::close(fd_);
+      fd_ = -1;
+      throw InputError(path_ + ": is a directory, not a file");
+    }
+    if (S_ISREG(st.st_mode)) file_size_ = static_cast<std::size_t>(st.st_size);
+  }
+  buf_.reset(new char[kCapacity]);  // not value-initialised: the bytes are overwritten
+}
+
+ChunkedReader::~ChunkedReader() {
+  if (fd_ >= 0) ::close(fd_);
+}
+
+bool ChunkedReader::Fill() {
+  if (eof_) return false;
+  if (begin_ > 0) {  // the partial line to the front
+    std::memmove(buf_.get(), buf_.get() + begin_, filled_ - begin_);
+    filled_ -= begin_, scanned_ -= begin_, begin_ = 0;
+  }
+  for (;;) {
+    const ssize_t n = ::read(fd_, buf_.get() + filled_, kCapacity - filled_);
+    if (n < 0) {
+      if (errno == EINTR) continue;
+      throw InputError(path_ + ": read error: " + std::strerror(errno));
+    }
+    if (n == 0) {
+      eof_ = true;
+      return false;
+    }
+    filled_ += static_cast<std::size_t>(n);
+    return true;
+  }
+}
+
+std::string_view ChunkedReader::Next(std::size_t line) {
+  for (;;) {
+    // the last newline in what is unread: the window ends after it
+    const char* b = buf_.get();
+    for (std::size_t i = filled_; i > scanned_; --i) {
+      if (b[i - 1] != '\n') continue;
+      const std::string_view w(b + begin_, i - begin_);
+      begin_ = scanned_ = i;
+      return w;
+    }
+    scanned_ = filled_;
+    if (filled_ - begin_ > kMaxLine)
+      throw InputError(path_ + ":" + std::to_string(line) + ": line longer than " +
+                       std::to_string(kMaxLine) +
+                       " bytes (not a text file of lines, or a line without its newline)");
+    if (!Fill()) {  // the end: the last line without its newline, then nothing
+      const std::string_view w(b + begin_, filled_ - begin_);
+      begin_ = scanned_ = filled_;
+      return w;
+    }
+  }
+}
+
+}  // namespace armsim::sim
