@@ -30,7 +30,7 @@ void PrintSummary(const AllanResult& r, const std::string& out_dir,
   const auto& c0 = r.axes.front().curve;
   std::printf("%s: %zu samples at %s Hz (%s s); %zu tau from %s s to %s s\n", r.input_path.c_str(),
               r.n_samples, sim::FormatNumber(r.rate_hz, "%.6g").c_str(),
-              sim::FormatNumber(r.duration_s, "%.1f").c_str(), c0.tau_s.size(),
+              sim::FormatFixed(r.duration_s).c_str(), c0.tau_s.size(),
               c0.tau_s.empty() ? "-" : sim::FormatNumber(c0.tau_s.front()).c_str(),
               c0.tau_s.empty() ? "-" : sim::FormatNumber(c0.tau_s.back()).c_str());
   std::printf("%-6s %-11s %-11s %-9s %-11s| %-13s %s\n", "axis", "N [u/rtHz]", "B [u]", "tau_B [s]",
@@ -78,6 +78,7 @@ void AddAllanCommand(CLI::App& app, AllanCliState& state) {
   cmd->add_option("--rate", state.rate_hz, "Sample rate, Hz > 0 (default: 1 / median time step)");
   cmd->add_option("--points-per-decade", state.points_per_decade, "tau points per decade")
       ->check(CLI::Range(1, 100));
+  cmd->add_flag("-q,--quiet", state.quiet, "No progress on stderr");
   state.command = cmd;
 }
 
@@ -98,7 +99,18 @@ int RunAllan(const AllanCliState& state) {
       throw std::runtime_error("armsim allan: --rate must be a finite number > 0, got " +
                                sim::FormatNumber(*state.rate_hz));
     }
-    result = sim::AnalyseImuAllanFile(state.csv_path, state.rate_hz, state.points_per_decade);
+    // progress on a long recording: every 2 M rows read, then each axis
+    const sim::AllanProgress progress = [&](std::size_t rows, const std::string& axis) {
+      if (state.quiet || rows < (std::size_t{1} << 21)) return;
+      if (axis.empty())
+        std::fprintf(stderr, "armsim allan: %.1f M rows read ...\n", rows / 1e6);
+      else
+        std::fprintf(stderr, "armsim allan: %s ...\n", axis.c_str());
+    };
+    result = sim::AnalyseImuAllanFile(state.csv_path, state.rate_hz, state.points_per_decade,
+                                      progress);
+    for (const std::string& w : result.warnings)
+      std::fprintf(stderr, "armsim allan: warning: %s\n", w.c_str());
   } catch (const std::exception& e) {
     std::fprintf(stderr, "%s\n", e.what());
     return kBadInput;

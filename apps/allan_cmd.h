@@ -15,6 +15,7 @@ struct AllanCliState {
   std::string out_dir;            ///< empty: <folder of the CSV>/<stem>_allan
   std::optional<double> rate_hz;  ///< Hz; empty: 1 / median time step of the CSV
   int points_per_decade = 10;     ///< τ points per decade, 1 … 100
+  bool quiet = false;             ///< -q: no progress on stderr
   CLI::App* command = nullptr;    ///< set by AddAllanCommand; dispatch when `*command` is true
 };
 

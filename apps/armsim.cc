@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "allan_cmd.h"      // armsim allan
+#include "cli_checks.h"
 #include "calibrate_cmd.h"  // armsim calibrate
 #include "exit_codes.h"
 #include "regress.h"
@@ -141,7 +142,8 @@ int main(int argc, char** argv) {
   CLI::App* run = app.add_subcommand("run", "Run one scenario and write its results folder");
   run->add_option("scenario", file, "Scenario file (YAML)")->required();
   run->add_option("-o,--out", out_dir, "Results folder (default: out/<scenario name>)");
-  run->add_option("--seed", seed, "Seed of the run's random generators (default: the scenario's)");
+  run->add_option("--seed", seed, "Seed of the run's random generators (default: the scenario's)")
+      ->check(armsim::apps::SeedValidator());
   run->add_option("--set", overrides, "Override a scenario key: key.path=value (repeatable)")
       ->allow_extra_args(false);
   run->add_flag("-q,--quiet", quiet, "Do not print progress");

@@ -2,10 +2,14 @@
 
 #include <cstdio>
 #include <filesystem>
+#include <map>
 #include <stdexcept>
 #include <system_error>
 
+#include "cli_checks.h"
 #include "exit_codes.h"
+#include "sim/io/one_line.h"
+#include "tracker/param_error.h"
 #include "sim/io/json.h"
 #include "sim/calibration/calibration_run.h"
 #include "sim/io/atomic_file.h"
@@ -38,7 +42,8 @@ void AddCalibrateCommand(CLI::App& app, CalibrateCliState& st) {
   c->add_option("--threshold-factor", st.threshold_factor,
                 "Static detector: variance threshold factor");
   c->add_option("--min-interval-s", st.min_interval_s, "Static detector: shortest pose, s");
-  c->add_option("--seed", st.seed, "Seed of the random solvers (acor, aco_paper)");
+  c->add_option("--seed", st.seed, "Seed of the random solvers (acor, aco_paper)")
+      ->check(SeedValidator());
 }
 
 int RunCalibrate(const CalibrateCliState& st) {
@@ -69,10 +74,30 @@ int RunCalibrate(const CalibrateCliState& st) {
     cfg.detector.min_interval_s = st.min_interval_s;
     cfg.Validate();  // the same rules as a scenario's calibration: block
     j = sim::CalibrateRecording(st.csv_path, cfg, st.seed);
+  } catch (const tracker::ParamError& e) {
+    // the fields' options, not the structs' names (the command line is what the user wrote)
+    static const std::map<std::string, std::string> kOption = {
+        {"detector.window_s", "--window-s"},
+        {"detector.acc_noise_mps2", "--acc-noise"},
+        {"detector.threshold_factor", "--threshold-factor"},
+        {"detector.min_interval_s", "--min-interval-s"},
+        {"folds", "--folds"},
+        {"solver", "--solver"},
+        {"objective", "--objective"},
+        {"parameterisation", "--parameterisation"}};
+    const auto it = kOption.find(e.field());
+    std::string what = it != kOption.end() ? it->second : e.field();
+    what += ' ';
+    what += e.requirement();
+    if (e.got()) what += " (got " + sim::FormatNumber(*e.got(), "%.6g") + ")";
+    std::fprintf(stderr, "armsim calibrate: error: %s\n", what.c_str());
+    return kBadInput;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "armsim calibrate: error: %s\n", e.what());
     return kBadInput;
   }
+  for (const auto& w : j["warnings"])
+    std::fprintf(stderr, "armsim calibrate: warning: %s\n", w.get<std::string>().c_str());
   const std::size_t samples = j["samples"].get<std::size_t>();
   const std::string out = st.out_path.empty()
                               ? (fs::path(st.csv_path).parent_path() /

@@ -136,6 +136,9 @@ int Finish(const sim::SweepSpec& spec, const std::vector<std::string>& dirs,
   sim::SweepTally tally;
   try {
     tally = sim::WriteSweepTables(spec, dirs, shard, out, merge);
+  } catch (const sim::InputError& e) {  // a corrupt journal
+    std::fprintf(stderr, "armsim %s: error: %s\n", cmd, e.what());
+    return kBadInput;
   } catch (const std::runtime_error& e) {
     std::fprintf(stderr, "armsim %s: error: %s\n", cmd, e.what());
     return kOutputFailed;

@@ -80,10 +80,10 @@ int RunSingle(const TrackCliState& st) {
     std::fprintf(stderr, "armsim track: %zu rows read, tracked and written in %.2f s (%.2f M/s)\n",
                  res.rows, s, static_cast<double>(res.rows) / s / 1e6);
   }
-  std::printf("%s: %zu samples, %.1f s at %.1f Hz, filter %s: wrote %s (sensor -> %s)\n",
-              st.imu_path.c_str(), res.rows, res.t_last_s - res.t_first_s,
-              res.median_step_s > 0.0 ? 1.0 / res.median_step_s : 0.0, o.filter.c_str(),
-              st.out_path.c_str(), o.enu ? "ENU" : "NED");
+  std::printf("%s: %zu samples, %s s at %s Hz, filter %s: wrote %s (sensor -> %s)\n",
+              st.imu_path.c_str(), res.rows, sim::FormatFixed(res.t_last_s - res.t_first_s).c_str(),
+              sim::FormatFixed(res.median_step_s > 0.0 ? 1.0 / res.median_step_s : 0.0).c_str(),
+              o.filter.c_str(), st.out_path.c_str(), o.enu ? "ENU" : "NED");
   if (!ref) return kOk;
 
   const sim::BroadScore& score = res.score;

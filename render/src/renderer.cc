@@ -14,6 +14,7 @@
 #include "sim/motion/motion_builder.h"
 #include "sim/scenario/data_paths.h"
 #include "sim/scenario/scenario.h"
+#include "sim/io/one_line.h"
 
 namespace armsim::render {
 namespace fs = std::filesystem;
@@ -66,8 +67,9 @@ void RenderOptions::Validate() const {
   };
   side(width, "--width");
   side(height, "--height");
-  if (!(fps > 0.0 && fps <= 240.0))
-    throw OptionError("--fps must be within (0, 240], not " + std::to_string(fps));
+  // below 1 frame a second the encoder refuses the stream (its time base): an option error
+  if (!(fps >= 1.0 && fps <= 240.0))
+    throw OptionError("--fps must be within [1, 240], not " + sim::FormatNumber(fps, "%.6g"));
   if (!(orbit_period_s > 0.0)) throw OptionError("orbit_period_s must be positive");
   if (!(style.trail_s >= 0.0)) throw OptionError("style.trail_s must be ≥ 0");
   if (style.ghost_rgba.empty()) throw OptionError("style.ghost_rgba must not be empty");

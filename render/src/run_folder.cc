@@ -196,6 +196,16 @@ RunData ReadRunFolder(const std::string& dir) {
   for (std::size_t r = 1; r < run.t_s.size(); ++r) {
     if (!(run.t_s[r] > run.t_s[r - 1])) t.Fail(r, "t_s is not strictly increasing");
   }
+  // a file cut at a line boundary parses: its length is checked against the run's own count
+  if (run.metrics.contains("samples") && run.metrics["samples"].is_object() &&
+      run.metrics["samples"].contains("total") &&
+      run.metrics["samples"]["total"].is_number_unsigned()) {
+    const auto total = run.metrics["samples"]["total"].get<std::size_t>();
+    if (t.rows() != total)
+      throw RunFolderError(ts_path + ": " + std::to_string(t.rows()) + " rows, but " +
+                           f.metrics_path + " says the run has " + std::to_string(total) +
+                           " (samples.total): the file is incomplete or not this run's");
+  }
   run.truth = ReadArmStates(t, "true");
   EstimateTrack own;
   own.label = "estimate";

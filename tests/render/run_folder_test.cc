@@ -3,7 +3,9 @@
 #include <gtest/gtest.h>
 
 #include <fstream>
+#include <sstream>
 
+#include "sim/io/json.h"
 #include "sim/model/arm_model.h"
 #include "test_util.h"
 
@@ -141,12 +143,31 @@ TEST(RunFolderTest, ComparisonAddsAGhostAndChecksTheTimes) {
   ASSERT_EQ(run.estimates.size(), 2u);
   EXPECT_NE(run.estimates[1].label.find("run_2s"), std::string::npos) << run.estimates[1].label;
 
+  // a run of another length (its metrics.json agrees with its timeseries.csv)
   const std::string shorter = BrokenCopy("shorter", [](std::string s) {
     s.resize(s.rfind('\n', s.size() - 2) + 1);  // drop the last row
     return s;
   });
+  {
+    std::ifstream in(fs::path(shorter) / "metrics.json");
+    std::stringstream buf;
+    buf << in.rdbuf();
+    sim::Json m = sim::Json::parse(buf.str());
+    m["samples"]["total"] = m["samples"]["total"].get<std::size_t>() - 1;
+    std::ofstream(fs::path(shorter) / "metrics.json") << m.dump(2);
+  }
   const std::string e = ErrorOf([&] { AddComparison(run, shorter); });
   EXPECT_NE(e.find("50 samples"), std::string::npos) << e;
+}
+
+TEST(RunFolderTest, ATimeseriesCutAtALineBoundaryIsRefused) {
+  const std::string cut = BrokenCopy("cut", [](std::string s) {
+    s.resize(s.rfind('\n', s.size() - 2) + 1);  // a whole row short: every line still parses
+    return s;
+  });
+  const std::string e = ErrorOf([&] { ReadRunFolder(cut); });
+  EXPECT_NE(e.find("timeseries.csv: 50 rows, but"), std::string::npos) << e;
+  EXPECT_NE(e.find("says the run has 51 (samples.total)"), std::string::npos) << e;
 }
 
 }  // namespace

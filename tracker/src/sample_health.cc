@@ -33,8 +33,15 @@ SampleHealth::SampleHealth(const SampleHealthParams& params) : params_(params) {
 
 std::uint32_t SampleHealth::Check(const ImuSample& s) {
   std::uint32_t faults = kSampleOk;
-  if (s.gyr_radps.cwiseAbs().maxCoeff() >= kFullScaleFraction * params_.gyro_range_radps ||
-      s.acc_mps2.cwiseAbs().maxCoeff() >= kFullScaleFraction * params_.acc_range_mps2)
+  // a finite value at full scale: a NaN or ±Inf is a non-finite sample (flagged as that by the
+  // reader), not a saturated one
+  const auto at_full_scale = [](const Eigen::Vector3d& v, double range) {
+    for (int i = 0; i < 3; ++i)
+      if (std::isfinite(v[i]) && std::abs(v[i]) >= kFullScaleFraction * range) return true;
+    return false;
+  };
+  if (at_full_scale(s.gyr_radps, params_.gyro_range_radps) ||
+      at_full_scale(s.acc_mps2, params_.acc_range_mps2))
     faults |= kSaturated;
   if (s.gyr_radps.isZero(0.0) && s.acc_mps2.isZero(0.0) && s.mag_uT.isZero(0.0)) faults |= kAllZero;
   // a gyro reading exactly 0 on all three axes is a noise-free source at rest (armsim's ideal

@@ -94,10 +94,8 @@ AllanCurve OverlappingAllan(const std::vector<double>& x, double rate_hz,
     sum += x[i];
   }
   const long double mean = sum / static_cast<long double>(n);
-  // s_j = Σ_{i<j} (x_i − mean) = rate·θ_j minus a linear term that the second difference cancels
-  std::vector<long double> s(n + 1);
-  s[0] = 0.0L;
-  for (std::size_t i = 0; i < n; ++i) s[i + 1] = s[i] + (static_cast<long double>(x[i]) - mean);
+  // y_i = x_i − mean: σ is unchanged by a constant, and the sums below stay small
+  const auto y = [&x, mean](std::size_t i) { return static_cast<long double>(x[i]) - mean; };
 
   const std::size_t m_max = (n - 1) / 2;
   std::vector<std::size_t> ms;
@@ -111,12 +109,21 @@ AllanCurve OverlappingAllan(const std::vector<double>& x, double rate_hz,
   ms.erase(std::unique(ms.begin(), ms.end()), ms.end());
 
   for (std::size_t m : ms) {
-    // IEEE 952 overlapping AVAR with θ = s/rate and τ = m/rate: σ² = Σ d² / (2 m² (n + 1 − 2m))
+    // IEEE 952 overlapping AVAR with θ = s/rate and τ = m/rate: σ² = Σ d² / (2 m² (n + 1 − 2m)),
+    // d_k = s_{k+2m} − 2 s_{k+m} + s_k = b_k − a_k with the window sums a_k = Σ_{k ≤ i < k+m} y_i
+    // and b_k = Σ_{k+m ≤ i < k+2m} y_i, slid by one sample per k (no array of prefix sums: the
+    // record is the only O(n) memory)
     const std::size_t terms = n + 1 - 2 * m;
+    long double a = 0.0L, b = 0.0L;
+    for (std::size_t i = 0; i < m; ++i) a += y(i), b += y(i + m);
     long double acc = 0.0L;
-    for (std::size_t k = 0; k < terms; ++k) {
-      const long double d = s[k + 2 * m] - 2.0L * s[k + m] + s[k];
+    for (std::size_t k = 0;; ++k) {
+      const long double d = b - a;
       acc += d * d;
+      if (k + 1 == terms) break;
+      const long double mid = y(k + m);
+      a += mid - y(k);
+      b += y(k + 2 * m) - mid;
     }
     const long double md = static_cast<long double>(m);
     const long double avar = acc / (2.0L * md * md * static_cast<long double>(terms));

@@ -1,7 +1,13 @@
 #include "sim/io/json.h"
 #include "sim/analysis/allan_report.h"
 
+#include <fcntl.h>
+#include <unistd.h>
+
 #include <algorithm>
+#include <cerrno>
+#include <cstring>
+#include <filesystem>
 #include <cmath>
 #include <cstdio>
 #include <nlohmann/json.hpp>
@@ -11,6 +17,7 @@
 #include "sim/io/errors.h"
 #include "sim/io/imu_csv.h"
 #include "sim/io/one_line.h"
+#include "sim/io/recording_checks.h"
 
 namespace armsim::sim {
 namespace {
@@ -117,24 +124,131 @@ std::string AllanFitJson(const AllanResult& r) {
   return DumpJson(j) + "\n";
 }
 
+namespace {
+
+// One column of doubles spooled to an anonymous temporary file (O_TMPFILE in the temporary
+// folder: it has no name, so nothing is left behind, whatever ends the process), read back whole.
+class SpoolColumn {
+ public:
+  SpoolColumn() {
+    const std::string dir = std::filesystem::temp_directory_path().string();
+    fd_ = ::open(dir.c_str(), O_TMPFILE | O_RDWR | O_EXCL | O_CLOEXEC, 0600);
+    if (fd_ < 0) {  // a file system without O_TMPFILE: a named one, unlinked at once
+      std::string name = dir + "/armsim-allan-XXXXXX";
+      fd_ = ::mkostemp(name.data(), O_CLOEXEC);
+      if (fd_ >= 0) ::unlink(name.c_str());
+    }
+    if (fd_ < 0)
+      throw std::runtime_error("cannot create a temporary file in " + dir + ": " +
+                               std::strerror(errno));
+    buf_.reserve(kBlock);
+  }
+  ~SpoolColumn() { ::close(fd_); }
+  SpoolColumn(const SpoolColumn&) = delete;
+  SpoolColumn& operator=(const SpoolColumn&) = delete;
+  void Add(double v) {
+    buf_.push_back(v);
+    if (buf_.size() == kBlock) Flush();
+  }
+  // the whole column, into `out` (resized)
+  void ReadAll(std::vector<double>& out) {
+    Flush();
+    out.resize(count_);
+    auto* p = reinterpret_cast<char*>(out.data());
+    std::size_t left = count_ * sizeof(double), off = 0;
+    while (left > 0) {
+      const ssize_t n = ::pread(fd_, p + off, left, static_cast<off_t>(off));
+      if (n < 0 && errno == EINTR) continue;
+      if (n <= 0) throw std::runtime_error(std::string("temporary file: read failed: ") +
+                                           (n < 0 ? std::strerror(errno) : "short file"));
+      off += static_cast<std::size_t>(n), left -= static_cast<std::size_t>(n);
+    }
+  }
+
+ private:
+  static constexpr std::size_t kBlock = 8192;
+  void Flush() {
+    const auto* p = reinterpret_cast<const char*>(buf_.data());
+    std::size_t left = buf_.size() * sizeof(double);
+    while (left > 0) {
+      const ssize_t n = ::write(fd_, p, left);
+      if (n < 0 && errno == EINTR) continue;
+      if (n < 0)
+        throw std::runtime_error(std::string("temporary file: write failed: ") +
+                                 std::strerror(errno));
+      p += n, left -= static_cast<std::size_t>(n);
+    }
+    count_ += buf_.size();
+    buf_.clear();
+  }
+  int fd_ = -1;
+  std::vector<double> buf_;
+  std::size_t count_ = 0;
+};
+
+constexpr std::size_t kProgressRows = std::size_t{1} << 21;
+
+}  // namespace
+
 AllanResult AnalyseImuAllanFile(const std::string& csv_path, std::optional<double> rate_hz,
-                                int points_per_decade) {
+                                int points_per_decade, const AllanProgress& progress) {
   AllanResult result;
   try {
     ImuCsvOptions csv_options;
     csv_options.require_mag = false;  // only the inertial axes are analysed
     ImuCsvReport report;
-    const std::vector<tracker::ImuSample> samples = ReadImuCsv(csv_path, csv_options, &report);
-    CheckImuUnits(csv_path, samples, report);  // a recording in g or deg/s is refused
-    if (samples.size() < kMinSamples) {
-      throw InputError(csv_path + ": only " + std::to_string(samples.size()) +
+    ImuUnitsCheck units(csv_path, &report.short_names);  // a recording in g or deg/s is refused
+    // the time steps and the six axes, spooled as the rows come
+    SpoolColumn steps, step_lines, axis[6];  // step i ends at the row of line step_lines[i]
+    std::size_t n = 0;
+    double t_first = 0.0, t_last = 0.0;
+    ForEachImuSample(
+        csv_path, csv_options, &report,
+        [&](const tracker::ImuSample& s, std::size_t line) {
+          units.Add(s, line);
+          if (n == 0) {
+            t_first = s.t_s;
+          } else {
+            steps.Add(s.t_s - t_last);
+            step_lines.Add(static_cast<double>(line));
+          }
+          t_last = s.t_s;
+          for (int k = 0; k < 3; ++k) axis[k].Add(s.gyr_radps[k]), axis[3 + k].Add(s.acc_mps2[k]);
+          ++n;
+          if (progress && n % kProgressRows == 0) progress(n, "");
+        },
+        [&](std::size_t rows) { units.Reserve(rows); });
+    units.Finish();
+    if (n < kMinSamples) {
+      throw InputError(csv_path + ": only " + std::to_string(n) +
                        " samples; the Allan analysis needs at least " +
                        std::to_string(kMinSamples));
     }
-    const double median_rate = MedianRateHz(samples);
-    double rate = median_rate;
-    if (rate_hz) rate = *rate_hz;
-    result = AnalyseImuAllan(samples, rate, points_per_decade);
+    std::vector<double> x;  // one column in memory at a time: the steps, then each axis
+    steps.ReadAll(x);
+    const double dt_med = MedianInPlace(x);  // reorders x
+    steps.ReadAll(x);
+    const double median_rate = dt_med > 0.0 ? 1.0 / dt_med : 0.0;
+    std::size_t irregular = 0, first_gap = 0;
+    double largest = 0.0;
+    GapStats gaps;
+    for (std::size_t i = 0; i < x.size(); ++i) {
+      if (std::abs(x[i] / dt_med - 1.0) > kIrregularStepTol) ++irregular;
+      largest = std::max(largest, x[i]);
+      if (x[i] > kGapFactor * dt_med) {
+        if (gaps.count == 0) first_gap = i;
+        gaps.Add(x[i], 0);
+      }
+    }
+    if (gaps.count > 0) {  // the line the first gap ends at
+      step_lines.ReadAll(x);
+      gaps.first_line = static_cast<std::size_t>(x[first_gap]);
+    }
+    const double rate = rate_hz ? *rate_hz : median_rate;
+    result.n_samples = n;
+    result.duration_s = t_last - t_first;
+    result.rate_hz = rate;
+    result.points_per_decade = points_per_decade;
     result.input_path = csv_path;
     result.rate_from_option = rate_hz.has_value();
     if (rate_hz && std::abs(rate / median_rate - 1.0) > kRateMismatchTol) {
@@ -142,19 +256,27 @@ AllanResult AnalyseImuAllanFile(const std::string& csv_path, std::optional<doubl
                              " Hz differs from the CSV's median rate " +
                              FormatNumber(median_rate, "%.6g") + " Hz");
     }
-    const double dt_med = 1.0 / median_rate;
-    std::size_t irregular = 0;
-    double largest = 0.0;
-    for (std::size_t i = 0; i + 1 < samples.size(); ++i) {
-      const double dt = samples[i + 1].t_s - samples[i].t_s;
-      if (std::abs(dt / dt_med - 1.0) > kIrregularStepTol) ++irregular;
-      largest = std::max(largest, dt);
-    }
     if (irregular > 0) {
       result.notes.push_back(std::to_string(irregular) + " time steps differ from the median " +
                              FormatNumber(dt_med) + " s by more than 10 % (largest " +
                              FormatNumber(largest) +
                              " s): the Allan deviation assumes uniform sampling");
+    }
+    if (gaps.count > 0)
+      result.warnings.push_back(GapWarning(
+          csv_path, gaps, dt_med,
+          "the Allan deviation treats the samples as evenly spaced, so across a gap it is "
+          "wrong; analyse the parts between gaps separately"));
+    const std::vector<double> taus = AllanTaus(n, rate, points_per_decade);
+    for (int k = 0; k < 6; ++k) {
+      AllanAxis a;
+      a.name = std::string(k < 3 ? "gyr_" : "acc_") + "xyz"[k % 3];
+      a.unit = k < 3 ? "radps" : "mps2";
+      if (progress) progress(n, a.name);
+      axis[k].ReadAll(x);
+      a.curve = OverlappingAllan(x, rate, taus);
+      a.fit = FitAllan(a.curve);
+      result.axes.push_back(std::move(a));
     }
   } catch (const InputError&) {
     throw;

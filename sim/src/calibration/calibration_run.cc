@@ -1,3 +1,5 @@
+#include "sim/io/file_names.h"
+#include "sim/io/recording_checks.h"
 #include "sim/calibration/calibration_run.h"
 
 #include <Eigen/LU>
@@ -170,6 +172,8 @@ void CorrectAccelSample(const tracker::AccelCalibration& cal, tracker::ImuSample
 }
 
 tracker::AccelCalibration LoadAccelCalibrationJson(const std::string& path) {
+  if (const std::string why = NotARegularFile(path); !why.empty() && why.rfind("not found", 0) != 0)
+    throw std::runtime_error(path + ": " + why + " (expected a calibration JSON file)");
   std::ifstream in(path);
   if (!in) throw std::runtime_error(path + ": cannot open: " + std::strerror(errno));
   try {
@@ -216,12 +220,26 @@ const std::vector<std::string>& CalibrationMetricPaths() {
 Json CalibrateRecording(const std::string& csv_path, const CalibrationConfig& cfg,
                         std::uint64_t seed) {
   std::vector<tracker::ImuSample> samples;
+  std::vector<std::string> warnings;
   try {
     ImuCsvOptions opt;
     opt.require_mag = false;
     ImuCsvReport report;
     samples = ReadImuCsv(csv_path, opt, &report);
     CheckImuUnits(csv_path, samples, report);  // a recording in g or deg/s is refused
+    // gaps in time: said, not fatal (a user's recording may pause between poses)
+    std::vector<double> dt;
+    dt.reserve(samples.size());
+    for (std::size_t i = 1; i < samples.size(); ++i) dt.push_back(samples[i].t_s - samples[i - 1].t_s);
+    std::vector<double> sorted = dt;
+    const double median = MedianInPlace(sorted);
+    GapStats gaps;
+    for (std::size_t i = 0; i < dt.size(); ++i)
+      if (dt[i] > kGapFactor * median) gaps.Add(dt[i], report.lines[i + 1]);
+    if (gaps.count > 0)
+      warnings.push_back(GapWarning(csv_path, gaps, median,
+                                    "samples are missing there, and a static pose that spans a "
+                                    "gap may join two orientations; check the recording"));
   } catch (const std::runtime_error& e) {
     throw InputError(e.what());
   }
@@ -230,6 +248,7 @@ Json CalibrateRecording(const std::string& csv_path, const CalibrationConfig& cf
   for (const char* k : {"true", "floor_g", "parameter_error"}) j.erase(k);
   j["input"] = csv_path;
   j["samples"] = samples.size();
+  j["warnings"] = warnings;
   j["model"] = "a_m = K·a + b (the paper's eq. 3), a in g; correction a = C·(a_m − b), C = K⁻¹";
   return j;
 }

@@ -32,4 +32,29 @@ bool CanPlaceOutputBeside(const std::string& input) {
   return top != "dev" && top != "proc";
 }
 
+std::string NotARegularFile(const std::string& p) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  const fs::file_status st = fs::status(p, ec);
+  switch (st.type()) {
+    case fs::file_type::regular:
+      return "";
+    case fs::file_type::directory:
+      return "is a folder, not a file";
+    case fs::file_type::fifo:
+      return "is a FIFO (a named pipe), not a file";
+    case fs::file_type::block:
+    case fs::file_type::character:
+      return "is a device, not a file";
+    case fs::file_type::socket:
+      return "is a socket, not a file";
+    case fs::file_type::not_found:
+    case fs::file_type::none:
+      return ec && ec != std::errc::no_such_file_or_directory ? "not found (" + ec.message() + ")"
+                                                               : "not found";
+    default:
+      return "is not a regular file";
+  }
+}
+
 }  // namespace armsim::sim

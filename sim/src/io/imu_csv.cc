@@ -244,7 +244,17 @@ void ParseCsv(const std::string& path, const std::array<Field, N>& fields, const
       short_names += fields[g].short_name;
     }
     const std::string needs = names == short_names ? names : names + " or " + short_names;
-    Fail(path, header_line_no, name_of(f), "missing from the header (needs " + needs + ")");
+    // one column: perhaps another separator (a spreadsheet's ';', a tab)
+    std::string hint;
+    if (header.size() == 1)
+      for (const char sep : {';', '\t', '|'})
+        if (header_line.find(sep) != std::string_view::npos) {
+          hint = std::string("; the header has no ',' but has ") +
+                 (sep == '\t' ? "tabs" : std::string("'") + sep + "'") +
+                 ": the columns must be separated by commas";
+          break;
+        }
+    Fail(path, header_line_no, name_of(f), "missing from the header (needs " + needs + ")" + hint);
   }
   // header column → field (or none)
   const std::size_t ncols = header.size();
@@ -562,7 +572,7 @@ void ImuUnitsCheck::Add(const tracker::ImuSample& s, std::size_t line) {
       throw ImuUnitsError(path_ + ":" + std::to_string(run_line_) + ": columns " +
                           (*short_ ? "gx,gy,gz" : "gyr_x_radps,gyr_y_radps,gyr_z_radps") +
                           ": |angular rate| stays above " + FormatNumber(kDegPerSecondLimit_radps) +
-                          " for " + FormatNumber(s.t_s - run_t_, "%.2f") +
+                          " for " + FormatFixed(s.t_s - run_t_, 2) +
                           " s from this line (up to " + FormatNumber(peak_) +
                           "): expected rad/s; these look like deg/s (multiply by pi/180)");
     }
@@ -578,6 +588,7 @@ void ImuUnitsCheck::Finish() {
   const auto mid = norms2_.begin() + static_cast<std::ptrdiff_t>(norms2_.size() / 2);
   std::nth_element(norms2_.begin(), mid, norms2_.end());
   const double median = std::sqrt(static_cast<double>(*mid));
+  std::vector<float>().swap(norms2_);  // the memory goes back before the caller goes on
   if (median >= kAccMedianMin_mps2 && median <= kAccMedianMax_mps2) return;
   std::string hint;
   if (median >= 0.5 && median <= 2.0) hint = "; these look like g (multiply by 9.80665)";

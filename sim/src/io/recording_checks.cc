@@ -57,13 +57,14 @@ std::string NonFiniteWarning(const std::string& path, const ImuCsvReport& report
          "'): the filter ignores them; their output rows hold the last estimate (flag 1)";
 }
 
-std::string GapWarning(const std::string& path, const GapStats& g, double median_step_s) {
+std::string GapWarning(const std::string& path, const GapStats& g, double median_step_s,
+                       const std::string& consequence) {
   if (g.count == 0) return {};
   return path + ":" + std::to_string(g.first_line) + ": " + std::to_string(g.count) + " gap" +
          (g.count == 1 ? "" : "s") + " in time (step > " + FormatNumber(kGapFactor) +
          " × the median " + FormatNumber(median_step_s) + " s; the first " +
          FormatNumber(g.first_s) + " s before this line, the largest " + FormatNumber(g.largest_s) +
-         " s): the rows after them " + "carry flag 2";
+         " s): " + consequence;
 }
 
 std::vector<std::string> FaultWarnings(const std::string& path, const FaultStats& f) {

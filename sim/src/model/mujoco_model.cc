@@ -1,4 +1,5 @@
 #include "sim/model/mujoco_model.h"
+#include "sim/io/file_names.h"
 #include "sim/io/one_line.h"
 
 #include <array>
@@ -39,12 +40,17 @@ void InstallMujocoErrorHandlers() {
 
 ModelPtr LoadModel(const std::string& path) {
   InstallMujocoErrorHandlers();
-  if (!std::filesystem::is_regular_file(path)) {
-    throw std::runtime_error(path + ": model file not found");
-  }
+  if (const std::string why = NotARegularFile(path); !why.empty())
+    throw std::runtime_error(path + ": model file " + why);
   std::array<char, 1000> error{};
   mjModel* m = mj_loadXML(path.c_str(), nullptr, error.data(), static_cast<int>(error.size()));
-  if (m == nullptr) throw std::runtime_error(path + ": " + error.data());
+  if (m == nullptr) {
+    // MuJoCo's message is lines of its parser's: one line, parts joined by "; "
+    std::string msg = error.data();
+    while (!msg.empty() && (msg.back() == '\n' || msg.back() == ' ')) msg.pop_back();
+    for (std::size_t i; (i = msg.find('\n')) != std::string::npos;) msg.replace(i, 1, "; ");
+    throw std::runtime_error(path + ": " + msg);
+  }
   return ModelPtr(m);
 }
 

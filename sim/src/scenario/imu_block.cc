@@ -229,6 +229,9 @@ void ReadImu(MapReader& r, ImuConfig& imu) {
         cp.is_absolute()
             ? cp.string()
             : (fs::path(r.ctx().file()).parent_path() / cp).lexically_normal().string();
+    if (const std::string why = yaml_reader::NotARegularFile(path);
+        !why.empty() && why.rfind("not found", 0) != 0)
+      r.Check(false, "calibration_file", path + ": " + why);
     std::ifstream in(path);
     if (!in) r.Check(false, "calibration_file", "cannot open " + path);
     try {

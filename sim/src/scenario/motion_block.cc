@@ -11,13 +11,22 @@ namespace fs = std::filesystem;
 
 namespace {
 
+// keyframes in one scenario: ~50 bytes of YAML each, loaded at ~70× (yaml_reader.h)
+constexpr std::size_t kMaxKeyframes = 20000;
+
 void ReadKeyframes(MapReader& r, KeyframesMotionSpec& spec) {
   if (!r.Has("keyframes")) r.Check(false, "keyframes", "required for kind keyframes");
   const YAML::Node list = r.Node("keyframes");
   if (!list.IsSequence() || list.size() == 0)
     r.ctx().Fail(list, r.Key("keyframes"), "expected a non-empty list of keyframes");
-  for (std::size_t i = 0; i < list.size(); ++i) {
-    MapReader k(r.ctx(), list[i], r.Key("keyframes") + "[" + std::to_string(i) + "]");
+  if (list.size() > kMaxKeyframes)
+    r.ctx().Fail(list, r.Key("keyframes"),
+                 std::to_string(list.size()) + " keyframes: at most " +
+                     std::to_string(kMaxKeyframes) + " (a longer motion is several scenarios)");
+  spec.keyframes.reserve(list.size());
+  std::size_t i = 0;
+  for (auto it = list.begin(); it != list.end(); ++it, ++i) {  // not list[i]: a lookup each
+    MapReader k(r.ctx(), *it, r.Key("keyframes") + "[" + std::to_string(i) + "]");
     KeyframeSpec kf;
     k.Get("joints_deg", kf.joints_deg);
     k.Get("move_s", kf.move_s);

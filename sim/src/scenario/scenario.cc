@@ -102,15 +102,9 @@ Scenario LoadScenario(const std::string& path, const std::vector<std::string>& o
   Context ctx(path);
   YAML::Node root;
   {
-    if (IsDirectory(path)) throw ScenarioError(path + ": is a folder, not a scenario file");
-    std::ifstream in(path);
-    if (!in) throw ScenarioError(path + ": cannot open scenario file");
-    std::stringstream buf;
-    buf << in.rdbuf();
-    if (buf.str().find_first_not_of(" \t\r\n") == std::string::npos)
-      throw ScenarioError(path + ": scenario file is empty");
+    const std::string text = yaml_reader::ReadYamlFile(path, "scenario");
     try {
-      root = YAML::Load(buf.str());
+      root = YAML::Load(text);
     } catch (const YAML::ParserException& e) {
       throw ScenarioError(path + ":" + std::to_string(e.mark.line + 1) + ":" +
                           std::to_string(e.mark.column + 1) + ": YAML syntax error: " + e.msg);
@@ -134,8 +128,10 @@ Scenario LoadScenario(const std::string& path, const std::vector<std::string>& o
     // relative to the scenario file, so a scenario folder can be moved as a whole
     sc.model = p.is_absolute() ? p.string()
                                : (fs::path(path).parent_path() / p).lexically_normal().string();
-    if (!IsFile(sc.model))
+    if (const std::string why = yaml_reader::NotARegularFile(sc.model); why.rfind("not found", 0) == 0)
       ctx.Fail(top.Node("model"), "model", "model file not found: " + sc.model);
+    else if (!why.empty())
+      ctx.Fail(top.Node("model"), "model", "model file " + sc.model + " " + why);
   }
   if (top.Has("sim")) {
     MapReader r(ctx, top.Node("sim"), "sim");

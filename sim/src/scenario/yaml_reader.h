@@ -6,17 +6,20 @@
 #include <yaml-cpp/yaml.h>
 
 #include <Eigen/Core>
+#include <charconv>
 #include <cmath>
 #include <cstdint>
 #include <cstdlib>
 #include <exception>
 #include <filesystem>
+#include <fstream>
 #include <set>
 #include <string>
 
 #include "sim/model/arm_model.h"
 #include "sim/motion/motion_spec.h"
 #include "sim/scenario/scenario.h"
+#include "sim/io/file_names.h"
 #include "sim/io/one_line.h"
 
 namespace armsim::sim::yaml_reader {
@@ -65,6 +68,34 @@ inline bool IsDirectory(const std::filesystem::path& p) {
   std::error_code ec;
   return std::filesystem::is_directory(p, ec);
 }
+using sim::NotARegularFile;  // sim/io/file_names.h
+
+/// The largest scenario or sweep file read, bytes: yaml-cpp holds about 70 bytes per byte of
+/// YAML, so this keeps a load under ~150 MB (a scenario at the keyframe limit is ~1 MB).
+inline constexpr std::uintmax_t kMaxYamlFileBytes = std::uintmax_t{2} << 20;
+
+/// The text of the scenario or sweep file `path` (`what`: "scenario", "sweep"); ScenarioError
+/// for anything but a regular file of at most kMaxYamlFileBytes, or an empty one.
+inline std::string ReadYamlFile(const std::string& path, const char* what) {
+  if (const std::string why = NotARegularFile(path); why.rfind("not found", 0) == 0)
+    throw ScenarioError(path + ": cannot open " + what + " file (" + why + ")");
+  else if (!why.empty())
+    throw ScenarioError(path + ": " + why + " (expected a " + what + " file)");
+  std::error_code ec;
+  const std::uintmax_t size = std::filesystem::file_size(path, ec);
+  if (!ec && size > kMaxYamlFileBytes)
+    throw ScenarioError(path + ": " + std::to_string(size) + " bytes: a " + what +
+                        " file is at most " + std::to_string(kMaxYamlFileBytes) + " bytes");
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw ScenarioError(path + ": cannot open " + what + " file");
+  std::string text(static_cast<std::size_t>(ec ? 0 : size), '\0');
+  in.read(text.data(), static_cast<std::streamsize>(text.size()));
+  text.resize(static_cast<std::size_t>(in.gcount()));
+  if (text.find_first_not_of(" \t\r\n") == std::string::npos)
+    throw ScenarioError(path + ": " + what + " file is empty");
+  return text;
+}
+
 inline bool Exists(const std::filesystem::path& p) {
   std::error_code ec;
   return std::filesystem::exists(p, ec);
@@ -125,11 +156,24 @@ class MapReader {
       ctx_.Fail(n, Key(key), "expected true or false, got " + Quoted(s));
   }
   /// A seed: a non-negative integer that a double holds exactly (≤ 2^53).
+  // digits are read exactly (0 … 2^64 − 1); any other number must be a whole one ≤ 2^53, where
+  // a double holds every integer (a larger one would be a rounded, different seed)
   void GetSeed(const char* key, std::uint64_t& out) {
     if (!Has(key)) return;
-    const double v = Number(At(key), Key(key));
+    const YAML::Node n = At(key);
+    if (n.IsScalar() && !n.Scalar().empty() &&
+        n.Scalar().find_first_not_of("0123456789") == std::string::npos) {
+      const std::string& s = n.Scalar();
+      const auto [end, ec] = std::from_chars(s.data(), s.data() + s.size(), out);
+      if (ec != std::errc() || end != s.data() + s.size())
+        ctx_.Fail(n, Key(key), "a seed is at most 18446744073709551615 (2^64 − 1), got " + Quoted(s));
+      return;
+    }
+    const double v = Number(n, Key(key));
     if (v < 0 || v != std::floor(v) || v > 9.007199254740992e15)
-      ctx_.Fail(At(key), Key(key), "expected a non-negative integer");
+      ctx_.Fail(n, Key(key),
+                "expected a whole number 0 … 2^64 − 1 in digits (or a number ≤ 2^53), got " +
+                    Quoted(n.Scalar()));
     out = static_cast<std::uint64_t>(v);
   }
   void Get(const char* key, std::string& out) {

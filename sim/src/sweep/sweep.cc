@@ -223,11 +223,7 @@ SweepSpec LoadSweep(const std::string& path) {
   SweepSpec spec;
   spec.file = path;
   spec.name = fs::path(path).stem().string();
-  if (IsDirectory(path)) throw ScenarioError(path + ": is a folder, not a sweep file");
-  if (!IsFile(path)) throw ScenarioError(path + ": cannot open sweep file");
-  const std::string text = ReadText(path);
-  if (text.find_first_not_of(" \t\r\n") == std::string::npos)
-    throw ScenarioError(path + ": sweep file is empty");
+  const std::string text = yaml_reader::ReadYamlFile(path, "sweep");
   YAML::Node root;
   try {
     root = YAML::Load(text);
@@ -247,7 +243,10 @@ SweepSpec LoadSweep(const std::string& path) {
     const fs::path bp(base);
     spec.base = bp.is_absolute() ? bp.string()
                                  : (fs::path(path).parent_path() / bp).lexically_normal().string();
-    top.Check(IsFile(spec.base), "base", "scenario file not found: " + spec.base);
+    const std::string why = yaml_reader::NotARegularFile(spec.base);
+    top.Check(why.empty(), "base",
+              why.rfind("not found", 0) == 0 ? "scenario file not found: " + spec.base
+                                 : "scenario file " + spec.base + " " + why);
     if (top.Has("set")) {
       const YAML::Node set = top.Node("set");
       if (!set.IsMap()) ctx.Fail(set, "set", "expected a mapping of scenario key paths to values");

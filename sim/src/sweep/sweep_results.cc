@@ -17,6 +17,7 @@
 #include <stdexcept>
 
 #include "sim/io/atomic_file.h"
+#include "sim/io/errors.h"
 
 namespace armsim::sim {
 namespace fs = std::filesystem;
@@ -87,16 +88,29 @@ std::uint64_t ForEachLine(const std::string& path, Fn&& fn) {
   return good_end;
 }
 
+// A journal line as SweepJournal::Append writes it: `run` (index) and `status` ("ok" or "failed")
+// at least. Anything else is a corrupt journal, bad input (exit 2), never a run counted as failed.
 Json ParseLine(const std::string& path, std::uint64_t offset, const std::string& line) {
+  std::string what;
+  Json j;
   try {
-    Json j = Json::parse(line);
-    if (!j.is_object() || !j.contains("run") || !j["run"].is_number_unsigned())
-      throw std::runtime_error("no run index");
-    return j;
+    j = Json::parse(line);
   } catch (const std::exception& e) {
-    throw std::runtime_error(path + ": corrupt journal line at byte " + std::to_string(offset) +
-                             " (" + e.what() + "); move the folder aside and rerun");
+    what = e.what();
   }
+  if (what.empty()) {
+    if (!j.is_object() || !j.contains("run") || !j["run"].is_number_unsigned())
+      what = "no run index";
+    else if (!j.contains("status") || !j["status"].is_string() ||
+             (j["status"] != "ok" && j["status"] != "failed"))
+      what = "no status ok or failed";
+    else if (j["status"] == "ok" && (!j.contains("variants") || !j["variants"].is_array()))
+      what = "an ok run without its variants' metrics";
+  }
+  if (!what.empty())
+    throw InputError(path + ": corrupt journal line at byte " + std::to_string(offset) + " (" +
+                     what + "); move the folder aside and rerun");
+  return j;
 }
 
 Json PlanJson(const SweepSpec& spec, const Shard& shard) {

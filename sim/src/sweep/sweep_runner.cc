@@ -54,6 +54,8 @@ SweepRunSummary RunSweepRuns(const SweepSpec& spec, const SweepRunOptions& opt) 
   std::unique_ptr<SweepJournal> journal;
   try {
     journal = std::make_unique<SweepJournal>(dir);
+  } catch (const InputError&) {
+    throw;  // a corrupt journal: bad input (exit 2)
   } catch (const std::runtime_error& e) {
     throw OutputError(e.what());
   }

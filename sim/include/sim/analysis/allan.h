@@ -55,9 +55,10 @@ struct AllanCurve {
 ///   σ²(τ) = Σ_{k=0}^{n−2m} (θ_{k+2m} − 2θ_{k+m} + θ_k)² / (2 τ² (n + 1 − 2m)),   τ = m/rate.
 /// (IEEE writes the same sum with N = n + 1 angle samples.) Each τ in `taus` is rounded to the
 /// nearest cluster size m; τ that give m < 1 or m > (n − 1)/2, or an m already used, are skipped,
-/// and the result is sorted by m, so `tau_s` holds the τ actually used. O(n) per τ: the prefix
-/// sum of x minus its mean (σ is unchanged by a constant) is kept in long double, so a record of
-/// 10⁶ samples on a large offset with a drift keeps σ to ~1e-14 relative (tested).
+/// and the result is sorted by m, so `tau_s` holds the τ actually used. O(n) per τ and no memory
+/// beyond `x`: the two window sums of x minus its mean (σ is unchanged by a constant) are slid
+/// along in long double, so a record of 10⁶ samples on a large offset with a drift keeps σ to
+/// ~1e-14 relative (tested).
 /// Throws std::invalid_argument for rate_hz not finite and positive, or a non-finite x[i]
 /// (naming i).
 AllanCurve OverlappingAllan(const std::vector<double>& x, double rate_hz,

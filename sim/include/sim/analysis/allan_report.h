@@ -1,6 +1,7 @@
 #pragma once
 
 #include <cstddef>
+#include <functional>
 #include <optional>
 #include <string>
 #include <vector>
@@ -30,6 +31,7 @@ struct AllanResult {
   int points_per_decade = 10;
   std::vector<AllanAxis> axes;     ///< gyr_x, gyr_y, gyr_z, acc_x, acc_y, acc_z, same τ
   std::vector<std::string> notes;  ///< e.g. irregular sampling
+  std::vector<std::string> warnings;  ///< AnalyseImuAllanFile: gaps, one line each
 };
 
 /// Pure part of the command: the Allan curves and fits of the six axes of `samples`.
@@ -43,11 +45,19 @@ std::string AllanCsv(const AllanResult& result);
 /// message. Non-finite values are written as null.
 std::string AllanFitJson(const AllanResult& result);
 
+/// Progress of AnalyseImuAllanFile: `rows` read so far while reading (axis empty), then each
+/// axis as its curve is computed ("gyr_x", ...).
+using AllanProgress = std::function<void(std::size_t rows, const std::string& axis)>;
+
 /// Reads an IMU CSV (sim/io/imu_csv.h; magnetometer optional), checks its units and length (≥ 10
 /// samples) and analyses it at `rate_hz` (empty: 1 / the median time step), with notes on a rate
-/// that differs from the file's and on irregular sampling. Throws InputError (one line naming
-/// file and line).
+/// that differs from the file's, on irregular sampling and on gaps (also in `warnings`, one line
+/// each, for the command to print). Throws InputError (one line naming file and line).
+///
+/// The input is read once, as a stream (a file, a pipe): the six axes are spooled to anonymous
+/// temporary files (no name; gone when the command ends) and analysed one at a time, so memory
+/// is about 8 bytes per row (one axis) whatever the length, not 80 (every sample).
 AllanResult AnalyseImuAllanFile(const std::string& csv_path, std::optional<double> rate_hz,
-                                int points_per_decade);
+                                int points_per_decade, const AllanProgress& progress = {});
 
 }  // namespace armsim::sim

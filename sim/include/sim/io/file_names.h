@@ -23,4 +23,11 @@ std::string SafeFolderName(std::string_view label);
 /// command asks for -o.
 bool CanPlaceOutputBeside(const std::string& input);
 
+/// Why `path` is not a regular file to open ("not found", "not found (File name too long)", "is a
+/// folder, not a file", "is a FIFO
+/// (a named pipe), not a file", "is a device, not a file", ...), or empty when it is one. Follows
+/// symlinks. A FIFO or a device is refused where a file is meant (a scenario, a model, a
+/// calibration): opening a FIFO with no writer blocks for ever, and a device need never end.
+std::string NotARegularFile(const std::string& path);
+
 }  // namespace armsim::sim

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cstddef>
+#include <cmath>
 #include <cstdio>
 #include <string>
 #include <string_view>
@@ -62,6 +63,17 @@ inline std::string Quoted(std::string_view text) {
 inline std::string FormatNumber(double v, const char* fmt = "%.4g") {
   char buf[64];
   std::snprintf(buf, sizeof buf, fmt, v);
+  return buf;
+}
+
+/// `v` with `decimals` fixed decimals while that stays short (|v| < 1e9), else 4 significant
+/// digits: a time or rate from a user's file may be 1e308, which "%.1f" writes with 300 digits.
+inline std::string FormatFixed(double v, int decimals = 1) {
+  char buf[64];
+  if (std::abs(v) < 1e9)
+    std::snprintf(buf, sizeof buf, "%.*f", decimals, v);
+  else
+    std::snprintf(buf, sizeof buf, "%.4g", v);
   return buf;
 }
 

@@ -57,7 +57,9 @@ double MedianInPlace(std::vector<double>& v);
 void CheckSomeFinite(const std::string& path, const ImuCsvReport& report, std::size_t rows);
 
 std::string NonFiniteWarning(const std::string& path, const ImuCsvReport& report);
-std::string GapWarning(const std::string& path, const GapStats& gaps, double median_step_s);
+/// One line on the gaps ("PATH:LINE: N gaps in time (...): CONSEQUENCE"); empty without gaps.
+std::string GapWarning(const std::string& path, const GapStats& gaps, double median_step_s,
+                       const std::string& consequence = "the rows after them carry flag 2");
 std::vector<std::string> FaultWarnings(const std::string& path, const FaultStats& faults);
 
 }  // namespace armsim::sim

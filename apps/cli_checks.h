@@ -1,0 +1,28 @@
+#pragma once
+
+#include <CLI/CLI.hpp>
+#include <charconv>
+#include <cstdint>
+#include <string>
+
+/// Validators for options whose plain CLI11 conversion would accept what it should not.
+namespace armsim::apps {
+
+/// A seed: a whole number 0 … 2^64 − 1 written in digits. CLI11 alone would wrap "-1" and
+/// saturate "2^64" or "1e23" to 2^64 − 1, silently giving another run than the one asked for.
+inline CLI::Validator SeedValidator() {
+  return CLI::Validator(
+      [](std::string& s) -> std::string {
+        std::uint64_t v = 0;
+        const auto [end, ec] = std::from_chars(s.data(), s.data() + s.size(), v);
+        if (s.empty() || s.front() == '-' || s.front() == '+' || ec == std::errc::invalid_argument ||
+            end != s.data() + s.size())
+          return "a seed is a whole number 0 … 18446744073709551615 in digits, got " + s;
+        if (ec == std::errc::result_out_of_range)
+          return "a seed is at most 18446744073709551615 (2^64 − 1), got " + s;
+        return "";
+      },
+      "SEED");
+}
+
+}  // namespace armsim::apps
