@@ -52,7 +52,7 @@ int CmdRun(const std::string& file, std::string out_dir, std::optional<std::uint
   if (out_dir.empty()) out_dir = (fs::path("out") / armsim::sim::SafeFolderName(sc.name)).string();
   if (!quiet) {  // what the run will take, before it starts
     const armsim::sim::RunSize z = armsim::sim::EstimateRunSize(sc);
-    std::fprintf(stderr, "armsim: running %s (%s): %.4g s simulated, about %s to write ...\n",
+    std::fprintf(stderr, "armsim: running %s (%s): %.6g s simulated, about %s to write ...\n",
                  sc.name.c_str(), file.c_str(), z.simulated_s,
                  armsim::sim::FormatBytes(z.output_bytes).c_str());
   }
@@ -111,7 +111,7 @@ int CmdValidate(const std::vector<std::string>& files, const std::vector<std::st
       const armsim::sim::Scenario sc = armsim::sim::LoadScenario(f, overrides);
       armsim::sim::CheckScenarioRunnable(sc, limits);
       const armsim::sim::RunSize z = armsim::sim::EstimateRunSize(sc);
-      std::printf("%s: ok (%s, %zu expectations; %.4g s simulated, about %s to write, %s of "
+      std::printf("%s: ok (%s, %zu expectations; %.6g s simulated, about %s to write, %s of "
                   "memory)\n",
                   f.c_str(), sc.motion_kind.c_str(), sc.expect.size(), z.simulated_s,
                   armsim::sim::FormatBytes(z.output_bytes).c_str(),

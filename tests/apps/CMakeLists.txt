@@ -73,6 +73,13 @@ add_test(NAME apps.long_run
                  ${PROJECT_SOURCE_DIR} "${ARMSIM_SANITIZE}")
 set_tests_properties(apps.long_run PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 600 LABELS "cli;long")
 
+# Limits (docs/errors.md): run sizes checked before a run, streamed and bounded reads, files that
+# are not files, short messages; peak RSS ≤ 200 MB for each (not under sanitizers).
+add_test(NAME apps.limits
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/limits_test.sh $<TARGET_FILE:armsim>
+                 ${PROJECT_SOURCE_DIR} "${ARMSIM_SANITIZE}")
+set_tests_properties(apps.limits PROPERTIES TIMEOUT 600 LABELS cli)
+
 add_test(NAME apps.faults
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/faults_test.sh $<TARGET_FILE:armsim> ${PROJECT_SOURCE_DIR})
 set_tests_properties(apps.faults PROPERTIES TIMEOUT 300 LABELS cli)

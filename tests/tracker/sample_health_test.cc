@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <limits>
 #include <random>
 #include <stdexcept>
 #include <string>
@@ -44,6 +45,27 @@ TEST(SampleHealthTest, SaturationAtFullScaleOnAnyChannel) {
   EXPECT_EQ(h.Check(s), kSampleOk);
   s.acc_mps2.z() = 19.61;
   EXPECT_EQ(h.Check(s), kSaturated);
+}
+
+TEST(SampleHealthTest, NonFiniteValuesAreNotSaturation) {
+  // NaN and ±Inf are what the reader flags as non-finite; they are not a reading at full scale
+  std::mt19937 rng(4);
+  SampleHealth h;
+  for (double bad : {std::numeric_limits<double>::infinity(),
+                     -std::numeric_limits<double>::infinity(),
+                     std::numeric_limits<double>::quiet_NaN()}) {
+    ImuSample s = Noisy(rng, 0.0);
+    s.gyr_radps.x() = bad;
+    EXPECT_EQ(h.Check(s) & kSaturated, 0u) << bad;
+    s = Noisy(rng, 0.01);
+    s.acc_mps2.y() = bad;
+    EXPECT_EQ(h.Check(s) & kSaturated, 0u) << bad;
+  }
+  // a finite full-scale value beside a NaN still is
+  ImuSample s = Noisy(rng, 0.02);
+  s.gyr_radps.x() = std::numeric_limits<double>::quiet_NaN();
+  s.gyr_radps.y() = 40.0;
+  EXPECT_NE(h.Check(s) & kSaturated, 0u);
 }
 
 TEST(SampleHealthTest, FrozenAfterFourIdenticalSamplesAndClearsWhenItMoves) {

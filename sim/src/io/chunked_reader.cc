@@ -56,6 +56,25 @@ bool ChunkedReader::Fill() {
   }
 }
 
+void ChunkedReader::TooLong(std::size_t line) const {
+  throw InputError(path_ + ":" + std::to_string(line) + ": line longer than " +
+                   std::to_string(kMaxLine) +
+                   " bytes (not a text file of lines, or a line without its newline)");
+}
+
+// every line of a window within the limit (one memchr per line: far cheaper than parsing it)
+void ChunkedReader::CheckLines(std::string_view w, std::size_t line) const {
+  const char* p = w.data();
+  const char* const end = w.data() + w.size();
+  while (p < end) {
+    const void* nl = std::memchr(p, '\n', static_cast<std::size_t>(end - p));
+    const char* e = nl != nullptr ? static_cast<const char*>(nl) : end;
+    if (static_cast<std::size_t>(e - p) > kMaxLine) TooLong(line);
+    p = e + 1;
+    ++line;
+  }
+}
+
 std::string_view ChunkedReader::Next(std::size_t line) {
   for (;;) {
     // the last newline in what is unread: the window ends after it
@@ -64,16 +83,15 @@ std::string_view ChunkedReader::Next(std::size_t line) {
       if (b[i - 1] != '\n') continue;
       const std::string_view w(b + begin_, i - begin_);
       begin_ = scanned_ = i;
+      CheckLines(w, line);
       return w;
     }
     scanned_ = filled_;
-    if (filled_ - begin_ > kMaxLine)
-      throw InputError(path_ + ":" + std::to_string(line) + ": line longer than " +
-                       std::to_string(kMaxLine) +
-                       " bytes (not a text file of lines, or a line without its newline)");
+    if (filled_ - begin_ > kMaxLine) TooLong(line);
     if (!Fill()) {  // the end: the last line without its newline, then nothing
       const std::string_view w(b + begin_, filled_ - begin_);
       begin_ = scanned_ = filled_;
+      CheckLines(w, line);
       return w;
     }
   }

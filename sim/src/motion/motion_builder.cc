@@ -86,6 +86,10 @@ std::unique_ptr<Motion> Build(const mjModel* m, const WristPathMotionSpec& spec)
   if (spec.path != "square") throw MotionError("wrist_path: unknown path " + Quoted(spec.path));
   ArmIk ik(m);
   const double moving_s = spec.laps * spec.lap_time_s + spec.ramp_s;
+  // a run is held to far fewer (sim/scenario/run_size.h); this keeps the count an int
+  if (!(IkKnotCount(spec) <= 1e9))
+    throw MotionError("wrist_path: " + FormatNumber(IkKnotCount(spec), "%.3g") +
+                      " IK knots (laps × lap_time_s × ik_rate_hz): too many to solve");
   const int n = static_cast<int>(IkKnotCount(spec));
   const double dt = moving_s / (n - 1);
   std::vector<Eigen::VectorXd> knots;

@@ -65,6 +65,9 @@ void ApplyOverride(YAML::Node root, const std::string& text, Context& ctx) {
   YAML::Node value;
   try {
     value = YAML::Load(text.substr(eq + 1));
+  } catch (const YAML::DeepRecursion& e) {
+    throw ScenarioError("--set " + path + ": bad value: nested more than " +
+                        std::to_string(e.depth() - 1) + " levels deep");
   } catch (const YAML::Exception& e) {
     throw ScenarioError("--set " + path + ": bad value: " + e.msg);
   }
@@ -102,13 +105,7 @@ Scenario LoadScenario(const std::string& path, const std::vector<std::string>& o
   Context ctx(path);
   YAML::Node root;
   {
-    const std::string text = yaml_reader::ReadYamlFile(path, "scenario");
-    try {
-      root = YAML::Load(text);
-    } catch (const YAML::ParserException& e) {
-      throw ScenarioError(path + ":" + std::to_string(e.mark.line + 1) + ":" +
-                          std::to_string(e.mark.column + 1) + ": YAML syntax error: " + e.msg);
-    }
+    root = yaml_reader::ParseYaml(path, yaml_reader::ReadYamlFile(path, "scenario"));
   }
   if (!root.IsMap()) ctx.Fail(root, "(top level)", "a scenario is a mapping of keys");
   for (const auto& o : overrides) ApplyOverride(root, o, ctx);

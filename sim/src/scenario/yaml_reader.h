@@ -3,6 +3,7 @@
 // Internal to armsim::sim: the YAML reading shared by the scenario and sweep parsers — typed
 // getters that name the key on error (FILE:LINE:COL: key: message), and a check that every key in
 // a mapping was understood.
+#include <yaml-cpp/depthguard.h>
 #include <yaml-cpp/yaml.h>
 
 #include <Eigen/Core>
@@ -94,6 +95,23 @@ inline std::string ReadYamlFile(const std::string& path, const char* what) {
   if (text.find_first_not_of(" \t\r\n") == std::string::npos)
     throw ScenarioError(path + ": " + what + " file is empty");
   return text;
+}
+
+/// Parses the text of `path` (ReadYamlFile's); a syntax error is "PATH:LINE:COL: YAML syntax
+/// error: ...". yaml-cpp stops at a nesting depth of a few hundred and calls it "bad file": said
+/// here as what it is.
+inline YAML::Node ParseYaml(const std::string& path, const std::string& text) {
+  try {
+    return YAML::Load(text);
+  } catch (const YAML::DeepRecursion& e) {
+    throw ScenarioError(path + ":" + std::to_string(e.mark.line + 1) + ":" +
+                        std::to_string(e.mark.column + 1) + ": YAML nested more than " +
+                        std::to_string(e.depth() - 1) +
+                        " levels deep (lists or mappings inside each other); a scenario needs a few");
+  } catch (const YAML::ParserException& e) {
+    throw ScenarioError(path + ":" + std::to_string(e.mark.line + 1) + ":" +
+                        std::to_string(e.mark.column + 1) + ": YAML syntax error: " + e.msg);
+  }
 }
 
 inline bool Exists(const std::filesystem::path& p) {

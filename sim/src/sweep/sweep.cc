@@ -224,13 +224,7 @@ SweepSpec LoadSweep(const std::string& path) {
   spec.file = path;
   spec.name = fs::path(path).stem().string();
   const std::string text = yaml_reader::ReadYamlFile(path, "sweep");
-  YAML::Node root;
-  try {
-    root = YAML::Load(text);
-  } catch (const YAML::ParserException& e) {
-    throw ScenarioError(path + ":" + std::to_string(e.mark.line + 1) + ":" +
-                        std::to_string(e.mark.column + 1) + ": YAML syntax error: " + e.msg);
-  }
+  const YAML::Node root = yaml_reader::ParseYaml(path, text);
   const Context ctx(path);
   if (!root.IsMap()) ctx.Fail(root, "(top level)", "a sweep is a mapping of keys");
   {

@@ -2,8 +2,11 @@
 // density read back from synthetic white noise of known density, the axes' names and units,
 // allan.csv and allan_fit.json — and the file front end's errors and rate note.
 #include "sim/analysis/allan_report.h"
+#include "sim/io/imu_csv.h"
 
 #include <gtest/gtest.h>
+
+#include "../test_util.h"
 #include <unistd.h>
 
 #include <cmath>
@@ -225,6 +228,43 @@ TEST_F(AllanFileTest, RateTwoPercentOffTheFilesAddsANote) {
   ASSERT_EQ(r.notes.size(), 1u);
   EXPECT_NE(r.notes[0].find("differs from the CSV's median rate"), std::string::npos) << r.notes[0];
   EXPECT_NE(r.notes[0].find("--rate 102 Hz"), std::string::npos) << r.notes[0];
+}
+
+TEST_F(AllanFileTest, StreamedFileGivesTheInMemoryAnalysis) {
+  // the file is read as a stream and analysed an axis at a time: the same curves and fits as
+  // the analysis of the samples held whole
+  const std::string csv = WriteCsv("rec.csv", 3000);
+  const AllanResult streamed = AnalyseImuAllanFile(csv, std::nullopt, 10);
+  const AllanResult held = AnalyseImuAllan(ReadImuCsv(csv, ImuCsvOptions{false, false}),
+                                           streamed.rate_hz, 10);
+  ASSERT_EQ(streamed.axes.size(), held.axes.size());
+  EXPECT_EQ(AllanCsv(streamed), AllanCsv(held));
+  for (std::size_t k = 0; k < held.axes.size(); ++k) {
+    EXPECT_EQ(streamed.axes[k].fit.white_density, held.axes[k].fit.white_density);
+    EXPECT_EQ(streamed.axes[k].fit.bias_instability, held.axes[k].fit.bias_instability);
+  }
+  EXPECT_EQ(streamed.n_samples, 3000u);
+  EXPECT_TRUE(streamed.warnings.empty());
+}
+
+TEST_F(AllanFileTest, AGapIsAWarningNamingItsLine) {
+  const std::string csv = WriteCsv("rec.csv", 300);
+  std::vector<std::string> lines = testing::ReadLines(csv);
+  for (std::size_t i = 150; i < lines.size(); ++i) {  // line 151 on: 1e6 s later
+    const std::size_t comma = lines[i].find(',');
+    lines[i] = std::to_string(std::stod(lines[i].substr(0, comma)) + 1e6) + lines[i].substr(comma);
+  }
+  {
+    std::ofstream out(csv);
+    for (const std::string& l : lines) out << l << '\n';
+  }
+  std::size_t rows_seen = 0;
+  const AllanResult r = AnalyseImuAllanFile(
+      csv, std::nullopt, 10, [&](std::size_t rows, const std::string&) { rows_seen = rows; });
+  ASSERT_EQ(r.warnings.size(), 1u);
+  EXPECT_NE(r.warnings[0].find("rec.csv:151: 1 gap in time"), std::string::npos) << r.warnings[0];
+  EXPECT_NE(r.warnings[0].find("the largest 1e+06 s"), std::string::npos) << r.warnings[0];
+  EXPECT_EQ(rows_seen, 300u);  // the last call: the axes, with the rows read
 }
 
 }  // namespace

@@ -64,6 +64,13 @@ TEST_F(ScenarioFile, DefaultsAndOverrides) {
   const Scenario sc =
       LoadScenario(Write(kMinimal), {"tracker.variant=paper", "imu.fore.rate_hz=50", "seed=7"});
   EXPECT_EQ(sc.seed, 7u);
+  // digits are read exactly up to 2^64 − 1; a seed is never rounded to another one
+  EXPECT_EQ(LoadScenario(Write(kMinimal), {"seed=9007199254740993"}).seed, 9007199254740993u);
+  EXPECT_EQ(LoadScenario(Write(kMinimal), {"seed=18446744073709551615"}).seed,
+            18446744073709551615u);
+  EXPECT_EQ(LoadScenario(Write(kMinimal), {"seed=1e3"}).seed, 1000u);
+  for (const char* bad : {"seed=18446744073709551616", "seed=-1", "seed=2.5", "seed=1e17"})
+    EXPECT_THROW(LoadScenario(Write(kMinimal), {bad}), ScenarioError) << bad;
   EXPECT_DOUBLE_EQ(sc.fore.rate_hz, 50.0);
   EXPECT_DOUBLE_EQ(sc.upper.rate_hz, 25.0);
   EXPECT_EQ(std::get<tracker::EulerKfParams>(sc.tracker.params.upper).heading,

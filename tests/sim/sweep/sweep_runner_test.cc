@@ -112,6 +112,31 @@ TEST_F(SweepRunnerTest, RunsEverySmokeRunThenRefusesTheFolderUnlessResumed) {
   EXPECT_EQ(Read(dir / "journal.jsonl"), journal);
 }
 
+TEST_F(SweepRunnerTest, ACorruptJournalIsBadInputNotAFailedRun) {
+  Calls calls;
+  SweepRunOptions o = Options("corrupt", calls);
+  RunSweepRuns(Smoke(), o);
+  const fs::path journal = fs::path(o.dir) / "journal.jsonl";
+  const std::string good = Read(journal);
+  o.resume = true;
+  // a line without its status, one with an unknown status, one that is not JSON
+  for (const char* line : {"{\"run\": 0, \"variants\": []}", "{\"run\": 0, \"status\": \"maybe\"}",
+                           "{\"run\": 0, \"status\": \"ok\"}", "not json"}) {
+    SCOPED_TRACE(line);
+    std::ofstream(journal, std::ios::app) << line << "\n";
+    try {
+      RunSweepRuns(Smoke(), o);
+      FAIL() << "a corrupt line was accepted";
+    } catch (const InputError& e) {
+      EXPECT_NE(std::string(e.what()).find("corrupt journal line at byte " +
+                                           std::to_string(good.size())),
+                std::string::npos)
+          << e.what();
+    }
+    std::ofstream(journal, std::ios::trunc) << good;
+  }
+}
+
 TEST_F(SweepRunnerTest, StopRequestedFromTheStartRunsNothing) {
   Calls calls;
   SweepRunOptions o = Options("stopped", calls);

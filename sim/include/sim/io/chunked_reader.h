@@ -36,6 +36,8 @@ class ChunkedReader {
 
  private:
   bool Fill();  // reads once more into the buffer; false at the end of the input
+  [[noreturn]] void TooLong(std::size_t line) const;
+  void CheckLines(std::string_view window, std::size_t line) const;
   std::string path_;
   int fd_ = -1;
   std::optional<std::size_t> file_size_;

@@ -40,9 +40,12 @@ inline std::string OneLine(std::string_view text, std::size_t max_bytes = kMaxMe
     }
   }
   if (i < text.size()) {
-    // not inside a UTF-8 sequence: back to the start of the last character
-    while (!out.empty() && (static_cast<unsigned char>(out.back()) & 0xC0) == 0x80) out.pop_back();
-    if (!out.empty() && static_cast<unsigned char>(out.back()) >= 0xC0) out.pop_back();
+    // cut inside a UTF-8 character (the next byte continues it): drop its first bytes too
+    if ((static_cast<unsigned char>(text[i]) & 0xC0) == 0x80) {
+      while (!out.empty() && (static_cast<unsigned char>(out.back()) & 0xC0) == 0x80)
+        out.pop_back();
+      if (!out.empty() && static_cast<unsigned char>(out.back()) >= 0xC0) out.pop_back();
+    }
     out += "… (";
     out += std::to_string(text.size());
     out += " bytes in all)";
