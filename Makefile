@@ -89,7 +89,8 @@ test-asan: deps
 	  UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
 	  ctest --test-dir $(ASAN_DIR) --output-on-failure -j$(JOBS) --timeout 1800
 
-# libFuzzer targets for the scenario, sweep and IMU CSV readers (docs/fuzzing.md): a separate
+# libFuzzer targets for the scenario, sweep and IMU CSV readers and the line reader under them
+# (docs/fuzzing.md): a separate
 # clang build with AddressSanitizer and UndefinedBehaviorSanitizer, only the fuzz programs and
 # the libraries under them; each target fuzzed FUZZ_SECONDS (CI: 30) after replaying
 # fuzz/regressions/. Exit 1 on a finding.
@@ -99,7 +100,7 @@ fuzz:
 	@test -f $(FUZZ_DIR)/CMakeCache.txt || cmake -S . -B $(FUZZ_DIR) -DCMAKE_BUILD_TYPE=RelWithDebInfo \
 	  -DCMAKE_C_COMPILER=clang -DCMAKE_CXX_COMPILER=clang++ -DARMSIM_FUZZ=ON \
 	  -DARMSIM_SANITIZE=address,undefined -DARMSIM_BUILD_TESTS=OFF -DARMSIM_BUILD_BENCH=OFF
-	cmake --build $(FUZZ_DIR) -j$(JOBS) --target fuzz_scenario fuzz_sweep fuzz_imu_csv
+	cmake --build $(FUZZ_DIR) -j$(JOBS) --target fuzz_scenario fuzz_sweep fuzz_imu_csv fuzz_chunked_reader
 	tools/fuzz.sh $(FUZZ_DIR)/bin $(FUZZ_SECONDS)
 
 bench: build

@@ -107,8 +107,8 @@ int RunAllan(const AllanCliState& state) {
       else
         std::fprintf(stderr, "armsim allan: %s ...\n", axis.c_str());
     };
-    result = sim::AnalyseImuAllanFile(state.csv_path, state.rate_hz, state.points_per_decade,
-                                      progress);
+    result =
+        sim::AnalyseImuAllanFile(state.csv_path, state.rate_hz, state.points_per_decade, progress);
     for (const std::string& w : result.warnings)
       std::fprintf(stderr, "armsim allan: warning: %s\n", w.c_str());
   } catch (const std::exception& e) {

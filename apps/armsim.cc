@@ -8,8 +8,8 @@
 #include <vector>
 
 #include "allan_cmd.h"      // armsim allan
-#include "cli_checks.h"
 #include "calibrate_cmd.h"  // armsim calibrate
+#include "cli_checks.h"
 #include "exit_codes.h"
 #include "regress.h"
 #include "render_cmd.h"  // armsim render / plot / run --video
@@ -111,11 +111,12 @@ int CmdValidate(const std::vector<std::string>& files, const std::vector<std::st
       const armsim::sim::Scenario sc = armsim::sim::LoadScenario(f, overrides);
       armsim::sim::CheckScenarioRunnable(sc, limits);
       const armsim::sim::RunSize z = armsim::sim::EstimateRunSize(sc);
-      std::printf("%s: ok (%s, %zu expectations; %.6g s simulated, about %s to write, %s of "
-                  "memory)\n",
-                  f.c_str(), sc.motion_kind.c_str(), sc.expect.size(), z.simulated_s,
-                  armsim::sim::FormatBytes(z.output_bytes).c_str(),
-                  armsim::sim::FormatBytes(z.memory_bytes).c_str());
+      std::printf(
+          "%s: ok (%s, %zu expectations; %.6g s simulated, about %s to write, %s of "
+          "memory)\n",
+          f.c_str(), sc.motion_kind.c_str(), sc.expect.size(), z.simulated_s,
+          armsim::sim::FormatBytes(z.output_bytes).c_str(),
+          armsim::sim::FormatBytes(z.memory_bytes).c_str());
     } catch (const ScenarioError& e) {
       std::fprintf(stderr, "%s\n", e.what());
       status = kBadInput;

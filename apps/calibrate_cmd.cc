@@ -8,12 +8,12 @@
 
 #include "cli_checks.h"
 #include "exit_codes.h"
-#include "sim/io/one_line.h"
-#include "tracker/param_error.h"
-#include "sim/io/json.h"
 #include "sim/calibration/calibration_run.h"
 #include "sim/io/atomic_file.h"
 #include "sim/io/file_names.h"
+#include "sim/io/json.h"
+#include "sim/io/one_line.h"
+#include "tracker/param_error.h"
 
 namespace armsim::apps {
 namespace fs = std::filesystem;

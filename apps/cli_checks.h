@@ -15,8 +15,8 @@ inline CLI::Validator SeedValidator() {
       [](std::string& s) -> std::string {
         std::uint64_t v = 0;
         const auto [end, ec] = std::from_chars(s.data(), s.data() + s.size(), v);
-        if (s.empty() || s.front() == '-' || s.front() == '+' || ec == std::errc::invalid_argument ||
-            end != s.data() + s.size())
+        if (s.empty() || s.front() == '-' || s.front() == '+' ||
+            ec == std::errc::invalid_argument || end != s.data() + s.size())
           return "a seed is a whole number 0 … 18446744073709551615 in digits, got " + s;
         if (ec == std::errc::result_out_of_range)
           return "a seed is at most 18446744073709551615 (2^64 − 1), got " + s;

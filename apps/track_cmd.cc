@@ -10,10 +10,10 @@
 #include <utility>
 
 #include "exit_codes.h"
-#include "sim/io/json.h"
 #include "sim/calibration/calibration_run.h"
 #include "sim/io/atomic_file.h"
 #include "sim/io/errors.h"
+#include "sim/io/json.h"
 #include "sim/io/one_line.h"
 #include "sim/track/arm_recording.h"
 #include "sim/track/single_imu.h"

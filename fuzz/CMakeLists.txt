@@ -5,7 +5,7 @@
 # - with -DARMSIM_FUZZ=ON and clang, as the libFuzzer program fuzz_<name> (every library is then
 #   instrumented for coverage: -fsanitize=fuzzer-no-link, top-level CMakeLists.txt). `make fuzz`
 #   configures that build, runs each target and reports findings (tools/fuzz.sh).
-set(ARMSIM_FUZZ_TARGETS scenario sweep imu_csv)
+set(ARMSIM_FUZZ_TARGETS scenario sweep imu_csv chunked_reader)
 foreach(name ${ARMSIM_FUZZ_TARGETS})
   set(variants ${name}_replay)
   if(ARMSIM_FUZZ)
@@ -29,6 +29,7 @@ if(ARMSIM_BUILD_TESTS)
   set(seeds_scenario ${PROJECT_SOURCE_DIR}/scenarios)
   set(seeds_sweep ${PROJECT_SOURCE_DIR}/scenarios/sweeps)
   set(seeds_imu_csv ${PROJECT_SOURCE_DIR}/tests/data/broad)
+  set(seeds_chunked_reader ${PROJECT_SOURCE_DIR}/fuzz/regressions/chunked_reader)
   foreach(name ${ARMSIM_FUZZ_TARGETS})
     add_test(NAME fuzz.replay.${name}
              COMMAND fuzz_${name}_replay ${CMAKE_CURRENT_SOURCE_DIR}/regressions/${name}

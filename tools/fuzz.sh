@@ -4,7 +4,7 @@
 # files. A finding (crash, sanitizer report, hang over 10 s, an error message that breaks the
 # one-line contract) is saved under WORK/findings/<target>/ and makes the exit status 1; the
 # reproduce command is printed. The corpus is kept in WORK/corpus/ between runs.
-# Usage: tools/fuzz.sh BIN_DIR SECONDS [TARGET...]   (targets: scenario sweep imu_csv)
+# Usage: tools/fuzz.sh BIN_DIR SECONDS [TARGET...]   (targets: scenario sweep imu_csv chunked_reader)
 # Environment: FUZZ_WORK (default BIN_DIR/../fuzz-work).
 set -uo pipefail
 if [ $# -lt 2 ]; then
@@ -15,7 +15,7 @@ bin=$(cd "$1" && pwd) || exit 2
 seconds=$2
 shift 2
 targets=("$@")
-[ ${#targets[@]} -gt 0 ] || targets=(scenario sweep imu_csv)
+[ ${#targets[@]} -gt 0 ] || targets=(scenario sweep imu_csv chunked_reader)
 src=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 work=${FUZZ_WORK:-$bin/../fuzz-work}
 mkdir -p "$work"
@@ -30,6 +30,11 @@ seed() {  # seed TARGET CORPUS: our own files as the starting corpus
       # the first 4 KB of each recording: header and rows, and a cut last row
       for f in "$src"/tests/data/broad/*.csv "$src"/../shared/data/broad/*.csv; do
         [ -f "$f" ] && head -c 4096 "$f" >"$corpus/$(basename "$f")"
+      done ;;
+    chunked_reader)
+      # two bytes of chunk and line limit, then the start of a recording
+      for f in "$src"/tests/data/broad/*.csv; do
+        { printf '\x07\x50'; head -c 2048 "$f"; } >"$corpus/$(basename "$f")"
       done ;;
   esac
   cp "$src/fuzz/regressions/$t"/* "$corpus"/ 2>/dev/null || true

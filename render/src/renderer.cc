@@ -11,10 +11,10 @@
 #include "render/gl_context.h"
 #include "render/hud.h"
 #include "render/world.h"
+#include "sim/io/one_line.h"
 #include "sim/motion/motion_builder.h"
 #include "sim/scenario/data_paths.h"
 #include "sim/scenario/scenario.h"
-#include "sim/io/one_line.h"
 
 namespace armsim::render {
 namespace fs = std::filesystem;

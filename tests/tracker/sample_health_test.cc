@@ -51,9 +51,9 @@ TEST(SampleHealthTest, NonFiniteValuesAreNotSaturation) {
   // NaN and ±Inf are what the reader flags as non-finite; they are not a reading at full scale
   std::mt19937 rng(4);
   SampleHealth h;
-  for (double bad : {std::numeric_limits<double>::infinity(),
-                     -std::numeric_limits<double>::infinity(),
-                     std::numeric_limits<double>::quiet_NaN()}) {
+  for (double bad :
+       {std::numeric_limits<double>::infinity(), -std::numeric_limits<double>::infinity(),
+        std::numeric_limits<double>::quiet_NaN()}) {
     ImuSample s = Noisy(rng, 0.0);
     s.gyr_radps.x() = bad;
     EXPECT_EQ(h.Check(s) & kSaturated, 0u) << bad;

@@ -1,4 +1,3 @@
-#include "sim/io/json.h"
 #include "sim/analysis/allan_report.h"
 
 #include <fcntl.h>
@@ -6,16 +5,17 @@
 
 #include <algorithm>
 #include <cerrno>
-#include <cstring>
-#include <filesystem>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
+#include <filesystem>
 #include <nlohmann/json.hpp>
 #include <stdexcept>
 
 #include "sim/io/atomic_file.h"
 #include "sim/io/errors.h"
 #include "sim/io/imu_csv.h"
+#include "sim/io/json.h"
 #include "sim/io/one_line.h"
 #include "sim/io/recording_checks.h"
 
@@ -159,8 +159,9 @@ class SpoolColumn {
     while (left > 0) {
       const ssize_t n = ::pread(fd_, p + off, left, static_cast<off_t>(off));
       if (n < 0 && errno == EINTR) continue;
-      if (n <= 0) throw std::runtime_error(std::string("temporary file: read failed: ") +
-                                           (n < 0 ? std::strerror(errno) : "short file"));
+      if (n <= 0)
+        throw std::runtime_error(std::string("temporary file: read failed: ") +
+                                 (n < 0 ? std::strerror(errno) : "short file"));
       off += static_cast<std::size_t>(n), left -= static_cast<std::size_t>(n);
     }
   }

@@ -6,13 +6,13 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "sim/io/one_line.h"
 #include "sim/model/min_jerk.h"
 #include "tracker/calib_solvers.h"
 #include "tracker/param_error.h"
 #include "tracker/rotation.h"
 #include "tracker/static_detector.h"
 #include "tracker/triad_alignment.h"
-#include "sim/io/one_line.h"
 
 namespace armsim::sim {
 

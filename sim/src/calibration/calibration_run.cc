@@ -1,5 +1,3 @@
-#include "sim/io/file_names.h"
-#include "sim/io/recording_checks.h"
 #include "sim/calibration/calibration_run.h"
 
 #include <Eigen/LU>
@@ -11,7 +9,9 @@
 #include <stdexcept>
 
 #include "sim/io/errors.h"
+#include "sim/io/file_names.h"
 #include "sim/io/imu_csv.h"
+#include "sim/io/recording_checks.h"
 #include "tracker/calib_solvers.h"
 #include "tracker/param_error.h"
 
@@ -230,7 +230,8 @@ Json CalibrateRecording(const std::string& csv_path, const CalibrationConfig& cf
     // gaps in time: said, not fatal (a user's recording may pause between poses)
     std::vector<double> dt;
     dt.reserve(samples.size());
-    for (std::size_t i = 1; i < samples.size(); ++i) dt.push_back(samples[i].t_s - samples[i - 1].t_s);
+    for (std::size_t i = 1; i < samples.size(); ++i)
+      dt.push_back(samples[i].t_s - samples[i - 1].t_s);
     std::vector<double> sorted = dt;
     const double median = MedianInPlace(sorted);
     GapStats gaps;

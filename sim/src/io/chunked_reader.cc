@@ -4,6 +4,7 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <cstring>
 #include <utility>
@@ -11,12 +12,12 @@
 #include "sim/io/errors.h"
 
 namespace armsim::sim {
-namespace {
-// room for a chunk after the longest partial line carried over from the last window
-constexpr std::size_t kCapacity = ChunkedReader::kChunk + ChunkedReader::kMaxLine + 1;
-}  // namespace
-
-ChunkedReader::ChunkedReader(std::string path) : path_(std::move(path)) {
+// the buffer: room for a chunk after the longest partial line carried over from the last window
+ChunkedReader::ChunkedReader(std::string path, std::size_t chunk, std::size_t max_line)
+    : path_(std::move(path)),
+      chunk_(std::max<std::size_t>(chunk, 1)),
+      max_line_(max_line),
+      capacity_(chunk_ + max_line_ + 1) {
   fd_ = ::open(path_.c_str(), O_RDONLY | O_CLOEXEC | O_NOCTTY);
   if (fd_ < 0) throw InputError(path_ + ": cannot open: " + std::strerror(errno));
   struct stat st {};
@@ -28,7 +29,7 @@ ChunkedReader::ChunkedReader(std::string path) : path_(std::move(path)) {
     }
     if (S_ISREG(st.st_mode)) file_size_ = static_cast<std::size_t>(st.st_size);
   }
-  buf_.reset(new char[kCapacity]);  // not value-initialised: the bytes are overwritten
+  buf_.reset(new char[capacity_]);  // not value-initialised: the bytes are overwritten
 }
 
 ChunkedReader::~ChunkedReader() {
@@ -42,7 +43,7 @@ bool ChunkedReader::Fill() {
     filled_ -= begin_, scanned_ -= begin_, begin_ = 0;
   }
   for (;;) {
-    const ssize_t n = ::read(fd_, buf_.get() + filled_, kCapacity - filled_);
+    const ssize_t n = ::read(fd_, buf_.get() + filled_, capacity_ - filled_);
     if (n < 0) {
       if (errno == EINTR) continue;
       throw InputError(path_ + ": read error: " + std::strerror(errno));
@@ -58,7 +59,7 @@ bool ChunkedReader::Fill() {
 
 void ChunkedReader::TooLong(std::size_t line) const {
   throw InputError(path_ + ":" + std::to_string(line) + ": line longer than " +
-                   std::to_string(kMaxLine) +
+                   std::to_string(max_line_) +
                    " bytes (not a text file of lines, or a line without its newline)");
 }
 
@@ -69,7 +70,7 @@ void ChunkedReader::CheckLines(std::string_view w, std::size_t line) const {
   while (p < end) {
     const void* nl = std::memchr(p, '\n', static_cast<std::size_t>(end - p));
     const char* e = nl != nullptr ? static_cast<const char*>(nl) : end;
-    if (static_cast<std::size_t>(e - p) > kMaxLine) TooLong(line);
+    if (static_cast<std::size_t>(e - p) > max_line_) TooLong(line);
     p = e + 1;
     ++line;
   }
@@ -87,7 +88,7 @@ std::string_view ChunkedReader::Next(std::size_t line) {
       return w;
     }
     scanned_ = filled_;
-    if (filled_ - begin_ > kMaxLine) TooLong(line);
+    if (filled_ - begin_ > max_line_) TooLong(line);
     if (!Fill()) {  // the end: the last line without its newline, then nothing
       const std::string_view w(b + begin_, filled_ - begin_);
       begin_ = scanned_ = filled_;

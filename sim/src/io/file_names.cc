@@ -51,7 +51,7 @@ std::string NotARegularFile(const std::string& p) {
     case fs::file_type::not_found:
     case fs::file_type::none:
       return ec && ec != std::errc::no_such_file_or_directory ? "not found (" + ec.message() + ")"
-                                                               : "not found";
+                                                              : "not found";
     default:
       return "is not a regular file";
   }

@@ -572,8 +572,8 @@ void ImuUnitsCheck::Add(const tracker::ImuSample& s, std::size_t line) {
       throw ImuUnitsError(path_ + ":" + std::to_string(run_line_) + ": columns " +
                           (*short_ ? "gx,gy,gz" : "gyr_x_radps,gyr_y_radps,gyr_z_radps") +
                           ": |angular rate| stays above " + FormatNumber(kDegPerSecondLimit_radps) +
-                          " for " + FormatFixed(s.t_s - run_t_, 2) +
-                          " s from this line (up to " + FormatNumber(peak_) +
+                          " for " + FormatFixed(s.t_s - run_t_, 2) + " s from this line (up to " +
+                          FormatNumber(peak_) +
                           "): expected rad/s; these look like deg/s (multiply by pi/180)");
     }
   } else {

@@ -64,7 +64,8 @@ void OutputFolder::Publish(const std::vector<std::string>& stale) {
   };
   if (!staged_.empty()) remove(staged_.back().first);
   for (const std::string& name : stale)
-    if (std::none_of(staged_.begin(), staged_.end(), [&](const auto& s) { return s.first == name; }))
+    if (std::none_of(staged_.begin(), staged_.end(),
+                     [&](const auto& s) { return s.first == name; }))
       remove(name);
   for (auto& [name, w] : staged_) w->MoveIntoPlace();
   published_ = true;

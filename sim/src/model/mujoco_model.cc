@@ -1,11 +1,12 @@
 #include "sim/model/mujoco_model.h"
-#include "sim/io/file_names.h"
-#include "sim/io/one_line.h"
 
 #include <array>
 #include <filesystem>
 #include <mutex>
 #include <stdexcept>
+
+#include "sim/io/file_names.h"
+#include "sim/io/one_line.h"
 
 namespace armsim::sim {
 namespace {

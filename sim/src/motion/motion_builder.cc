@@ -3,9 +3,9 @@
 #include <cmath>
 #include <cstdio>
 
+#include "sim/io/one_line.h"
 #include "sim/model/arm_ik.h"
 #include "tracker/rotation.h"
-#include "sim/io/one_line.h"
 
 namespace armsim::sim {
 namespace {
@@ -207,7 +207,8 @@ double MotionDurationS(const MotionSpec& spec, const CalibrationPostureSpec& pos
 }
 
 double IkKnotCount(const WristPathMotionSpec& spec) {
-  return std::max(2.0, std::ceil((spec.laps * spec.lap_time_s + spec.ramp_s) * spec.ik_rate_hz) + 1);
+  return std::max(2.0,
+                  std::ceil((spec.laps * spec.lap_time_s + spec.ramp_s) * spec.ik_rate_hz) + 1);
 }
 
 Eigen::VectorXd HangingPose() { return Eigen::VectorXd::Zero(kArmDof); }

@@ -6,9 +6,9 @@
 #include <vector>
 
 #include "run/run_csv.h"
-#include "sim/io/json.h"
 #include "sim/io/atomic_file.h"
 #include "sim/io/errors.h"
+#include "sim/io/json.h"
 #include "sim/model/arm_model.h"
 #include "sim/run/run.h"
 #include "sim/run/tracker_report.h"

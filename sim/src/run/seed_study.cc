@@ -1,4 +1,3 @@
-#include "sim/io/json.h"
 #include "sim/run/seed_study.h"
 
 #include <algorithm>
@@ -9,8 +8,9 @@
 #include <system_error>
 
 #include "sim/io/atomic_file.h"
-#include "sim/io/output_folder.h"
 #include "sim/io/errors.h"
+#include "sim/io/json.h"
+#include "sim/io/output_folder.h"
 #include "sim/metrics/metric_catalogue.h"
 #include "sim/run/run.h"
 

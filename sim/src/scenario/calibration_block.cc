@@ -3,9 +3,9 @@
 #include <string>
 
 #include "scenario/blocks.h"
+#include "sim/io/one_line.h"
 #include "sim/metrics/metric_catalogue.h"
 #include "sim/metrics/scoring.h"
-#include "sim/io/one_line.h"
 
 namespace armsim::sim::scenario_blocks {
 namespace fs = std::filesystem;

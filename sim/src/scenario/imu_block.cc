@@ -9,8 +9,8 @@
 
 #include "scenario/blocks.h"
 #include "sim/calibration/calibration_run.h"
-#include "sim/scenario/data_paths.h"
 #include "sim/io/one_line.h"
+#include "sim/scenario/data_paths.h"
 
 namespace armsim::sim::scenario_blocks {
 namespace fs = std::filesystem;
@@ -256,8 +256,9 @@ void ReadImu(MapReader& r, ImuConfig& imu) {
     SoftTissueParams& st = imu.soft_tissue;
     auto preset = [&](const YAML::Node& at, const std::string& key, const std::string& name) {
       if (!SoftTissuePreset(name, st))
-        r.ctx().Fail(at, key,
-                     "unknown soft-tissue preset " + Quoted(name) + " (known: none, upper_arm, forearm)");
+        r.ctx().Fail(
+            at, key,
+            "unknown soft-tissue preset " + Quoted(name) + " (known: none, upper_arm, forearm)");
       imu.soft_tissue_preset = name;
     };
     if (n.IsScalar()) {

@@ -74,16 +74,15 @@ RunSize EstimateRunSize(const Scenario& sc) {
           },
           sc.motion),
       "motion");
-  for (const auto& [imu, key] : {std::pair{&sc.upper, "imu.upper.rate_hz"},
-                                 std::pair{&sc.fore, "imu.fore.rate_hz"}}) {
+  for (const auto& [imu, key] :
+       {std::pair{&sc.upper, "imu.upper.rate_hz"}, std::pair{&sc.fore, "imu.fore.rate_hz"}}) {
     const double factor = sc.internal_rate_hz / imu->rate_hz;
     add((2.0 * kDecimatorSpanPeriods * factor + 1.0) * kDecimatorBytesPerTap, key);
   }
   // a `calibration:` fit needs the whole recording: raw and corrected samples, and the truth
   // for the trackers that run on the corrected ones
   if (sc.calibration.enabled)
-    add(z.samples * 2.0 * sizeof(tracker::ImuSample) + upper * sizeof(TruthSample),
-        "calibration");
+    add(z.samples * 2.0 * sizeof(tracker::ImuSample) + upper * sizeof(TruthSample), "calibration");
   return z;
 }
 
@@ -95,9 +94,9 @@ void CheckRunSize(const Scenario& sc, const RunLimits& limits) {
                         ", over the limit of " + Seconds(limits.max_duration_s) +
                         " (raise it with --max-duration S)");
   if (!(z.memory_bytes <= limits.max_memory_bytes))
-    throw ScenarioError((z.memory_key == "motion" ? where : sc.file) + ": " + z.memory_key + ": the run would need about " +
-                        FormatBytes(z.memory_bytes) + " of memory, over the limit of " +
-                        FormatBytes(limits.max_memory_bytes) +
+    throw ScenarioError((z.memory_key == "motion" ? where : sc.file) + ": " + z.memory_key +
+                        ": the run would need about " + FormatBytes(z.memory_bytes) +
+                        " of memory, over the limit of " + FormatBytes(limits.max_memory_bytes) +
                         " (raise it with --max-memory MB)");
 }
 

@@ -11,8 +11,8 @@
 #include <vector>
 
 #include "scenario/blocks.h"
-#include "sim/scenario/data_paths.h"
 #include "sim/io/one_line.h"
+#include "sim/scenario/data_paths.h"
 
 namespace armsim::sim {
 namespace fs = std::filesystem;
@@ -104,9 +104,7 @@ std::string ImuConfig::Description() const {
 Scenario LoadScenario(const std::string& path, const std::vector<std::string>& overrides) {
   Context ctx(path);
   YAML::Node root;
-  {
-    root = yaml_reader::ParseYaml(path, yaml_reader::ReadYamlFile(path, "scenario"));
-  }
+  { root = yaml_reader::ParseYaml(path, yaml_reader::ReadYamlFile(path, "scenario")); }
   if (!root.IsMap()) ctx.Fail(root, "(top level)", "a scenario is a mapping of keys");
   for (const auto& o : overrides) ApplyOverride(root, o, ctx);
 
@@ -125,7 +123,8 @@ Scenario LoadScenario(const std::string& path, const std::vector<std::string>& o
     // relative to the scenario file, so a scenario folder can be moved as a whole
     sc.model = p.is_absolute() ? p.string()
                                : (fs::path(path).parent_path() / p).lexically_normal().string();
-    if (const std::string why = yaml_reader::NotARegularFile(sc.model); why.rfind("not found", 0) == 0)
+    if (const std::string why = yaml_reader::NotARegularFile(sc.model);
+        why.rfind("not found", 0) == 0)
       ctx.Fail(top.Node("model"), "model", "model file not found: " + sc.model);
     else if (!why.empty())
       ctx.Fail(top.Node("model"), "model", "model file " + sc.model + " " + why);

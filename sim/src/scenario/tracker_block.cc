@@ -5,8 +5,8 @@
 #include <variant>
 
 #include "scenario/blocks.h"
-#include "tracker/variants.h"
 #include "sim/io/one_line.h"
+#include "tracker/variants.h"
 
 namespace armsim::sim::scenario_blocks {
 namespace fs = std::filesystem;
@@ -99,7 +99,8 @@ void ReadTracker(MapReader& r, TrackerConfig& t) {
   r.Get("variant", t.variant);
   const std::optional<tracker::ArmTrackerParams> preset = tracker::ArmTrackerVariant(t.variant);
   r.Check(preset.has_value(), "variant",
-          "unknown variant " + Quoted(t.variant) + " (known: " + tracker::ArmTrackerVariantList() + ")");
+          "unknown variant " + Quoted(t.variant) + " (known: " + tracker::ArmTrackerVariantList() +
+              ")");
   t.params = *preset;
   // the keys below tune either filter; `filter:` (default: the variant's) picks the one that runs
   tracker::FilterKind kind = tracker::KindOf(t.params.upper);
@@ -121,7 +122,8 @@ void ReadTracker(MapReader& r, TrackerConfig& t) {
     else if (h == "tilt_compensated")
       kf.heading = tracker::HeadingMode::kTiltCompensated;
     else
-      r.Check(false, "heading", "unknown heading " + Quoted(h) + " (known: paper, tilt_compensated)");
+      r.Check(false, "heading",
+              "unknown heading " + Quoted(h) + " (known: paper, tilt_compensated)");
   }
   std::string integration = "trapezoidal";
   r.Get("integration", integration);

@@ -17,11 +17,11 @@
 #include <set>
 #include <string>
 
+#include "sim/io/file_names.h"
+#include "sim/io/one_line.h"
 #include "sim/model/arm_model.h"
 #include "sim/motion/motion_spec.h"
 #include "sim/scenario/scenario.h"
-#include "sim/io/file_names.h"
-#include "sim/io/one_line.h"
 
 namespace armsim::sim::yaml_reader {
 
@@ -104,10 +104,10 @@ inline YAML::Node ParseYaml(const std::string& path, const std::string& text) {
   try {
     return YAML::Load(text);
   } catch (const YAML::DeepRecursion& e) {
-    throw ScenarioError(path + ":" + std::to_string(e.mark.line + 1) + ":" +
-                        std::to_string(e.mark.column + 1) + ": YAML nested more than " +
-                        std::to_string(e.depth() - 1) +
-                        " levels deep (lists or mappings inside each other); a scenario needs a few");
+    throw ScenarioError(
+        path + ":" + std::to_string(e.mark.line + 1) + ":" + std::to_string(e.mark.column + 1) +
+        ": YAML nested more than " + std::to_string(e.depth() - 1) +
+        " levels deep (lists or mappings inside each other); a scenario needs a few");
   } catch (const YAML::ParserException& e) {
     throw ScenarioError(path + ":" + std::to_string(e.mark.line + 1) + ":" +
                         std::to_string(e.mark.column + 1) + ": YAML syntax error: " + e.msg);
@@ -184,7 +184,8 @@ class MapReader {
       const std::string& s = n.Scalar();
       const auto [end, ec] = std::from_chars(s.data(), s.data() + s.size(), out);
       if (ec != std::errc() || end != s.data() + s.size())
-        ctx_.Fail(n, Key(key), "a seed is at most 18446744073709551615 (2^64 − 1), got " + Quoted(s));
+        ctx_.Fail(n, Key(key),
+                  "a seed is at most 18446744073709551615 (2^64 − 1), got " + Quoted(s));
       return;
     }
     const double v = Number(n, Key(key));

@@ -12,10 +12,10 @@
 
 #include "scenario/yaml_reader.h"
 #include "sim/io/atomic_file.h"
+#include "sim/io/one_line.h"
 #include "sim/metrics/metric_catalogue.h"
 #include "sim/metrics/scoring.h"
 #include "sim/sensors/sensor_model.h"
-#include "sim/io/one_line.h"
 
 namespace armsim::sim {
 namespace fs = std::filesystem;
@@ -240,7 +240,7 @@ SweepSpec LoadSweep(const std::string& path) {
     const std::string why = yaml_reader::NotARegularFile(spec.base);
     top.Check(why.empty(), "base",
               why.rfind("not found", 0) == 0 ? "scenario file not found: " + spec.base
-                                 : "scenario file " + spec.base + " " + why);
+                                             : "scenario file " + spec.base + " " + why);
     if (top.Has("set")) {
       const YAML::Node set = top.Node("set");
       if (!set.IsMap()) ctx.Fail(set, "set", "expected a mapping of scenario key paths to values");
@@ -257,7 +257,8 @@ SweepSpec LoadSweep(const std::string& path) {
       const std::string key = "axes[" + std::to_string(i) + "]";
       spec.axes.push_back(ReadAxis(ctx, axes[i], key));
       if (!names.insert(spec.axes.back().name).second)
-        ctx.Fail(axes[i], key + ".name", "duplicate axis name " + Quoted(spec.axes.back().name) + "");
+        ctx.Fail(axes[i], key + ".name",
+                 "duplicate axis name " + Quoted(spec.axes.back().name) + "");
       for (const std::string& k : spec.axes.back().keys)
         if (!keys.insert(k).second) ctx.Fail(axes[i], key, "key " + Quoted(k) + " is on two axes");
     }

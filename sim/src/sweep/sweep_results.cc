@@ -1,4 +1,3 @@
-#include "sim/io/json.h"
 #include "sim/sweep/sweep_results.h"
 
 #include <fcntl.h>
@@ -18,6 +17,7 @@
 
 #include "sim/io/atomic_file.h"
 #include "sim/io/errors.h"
+#include "sim/io/json.h"
 
 namespace armsim::sim {
 namespace fs = std::filesystem;

@@ -1,4 +1,3 @@
-#include "sim/io/json.h"
 #include "sim/sweep/sweep_runner.h"
 
 #include <algorithm>
@@ -13,8 +12,9 @@
 #include <vector>
 
 #include "sim/io/atomic_file.h"
-#include "sim/io/output_folder.h"
 #include "sim/io/errors.h"
+#include "sim/io/json.h"
+#include "sim/io/output_folder.h"
 #include "sim/model/mujoco_model.h"
 #include "sim/run/run.h"
 

@@ -2,11 +2,8 @@
 // density read back from synthetic white noise of known density, the axes' names and units,
 // allan.csv and allan_fit.json — and the file front end's errors and rate note.
 #include "sim/analysis/allan_report.h"
-#include "sim/io/imu_csv.h"
 
 #include <gtest/gtest.h>
-
-#include "../test_util.h"
 #include <unistd.h>
 
 #include <cmath>
@@ -22,7 +19,9 @@
 #include <string>
 #include <vector>
 
+#include "../test_util.h"
 #include "sim/io/errors.h"
+#include "sim/io/imu_csv.h"
 
 namespace armsim::sim {
 namespace {
@@ -235,8 +234,8 @@ TEST_F(AllanFileTest, StreamedFileGivesTheInMemoryAnalysis) {
   // the analysis of the samples held whole
   const std::string csv = WriteCsv("rec.csv", 3000);
   const AllanResult streamed = AnalyseImuAllanFile(csv, std::nullopt, 10);
-  const AllanResult held = AnalyseImuAllan(ReadImuCsv(csv, ImuCsvOptions{false, false}),
-                                           streamed.rate_hz, 10);
+  const AllanResult held =
+      AnalyseImuAllan(ReadImuCsv(csv, ImuCsvOptions{false, false}), streamed.rate_hz, 10);
   ASSERT_EQ(streamed.axes.size(), held.axes.size());
   EXPECT_EQ(AllanCsv(streamed), AllanCsv(held));
   for (std::size_t k = 0; k < held.axes.size(); ++k) {

@@ -42,8 +42,8 @@ TEST(RunSize, CountsGrowWithTheRunAndTheRates) {
 // The reproductions: values inside each key's range whose run no machine could hold.
 TEST(RunSize, RunsOverTheLimitsAreRefusedAtTheMotionBlock) {
   const std::string sq = testing::SourcePath("scenarios/paper_square.yaml");
-  for (const char* set : {"motion.hold_start_s=3e6", "motion.laps=1000000000",
-                          "motion.lap_time_s=1e9"}) {
+  for (const char* set :
+       {"motion.hold_start_s=3e6", "motion.laps=1000000000", "motion.lap_time_s=1e9"}) {
     SCOPED_TRACE(set);
     const Scenario sc = LoadScenario(sq, {set});
     try {

@@ -128,9 +128,9 @@ TEST_F(SweepRunnerTest, ACorruptJournalIsBadInputNotAFailedRun) {
       RunSweepRuns(Smoke(), o);
       FAIL() << "a corrupt line was accepted";
     } catch (const InputError& e) {
-      EXPECT_NE(std::string(e.what()).find("corrupt journal line at byte " +
-                                           std::to_string(good.size())),
-                std::string::npos)
+      EXPECT_NE(
+          std::string(e.what()).find("corrupt journal line at byte " + std::to_string(good.size())),
+          std::string::npos)
           << e.what();
     }
     std::ofstream(journal, std::ios::trunc) << good;

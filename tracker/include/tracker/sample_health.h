@@ -14,7 +14,8 @@ namespace armsim::tracker {
 /// What SampleHealth::Check reports for one sample (bits, OR-ed).
 enum SampleFault : std::uint32_t {
   kSampleOk = 0u,
-  kSaturated = 1u,  ///< a gyro or accelerometer channel at or beyond its full-scale range (a finite value: NaN and ±Inf are not readings)
+  kSaturated = 1u,  ///< a gyro or accelerometer channel at or beyond its full-scale range (a finite
+                    ///< value: NaN and ±Inf are not readings)
   /// all nine channels bit-identical over frozen_samples samples; a gyro reading exactly 0 on all
   /// axes (a noise-free simulated part at rest) is never called frozen
   kFrozen = 2u,

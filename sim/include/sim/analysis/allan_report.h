@@ -29,8 +29,8 @@ struct AllanResult {
   double rate_hz = 0.0;
   bool rate_from_option = false;  ///< --rate given (else the median time step)
   int points_per_decade = 10;
-  std::vector<AllanAxis> axes;     ///< gyr_x, gyr_y, gyr_z, acc_x, acc_y, acc_z, same τ
-  std::vector<std::string> notes;  ///< e.g. irregular sampling
+  std::vector<AllanAxis> axes;        ///< gyr_x, gyr_y, gyr_z, acc_x, acc_y, acc_z, same τ
+  std::vector<std::string> notes;     ///< e.g. irregular sampling
   std::vector<std::string> warnings;  ///< AnalyseImuAllanFile: gaps, one line each
 };
 

@@ -60,7 +60,7 @@ class AtomicFileWriter {
   std::size_t used_ = 0, written_ = 0;
   int fd_ = -1;
   bool closed_ = false;  // Close()d, not yet moved into place
-  int slot_ = -1;  // in the table of temporaries a SIGINT/SIGTERM removes (-1: none)
+  int slot_ = -1;        // in the table of temporaries a SIGINT/SIGTERM removes (-1: none)
 };
 
 /// A fresh file beside `path` for a writer that is another program (ffmpeg): created

@@ -12,16 +12,18 @@ namespace armsim::sim {
 /// lines: memory stays at about kChunk + kMaxLine bytes whatever the input's size (a 4 GB file,
 /// /dev/zero, `yes | …`), and the caller can check the header before anything more is read.
 ///
-/// A line longer than kMaxLine bytes is refused (InputError, "PATH:LINE: line longer than
-/// 65536 bytes ..."): a CSV row or a scenario line is never that long, and without a newline
-/// (/dev/zero) there is nothing to parse.
+/// A line longer than kMaxLine bytes (newline excluded) is refused (InputError, "PATH:LINE: line
+/// longer than 65536 bytes ..."): a CSV row is never that long, and without a newline (/dev/zero)
+/// there is nothing to parse.
 class ChunkedReader {
  public:
   static constexpr std::size_t kMaxLine = std::size_t{1} << 16;  ///< bytes, newline excluded
   static constexpr std::size_t kChunk = std::size_t{1} << 20;    ///< bytes read at a time
 
-  /// Opens `path` (InputError: a folder, missing, unreadable).
-  explicit ChunkedReader(std::string path);
+  /// Opens `path` (InputError: a folder, missing, unreadable). `chunk` and `max_line` are for
+  /// tests and the fuzz target, which exercise the chunk boundaries with small inputs.
+  explicit ChunkedReader(std::string path, std::size_t chunk = kChunk,
+                         std::size_t max_line = kMaxLine);
   ~ChunkedReader();
   ChunkedReader(const ChunkedReader&) = delete;
   ChunkedReader& operator=(const ChunkedReader&) = delete;
@@ -39,6 +41,7 @@ class ChunkedReader {
   [[noreturn]] void TooLong(std::size_t line) const;
   void CheckLines(std::string_view window, std::size_t line) const;
   std::string path_;
+  std::size_t chunk_, max_line_, capacity_;
   int fd_ = -1;
   std::optional<std::size_t> file_size_;
   std::unique_ptr<char[]> buf_;

@@ -33,7 +33,8 @@ Eigen::VectorXd HangingPose();
 Eigen::VectorXd ReferencePose();
 
 /// The length of the motion BuildMotion(m, spec, posture) builds, s, computed from the spec alone
-/// (nothing is built): a run's size is known before anything is allocated (sim/scenario/run_size.h).
+/// (nothing is built): a run's size is known before anything is allocated
+/// (sim/scenario/run_size.h).
 double MotionDurationS(const MotionSpec& spec, const CalibrationPostureSpec& posture);
 /// The inverse-kinematics knots a wrist path is solved at (one per 1/ik_rate_hz of moving time).
 double IkKnotCount(const WristPathMotionSpec& spec);

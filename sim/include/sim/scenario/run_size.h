@@ -22,7 +22,7 @@ struct RunSize {
 };
 
 struct RunLimits {
-  double max_duration_s = 4.0 * 3600.0;  ///< --max-duration: simulated seconds
+  double max_duration_s = 4.0 * 3600.0;                ///< --max-duration: simulated seconds
   double max_memory_bytes = 4.0 * 1024 * 1024 * 1024;  ///< --max-memory (given in MB)
 };
 
