@@ -9,9 +9,11 @@
 #include "tracker/imu_sample.h"
 
 /// Reading IMU recordings (and BROAD-style orientation references) from CSV, the edge where files
-/// become tracker types. The whole file is mapped (or, for a pipe, read) into one buffer and
-/// parsed in place, with no allocation per row; numbers come out bit-identical to
-/// std::from_chars (a fast path for plain decimals, from_chars itself for the rest).
+/// become tracker types. A file or stream is read in bounded windows of whole lines
+/// (sim/io/chunked_reader.h: the header is checked first, memory does not grow with the input, a
+/// line over 64 KiB is refused) and parsed in place, with no allocation per row; numbers come out
+/// bit-identical to std::from_chars (a fast path for plain decimals, from_chars itself for the
+/// rest).
 namespace armsim::sim {
 
 /// Columns are found by header name, in any order; other columns are ignored. Each field takes
