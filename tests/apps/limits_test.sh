@@ -143,7 +143,7 @@ printf '<mujoco><worldbody></worldbody></mujocoX>' >"$tmp/bad.xml"
 printf 'name: m\nmotion: {kind: elbow_cycles, count: 1}\nmodel: %s\n' "$tmp/bad.xml" >"$tmp/badxml.yaml"
 measured "$armsim" validate "$tmp/badxml.yaml"
 refused "a broken MJCF" "XML parse error"
-check "... without a literal \\n" bash -c "! grep -q 'n' <<<\"\$(grep -o '[\\\\]n' '$tmp/err')\""
+check "... without a literal \\n" bash -c "! grep -qF '\\n' '$tmp/err'"
 run "$armsim" calibrate "$tmp/sq/imu_upper.csv" -o "$tmp/cal.json" --window-s -1
 check "calibrate --window-s -1 exits 2" test "$rc" -eq 2
 check "... naming the option" grep -q "error: --window-s must be > 0" "$tmp/err"
