@@ -5,6 +5,8 @@
 #include <cstdint>
 #include <string>
 
+#include "sim/io/one_line.h"
+
 /// Validators for options whose plain CLI11 conversion would accept what it should not.
 namespace armsim::apps {
 
@@ -17,9 +19,10 @@ inline CLI::Validator SeedValidator() {
         const auto [end, ec] = std::from_chars(s.data(), s.data() + s.size(), v);
         if (s.empty() || s.front() == '-' || s.front() == '+' ||
             ec == std::errc::invalid_argument || end != s.data() + s.size())
-          return "a seed is a whole number 0 … 18446744073709551615 in digits, got " + s;
+          return "a seed is a whole number 0 … 18446744073709551615 in digits, got " +
+                 sim::Quoted(s);
         if (ec == std::errc::result_out_of_range)
-          return "a seed is at most 18446744073709551615 (2^64 − 1), got " + s;
+          return "a seed is at most 18446744073709551615 (2^64 − 1), got " + sim::Quoted(s);
         return "";
       },
       "SEED");
