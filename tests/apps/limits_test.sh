@@ -128,15 +128,19 @@ measured timeout 10 "$armsim" track --imu "$tmp/sq/imu_upper.csv" --calibration 
 refused "a FIFO as --calibration" "is a FIFO (a named pipe), not a file"
 
 # 16: messages
-printf 'name: "a\\xffb"\nmodel: %s/models/arm.xml\nmotion: {kind: elbow_cycles, count: 1}\n' \
-  "$src" >"$tmp/latin.yaml"
 printf 'name: a\xffb\ndescription: c\xfed\nmodel: %s/models/arm.xml\nmotion: {kind: elbow_cycles, count: 1}\n' \
   "$src" >"$tmp/bytes.yaml"
 run "$armsim" run "$tmp/bytes.yaml" -o "$tmp/bytes" -q
 check "a name of non-UTF-8 bytes runs" test "$rc" -eq 0
-check "... and its metrics.json is UTF-8 JSON" \
-  python3 -c "import json,sys; json.load(open(sys.argv[1], encoding='utf-8'))" "$tmp/bytes/metrics.json"
-python3 -c "print('name: deep\nmotion: ' + '[' * 10000 + ']' * 10000)" >"$tmp/deep.yaml"
+check "... and its metrics.json is UTF-8" iconv -f UTF-8 -t UTF-8 -o /dev/null "$tmp/bytes/metrics.json"
+check "... with U+FFFD for the bytes" grep -q "\"scenario\": \"a$(printf '\xef\xbf\xbd')b\"" \
+  "$tmp/bytes/metrics.json"
+{
+  printf 'name: deep\nmotion: '
+  head -c 10000 /dev/zero | tr '\0' '['
+  head -c 10000 /dev/zero | tr '\0' ']'
+  echo
+} >"$tmp/deep.yaml"
 measured "$armsim" validate "$tmp/deep.yaml"
 refused "10000-deep YAML" "YAML nested more than 499 levels deep"
 printf '<mujoco><worldbody></worldbody></mujocoX>' >"$tmp/bad.xml"
