@@ -80,6 +80,12 @@ add_test(NAME apps.limits
                  ${PROJECT_SOURCE_DIR} "${ARMSIM_SANITIZE}")
 set_tests_properties(apps.limits PROPERTIES TIMEOUT 600 LABELS cli)
 
+# The console excerpts in README.md and docs/ are what the binary prints (tools/docs-figures.sh).
+add_test(NAME apps.docs_figures
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/docs_figures_test.sh $<TARGET_FILE:armsim>
+                 ${PROJECT_SOURCE_DIR})
+set_tests_properties(apps.docs_figures PROPERTIES TIMEOUT 300 LABELS cli)
+
 add_test(NAME apps.faults
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/faults_test.sh $<TARGET_FILE:armsim> ${PROJECT_SOURCE_DIR})
 set_tests_properties(apps.faults PROPERTIES TIMEOUT 300 LABELS cli)
