@@ -43,7 +43,7 @@ std::string FindFfmpeg() {
     if (IsExecutable(candidate)) return candidate;
   }
   throw OutputError(
-      "ffmpeg not found on PATH: videos and PNGs are encoded by ffmpeg; install it "
+      "ffmpeg not found on PATH: videos are encoded by ffmpeg (PNGs are not); install it "
       "(apt-get install ffmpeg) or point $ARMSIM_FFMPEG at it");
 }
 
