@@ -242,7 +242,12 @@ int main(int argc, char** argv) {
   } catch (const CLI::CallForVersion& e) {
     return app.exit(e);
   } catch (const CLI::ParseError& e) {
-    std::fprintf(stderr, "armsim: error: %s (see armsim --help)\n", e.what());
+    // the help of the command the options were for, when the first word names one
+    std::string help = "armsim --help";
+    if (argc > 1 && argv[1][0] != '-')
+      for (CLI::App* sub : app.get_subcommands([](CLI::App*) { return true; }))
+        if (sub->check_name(argv[1])) help = "armsim " + sub->get_name() + " --help";
+    std::fprintf(stderr, "armsim: error: %s (see %s)\n", e.what(), help.c_str());
     return kBadInput;
   }
 

@@ -86,4 +86,9 @@ cp "$tmp/bad.yaml" "$tmp/suite/zbad.yaml"
 run "$armsim" regress "$tmp/suite"
 check "regress with bad input exits 2" test "$rc" -eq 2
 
+# an option error points at the help of the command it was for
+run "$armsim" track --imu "$src/tests/data/broad/01_undisturbed_slow_rotation_A_30-46s_imu.csv"
+check "track without -o exits 2" test "$rc" -eq 2
+check "... pointing at armsim track --help" grep -q "(see armsim track --help)" "$tmp/err"
+
 finish

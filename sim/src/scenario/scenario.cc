@@ -71,24 +71,74 @@ void ApplyOverride(YAML::Node root, const std::string& text, Context& ctx) {
   } catch (const YAML::Exception& e) {
     throw ScenarioError("--set " + path + ": bad value: " + e.msg);
   }
-  std::vector<std::string> parts;
+  // the path: keys separated by '.', each key with optional list indices (keyframes[2])
+  struct Part {
+    std::string key;
+    std::vector<std::size_t> index;
+  };
+  std::vector<Part> parts;
   std::stringstream ss(path);
   for (std::string p; std::getline(ss, p, '.');) {
-    if (p.empty()) throw ScenarioError("--set " + path + ": empty key in path");
-    parts.push_back(p);
-  }
-  std::vector<YAML::Node> chain{root};
-  for (std::size_t i = 0; i + 1 < parts.size(); ++i) {
-    YAML::Node next = chain.back()[parts[i]];
-    if (next && !next.IsMap())
-      throw ScenarioError("--set " + path + ": " + Quoted(parts[i]) + " is not a mapping");
-    if (!next) {
-      chain.back()[parts[i]] = YAML::Node(YAML::NodeType::Map);
-      next = chain.back()[parts[i]];
+    Part part;
+    const auto bracket = p.find('[');
+    part.key = p.substr(0, bracket);
+    if (part.key.empty()) throw ScenarioError("--set " + path + ": empty key in path");
+    for (std::size_t at = bracket; at != std::string::npos;) {
+      const auto close = p.find(']', at);
+      const std::string digits = close == std::string::npos ? "" : p.substr(at + 1, close - at - 1);
+      if (digits.empty() || digits.size() > 9 ||
+          digits.find_first_not_of("0123456789") != std::string::npos ||
+          (close + 1 < p.size() && p[close + 1] != '['))
+        throw ScenarioError("--set " + path + ": " + Quoted(p) +
+                            ": a list item is written key[N], N from 0");
+      part.index.push_back(std::stoul(digits));
+      at = close + 1 < p.size() ? close + 1 : std::string::npos;
     }
-    chain.push_back(next);
+    parts.push_back(part);
   }
-  chain.back()[parts.back()] = value;
+  // the node of key `part` under `node`, then its list items; lists are never grown
+  const auto item = [&](YAML::Node node, const Part& part) {
+    std::string where = part.key;
+    for (std::size_t k : part.index) {
+      if (!node.IsSequence())
+        throw ScenarioError("--set " + path + ": " + Quoted(where) + " is not a list");
+      if (k >= node.size())
+        throw ScenarioError("--set " + path + ": " + Quoted(where) + " has " +
+                            std::to_string(node.size()) + " items (0 … " +
+                            std::to_string(node.size() - 1) + ")");
+      node.reset(node[k]);
+      where += "[" + std::to_string(k) + "]";
+    }
+    return node;
+  };
+  YAML::Node at = root;
+  for (std::size_t i = 0; i + 1 < parts.size(); ++i) {
+    YAML::Node next = at[parts[i].key];
+    if (!next) {
+      if (!parts[i].index.empty())
+        throw ScenarioError("--set " + path + ": " + Quoted(parts[i].key) + " is not in the file");
+      at[parts[i].key] = YAML::Node(YAML::NodeType::Map);
+      next = at[parts[i].key];
+    }
+    next.reset(item(next, parts[i]));  // rebinds (operator= would assign into the node)
+    if (!next.IsMap())
+      throw ScenarioError("--set " + path + ": " + Quoted(parts[i].key) + " is not a mapping");
+    at.reset(next);
+  }
+  const Part& last = parts.back();
+  if (last.index.empty()) {
+    at[last.key] = value;
+  } else {
+    YAML::Node list = at[last.key];
+    if (!list)
+      throw ScenarioError("--set " + path + ": " + Quoted(last.key) + " is not in the file");
+    Part up = last;
+    up.index.pop_back();
+    YAML::Node parent = item(list, up);
+    if (!parent.IsSequence() || last.index.back() >= parent.size())
+      (void)item(parent, Part{last.key, {last.index.back()}});  // the error: not a list, too short
+    parent[last.index.back()] = value;
+  }
   ctx.overridden.insert(path);
 }
 
@@ -103,9 +153,14 @@ std::string ImuConfig::Description() const {
 
 Scenario LoadScenario(const std::string& path, const std::vector<std::string>& overrides) {
   Context ctx(path);
-  YAML::Node root;
-  { root = yaml_reader::ParseYaml(path, yaml_reader::ReadYamlFile(path, "scenario")); }
+  YAML::Node root = yaml_reader::ParseYaml(path, yaml_reader::ReadYamlFile(path, "scenario"));
   if (!root.IsMap()) ctx.Fail(root, "(top level)", "a scenario is a mapping of keys");
+  // a sweep file given to run or validate
+  if (const YAML::Node& croot = root; croot["base"] && croot["axes"] && !croot["motion"])
+    throw ScenarioError(path +
+                        ": a sweep file (it has base: and axes:), not a scenario: run it with "
+                        "armsim sweep " +
+                        path);
   for (const auto& o : overrides) ApplyOverride(root, o, ctx);
 
   Scenario sc;

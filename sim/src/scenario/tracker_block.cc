@@ -160,7 +160,7 @@ void ReadTracker(MapReader& r, TrackerConfig& t) {
   else
     t.params.upper = t.params.fore = kf;
   if (r.Has("constraints")) {
-    MapReader c(r.ctx(), r.Node("constraints"), r.Key("constraints"));
+    MapReader c(r.ctx(), r.Node("constraints"), r.Key("constraints"), "mode");
     ReadConstraints(c, t);
   }
   r.Get("warm_start_s", t.params.warm_start_s);

@@ -123,10 +123,18 @@ inline bool Exists(const std::filesystem::path& p) {
 /// in the file was understood.
 class MapReader {
  public:
-  MapReader(const Context& ctx, const YAML::Node& node, std::string path)
+  /// `scalar_key`: the key a single value in place of the mapping most likely meant (a
+  /// `tracker.constraints: none` meant `tracker.constraints.mode: none`): named in the error.
+  MapReader(const Context& ctx, const YAML::Node& node, std::string path,
+            const char* scalar_key = nullptr)
       : ctx_(ctx), node_(node), path_(std::move(path)) {
-    if (!node.IsMap())
-      ctx_.Fail(node, path_.empty() ? "(top level)" : path_, "expected a mapping of keys");
+    if (node.IsMap()) return;
+    std::string what = "expected a mapping of keys";
+    if (node.IsScalar() && scalar_key != nullptr) {
+      what += ", got " + Quoted(node.Scalar()) + ": did you mean " + path_ + "." + scalar_key +
+              ": " + OneLine(node.Scalar(), kMaxQuotedBytes) + "?";
+    }
+    ctx_.Fail(node, path_.empty() ? "(top level)" : path_, what);
   }
   /// Checks the keys (Finish) unless an exception is already on its way. A function that
   /// returns a value must call Finish() itself before returning: when a destructor throws after

@@ -259,6 +259,42 @@ TEST_F(ScenarioFile, OverrideErrorsPointAtTheOverride) {
   EXPECT_NE(ErrorOf(kMinimal, {"name.x=1"}).find("'name' is not a mapping"), std::string::npos);
 }
 
+TEST_F(ScenarioFile, OverridesReachListItems) {
+  const std::string kf =
+      "name: kf\nmotion:\n  kind: keyframes\n  keyframes:\n"
+      "    - {joints_deg: {elbow_flexion: 10}, hold_s: 1}\n"
+      "    - {joints_deg: {elbow_flexion: 80}, move_s: 2, hold_s: 1}\n";
+  const Scenario sc = LoadScenario(Write(kf), {"motion.keyframes[1].hold_s=4"});
+  const auto& frames = std::get<KeyframesMotionSpec>(sc.motion).keyframes;
+  ASSERT_EQ(frames.size(), 2u);
+  EXPECT_EQ(frames[0].hold_s, 1.0);
+  EXPECT_EQ(frames[1].hold_s, 4.0);
+  EXPECT_EQ(frames[1].move_s, 2.0);
+  // a whole item replaced
+  const Scenario whole =
+      LoadScenario(Write(kf), {"motion.keyframes[0]={joints_deg: {elbow_flexion: 30}}"});
+  EXPECT_EQ(std::get<KeyframesMotionSpec>(whole.motion).keyframes[0].hold_s, 0.0);
+  // an error in an overridden item points at the override
+  EXPECT_NE(ErrorOf(kf, {"motion.keyframes[1].hold_s=-1"}).find("--set motion.keyframes[1].hold_s"),
+            std::string::npos);
+  EXPECT_NE(ErrorOf(kf, {"motion.keyframes[2].hold_s=1"}).find("'keyframes' has 2 items (0 … 1)"),
+            std::string::npos);
+  EXPECT_NE(ErrorOf(kf, {"motion.keyframes[x].hold_s=1"}).find("a list item is written key[N]"),
+            std::string::npos);
+  EXPECT_NE(ErrorOf(kf, {"motion.kind[0]=1"}).find("'kind' is not a list"), std::string::npos);
+}
+
+TEST_F(ScenarioFile, HintsForCommonSlips) {
+  EXPECT_NE(ErrorOf(kMinimal, {"tracker.constraints=none"})
+                .find("--set tracker.constraints: expected a mapping of keys, got 'none': did you "
+                      "mean tracker.constraints.mode: none?"),
+            std::string::npos);
+  EXPECT_NE(ErrorOf("name: s\nbase: ../x.yaml\naxes: []\n")
+                .find("a sweep file (it has base: and axes:), not a scenario: run it with armsim "
+                      "sweep"),
+            std::string::npos);
+}
+
 TEST(Scenarios, MissingFile) {
   try {
     LoadScenario("/nonexistent/scenario.yaml");
