@@ -71,6 +71,7 @@ render::RenderOptions OptionsFrom(const RenderCliState& st) {
   o.orbit = st.orbit;
   o.quality = render::ParseQuality(st.quality).value_or(render::Quality::kFast);
   o.hud = !st.no_hud;
+  o.still = st.still_s.has_value();
   o.Validate();
   return o;
 }

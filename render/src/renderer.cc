@@ -57,12 +57,12 @@ std::optional<Quality> ParseQuality(const std::string& name) {
 }
 
 void RenderOptions::Validate() const {
-  const auto side = [](int v, const char* name) {
+  const auto side = [this](int v, const char* name) {
     if (v < kMinSidePx || v > kMaxSidePx)
       throw OptionError(std::string(name) + " must be within 16 … 4096 px, not " +
                         std::to_string(v));
-    if (v % 2 != 0)
-      throw OptionError(std::string(name) + " must be even (H.264 yuv420p), not " +
+    if (v % 2 != 0 && !still)  // a PNG still has no such limit
+      throw OptionError(std::string(name) + " must be even for a video (H.264 yuv420p), not " +
                         std::to_string(v));
   };
   side(width, "--width");

@@ -7,6 +7,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <fstream>
 #include <set>
 
 #include "render/camera.h"
@@ -246,6 +247,26 @@ TEST(RendererTest, VideoAndStillEndToEnd) {
   const std::string png = (testing::ScratchDir() / "s.png").string();
   RenderStill(run, Small(), 1.0, png);
   EXPECT_GT(std::filesystem::file_size(png), 1000u);
+
+  // a still has no H.264 limit: an odd size is drawn at that size (the PNG's IHDR says so)
+  RenderOptions odd = Small();
+  odd.still = true;
+  odd.width = 321;
+  odd.height = 179;
+  EXPECT_NO_THROW(odd.Validate());
+  const std::string odd_png = (testing::ScratchDir() / "odd.png").string();
+  RenderStill(run, odd, 1.0, odd_png);
+  std::ifstream in(odd_png, std::ios::binary);
+  unsigned char head[24] = {};
+  in.read(reinterpret_cast<char*>(head), sizeof head);
+  const auto be32 = [&](int at) {
+    return (unsigned{head[at]} << 24) | (unsigned{head[at + 1]} << 16) |
+           (unsigned{head[at + 2]} << 8) | unsigned{head[at + 3]};
+  };
+  EXPECT_EQ(be32(16), 321u);
+  EXPECT_EQ(be32(20), 179u);
+  odd.still = false;  // the same size for a video: refused
+  EXPECT_THROW(odd.Validate(), OptionError);
 }
 
 }  // namespace

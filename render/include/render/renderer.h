@@ -32,9 +32,10 @@ class OptionError : public std::invalid_argument {
 };
 
 struct RenderOptions {
-  int width = 1280;   ///< px, even, 16 … 4096
-  int height = 720;   ///< px, even, 16 … 4096
-  double fps = 30.0;  ///< video frames per second, (0, 240]
+  int width = 1280;    ///< px, 16 … 4096; even for a video (H.264 yuv420p), any for a still
+  int height = 720;    ///< px, as width
+  double fps = 30.0;   ///< video frames per second, [1, 240]
+  bool still = false;  ///< one PNG frame (RenderStill): no video constraint on the size
   CameraPreset camera = CameraPreset::kFront;
   bool orbit = false;            ///< turn the camera about the scene
   double orbit_period_s = 20.0;  ///< one turn takes this long (video time)
