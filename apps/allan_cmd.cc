@@ -6,6 +6,7 @@
 #include <stdexcept>
 #include <system_error>
 
+#include "cli_checks.h"
 #include "exit_codes.h"
 #include "render/allan_plot.h"
 #include "sim/analysis/allan_report.h"
@@ -79,6 +80,7 @@ void AddAllanCommand(CLI::App& app, AllanCliState& state) {
   cmd->add_option("--points-per-decade", state.points_per_decade, "tau points per decade")
       ->check(CLI::Range(1, 100));
   cmd->add_flag("-q,--quiet", state.quiet, "No progress on stderr");
+  AddTimeUnitOption(cmd, state.time_unit);
   state.command = cmd;
 }
 
@@ -107,8 +109,8 @@ int RunAllan(const AllanCliState& state) {
       else
         std::fprintf(stderr, "armsim allan: %s ...\n", axis.c_str());
     };
-    result =
-        sim::AnalyseImuAllanFile(state.csv_path, state.rate_hz, state.points_per_decade, progress);
+    result = sim::AnalyseImuAllanFile(state.csv_path, state.rate_hz, state.points_per_decade,
+                                      progress, TimeUnitOf(state.time_unit));
     for (const std::string& w : result.warnings)
       std::fprintf(stderr, "armsim allan: warning: %s\n", w.c_str());
   } catch (const std::exception& e) {

@@ -16,6 +16,7 @@ struct AllanCliState {
   std::optional<double> rate_hz;  ///< Hz; empty: 1 / median time step of the CSV
   int points_per_decade = 10;     ///< τ points per decade, 1 … 100
   bool quiet = false;             ///< -q: no progress on stderr
+  std::string time_unit = "s";    ///< --time-unit
   CLI::App* command = nullptr;    ///< set by AddAllanCommand; dispatch when `*command` is true
 };
 

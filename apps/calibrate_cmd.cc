@@ -44,6 +44,7 @@ void AddCalibrateCommand(CLI::App& app, CalibrateCliState& st) {
   c->add_option("--min-interval-s", st.min_interval_s, "Static detector: shortest pose, s");
   c->add_option("--seed", st.seed, "Seed of the random solvers (acor, aco_paper)")
       ->check(SeedValidator());
+  AddTimeUnitOption(c, st.time_unit);
 }
 
 int RunCalibrate(const CalibrateCliState& st) {
@@ -73,7 +74,7 @@ int RunCalibrate(const CalibrateCliState& st) {
     cfg.detector.threshold_factor = st.threshold_factor;
     cfg.detector.min_interval_s = st.min_interval_s;
     cfg.Validate();  // the same rules as a scenario's calibration: block
-    j = sim::CalibrateRecording(st.csv_path, cfg, st.seed);
+    j = sim::CalibrateRecording(st.csv_path, cfg, st.seed, TimeUnitOf(st.time_unit));
   } catch (const tracker::ParamError& e) {
     // the fields' options, not the structs' names (the command line is what the user wrote)
     static const std::map<std::string, std::string> kOption = {

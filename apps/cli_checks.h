@@ -6,6 +6,7 @@
 #include <string>
 
 #include "sim/io/one_line.h"
+#include "sim/io/recording_checks.h"
 
 /// Validators for options whose plain CLI11 conversion would accept what it should not.
 namespace armsim::apps {
@@ -26,6 +27,22 @@ inline CLI::Validator SeedValidator() {
         return "";
       },
       "SEED");
+}
+
+/// --time-unit s|ms|us|ns: the unit of a recording's time column (sim::TimeUnitSeconds).
+inline CLI::Option* AddTimeUnitOption(CLI::App* cmd, std::string& unit) {
+  return cmd
+      ->add_option("--time-unit", unit,
+                   "Unit of the CSV's time column: s (default), ms, us or ns; a median step over "
+                   "1 s is refused as a unit mistake")
+      ->check(CLI::IsMember({"s", "ms", "us", "ns"}));
+}
+
+/// Seconds per unit of a --time-unit name CLI11 has checked.
+inline double TimeUnitOf(const std::string& unit) {
+  double s = 1.0;
+  sim::TimeUnitSeconds(unit, s);
+  return s;
 }
 
 }  // namespace armsim::apps

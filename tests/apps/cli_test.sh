@@ -86,6 +86,22 @@ cp "$tmp/bad.yaml" "$tmp/suite/zbad.yaml"
 run "$armsim" regress "$tmp/suite"
 check "regress with bad input exits 2" test "$rc" -eq 2
 
+# times in milliseconds: refused with the unit it looks like, read with --time-unit ms
+awk -F, 'BEGIN { OFS = ","; CONVFMT = "%.17g" } NR > 1 { $1 = $1 * 1000 } { print }' \
+  "$tmp/a/imu_upper.csv" >"$tmp/ms.csv"
+for cmd in "track --imu $tmp/ms.csv -o $tmp/ms_q.csv" "allan $tmp/ms.csv -o $tmp/ms_allan" \
+  "calibrate $tmp/ms.csv -o $tmp/ms_cal.json" "track --upper $tmp/ms.csv --fore $tmp/ms.csv -o $tmp/ms_arm"; do
+  run "$armsim" $cmd
+  check "${cmd%% *} on times in ms exits 2" test "$rc" -eq 2
+  check "... naming the unit" grep -q "median time step is 40 s (0.025 Hz): no IMU records that slowly, so the times are not in seconds; if they are milliseconds, give --time-unit ms" "$tmp/err"
+done
+check "... and writes nothing" test ! -e "$tmp/ms_q.csv" -a ! -e "$tmp/ms_allan" -a ! -e "$tmp/ms_cal.json"
+run "$armsim" track --imu "$tmp/ms.csv" -o "$tmp/ms_q.csv" --time-unit ms -q
+check "track --time-unit ms reads them" test "$rc" -eq 0
+check "... as seconds" grep -q "25.0 Hz" "$tmp/out"
+run "$armsim" track --imu "$tmp/ms.csv" -o "$tmp/ms_q.csv" --time-unit hours -q
+check "--time-unit hours exits 2" test "$rc" -eq 2
+
 # an option error points at the help of the command it was for
 run "$armsim" track --imu "$src/tests/data/broad/01_undisturbed_slow_rotation_A_30-46s_imu.csv"
 check "track without -o exits 2" test "$rc" -eq 2

@@ -474,7 +474,7 @@ void ParseImuCsv(const std::string& path, const ImuCsvOptions& options, ImuCsvRe
   ParseCsv(path, fields, "t_s,gyr_x_radps,...,mag_z_uT or t,gx,...,mz", &r.short_names, on_reserve,
            [&](const std::array<double, 10>& v, std::size_t line, int first_nonfinite) {
              tracker::ImuSample s;
-             s.t_s = v[0];
+             s.t_s = v[0] * options.time_unit_s;
              s.gyr_radps = {v[1], v[2], v[3]};
              s.acc_mps2 = {v[4], v[5], v[6]};
              s.mag_uT = {v[7], v[8], v[9]};

@@ -13,8 +13,9 @@ constexpr unsigned kFaultFlags[3] = {kFlagSaturated, kFlagFrozen, kFlagAllZero};
 
 }  // namespace
 
-ImuCsvOptions TrackedRecordingCsvOptions() {
+ImuCsvOptions TrackedRecordingCsvOptions(double time_unit_s) {
   ImuCsvOptions opt;
+  opt.time_unit_s = time_unit_s;
   opt.require_mag = true;
   opt.allow_nonfinite = true;
   return opt;
@@ -33,6 +34,37 @@ unsigned FaultStats::Add(std::uint32_t faults, std::size_t line) {
 void GapStats::Add(double dt_s, std::size_t line) {
   if (count++ == 0) first_line = line, first_s = dt_s;
   largest_s = std::max(largest_s, dt_s);
+}
+
+void CheckPlausibleStep(const std::string& path, double median_step_s, double time_unit_s) {
+  if (!(median_step_s > 1.0 / kMinRecordingRateHz)) return;
+  const double raw = median_step_s / time_unit_s;  // in the column's own unit
+  std::string what;
+  if (time_unit_s == 1.0) {
+    const char* unit = raw < 1e3 ? "ms" : raw < 1e6 ? "us" : "ns";
+    const char* name = raw < 1e3 ? "milliseconds" : raw < 1e6 ? "microseconds" : "nanoseconds";
+    what = std::string("the times are not in seconds; if they are ") + name +
+           ", give --time-unit " + unit;
+  } else {
+    what = "the times are not in the --time-unit given";
+  }
+  throw InputError(path + ": the median time step is " + FormatNumber(median_step_s) + " s (" +
+                   FormatNumber(1.0 / median_step_s) + " Hz): no IMU records that slowly, so " +
+                   what);
+}
+
+bool TimeUnitSeconds(const std::string& name, double& seconds) {
+  if (name == "s")
+    seconds = 1.0;
+  else if (name == "ms")
+    seconds = 1e-3;
+  else if (name == "us")
+    seconds = 1e-6;
+  else if (name == "ns")
+    seconds = 1e-9;
+  else
+    return false;
+  return true;
 }
 
 double MedianInPlace(std::vector<double>& v) {

@@ -258,5 +258,31 @@ TEST(FaultWarningsTest, Frozen) {
   EXPECT_TRUE(EndsWith(w[0], "flag 512")) << w[0];
 }
 
+TEST(RecordingChecks, APlausibleStepAndTheUnitAMistakeLooksLike) {
+  EXPECT_NO_THROW(CheckPlausibleStep("f.csv", 0.04, 1.0));
+  EXPECT_NO_THROW(CheckPlausibleStep("f.csv", 1.0, 1.0));  // 1 Hz: the slowest accepted
+  const auto message = [](double step, double unit) {
+    try {
+      CheckPlausibleStep("f.csv", step, unit);
+    } catch (const InputError& e) {
+      return std::string(e.what());
+    }
+    return std::string("(accepted)");
+  };
+  EXPECT_NE(message(40.0, 1.0).find("f.csv: the median time step is 40 s (0.025 Hz)"),
+            std::string::npos);
+  EXPECT_NE(message(40.0, 1.0).find("if they are milliseconds, give --time-unit ms"),
+            std::string::npos);
+  EXPECT_NE(message(4000.0, 1.0).find("--time-unit us"), std::string::npos);
+  EXPECT_NE(message(4e7, 1.0).find("--time-unit ns"), std::string::npos);
+  EXPECT_NE(message(40.0, 1e-3).find("not in the --time-unit given"), std::string::npos);
+  double s = 0.0;
+  EXPECT_TRUE(TimeUnitSeconds("ms", s));
+  EXPECT_EQ(s, 1e-3);
+  EXPECT_TRUE(TimeUnitSeconds("ns", s));
+  EXPECT_EQ(s, 1e-9);
+  EXPECT_FALSE(TimeUnitSeconds("h", s));
+}
+
 }  // namespace
 }  // namespace armsim::sim

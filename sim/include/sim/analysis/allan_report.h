@@ -57,7 +57,9 @@ using AllanProgress = std::function<void(std::size_t rows, const std::string& ax
 /// The input is read once, as a stream (a file, a pipe): the six axes are spooled to anonymous
 /// temporary files (no name; gone when the command ends) and analysed one at a time, so memory
 /// is about 8 bytes per row (one axis) whatever the length, not 80 (every sample).
+/// `time_unit_s`: seconds per unit of the time column (--time-unit).
 AllanResult AnalyseImuAllanFile(const std::string& csv_path, std::optional<double> rate_hz,
-                                int points_per_decade, const AllanProgress& progress = {});
+                                int points_per_decade, const AllanProgress& progress = {},
+                                double time_unit_s = 1.0);
 
 }  // namespace armsim::sim

@@ -65,9 +65,11 @@ tracker::AccelCalibration LoadAccelCalibrationJson(const std::string& path);
 /// A user's recording fitted with `cfg` (`armsim calibrate`): reads the IMU CSV at `csv_path`
 /// (magnetometer optional; a recording in g or deg/s is refused), runs RunCalibration without a
 /// known truth (no floor, no parameter error) and adds the input, sample count and model to the
-/// JSON. Throws InputError (one line naming file and line) for a bad recording.
+/// JSON, with a `warnings` list (gaps in time). `time_unit_s`: seconds per unit of the time
+/// column (--time-unit). Throws InputError (one line naming file and line) for a bad recording,
+/// a median step over 1 s included (CheckPlausibleStep).
 Json CalibrateRecording(const std::string& csv_path, const CalibrationConfig& cfg,
-                        std::uint64_t seed);
+                        std::uint64_t seed, double time_unit_s = 1.0);
 
 /// The numeric metric paths RunCalibration can write (for `expect:`).
 const std::vector<std::string>& CalibrationMetricPaths();

@@ -31,6 +31,9 @@ struct ImuCsvOptions {
   /// error: the sample keeps that value (the filters ignore non-finite samples) and the row is
   /// counted in ImuCsvReport. The time column must be finite either way. Default false (strict).
   bool allow_nonfinite = false;
+  /// Seconds per unit of the time column (`--time-unit`: 1e-3 for milliseconds): t_s is the
+  /// column times this. The column is still read and checked as written.
+  double time_unit_s = 1.0;
 };
 
 /// What the reader saw besides the samples (ReadImuCsv's optional out-parameter).

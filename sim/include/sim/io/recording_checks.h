@@ -48,10 +48,22 @@ struct GapStats {
 
 /// How a recording to be tracked is read: the magnetometer required, NaN/Inf rows kept (they are
 /// flagged, not fatal).
-ImuCsvOptions TrackedRecordingCsvOptions();
+ImuCsvOptions TrackedRecordingCsvOptions(double time_unit_s = 1.0);
 
 /// The median of `v`, which it reorders; 0 for an empty v.
 double MedianInPlace(std::vector<double>& v);
+
+/// The slowest rate a recording is taken to have: no MEMS IMU delivers below 1 Hz (the same
+/// floor as a scenario's `imu.*.rate_hz`), so a slower median step means the times are not in the
+/// unit assumed.
+constexpr double kMinRecordingRateHz = 1.0;
+
+/// Throws InputError when the median time step is longer than 1 / kMinRecordingRateHz, saying
+/// which --time-unit the column's magnitude suggests (`time_unit_s`: the unit assumed).
+void CheckPlausibleStep(const std::string& path, double median_step_s, double time_unit_s);
+
+/// Seconds per unit for a --time-unit name (s, ms, us, ns); false for another name.
+bool TimeUnitSeconds(const std::string& name, double& seconds);
 
 /// Throws InputError when every one of `rows` rows has a NaN/Inf value.
 void CheckSomeFinite(const std::string& path, const ImuCsvReport& report, std::size_t rows);
