@@ -1,6 +1,7 @@
 // armsim: the command-line front end of the harness. Exit status: 0 success, 1 an expectation
 // missed, 2 bad input (scenario, option, file), 3 an output could not be written.
 #include <CLI/CLI.hpp>
+#include <algorithm>
 #include <cstdio>
 #include <filesystem>
 #include <optional>
@@ -85,8 +86,11 @@ int CmdRun(const std::string& file, std::string out_dir, std::optional<std::uint
   std::printf("results in %s/ (metrics.json, timeseries.csv, imu_upper.csv, imu_fore.csv%s)\n",
               out_dir.c_str(), m.contains("comparison") ? ", comparison.md" : "");
   if (m.contains("comparison")) {
+    int width = 32;  // the names' column: as wide as the longest name
     for (const auto& r : m["comparison"])
-      std::printf("  %-32s wrist %7.3f cm  elbow %7.3f cm  upper %6.2f°  fore %6.2f°\n",
+      width = std::max(width, static_cast<int>(r["name"].get<std::string>().size()));
+    for (const auto& r : m["comparison"])
+      std::printf("  %-*s wrist %7.3f cm  elbow %7.3f cm  upper %6.2f°  fore %6.2f°\n", width,
                   r["name"].get<std::string>().c_str(), r["wrist_rmse_cm"].get<double>(),
                   r["elbow_rmse_cm"].get<double>(), r["upper_rmse_deg"].get<double>(),
                   r["fore_rmse_deg"].get<double>());

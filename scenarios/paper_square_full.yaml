@@ -57,7 +57,7 @@ compare:
   - {name: armsim constraints none, tracker: {variant: armsim, alignment: posture, constraints: {mode: none}}}
   - {name: armsim constraints reject, tracker: {variant: armsim, alignment: posture, constraints: {mode: reject}}}
   - {name: armsim constraints pseudo_measurement, tracker: {variant: armsim, alignment: posture, constraints: {mode: pseudo_measurement}}}
-  - {name: armsim before this change, tracker: {variant: armsim, alignment: posture, smoothing_s: 0, constraints: {mode: pseudo_measurement}, quat: {acc_lp_tau_s: 1, mag_ref_settle_s: 0}}}
+  - {name: "armsim pseudo_measurement, acc 1 s, unsmoothed", tracker: {variant: armsim, alignment: posture, smoothing_s: 0, constraints: {mode: pseudo_measurement}, quat: {acc_lp_tau_s: 1, mag_ref_settle_s: 0}}}
 # Bounds (docs/accuracy.md): wrist ≤ 0.85 cm and elbow ≤ 0.6 cm on every one of 10 seeds: met.
 # `armsim run --seeds 10`: wrist median 0.586, worst 0.644 cm; elbow 0.434 / 0.565 cm (with 2 s
 # holds: 0.643 / 0.776 and 0.449 / 0.522 cm).
