@@ -195,7 +195,7 @@ int main(int argc, char** argv) {
       "regress",
       "Run every scenario, print a table, write JUnit XML; exit 1 if any expectation fails");
   regress->add_option("inputs", ropt.inputs, "Scenario files or folders (default: scenarios/)");
-  regress->add_option("-j,--jobs", ropt.jobs, "Scenarios run in parallel")
+  regress->add_option("-j,--jobs", ropt.jobs, "Scenarios run in parallel (default: every core)")
       ->check(CLI::Range(1, 256));
   regress->add_option("--junit", ropt.junit_path, "Write a JUnit XML report here");
   regress->add_option("-o,--out", ropt.out_dir, "Also write each run's results folder under here");

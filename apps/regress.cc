@@ -1,7 +1,9 @@
 #include "regress.h"
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
+#include <thread>
 
 #include "exit_codes.h"
 #include "sim/io/atomic_file.h"
@@ -23,9 +25,10 @@ int Regress(const RegressOptions& opt) {
       return kBadInput;
     }
   }
+  const int jobs =
+      opt.jobs > 0 ? opt.jobs : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   const std::vector<sim::RegressOutcome> outs = sim::RunRegression(
-      files, opt.overrides, opt.out_dir, opt.jobs,
-      [&](std::size_t done, const sim::RegressOutcome& o) {
+      files, opt.overrides, opt.out_dir, jobs, [&](std::size_t done, const sim::RegressOutcome& o) {
         std::fprintf(stderr, "[%zu/%zu] %s %s\n", done, files.size(), o.name.c_str(),
                      o.error ? "ERROR" : (o.failures.empty() ? "pass" : "FAIL"));
       });

@@ -7,9 +7,9 @@ namespace armsim::apps {
 
 struct RegressOptions {
   std::vector<std::string> inputs;  ///< scenario files or folders (their *.yaml)
-  int jobs = 1;
-  std::string junit_path;  ///< empty: no JUnit report
-  std::string out_dir;     ///< empty: run folders are not written
+  int jobs = 0;                     ///< scenarios run at once; 0: every core (as `sweep`)
+  std::string junit_path;           ///< empty: no JUnit report
+  std::string out_dir;              ///< empty: run folders are not written
   std::vector<std::string> overrides;
 };
 
