@@ -3,6 +3,8 @@
 #include <fcntl.h>
 #include <unistd.h>
 
+#include <Eigen/Core>
+#include <Eigen/Geometry>
 #include <algorithm>
 #include <cerrno>
 #include <cmath>
@@ -10,6 +12,7 @@
 #include <cstring>
 #include <filesystem>
 #include <nlohmann/json.hpp>
+#include <numbers>
 #include <stdexcept>
 
 #include "sim/io/atomic_file.h"
@@ -189,6 +192,51 @@ class SpoolColumn {
 
 constexpr std::size_t kProgressRows = std::size_t{1} << 21;
 
+// Is the sensor still? The accelerometer's direction, averaged over each second, against its
+// direction over the whole record: a tilt of 2° moves gravity by 34 mg on an axis, about a
+// hundred times a MEMS accelerometer's noise averaged over a second (ADXL345: ~0.3 mg), and far
+// more than a bias drifts, so a larger swing is the sensor moving — and the Allan deviation then
+// measures the motion, not the noise.
+constexpr double kStillBlock_s = 1.0;
+constexpr double kStillAngleDeg = 2.0;
+
+class StillnessCheck {
+ public:
+  void Add(double t_s, const Eigen::Vector3d& acc) {
+    if (!acc.allFinite()) return;
+    if (count_ == 0) t0_ = t_s;
+    const auto block = static_cast<long long>(std::floor((t_s - t0_) / kStillBlock_s));
+    if (block != block_ && n_ > 0) EndBlock();
+    block_ = block;
+    sum_ += acc, total_ += acc;
+    ++n_, ++count_;
+  }
+  // the largest angle, degrees, of a second's mean direction from the whole record's, and when
+  double LargestSwingDeg(double& at_s) {
+    if (n_ > 0) EndBlock();
+    const Eigen::Vector3d mean = total_.normalized();
+    double largest = 0.0;
+    for (const auto& [t, dir] : blocks_) {
+      const double deg =
+          std::atan2(dir.cross(mean).norm(), dir.dot(mean)) * 180.0 / std::numbers::pi;
+      if (deg > largest) largest = deg, at_s = t;
+    }
+    return largest;
+  }
+
+ private:
+  void EndBlock() {
+    if (sum_.norm() > 0.0) blocks_.emplace_back(t0_ + block_ * kStillBlock_s, sum_.normalized());
+    sum_.setZero();
+    n_ = 0;
+  }
+  double t0_ = 0.0;
+  long long block_ = 0;
+  std::size_t n_ = 0, count_ = 0;
+  Eigen::Vector3d sum_ = Eigen::Vector3d::Zero(), total_ = Eigen::Vector3d::Zero();
+  std::vector<std::pair<double, Eigen::Vector3d>> blocks_;  // 32 bytes a second of record
+};
+
 }  // namespace
 
 AllanResult AnalyseImuAllanFile(const std::string& csv_path, std::optional<double> rate_hz,
@@ -205,6 +253,7 @@ AllanResult AnalyseImuAllanFile(const std::string& csv_path, std::optional<doubl
     SpoolColumn steps, step_lines, axis[6];  // step i ends at the row of line step_lines[i]
     std::size_t n = 0;
     double t_first = 0.0, t_last = 0.0;
+    StillnessCheck still;
     ForEachImuSample(
         csv_path, csv_options, &report,
         [&](const tracker::ImuSample& s, std::size_t line) {
@@ -217,6 +266,7 @@ AllanResult AnalyseImuAllanFile(const std::string& csv_path, std::optional<doubl
           }
           t_last = s.t_s;
           for (int k = 0; k < 3; ++k) axis[k].Add(s.gyr_radps[k]), axis[3 + k].Add(s.acc_mps2[k]);
+          still.Add(s.t_s, s.acc_mps2);
           ++n;
           if (progress && n % kProgressRows == 0) progress(n, "");
         },
@@ -271,6 +321,15 @@ AllanResult AnalyseImuAllanFile(const std::string& csv_path, std::optional<doubl
           csv_path, gaps, dt_med,
           "the Allan deviation treats the samples as evenly spaced, so across a gap it is "
           "wrong; analyse the parts between gaps separately"));
+    double swing_at_s = 0.0;
+    if (const double swing = still.LargestSwingDeg(swing_at_s); swing > kStillAngleDeg)
+      result.warnings.push_back(
+          csv_path + ": not a still recording: the accelerometer's direction, averaged over a " +
+          "second, turns up to " + FormatNumber(swing, "%.3g") +
+          "° from its mean (at t = " + FormatFixed(swing_at_s) +
+          " s; a still sensor stays within " + FormatNumber(kStillAngleDeg) +
+          "°): the Allan deviation then measures the motion, not "
+          "the sensor's noise");
     const std::vector<double> taus = AllanTaus(n, rate, points_per_decade);
     for (int k = 0; k < 6; ++k) {
       AllanAxis a;

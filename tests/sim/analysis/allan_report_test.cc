@@ -12,6 +12,7 @@
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
+#include <numbers>
 #include <optional>
 #include <random>
 #include <sstream>
@@ -264,6 +265,32 @@ TEST_F(AllanFileTest, AGapIsAWarningNamingItsLine) {
   EXPECT_NE(r.warnings[0].find("rec.csv:151: 1 gap in time"), std::string::npos) << r.warnings[0];
   EXPECT_NE(r.warnings[0].find("the largest 1e+06 s"), std::string::npos) << r.warnings[0];
   EXPECT_EQ(rows_seen, 300u);  // the last call: the axes, with the rows read
+}
+
+TEST_F(AllanFileTest, AMovingRecordingIsAWarning) {
+  // the white-noise recording, still: no warning; then tilted 5° about x after half of it
+  const std::string csv = WriteCsv("rec.csv", 2000);
+  EXPECT_TRUE(AnalyseImuAllanFile(csv, std::nullopt, 10).warnings.empty());
+  std::vector<std::string> lines = testing::ReadLines(csv);
+  const double c = std::cos(5.0 * std::numbers::pi / 180.0),
+               s = std::sin(5.0 * std::numbers::pi / 180.0);
+  for (std::size_t i = 1001; i < lines.size(); ++i) {
+    std::vector<std::string> f = testing::Split(lines[i]);
+    const double ay = std::stod(f[5]), az = std::stod(f[6]);
+    f[5] = std::to_string(c * ay - s * az);
+    f[6] = std::to_string(s * ay + c * az);
+    std::string row = f[0];
+    for (std::size_t k = 1; k < f.size(); ++k) row += "," + f[k];
+    lines[i] = row;
+  }
+  {
+    std::ofstream out(csv);
+    for (const std::string& l : lines) out << l << '\n';
+  }
+  const AllanResult r = AnalyseImuAllanFile(csv, std::nullopt, 10);
+  ASSERT_EQ(r.warnings.size(), 1u);
+  EXPECT_NE(r.warnings[0].find("not a still recording"), std::string::npos) << r.warnings[0];
+  EXPECT_NE(r.warnings[0].find("turns up to 2.5"), std::string::npos) << r.warnings[0];
 }
 
 }  // namespace
