@@ -81,6 +81,7 @@ void AddAllanCommand(CLI::App& app, AllanCliState& state) {
       ->check(CLI::Range(1, 100));
   cmd->add_flag("-q,--quiet", state.quiet, "No progress on stderr");
   AddTimeUnitOption(cmd, state.time_unit);
+  AddColumnsOption(cmd, state.columns);
   state.command = cmd;
 }
 
@@ -110,7 +111,7 @@ int RunAllan(const AllanCliState& state) {
         std::fprintf(stderr, "armsim allan: %s ...\n", axis.c_str());
     };
     result = sim::AnalyseImuAllanFile(state.csv_path, state.rate_hz, state.points_per_decade,
-                                      progress, TimeUnitOf(state.time_unit));
+                                      progress, FormatOf(state.time_unit, state.columns));
     for (const std::string& w : result.warnings)
       std::fprintf(stderr, "armsim allan: warning: %s\n", w.c_str());
   } catch (const std::exception& e) {

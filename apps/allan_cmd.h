@@ -17,6 +17,7 @@ struct AllanCliState {
   int points_per_decade = 10;     ///< τ points per decade, 1 … 100
   bool quiet = false;             ///< -q: no progress on stderr
   std::string time_unit = "s";    ///< --time-unit
+  std::string columns;            ///< --columns
   CLI::App* command = nullptr;    ///< set by AddAllanCommand; dispatch when `*command` is true
 };
 

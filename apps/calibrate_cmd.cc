@@ -45,6 +45,7 @@ void AddCalibrateCommand(CLI::App& app, CalibrateCliState& st) {
   c->add_option("--seed", st.seed, "Seed of the random solvers (acor, aco_paper)")
       ->check(SeedValidator());
   AddTimeUnitOption(c, st.time_unit);
+  AddColumnsOption(c, st.columns);
 }
 
 int RunCalibrate(const CalibrateCliState& st) {
@@ -74,7 +75,7 @@ int RunCalibrate(const CalibrateCliState& st) {
     cfg.detector.threshold_factor = st.threshold_factor;
     cfg.detector.min_interval_s = st.min_interval_s;
     cfg.Validate();  // the same rules as a scenario's calibration: block
-    j = sim::CalibrateRecording(st.csv_path, cfg, st.seed, TimeUnitOf(st.time_unit));
+    j = sim::CalibrateRecording(st.csv_path, cfg, st.seed, FormatOf(st.time_unit, st.columns));
   } catch (const tracker::ParamError& e) {
     // the fields' options, not the structs' names (the command line is what the user wrote)
     static const std::map<std::string, std::string> kOption = {

@@ -19,6 +19,7 @@ struct CalibrateCliState {
   double window_s = 1.0, acc_noise_mps2 = 0.03, threshold_factor = 2.0, min_interval_s = 2.0;
   std::uint64_t seed = 1;
   std::string time_unit = "s";  ///< --time-unit
+  std::string columns;          ///< --columns
 };
 
 void AddCalibrateCommand(CLI::App& app, CalibrateCliState& state);

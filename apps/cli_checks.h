@@ -5,6 +5,7 @@
 #include <cstdint>
 #include <string>
 
+#include "sim/io/imu_csv.h"
 #include "sim/io/one_line.h"
 #include "sim/io/recording_checks.h"
 
@@ -38,11 +39,20 @@ inline CLI::Option* AddTimeUnitOption(CLI::App* cmd, std::string& unit) {
       ->check(CLI::IsMember({"s", "ms", "us", "ns"}));
 }
 
-/// Seconds per unit of a --time-unit name CLI11 has checked.
-inline double TimeUnitOf(const std::string& unit) {
-  double s = 1.0;
-  sim::TimeUnitSeconds(unit, s);
-  return s;
+/// --columns COLUMN=NAME,...: a recording whose header names armsim's columns otherwise.
+inline CLI::Option* AddColumnsOption(CLI::App* cmd, std::string& columns) {
+  return cmd->add_option(
+      "--columns", columns,
+      "Header names of a recording's columns, COLUMN=NAME,... (COLUMN: t_s, gyr_x_radps, ..., "
+      "mag_z_uT, or t, gx, ..., mz), e.g. t_s=Time,gyr_x_radps=GyroX");
+}
+
+/// The recording's format from --time-unit (checked by CLI11) and --columns (InputError).
+inline sim::RecordingFormat FormatOf(const std::string& time_unit, const std::string& columns) {
+  sim::RecordingFormat f;
+  sim::TimeUnitSeconds(time_unit, f.time_unit_s);
+  f.columns = sim::ParseColumnMap(columns);
+  return f;
 }
 
 }  // namespace armsim::apps

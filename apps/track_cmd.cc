@@ -67,7 +67,7 @@ int RunSingle(const TrackCliState& st) {
   o.enu = st.frame == "enu";
   o.reference = ref ? &*ref : nullptr;
   o.calibration = cal ? &*cal : nullptr;
-  o.time_unit_s = TimeUnitOf(st.time_unit);
+  o.format = FormatOf(st.time_unit, st.columns);
   if (!st.quiet) {  // a line per million rows on long files
     o.progress = [&](std::size_t rows, double s) {
       std::fprintf(stderr, "armsim track: %s: %zu rows tracked in %.1f s\n", st.imu_path.c_str(),
@@ -110,11 +110,11 @@ int RunArm(const TrackCliState& st) {
     if (!(std::isfinite(v) && v > 0.0 && v <= 2.0))
       throw InputError(std::string(name) + " " + sim::FormatNumber(v) + ": must be in (0, 2] m");
   }
-  sim::ImuRecording upper =
-      sim::LoadImuRecording(st.upper_path, st.calibration_upper_path, TimeUnitOf(st.time_unit));
+  sim::ImuRecording upper = sim::LoadImuRecording(st.upper_path, st.calibration_upper_path,
+                                                  FormatOf(st.time_unit, st.columns));
   for (const std::string& w : upper.warnings) Warn(w);
-  sim::ImuRecording fore =
-      sim::LoadImuRecording(st.fore_path, st.calibration_fore_path, TimeUnitOf(st.time_unit));
+  sim::ImuRecording fore = sim::LoadImuRecording(st.fore_path, st.calibration_fore_path,
+                                                 FormatOf(st.time_unit, st.columns));
   for (const std::string& w : fore.warnings) Warn(w);
 
   // the library's named tracker, without a posture alignment: a user's recording need not
@@ -204,6 +204,7 @@ void AddTrackCommand(CLI::App& app, TrackCliState& st) {
       ->required();
   c->add_flag("-q,--quiet", st.quiet, "No progress lines on stderr for long files");
   AddTimeUnitOption(c, st.time_unit);
+  AddColumnsOption(c, st.columns);
 }
 
 int RunTrack(const TrackCliState& st) {

@@ -32,6 +32,7 @@ struct TrackCliState {
   std::string out_path;  ///< OUT.csv (one IMU) or DIR (arm)
   bool quiet = false;
   std::string time_unit = "s";  ///< --time-unit, both modes
+  std::string columns;          ///< --columns, both modes
   // the options, to tell which were given (mode checks)
   CLI::Option *opt_imu = nullptr, *opt_frame = nullptr, *opt_filter = nullptr,
               *opt_calibration = nullptr, *opt_reference = nullptr, *opt_score_json = nullptr,

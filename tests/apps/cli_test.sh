@@ -102,6 +102,27 @@ check "... as seconds" grep -q "25.0 Hz" "$tmp/out"
 run "$armsim" track --imu "$tmp/ms.csv" -o "$tmp/ms_q.csv" --time-unit hours -q
 check "--time-unit hours exits 2" test "$rc" -eq 2
 
+# a header of the file's own names, mapped with --columns: the same tracking
+{
+  echo "Time,GyroX,GyroY,GyroZ,AccX,AccY,AccZ,MagX,MagY,MagZ"
+  tail -n +2 "$tmp/a/imu_upper.csv"
+} >"$tmp/foreign.csv"
+run "$armsim" track --imu "$tmp/foreign.csv" -o "$tmp/foreign_q.csv" -q
+check "a foreign header exits 2" test "$rc" -eq 2
+check "... pointing at --columns" grep -q "map them with --columns COLUMN=NAME" "$tmp/err"
+map=t_s=Time,gx=GyroX,gy=GyroY,gz=GyroZ,ax=AccX,ay=AccY,az=AccZ,mx=MagX,my=MagY,mz=MagZ
+run "$armsim" track --imu "$tmp/foreign.csv" -o "$tmp/foreign_q.csv" -q --columns "$map"
+check "track --columns reads it" test "$rc" -eq 0
+"$armsim" track --imu "$tmp/a/imu_upper.csv" -o "$tmp/own_q.csv" -q >/dev/null 2>&1
+check "... and tracks it as armsim's own header" cmp -s "$tmp/foreign_q.csv" "$tmp/own_q.csv"
+run "$armsim" allan "$tmp/foreign.csv" -o "$tmp/foreign_allan" -q --columns "$map"
+check "allan --columns reads it" test "$rc" -eq 0
+run "$armsim" track --imu "$tmp/foreign.csv" -o "$tmp/foreign_q.csv" --columns gyro_x=GyroX
+check "--columns with an unknown column exits 2" test "$rc" -eq 2
+check "... listing the known ones" grep -q "'gyro_x' is not one of armsim's columns (t_s, gyr_x_radps" "$tmp/err"
+run "$armsim" track --imu "$tmp/foreign.csv" -o "$tmp/foreign_q.csv" --columns t_s=Zeit
+check "--columns naming an absent column says so" grep -q "column 'Zeit': missing from the header (--columns t_s=Zeit)" "$tmp/err"
+
 # an option error points at the help of the command it was for
 run "$armsim" track --imu "$src/tests/data/broad/01_undisturbed_slow_rotation_A_30-46s_imu.csv"
 check "track without -o exits 2" test "$rc" -eq 2

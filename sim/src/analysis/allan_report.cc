@@ -241,12 +241,12 @@ class StillnessCheck {
 
 AllanResult AnalyseImuAllanFile(const std::string& csv_path, std::optional<double> rate_hz,
                                 int points_per_decade, const AllanProgress& progress,
-                                double time_unit_s) {
+                                const RecordingFormat& format) {
   AllanResult result;
   try {
     ImuCsvOptions csv_options;
     csv_options.require_mag = false;  // only the inertial axes are analysed
-    csv_options.time_unit_s = time_unit_s;
+    csv_options.format = format;
     ImuCsvReport report;
     ImuUnitsCheck units(csv_path, &report.short_names);  // a recording in g or deg/s is refused
     // the time steps and the six axes, spooled as the rows come
@@ -280,7 +280,7 @@ AllanResult AnalyseImuAllanFile(const std::string& csv_path, std::optional<doubl
     std::vector<double> x;  // one column in memory at a time: the steps, then each axis
     steps.ReadAll(x);
     const double dt_med = MedianInPlace(x);  // reorders x
-    CheckPlausibleStep(csv_path, dt_med, time_unit_s);
+    CheckPlausibleStep(csv_path, dt_med, format.time_unit_s);
     steps.ReadAll(x);
     const double median_rate = dt_med > 0.0 ? 1.0 / dt_med : 0.0;
     std::size_t irregular = 0, first_gap = 0;

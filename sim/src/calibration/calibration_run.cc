@@ -218,13 +218,13 @@ const std::vector<std::string>& CalibrationMetricPaths() {
 }
 
 Json CalibrateRecording(const std::string& csv_path, const CalibrationConfig& cfg,
-                        std::uint64_t seed, double time_unit_s) {
+                        std::uint64_t seed, const RecordingFormat& format) {
   std::vector<tracker::ImuSample> samples;
   std::vector<std::string> warnings;
   try {
     ImuCsvOptions opt;
     opt.require_mag = false;
-    opt.time_unit_s = time_unit_s;
+    opt.format = format;
     ImuCsvReport report;
     samples = ReadImuCsv(csv_path, opt, &report);
     CheckImuUnits(csv_path, samples, report);  // a recording in g or deg/s is refused
@@ -235,7 +235,7 @@ Json CalibrateRecording(const std::string& csv_path, const CalibrationConfig& cf
       dt.push_back(samples[i].t_s - samples[i - 1].t_s);
     std::vector<double> sorted = dt;
     const double median = MedianInPlace(sorted);
-    CheckPlausibleStep(csv_path, median, time_unit_s);
+    CheckPlausibleStep(csv_path, median, format.time_unit_s);
     GapStats gaps;
     for (std::size_t i = 0; i < dt.size(); ++i)
       if (dt[i] > kGapFactor * median) gaps.Add(dt[i], report.lines[i + 1]);

@@ -18,11 +18,13 @@
 #include <cstring>
 #include <filesystem>
 #include <functional>
+#include <map>
 #include <memory>
 #include <stdexcept>
 #include <string_view>
 
 #include "sim/io/chunked_reader.h"
+#include "sim/io/errors.h"
 #include "sim/io/one_line.h"
 
 namespace armsim::sim {
@@ -33,8 +35,9 @@ namespace {
 struct Field {
   const char* name;
   const char* short_name;
-  bool optional;          // may be missing from the header (the value is then 0)
-  bool may_be_nonfinite;  // NaN/Inf accepted (counted) rather than an error
+  bool optional;                // may be missing from the header (the value is then 0)
+  bool may_be_nonfinite;        // NaN/Inf accepted (counted) rather than an error
+  const char* alias = nullptr;  // --columns: the header's own name for it (then the only one)
 };
 constexpr int kNoColumn = -1;
 
@@ -218,9 +221,10 @@ void ParseCsv(const std::string& path, const std::array<Field, N>& fields, const
   bool short_style = false;
   for (std::size_t f = 0; f < N; ++f) {
     for (std::size_t c = 0; c < header.size(); ++c) {
-      const bool is_long = header[c] == fields[f].name;
-      const bool is_short = header[c] == fields[f].short_name;
-      if (!is_long && !is_short) continue;
+      const bool is_alias = fields[f].alias != nullptr && header[c] == fields[f].alias;
+      const bool is_long = fields[f].alias == nullptr && header[c] == fields[f].name;
+      const bool is_short = fields[f].alias == nullptr && header[c] == fields[f].short_name;
+      if (!is_alias && !is_long && !is_short) continue;
       if (col[f] != kNoColumn) {
         Fail(path, header_line_no, std::string(header[c]),
              "appears twice in the header (columns " + std::to_string(col[f] + 1) + " and " +
@@ -232,10 +236,15 @@ void ParseCsv(const std::string& path, const std::array<Field, N>& fields, const
   }
   if (short_style_out != nullptr) *short_style_out = short_style;
   auto name_of = [&](std::size_t f) {
+    if (fields[f].alias != nullptr) return std::string(fields[f].alias);
     return std::string(short_style ? fields[f].short_name : fields[f].name);
   };
   for (std::size_t f = 0; f < N; ++f) {
     if (col[f] != kNoColumn || fields[f].optional) continue;
+    if (fields[f].alias != nullptr)
+      Fail(path, header_line_no, fields[f].alias,
+           std::string("missing from the header (--columns ") + fields[f].name + "=" +
+               fields[f].alias + ")");
     std::string names, short_names;
     for (std::size_t g = 0; g < N; ++g) {
       if (fields[g].optional) continue;
@@ -254,6 +263,7 @@ void ParseCsv(const std::string& path, const std::array<Field, N>& fields, const
                  ": the columns must be separated by commas";
           break;
         }
+    if (hint.empty()) hint = "; a file with its own names: map them with --columns COLUMN=NAME,...";
     Fail(path, header_line_no, name_of(f), "missing from the header (needs " + needs + ")" + hint);
   }
   // header column → field (or none)
@@ -468,13 +478,16 @@ void ParseImuCsv(const std::string& path, const ImuCsvOptions& options, ImuCsvRe
   for (std::size_t f = 1; f < fields.size(); ++f)
     fields[f].may_be_nonfinite = options.allow_nonfinite;
   for (std::size_t f = 7; f < fields.size(); ++f) fields[f].optional = !options.require_mag;
+  for (Field& f : fields)  // --columns: the file's own names (the strings outlive the parse)
+    if (const auto it = options.format.columns.find(f.name); it != options.format.columns.end())
+      f.alias = it->second.c_str();
   ImuCsvReport local;
   ImuCsvReport& r = report != nullptr ? *report : local;
   r = ImuCsvReport{};
   ParseCsv(path, fields, "t_s,gyr_x_radps,...,mag_z_uT or t,gx,...,mz", &r.short_names, on_reserve,
            [&](const std::array<double, 10>& v, std::size_t line, int first_nonfinite) {
              tracker::ImuSample s;
-             s.t_s = v[0] * options.time_unit_s;
+             s.t_s = v[0] * options.format.time_unit_s;
              s.gyr_radps = {v[1], v[2], v[3]};
              s.acc_mps2 = {v[4], v[5], v[6]};
              s.mag_uT = {v[7], v[8], v[9]};
@@ -515,6 +528,37 @@ void ForEachImuSample(const std::string& path, const ImuCsvOptions& options, Imu
         if (on_reserve) on_reserve(rows);
       },
       on_sample);
+}
+
+std::map<std::string, std::string> ParseColumnMap(const std::string& spec) {
+  std::map<std::string, std::string> out;
+  std::string known, known_short;
+  for (const Field& f : kImuFields) {
+    known += known.empty() ? "" : ", ", known += f.name;
+    known_short += known_short.empty() ? "" : ", ", known_short += f.short_name;
+  }
+  std::size_t start = 0;
+  while (start <= spec.size()) {
+    const std::size_t comma = std::min(spec.find(',', start), spec.size());
+    const std::string item = spec.substr(start, comma - start);
+    start = comma + 1;
+    if (item.empty()) continue;
+    const std::size_t eq = item.find('=');
+    const std::string key = std::string(Trim(item.substr(0, eq)));
+    const std::string name =
+        eq == std::string::npos ? "" : std::string(Trim(std::string_view(item).substr(eq + 1)));
+    if (name.empty())
+      throw InputError("--columns: " + Quoted(item) + ": expected COLUMN=HEADER_NAME");
+    const Field* field = nullptr;
+    for (const Field& f : kImuFields)
+      if (key == f.name || key == f.short_name) field = &f;
+    if (field == nullptr)
+      throw InputError("--columns: " + Quoted(key) + " is not one of armsim's columns (" + known +
+                       ", or " + known_short + ")");
+    if (!out.emplace(field->name, name).second)
+      throw InputError("--columns: " + Quoted(key) + " is given twice");
+  }
+  return out;
 }
 
 ReferenceCsv ReadReferenceCsv(const std::string& path) {

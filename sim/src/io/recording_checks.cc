@@ -13,9 +13,9 @@ constexpr unsigned kFaultFlags[3] = {kFlagSaturated, kFlagFrozen, kFlagAllZero};
 
 }  // namespace
 
-ImuCsvOptions TrackedRecordingCsvOptions(double time_unit_s) {
+ImuCsvOptions TrackedRecordingCsvOptions(const RecordingFormat& format) {
   ImuCsvOptions opt;
-  opt.time_unit_s = time_unit_s;
+  opt.format = format;
   opt.require_mag = true;
   opt.allow_nonfinite = true;
   return opt;

@@ -26,11 +26,11 @@ const char* const kArmCsvHeader =
     "q_world_fore_w,q_world_fore_x,q_world_fore_y,q_world_fore_z\n";
 
 ImuRecording LoadImuRecording(const std::string& path, const std::string& calibration_path,
-                              double time_unit_s) {
+                              const RecordingFormat& format) {
   ImuRecording r;
   r.path = path;
   try {
-    r.samples = ReadImuCsv(path, TrackedRecordingCsvOptions(time_unit_s), &r.report);
+    r.samples = ReadImuCsv(path, TrackedRecordingCsvOptions(format), &r.report);
     CheckImuUnits(path, r.samples, r.report);
   } catch (const std::runtime_error& e) {  // the reader's and ImuUnitsError's one line
     throw InputError(e.what());
@@ -43,7 +43,7 @@ ImuRecording LoadImuRecording(const std::string& path, const std::string& calibr
   for (std::size_t i = 1; i < n; ++i) steps.push_back(r.samples[i].t_s - r.samples[i - 1].t_s);
   std::vector<double> sorted = steps;
   const double median = MedianInPlace(sorted);
-  CheckPlausibleStep(path, median, time_unit_s);
+  CheckPlausibleStep(path, median, format.time_unit_s);
   GapStats gaps;
   for (std::size_t i = 1; i < n; ++i)
     if (steps[i - 1] > kGapFactor * median) gaps.Add(steps[i - 1], r.report.lines[i]);

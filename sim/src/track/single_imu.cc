@@ -149,7 +149,7 @@ Pass TrackPass(Filter& filter, const SingleImuOptions& o, double known_median_s)
   };
   try {
     ForEachImuSample(
-        o.imu_path, TrackedRecordingCsvOptions(o.time_unit_s), &res.report,
+        o.imu_path, TrackedRecordingCsvOptions(o.format), &res.report,
         [&](const ImuSample& s, std::size_t line) {
           units.Add(s, line);
           if (res.rows++ == 0)
@@ -189,7 +189,8 @@ Pass TrackPass(Filter& filter, const SingleImuOptions& o, double known_median_s)
   // the median of every step: does it judge the same steps as gaps? (a question of counts, so
   // the order nth_element leaves does not matter)
   res.median_step_s = MedianInPlace(steps);
-  CheckPlausibleStep(o.imu_path, res.median_step_s, o.time_unit_s);  // before OUT.csv is kept
+  CheckPlausibleStep(o.imu_path, res.median_step_s,
+                     o.format.time_unit_s);  // before OUT.csv is kept
   const double limit = kGapFactor * res.median_step_s;
   const double lo = std::min(limit, gap_limit_s), hi = std::max(limit, gap_limit_s);
   pass.gaps_consistent =

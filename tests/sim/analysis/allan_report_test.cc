@@ -236,7 +236,7 @@ TEST_F(AllanFileTest, StreamedFileGivesTheInMemoryAnalysis) {
   const std::string csv = WriteCsv("rec.csv", 3000);
   const AllanResult streamed = AnalyseImuAllanFile(csv, std::nullopt, 10);
   const AllanResult held =
-      AnalyseImuAllan(ReadImuCsv(csv, ImuCsvOptions{false, false}), streamed.rate_hz, 10);
+      AnalyseImuAllan(ReadImuCsv(csv, ImuCsvOptions{false, false, {}}), streamed.rate_hz, 10);
   ASSERT_EQ(streamed.axes.size(), held.axes.size());
   EXPECT_EQ(AllanCsv(streamed), AllanCsv(held));
   for (std::size_t k = 0; k < held.axes.size(); ++k) {

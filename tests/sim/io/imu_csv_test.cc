@@ -16,6 +16,8 @@
 #include <string>
 #include <vector>
 
+#include "sim/io/errors.h"
+
 namespace armsim::sim {
 namespace {
 
@@ -168,6 +170,41 @@ TEST_F(ImuCsvTest, StrictErrorsNameFileLineAndColumn) {
   EXPECT_EQ(Error(p), p + ":1: column 'gx': appears twice in the header (columns 2 and 11)");
   EXPECT_NE(Error((dir_ / "missing.csv").string()).find("cannot open: No such file"),
             std::string::npos);
+}
+
+TEST_F(ImuCsvTest, ColumnsMappedByTheirHeaderNames) {
+  const auto map = ParseColumnMap("t=Time, gx=GX,gy=GY,gz=GZ,acc_x_mps2=AX,ay=AY,az=AZ");
+  EXPECT_EQ(map.at("t_s"), "Time");  // keys: armsim's names, short ones accepted
+  EXPECT_EQ(map.at("gyr_x_radps"), "GX");
+  EXPECT_EQ(map.at("acc_x_mps2"), "AX");
+  EXPECT_TRUE(ParseColumnMap("").empty());
+  EXPECT_THROW(ParseColumnMap("gyro=GX"), InputError);
+  EXPECT_THROW(ParseColumnMap("gx=GX,gyr_x_radps=G"), InputError);  // one column, twice
+  EXPECT_THROW(ParseColumnMap("gx="), InputError);
+
+  const std::string path = Write("own.csv",
+                                 "Time,GX,GY,GZ,AX,AY,AZ,t\n"
+                                 "0.00,0.1,0.2,0.3,0,0,9.8,99\n"
+                                 "0.01,0.1,0.2,0.3,0,0,9.8,98\n");
+  ImuCsvOptions opt;
+  opt.require_mag = false;
+  opt.format.columns = map;
+  opt.format.time_unit_s = 1e-3;
+  const auto samples = ReadImuCsv(path, opt);
+  ASSERT_EQ(samples.size(), 2u);
+  EXPECT_EQ(samples[1].t_s, 0.01 * 1e-3);  // "Time", in ms, not the file's own "t" column
+  EXPECT_EQ(samples[1].gyr_radps.y(), 0.2);
+  EXPECT_EQ(samples[1].acc_mps2.z(), 9.8);
+  opt.format.columns["t_s"] = "Zeit";
+  try {
+    ReadImuCsv(path, opt);
+    FAIL() << "an absent mapped column was not refused";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("column 'Zeit': missing from the header (--columns "
+                                         "t_s=Zeit)"),
+              std::string::npos)
+        << e.what();
+  }
 }
 
 TEST_F(ImuCsvTest, ReferenceRows) {

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "sim/analysis/allan.h"
+#include "sim/io/imu_csv.h"
 #include "tracker/imu_sample.h"
 
 /// The Allan analysis of a recording's six inertial axes, and its files (allan.csv,
@@ -57,9 +58,9 @@ using AllanProgress = std::function<void(std::size_t rows, const std::string& ax
 /// The input is read once, as a stream (a file, a pipe): the six axes are spooled to anonymous
 /// temporary files (no name; gone when the command ends) and analysed one at a time, so memory
 /// is about 8 bytes per row (one axis) whatever the length, not 80 (every sample).
-/// `time_unit_s`: seconds per unit of the time column (--time-unit).
+/// `format`: --time-unit and --columns.
 AllanResult AnalyseImuAllanFile(const std::string& csv_path, std::optional<double> rate_hz,
                                 int points_per_decade, const AllanProgress& progress = {},
-                                double time_unit_s = 1.0);
+                                const RecordingFormat& format = {});
 
 }  // namespace armsim::sim

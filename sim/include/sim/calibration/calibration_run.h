@@ -5,6 +5,7 @@
 #include <string>
 #include <vector>
 
+#include "sim/io/imu_csv.h"
 #include "sim/io/json.h"
 #include "sim/sensors/sensor_errors.h"
 #include "tracker/accel_calibration.h"
@@ -65,11 +66,11 @@ tracker::AccelCalibration LoadAccelCalibrationJson(const std::string& path);
 /// A user's recording fitted with `cfg` (`armsim calibrate`): reads the IMU CSV at `csv_path`
 /// (magnetometer optional; a recording in g or deg/s is refused), runs RunCalibration without a
 /// known truth (no floor, no parameter error) and adds the input, sample count and model to the
-/// JSON, with a `warnings` list (gaps in time). `time_unit_s`: seconds per unit of the time
-/// column (--time-unit). Throws InputError (one line naming file and line) for a bad recording,
-/// a median step over 1 s included (CheckPlausibleStep).
+/// JSON, with a `warnings` list (gaps in time). `format`: --time-unit and --columns. Throws
+/// InputError (one line naming file and line) for a bad recording, a median step over 1 s included
+/// (CheckPlausibleStep).
 Json CalibrateRecording(const std::string& csv_path, const CalibrationConfig& cfg,
-                        std::uint64_t seed, double time_unit_s = 1.0);
+                        std::uint64_t seed, const RecordingFormat& format = {});
 
 /// The numeric metric paths RunCalibration can write (for `expect:`).
 const std::vector<std::string>& CalibrationMetricPaths();

@@ -2,6 +2,7 @@
 
 #include <cstdint>
 #include <functional>
+#include <map>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -23,6 +24,17 @@ namespace armsim::sim {
 ///   angular rate gyr_x_radps… | gx, gy, gz    rad/s, sensor frame
 ///   specific force acc_x_mps2… | ax, ay, az   m/s² (+g up at rest)
 ///   field       mag_x_uT…     | mx, my, mz    µT
+/// How a user's recording is written when it is not armsim's own CSV: the `--time-unit` and
+/// `--columns` options of track, allan and calibrate.
+struct RecordingFormat {
+  /// Seconds per unit of the time column (1e-3 for milliseconds): t_s is the column times this.
+  /// The column is still read and checked as written.
+  double time_unit_s = 1.0;
+  /// armsim's column name (t_s, gyr_x_radps, ...) → the name the file's header gives it; such a
+  /// column is found by that name only. Others keep the usual names.
+  std::map<std::string, std::string> columns;
+};
+
 struct ImuCsvOptions {
   /// When false, the three magnetometer columns may be missing (mag_uT is then zero).
   /// Default true: a tracker run needs them.
@@ -31,10 +43,12 @@ struct ImuCsvOptions {
   /// error: the sample keeps that value (the filters ignore non-finite samples) and the row is
   /// counted in ImuCsvReport. The time column must be finite either way. Default false (strict).
   bool allow_nonfinite = false;
-  /// Seconds per unit of the time column (`--time-unit`: 1e-3 for milliseconds): t_s is the
-  /// column times this. The column is still read and checked as written.
-  double time_unit_s = 1.0;
+  RecordingFormat format;  ///< time unit and column names (default: armsim's)
 };
+
+/// `--columns` text, "t_s=Time,gyr_x_radps=GyroX,..." (armsim's names or the short ones as keys)
+/// as RecordingFormat::columns. Throws InputError for an unknown or repeated key or a missing name.
+std::map<std::string, std::string> ParseColumnMap(const std::string& spec);
 
 /// What the reader saw besides the samples (ReadImuCsv's optional out-parameter).
 struct ImuCsvReport {

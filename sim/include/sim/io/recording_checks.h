@@ -48,7 +48,7 @@ struct GapStats {
 
 /// How a recording to be tracked is read: the magnetometer required, NaN/Inf rows kept (they are
 /// flagged, not fatal).
-ImuCsvOptions TrackedRecordingCsvOptions(double time_unit_s = 1.0);
+ImuCsvOptions TrackedRecordingCsvOptions(const RecordingFormat& format = {});
 
 /// The median of `v`, which it reorders; 0 for an empty v.
 double MedianInPlace(std::vector<double>& v);

@@ -22,7 +22,7 @@ struct ImuRecording {
 /// Reads and checks a recording (units, time order, NaN/Inf rows, gaps, faulty rows) and applies
 /// the accelerometer calibration JSON at `calibration_path` (none when empty). Throws InputError.
 ImuRecording LoadImuRecording(const std::string& path, const std::string& calibration_path,
-                              double time_unit_s = 1.0);
+                              const RecordingFormat& format = {});
 
 /// The arm.csv header: joint positions (NED, m, from the shoulder), elbow angles (deg), segment
 /// orientations (segment → NED, w ≥ 0).

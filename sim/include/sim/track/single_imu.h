@@ -48,7 +48,7 @@ struct SingleImuOptions {
   bool enu = true;              ///< output world frame ENU (else NED)
   const OrientationReference* reference = nullptr;         ///< scored against when given
   const tracker::AccelCalibration* calibration = nullptr;  ///< applied before the filter
-  double time_unit_s = 1.0;  ///< seconds per unit of the time column (--time-unit)
+  RecordingFormat format;                                  ///< --time-unit, --columns
   /// called every 10^6 rows with the rows tracked so far and the seconds taken
   std::function<void(std::size_t rows, double seconds)> progress;
 };
