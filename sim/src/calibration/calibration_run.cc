@@ -229,18 +229,10 @@ Json CalibrateRecording(const std::string& csv_path, const CalibrationConfig& cf
     samples = ReadImuCsv(csv_path, opt, &report);
     CheckImuUnits(csv_path, samples, report);  // a recording in g or deg/s is refused
     // gaps in time: said, not fatal (a user's recording may pause between poses)
-    std::vector<double> dt;
-    dt.reserve(samples.size());
-    for (std::size_t i = 1; i < samples.size(); ++i)
-      dt.push_back(samples[i].t_s - samples[i - 1].t_s);
-    std::vector<double> sorted = dt;
-    const double median = MedianInPlace(sorted);
-    CheckPlausibleStep(csv_path, median, format.time_unit_s);
-    GapStats gaps;
-    for (std::size_t i = 0; i < dt.size(); ++i)
-      if (dt[i] > kGapFactor * median) gaps.Add(dt[i], report.lines[i + 1]);
-    if (gaps.count > 0)
-      warnings.push_back(GapWarning(csv_path, gaps, median,
+    const TimeSteps steps = StepsOf(samples, report.lines);
+    CheckPlausibleStep(csv_path, steps.median_s, format.time_unit_s);
+    if (steps.gaps.count > 0)
+      warnings.push_back(GapWarning(csv_path, steps.gaps, steps.median_s,
                                     "samples are missing there, and a static pose that spans a "
                                     "gap may join two orientations; check the recording"));
   } catch (const std::runtime_error& e) {

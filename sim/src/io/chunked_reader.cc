@@ -15,9 +15,8 @@ namespace armsim::sim {
 // the buffer: room for a chunk after the longest partial line carried over from the last window
 ChunkedReader::ChunkedReader(std::string path, std::size_t chunk, std::size_t max_line)
     : path_(std::move(path)),
-      chunk_(std::max<std::size_t>(chunk, 1)),
       max_line_(max_line),
-      capacity_(chunk_ + max_line_ + 1) {
+      capacity_(std::max<std::size_t>(chunk, 1) + max_line + 1) {
   fd_ = ::open(path_.c_str(), O_RDONLY | O_CLOEXEC | O_NOCTTY);
   if (fd_ < 0) throw InputError(path_ + ": cannot open: " + std::strerror(errno));
   struct stat st {};

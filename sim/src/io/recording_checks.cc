@@ -36,6 +36,23 @@ void GapStats::Add(double dt_s, std::size_t line) {
   largest_s = std::max(largest_s, dt_s);
 }
 
+TimeSteps StepsOf(const std::vector<tracker::ImuSample>& samples,
+                  const std::vector<std::uint32_t>& lines) {
+  std::vector<double> dt;
+  dt.reserve(samples.size());
+  for (std::size_t i = 1; i < samples.size(); ++i)
+    dt.push_back(samples[i].t_s - samples[i - 1].t_s);
+  std::vector<double> sorted = dt;
+  TimeSteps t;
+  t.median_s = MedianInPlace(sorted);
+  for (std::size_t i = 0; i < dt.size(); ++i) {
+    if (!(dt[i] > kGapFactor * t.median_s)) continue;
+    // the line of sample i + 1 (without the lines: header, then one row a line)
+    t.gaps.Add(dt[i], i + 1 < lines.size() ? lines[i + 1] : i + 3);
+  }
+  return t;
+}
+
 void CheckPlausibleStep(const std::string& path, double median_step_s, double time_unit_s) {
   if (!(median_step_s > 1.0 / kMinRecordingRateHz)) return;
   const double raw = median_step_s / time_unit_s;  // in the column's own unit

@@ -52,8 +52,6 @@ using scenario_blocks::ReadImu;
 using scenario_blocks::ReadMotion;
 using scenario_blocks::ReadTracker;
 using yaml_reader::Context;
-using yaml_reader::IsDirectory;
-using yaml_reader::IsFile;
 using yaml_reader::MapReader;
 
 /// --set a.b.c=value: replaces (or adds) the node at that path.

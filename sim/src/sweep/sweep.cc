@@ -23,8 +23,6 @@ namespace {
 
 using yaml_reader::Context;
 using yaml_reader::Exists;
-using yaml_reader::IsDirectory;
-using yaml_reader::IsFile;
 using yaml_reader::MapReader;
 
 /// A node as one line of YAML flow text: what `--set key=value` (ApplyOverride) parses back.

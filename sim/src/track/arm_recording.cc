@@ -38,16 +38,10 @@ ImuRecording LoadImuRecording(const std::string& path, const std::string& calibr
   const std::size_t n = r.samples.size();
   CheckSomeFinite(path, r.report, n);
   if (std::string w = NonFiniteWarning(path, r.report); !w.empty()) r.warnings.push_back(w);
-  std::vector<double> steps;
-  steps.reserve(n);
-  for (std::size_t i = 1; i < n; ++i) steps.push_back(r.samples[i].t_s - r.samples[i - 1].t_s);
-  std::vector<double> sorted = steps;
-  const double median = MedianInPlace(sorted);
-  CheckPlausibleStep(path, median, format.time_unit_s);
-  GapStats gaps;
-  for (std::size_t i = 1; i < n; ++i)
-    if (steps[i - 1] > kGapFactor * median) gaps.Add(steps[i - 1], r.report.lines[i]);
-  if (std::string w = GapWarning(path, gaps, median); !w.empty()) r.warnings.push_back(w);
+  const TimeSteps steps = StepsOf(r.samples, r.report.lines);
+  CheckPlausibleStep(path, steps.median_s, format.time_unit_s);
+  if (std::string w = GapWarning(path, steps.gaps, steps.median_s); !w.empty())
+    r.warnings.push_back(w);
   tracker::SampleHealth health;
   FaultStats faults;
   for (std::size_t i = 0; i < n; ++i) faults.Add(health.Check(r.samples[i]), r.report.lines[i]);

@@ -41,7 +41,7 @@ class ChunkedReader {
   [[noreturn]] void TooLong(std::size_t line) const;
   void CheckLines(std::string_view window, std::size_t line) const;
   std::string path_;
-  std::size_t chunk_, max_line_, capacity_;
+  std::size_t max_line_, capacity_;
   int fd_ = -1;
   std::optional<std::size_t> file_size_;
   std::unique_ptr<char[]> buf_;

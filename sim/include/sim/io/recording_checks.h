@@ -46,6 +46,16 @@ struct GapStats {
   void Add(double dt_s, std::size_t line);
 };
 
+/// The time steps of a recording read whole (`lines`: each sample's file line, as
+/// ImuCsvReport::lines): their median and the gaps, steps longer than kGapFactor × the median,
+/// each named by the line it ends at.
+struct TimeSteps {
+  double median_s = 0.0;
+  GapStats gaps;
+};
+TimeSteps StepsOf(const std::vector<tracker::ImuSample>& samples,
+                  const std::vector<std::uint32_t>& lines);
+
 /// How a recording to be tracked is read: the magnetometer required, NaN/Inf rows kept (they are
 /// flagged, not fatal).
 ImuCsvOptions TrackedRecordingCsvOptions(const RecordingFormat& format = {});
