@@ -46,6 +46,8 @@ if(NOT ARMSIM_TRACKER_ONLY)
   add_subdirectory(sim)
   add_subdirectory(render)
   add_subdirectory(apps)
+  # the example external trackers (docs/external-trackers.md): the C++ one is built beside armsim
+  add_subdirectory(examples/trackers)
 endif()
 
 if(ARMSIM_BUILD_TESTS)

@@ -12,12 +12,14 @@
 #include "calibrate_cmd.h"  // armsim calibrate
 #include "cli_checks.h"
 #include "exit_codes.h"
+#include "provenance_cmds.h"  // armsim score / rerun
 #include "regress.h"
 #include "render_cmd.h"  // armsim render / plot / run --video
 #include "seed_study.h"  // armsim run --seeds
 #include "sim/io/file_names.h"
 #include "sim/io/one_line.h"
 #include "sim/run/comparison.h"
+#include "sim/run/provenance.h"
 #include "sim/run/run.h"
 #include "sim/scenario/run_size.h"
 #include "sweep_cmd.h"  // armsim sweep
@@ -138,7 +140,8 @@ int main(int argc, char** argv) {
       "them and scores it against the exact ground truth.",
       "armsim"};
   app.require_subcommand(1);
-  app.set_version_flag("--version", "armsim 0.1.0");
+  app.set_version_flag("--version", armsim::sim::ArmsimVersionLine());
+  armsim::sim::RecordCommandLine(argc, argv);
 
   std::string file, out_dir;
   std::optional<std::uint64_t> seed;
@@ -222,6 +225,10 @@ int main(int argc, char** argv) {
   armsim::apps::RenderCliState render_cli;
   armsim::apps::AddRenderCommands(app, render_cli);
 
+  // armsim score / armsim rerun (provenance_cmds.h)
+  armsim::apps::ProvenanceCliState provenance_cli;
+  armsim::apps::AddProvenanceCommands(app, provenance_cli);
+
   // an unknown first word: CLI11 would say only "A subcommand is required"; name the word
   if (argc > 1 && argv[1][0] != '-') {
     std::string names;
@@ -271,6 +278,8 @@ int main(int argc, char** argv) {
     if (*calibrate_cli.command) return armsim::apps::RunCalibrate(calibrate_cli);
     if (*track_cli.command) return armsim::apps::RunTrack(track_cli);
     if (*sweep_cli.command) return armsim::apps::RunSweepCommand(sweep_cli, argv[0]);
+    if (*provenance_cli.score) return armsim::apps::RunScore(provenance_cli);
+    if (*provenance_cli.rerun) return armsim::apps::RunRerun(provenance_cli);
     if (*validate) return CmdValidate(vfiles, overrides, Limits(max_duration_s, max_memory_mb));
     if (*regress) {
       if (ropt.inputs.empty()) ropt.inputs.push_back("scenarios");

@@ -25,3 +25,12 @@ armsim_warnings(armsim_calib_table)
 add_executable(armsim_filter_bench filter_bench.cc)
 target_link_libraries(armsim_filter_bench PRIVATE armsim::tracker benchmark::benchmark)
 armsim_warnings(armsim_filter_bench)
+
+# armsim_external_bench: samples/s through the external-tracker pipes (docs/performance.md)
+add_executable(armsim_external_bench external_bench.cc)
+target_link_libraries(armsim_external_bench PRIVATE armsim::sim benchmark::benchmark)
+target_compile_definitions(armsim_external_bench PRIVATE
+  ARMSIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  ARMSIM_EXAMPLE_TRACKER="$<TARGET_FILE:armsim_example_complementary>")
+add_dependencies(armsim_external_bench armsim_example_complementary)
+armsim_warnings(armsim_external_bench)

@@ -4,6 +4,9 @@ add_library(armsim_sim
   src/analysis/allan_report.cc
   src/calibration/bench_calibration.cc
   src/calibration/calibration_run.cc
+  src/external/child_process.cc
+  src/external/estimate_csv.cc
+  src/external/external_tracker.cc
   src/io/atomic_file.cc
   src/io/chunked_reader.cc
   src/io/csv_format.cc
@@ -23,7 +26,9 @@ add_library(armsim_sim
   src/run/comparison.cc
   src/run/regress.cc
   src/run/run.cc
+  src/run/provenance.cc
   src/run/run_outputs.cc
+  src/run/score_estimate.cc
   src/run/seed_study.cc
   src/run/tracker_report.cc
   src/scenario/calibration_block.cc
@@ -52,3 +57,13 @@ target_compile_definitions(armsim_sim PRIVATE
   ARMSIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   ARMSIM_INSTALL_DATADIR="${CMAKE_INSTALL_FULL_DATADIR}")
 armsim_warnings(armsim_sim)
+# the git description of the source (metrics.json, --version), refreshed at every build
+set(ARMSIM_GIT_HEADER ${CMAKE_CURRENT_BINARY_DIR}/generated/armsim_git.h)
+add_custom_target(armsim_git_describe
+  COMMAND ${CMAKE_COMMAND} -DSRC=${PROJECT_SOURCE_DIR} -DOUT=${ARMSIM_GIT_HEADER}
+          -P ${PROJECT_SOURCE_DIR}/cmake/GitDescribe.cmake
+  BYPRODUCTS ${ARMSIM_GIT_HEADER}
+  COMMENT "" VERBATIM)
+add_dependencies(armsim_sim armsim_git_describe)
+target_include_directories(armsim_sim PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
+target_compile_definitions(armsim_sim PRIVATE ARMSIM_VERSION="${PROJECT_VERSION}")

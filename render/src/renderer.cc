@@ -13,6 +13,7 @@
 #include "render/world.h"
 #include "sim/io/one_line.h"
 #include "sim/motion/motion_builder.h"
+#include "sim/run/provenance.h"
 #include "sim/scenario/data_paths.h"
 #include "sim/scenario/scenario.h"
 
@@ -78,17 +79,22 @@ void RenderOptions::Validate() const {
 ScenarioInfo ResolveScenario(const RunData& run) {
   ScenarioInfo info;
   info.model_path = sim::DefaultModelPath();
-  if (run.scenario_file.empty()) {
+  // the scenario as it was run (every --set applied), from the folder it was in, wherever we
+  // are; a folder of an older armsim records only the file's name as given
+  const nlohmann::json& m = run.metrics;
+  const bool recorded = m.contains("scenario_source") && m.contains("scenario_dir");
+  if (!recorded && run.scenario_file.empty()) {
     info.note = run.dir + "/metrics.json names no scenario_file";
     return info;
   }
-  if (!fs::is_regular_file(run.scenario_file)) {
+  if (!recorded && !fs::is_regular_file(run.scenario_file)) {
     info.note = "scenario file " + run.scenario_file +
                 " not found from here (run armsim render from where the run was made)";
     return info;
   }
   try {
-    const sim::Scenario sc = sim::LoadScenario(run.scenario_file);
+    const sim::Scenario sc = recorded ? sim::RecordedScenario(m, run.dir + "/metrics.json")
+                                      : sim::LoadScenario(run.scenario_file);
     info.model_path = sc.model;
     info.upper_imu_position_m = sc.upper.position_m;
     info.fore_imu_position_m = sc.fore.position_m;

@@ -212,6 +212,9 @@ RunData ReadRunFolder(const std::string& dir) {
   if (run.metrics.contains("tracker") && run.metrics["tracker"].contains("variant") &&
       run.metrics["tracker"]["variant"].is_string()) {
     own.label = run.metrics["tracker"]["variant"].get<std::string>();
+    // an external tracker (or an `armsim score` folder) by its own name
+    if (run.metrics["tracker"].contains("name") && run.metrics["tracker"]["name"].is_string())
+      own.label = run.metrics["tracker"]["name"].get<std::string>();
   }
   own.state = ReadArmStates(t, "est");
   run.estimates.push_back(std::move(own));

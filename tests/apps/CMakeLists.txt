@@ -86,6 +86,22 @@ add_test(NAME apps.docs_figures
                  ${PROJECT_SOURCE_DIR})
 set_tests_properties(apps.docs_figures PROPERTIES TIMEOUT 300 LABELS cli)
 
+# The external-tracker protocol's faults (docs/external-trackers.md): clear errors, no hang, no
+# process left, the results folder's earlier run whole.
+add_test(NAME apps.external_tracker
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/external_tracker_test.sh $<TARGET_FILE:armsim>
+                 ${PROJECT_SOURCE_DIR})
+set_tests_properties(apps.external_tracker PROPERTIES TIMEOUT 300 LABELS cli)
+
+# The example external trackers through run, --compare, rerun, score, render --compare and a sweep
+foreach(mode cpp python)
+  add_test(NAME apps.example_tracker_${mode}
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/example_trackers_test.sh $<TARGET_FILE:armsim>
+                   ${PROJECT_SOURCE_DIR} $<TARGET_FILE_DIR:armsim_example_complementary> ${mode})
+  set_tests_properties(apps.example_tracker_${mode} PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300
+                       LABELS cli)
+endforeach()
+
 add_test(NAME apps.faults
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/faults_test.sh $<TARGET_FILE:armsim> ${PROJECT_SOURCE_DIR})
 set_tests_properties(apps.faults PROPERTIES TIMEOUT 300 LABELS cli)

@@ -58,7 +58,11 @@ check "IMU CSV header" test "$(head -n1 "$tmp/a/imu_fore.csv")" = \
   "t_s,gyr_x_radps,gyr_y_radps,gyr_z_radps,acc_x_mps2,acc_y_mps2,acc_z_mps2,mag_x_uT,mag_y_uT,mag_z_uT"
 check "no temporary files left" test -z "$(ls "$tmp/a" | grep tmp)"
 "$armsim" run "$src/scenarios/paper_elbow_flexion.yaml" -o "$tmp/b" -q --seed 5 >/dev/null 2>&1
-strip() { grep -v -E '"(wall_s|realtime_factor)"' "$1"; }
+# apart from the timings and the command line (its -o differs)
+strip() {
+  awk '/"command_line": \[/ { skip = 1 } skip { if ($0 ~ /\]/) skip = 0; next } { print }' "$1" |
+    grep -v -E '"(wall_s|realtime_factor)"'
+}
 check "metrics byte-identical apart from timing" cmp -s <(strip "$tmp/a/metrics.json") <(strip "$tmp/b/metrics.json")
 check "timeseries byte-identical" cmp -s "$tmp/a/timeseries.csv" "$tmp/b/timeseries.csv"
 check "seed recorded" grep -q '"seed": 5' "$tmp/a/metrics.json"

@@ -152,6 +152,16 @@ C="run folder"
 case_ "$C" "empty folder" 2 run_empty -- "$armsim" render run_empty -o v.mp4
 case_ "$C" "no timeseries.csv" 2 run_no_ts -- "$armsim" render run_no_ts -o v.mp4
 case_ "$C" "truncated timeseries.csv" 2 run_cut -- "$armsim" plot run_cut
+case_ "$C" "rerun of a folder that is not a run" 2 run_empty -- "$armsim" rerun run_empty
+C="external tracker"
+case_ "$C" "program not found" 2 "no-such-tracker" -- "$armsim" run "$sq" -o out_ext -q --set "tracker={external: {command: [no-such-tracker]}}"
+case_ "$C" "malformed output" 2 "stdout line 2" -- "$armsim" run "$sq" -o out_ext -q --set "tracker={external: {command: [$src/tests/apps/external/misbehave.sh, garbage], name: mine}}"
+case_ "$C" "stalls" 2 "timeout_s" -- "$armsim" run "$sq" -o out_ext -q --set "tracker={external: {command: [$src/tests/apps/external/misbehave.sh, no-read], timeout_s: 1, name: mine}}"
+C="estimate CSV"
+printf 't,qw,qx,qy,qz\n0,1,0,0,0\n' >est_header.csv
+printf '%s\n0.013,1,0,0,0,1,0,0,0\n' "t_s,q_world_upper_w,q_world_upper_x,q_world_upper_y,q_world_upper_z,q_world_fore_w,q_world_fore_x,q_world_fore_y,q_world_fore_z" >est_time.csv
+case_ "$C" "wrong header" 2 est_header.csv -- "$armsim" score run_ok est_header.csv -o score_out
+case_ "$C" "a time with no truth" 2 est_time.csv -- "$armsim" score run_ok est_time.csv -o score_out
 C="command line"
 case_ "$C" "unknown option" 2 "--frobnicate" -- "$armsim" run "$sq" --frobnicate
 case_ "$C" "bad option value" 2 "--jobs" -- "$armsim" regress "$sq" --jobs zero

@@ -14,7 +14,11 @@ std::vector<ComparisonEntry> DefaultComparison(const TrackerConfig& base) {
       if (c.name == name) return;
     out.push_back({std::move(name), t});
   };
-  add("scenario (" + base.variant + ")", base);
+  std::string own = base.variant;
+  if (base.external) {  // a program: named by its label
+    own = ExternalTracker::Name(*base.external);
+  }
+  add("scenario (" + own + ")", base);
   for (const std::string& v : tracker::ArmTrackerVariantNames()) {
     TrackerConfig t;  // the variant's defaults, with this setup's lengths and calibration
     t.variant = v;
@@ -24,10 +28,13 @@ std::vector<ComparisonEntry> DefaultComparison(const TrackerConfig& base) {
     t.params.alignment = base.params.alignment;
     add(v, t);
   }
-  for (tracker::NamedTracker& ablation : tracker::Ablations(base.params)) {
-    TrackerConfig t = base;
-    t.params = std::move(ablation.params);
-    add(ablation.name, t);
+  // the ablations take parts out of the built-in tracker: a program has none to take out
+  if (!base.external) {
+    for (tracker::NamedTracker& ablation : tracker::Ablations(base.params)) {
+      TrackerConfig t = base;
+      t.params = std::move(ablation.params);
+      add(ablation.name, t);
+    }
   }
   if (base.calibrate) {
     TrackerConfig t = base;

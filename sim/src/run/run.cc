@@ -19,6 +19,7 @@
 #include "sim/model/frames.h"
 #include "sim/model/mujoco_model.h"
 #include "sim/motion/motion_builder.h"
+#include "sim/run/provenance.h"
 #include "sim/run/seed_streams.h"
 #include "sim/run/tracker_report.h"
 #include "sim/sensors/sensor_errors.h"
@@ -143,12 +144,25 @@ class TruthWindow {
 struct TrackerRun {
   TrackerRun(const TrackerConfig& c, const Scenario& sc) : cfg(&c), scorer(sc, ScoredFrom(sc)) {}
   const TrackerConfig* cfg;
-  std::unique_ptr<tracker::ArmTracker> tracker;
+  std::unique_ptr<tracker::ArmTracker> tracker;  // a built-in tracker, or
+  std::unique_ptr<ExternalTracker> external;     // a program (tracker.external)
   std::deque<tracker::ArmEstimate> waiting;
   TrackScorer scorer;
   std::size_t paired = 0;  // estimates paired so far: the next one's truth tick is ≥ this
   std::function<void(const TruthSample&, const tracker::ArmEstimate&)> on_pair;  // the main one
   tracker::ArmTrack summary;
+
+  bool live() const { return tracker || external; }
+  void AddUpper(const tracker::ImuSample& x) {
+    tracker ? tracker->AddUpper(x) : external->AddUpper(x);
+  }
+  void AddFore(const tracker::ImuSample& x) {
+    tracker ? tracker->AddFore(x) : external->AddFore(x);
+  }
+  void Finish() { tracker ? tracker->Finish() : external->Finish(); }
+  const tracker::ArmTrack& Summary() const {
+    return tracker ? tracker->summary() : external->summary();
+  }
 
   // pairs each waiting estimate whose truth has been played: a dropped sample has no estimate,
   // and a unit's clock error shows as the error it causes. `ended`: the playback is over.
@@ -190,7 +204,7 @@ class ScenarioRun {
     Play();
     FitAndTrackCalibrated();
     for (auto& t : trackers_)
-      if (t->tracker) t->summary = t->tracker->summary();
+      if (t->live()) t->summary = t->Summary();
     if (!options_.keep_series) {
       run_.upper.clear(), run_.upper.shrink_to_fit(), run_.fore.clear(), run_.fore.shrink_to_fit();
     }
@@ -246,10 +260,7 @@ class ScenarioRun {
       trackers_.push_back(std::make_unique<TrackerRun>(c.tracker, sc_));
     for (auto& t : trackers_) {
       any_calibrate_ |= t->cfg->calibrate;
-      TrackerRun* r = t.get();
-      if (!r->cfg->calibrate)
-        r->tracker = std::make_unique<tracker::ArmTracker>(
-            r->cfg->params, [r](const tracker::ArmEstimate& e) { r->waiting.push_back(e); });
+      if (!t->cfg->calibrate) Start(*t);
     }
     // the measured samples whole: for RunResult, or for the `calibration:` fit; the corrected
     // ones and the truth whole (any_calibrate_): for the trackers that use the fit
@@ -259,6 +270,25 @@ class ScenarioRun {
         AppendTimeseriesRow(csv_timeseries_->text(), t, e), csv_timeseries_->RowDone();
       if (options_.keep_series) run_.truth.push_back(t), run_.estimate.push_back(e);
     };
+  }
+
+  // the tracker's ArmTracker, or its program started (sim/external/external_tracker.h)
+  void Start(TrackerRun& r) {
+    TrackerRun* p = &r;
+    auto sink = [p](const tracker::ArmEstimate& e) { p->waiting.push_back(e); };
+    if (!r.cfg->external) {
+      r.tracker = std::make_unique<tracker::ArmTracker>(r.cfg->params, sink);
+      return;
+    }
+    ExternalRunInfo info;
+    info.scenario = sc_.name;
+    info.upper_rate_hz = sc_.upper.rate_hz;
+    info.fore_rate_hz = sc_.fore.rate_hz;
+    info.geometry = r.cfg->params.geometry;
+    info.ranges = r.cfg->params.ranges;
+    info.gravity_mps2 = kGravity_mps2;
+    if (options_.out) info.run_dir = options_.out->dir();
+    r.external = std::make_unique<ExternalTracker>(*r.cfg->external, info, sink);
   }
 
   // outputs written as the run goes
@@ -275,7 +305,7 @@ class ScenarioRun {
   template <class F>
   void ForLive(F&& f) {  // the trackers that run during the playback
     for (auto& t : trackers_)
-      if (t->tracker) f(*t);
+      if (t->live()) f(*t);
   }
 
   void PairLive(bool ended) {
@@ -302,7 +332,7 @@ class ScenarioRun {
         if (any_calibrate_) corrected_[unit].push_back(x);
         if (unit == 1) {
           fore_newest_s_ = std::max(fore_newest_s_, x.t_s);
-          ForLive([&](TrackerRun& t) { t.tracker->AddFore(x); });
+          ForLive([&](TrackerRun& t) { t.AddFore(x); });
         } else {
           upper_waiting_.push_back(x);
         }
@@ -310,7 +340,7 @@ class ScenarioRun {
       fresh_[unit].clear();
     }
     while (!upper_waiting_.empty() && (ended || upper_waiting_.front().t_s < fore_newest_s_)) {
-      ForLive([&](TrackerRun& t) { t.tracker->AddUpper(upper_waiting_.front()); });
+      ForLive([&](TrackerRun& t) { t.AddUpper(upper_waiting_.front()); });
       upper_waiting_.pop_front();
     }
     PairLive(false);
@@ -342,7 +372,7 @@ class ScenarioRun {
     measure[0]->Finish();
     measure[1]->Finish();
     Take(true);
-    ForLive([&](TrackerRun& t) { t.tracker->Finish(); });
+    ForLive([&](TrackerRun& t) { t.Finish(); });
     PairLive(true);
     run_.steps = pb_.steps;
     p_.motion.reset();  // a long square's IK knots are tens of MB, and nothing after this plays
@@ -367,6 +397,21 @@ class ScenarioRun {
         CorrectAccelSample(*fitted, x, kGravity_mps2);
     for (auto& t : trackers_) {
       if (!t->cfg->calibrate) continue;
+      if (t->cfg->external) {  // fed as a live one would have been, then finished
+        Start(*t);
+        std::size_t f = 0;
+        const std::vector<tracker::ImuSample>& fore = corrected_[1];
+        for (const tracker::ImuSample& u : corrected_[0]) {
+          while (f < fore.size() && fore[f].t_s <= u.t_s) t->AddFore(fore[f++]);
+          t->AddUpper(u);
+        }
+        while (f < fore.size()) t->AddFore(fore[f++]);
+        t->Finish();
+        t->Pair(truth_, rate_hz_, true);
+        t->summary = t->Summary();
+        t->external.reset();
+        continue;
+      }
       tracker::ArmTrack track =
           tracker::RunArmTracker(corrected_[0], corrected_[1], t->cfg->params);
       t->waiting.assign(track.estimates.begin(), track.estimates.end());
@@ -382,6 +427,16 @@ class ScenarioRun {
     Json& m = run_.metrics;
     m["scenario"] = sc_.name;
     m["scenario_file"] = sc_.file;
+    // provenance: enough to run it again from any folder (armsim rerun, render, plot)
+    {
+      m["scenario_dir"] = sc_.dir;
+      m["scenario_yaml"] = sc_.resolved_yaml;
+      m["scenario_source"] = sc_.source_text;
+      m["scenario_overrides"] = sc_.overrides;
+      m["armsim"] = Json{{"version", ArmsimVersion()}, {"git", ArmsimGitDescribe()}};
+      m["command_line"] = CommandLine();
+    }
+    m["scoring"] = Json{{"scored_from_s", ScoredFrom(sc_)}};
     m["description"] = sc_.description;
     m["seed"] = run_.seed;
     m["tracker"] = TrackerBlock(sc_.tracker);

@@ -48,12 +48,24 @@ double HeadingErrorDeg(const tracker::ArmEstimate& e, const TruthSample& t, bool
 
 Json TrackerBlock(const TrackerConfig& c) {
   const tracker::ArmTrackerParams& p = c.params;
+  if (c.external) {
+    const ExternalTrackerSpec& e = *c.external;
+    return Json{{"variant", "external"},
+                {"name", ExternalTracker::Name(e)},
+                {"command", e.command},
+                {"timeout_s", e.timeout_s},
+                {"upper_length_m", p.geometry.upper_length_m},
+                {"fore_length_m", p.geometry.fore_length_m},
+                {"calibrate", c.calibrate}};
+  }
   const tracker::FilterKind kind = tracker::KindOf(p.upper);
   Json j{{"variant", c.variant},
          {"filter", tracker::ToString(kind)},
          {"constraints", tracker::ToString(p.constraint)},
          {"alignment", tracker::ToString(p.alignment)},
-         {"calibrate", c.calibrate}};
+         {"calibrate", c.calibrate},
+         {"upper_length_m", p.geometry.upper_length_m},
+         {"fore_length_m", p.geometry.fore_length_m}};
   if (const auto* kf = std::get_if<tracker::EulerKfParams>(&p.upper)) {
     j["heading"] = kf->heading == tracker::HeadingMode::kPaper ? "paper" : "tilt_compensated";
     j["integration"] =

@@ -224,11 +224,7 @@ void ReadImu(MapReader& r, ImuConfig& imu) {
   ReadTriad(r, "mag", TriadKind::kMagnetometer, imu.errors.mag, imu.mag_preset);
   if (r.Has("calibration_file")) {
     r.Get("calibration_file", imu.calibration_file);
-    const fs::path cp(imu.calibration_file);
-    const std::string path =
-        cp.is_absolute()
-            ? cp.string()
-            : (fs::path(r.ctx().file()).parent_path() / cp).lexically_normal().string();
+    const std::string path = r.ctx().Resolve(imu.calibration_file);
     if (const std::string why = yaml_reader::NotARegularFile(path);
         !why.empty() && why.rfind("not found", 0) != 0)
       r.Check(false, "calibration_file", path + ": " + why);

@@ -44,6 +44,14 @@ void FailAt(MapReader& r, const tracker::ParamError& e, std::initializer_list<Ke
 
 }  // namespace scenario_blocks
 
+std::string AbsoluteFolderOf(const std::string& file) {
+  std::error_code ec;
+  const fs::path dir = fs::path(file).parent_path();
+  std::string abs = fs::absolute(dir.empty() ? fs::path(".") : dir, ec).lexically_normal().string();
+  if (abs.size() > 1 && abs.back() == '/') abs.pop_back();
+  return abs;
+}
+
 namespace {
 
 using scenario_blocks::ReadCalibration;
@@ -150,8 +158,16 @@ std::string ImuConfig::Description() const {
 }
 
 Scenario LoadScenario(const std::string& path, const std::vector<std::string>& overrides) {
-  Context ctx(path);
-  YAML::Node root = yaml_reader::ParseYaml(path, yaml_reader::ReadYamlFile(path, "scenario"));
+  return LoadScenarioText(path, yaml_reader::ReadYamlFile(path, "scenario"), overrides);
+}
+
+Scenario LoadScenarioText(const std::string& path, const std::string& text,
+                          const std::vector<std::string>& overrides, const std::string& dir) {
+  if (text.size() > yaml_reader::kMaxYamlFileBytes)
+    throw ScenarioError(path + ": a scenario is at most " +
+                        std::to_string(yaml_reader::kMaxYamlFileBytes) + " bytes");
+  Context ctx(path, dir);
+  YAML::Node root = yaml_reader::ParseYaml(path, text);
   if (!root.IsMap()) ctx.Fail(root, "(top level)", "a scenario is a mapping of keys");
   // a sweep file given to run or validate
   if (const YAML::Node& croot = root; croot["base"] && croot["axes"] && !croot["motion"])
@@ -162,7 +178,15 @@ Scenario LoadScenario(const std::string& path, const std::vector<std::string>& o
   for (const auto& o : overrides) ApplyOverride(root, o, ctx);
 
   Scenario sc;
+  {  // the scenario as run, every --set applied: metrics.json keeps it (armsim rerun)
+    YAML::Emitter out;
+    out << root;
+    sc.resolved_yaml = std::string(out.c_str()) + "\n";
+  }
   sc.file = path;
+  sc.dir = AbsoluteFolderOf(ctx.Resolve("scenario.yaml"));
+  sc.source_text = text;
+  sc.overrides = overrides;
   sc.name = fs::path(path).stem().string();
   MapReader top(ctx, root, "");
   top.Get("name", sc.name);
@@ -172,10 +196,8 @@ Scenario LoadScenario(const std::string& path, const std::vector<std::string>& o
   if (top.Has("model")) {
     std::string m;
     top.Get("model", m);
-    const fs::path p(m);
     // relative to the scenario file, so a scenario folder can be moved as a whole
-    sc.model = p.is_absolute() ? p.string()
-                               : (fs::path(path).parent_path() / p).lexically_normal().string();
+    sc.model = ctx.Resolve(m);
     if (const std::string why = yaml_reader::NotARegularFile(sc.model);
         why.rfind("not found", 0) == 0)
       ctx.Fail(top.Node("model"), "model", "model file not found: " + sc.model);

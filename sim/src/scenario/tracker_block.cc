@@ -5,6 +5,7 @@
 #include <variant>
 
 #include "scenario/blocks.h"
+#include "sim/external/external_tracker.h"
 #include "sim/io/one_line.h"
 #include "tracker/variants.h"
 
@@ -95,7 +96,42 @@ void ReadConstraints(MapReader& r, TrackerConfig& t) {
 
 }  // namespace
 
+// `tracker.external:` — a program of its own (sim/external/external_tracker.h). Beside it the
+// tracker block takes only the keys that are not a built-in filter's: the segment lengths the
+// program is given and `calibrate`.
+void ReadExternal(MapReader& outer, TrackerConfig& t) {
+  MapReader r(outer.ctx(), outer.Node("external"), outer.Key("external"), "command");
+  ExternalTrackerSpec& e = t.external.emplace();
+  const YAML::Node cmd = r.Node("command");
+  if (!cmd) r.Check(false, "command", "required: [PROGRAM, ARG...]");
+  if (!cmd.IsSequence() || cmd.size() == 0)
+    r.ctx().Fail(cmd, r.Key("command"), "expected a non-empty list [PROGRAM, ARG...]");
+  for (std::size_t i = 0; i < cmd.size(); ++i) {
+    const std::string key = r.Key("command") + "[" + std::to_string(i) + "]";
+    if (!cmd[i].IsScalar()) r.ctx().Fail(cmd[i], key, "expected a string");
+    e.command.push_back(cmd[i].Scalar());
+    if (e.command.back().find('\0') != std::string::npos || (i == 0 && e.command[0].empty()))
+      r.ctx().Fail(cmd[i], key, i == 0 ? "the program is empty" : "holds a NUL byte");
+  }
+  r.Get("timeout_s", e.timeout_s);
+  r.Check(e.timeout_s > 0.0 && e.timeout_s <= 86400.0, "timeout_s", "must be in (0, 86400] s");
+  r.Get("name", e.name);
+  r.Check(e.name.size() <= 80, "name", "at most 80 bytes");
+  e.scenario_dir = AbsoluteFolderOf(r.ctx().Resolve("scenario.yaml"));
+  r.Finish();
+  t.variant = "external";
+  outer.Get("upper_length_m", t.params.geometry.upper_length_m);
+  outer.Get("fore_length_m", t.params.geometry.fore_length_m);
+  outer.Get("calibrate", t.calibrate);
+  ValidateAt(outer, [&] { t.params.geometry.Validate(); }, {});
+}
+
 void ReadTracker(MapReader& r, TrackerConfig& t) {
+  if (r.Has("external")) {
+    r.Check(!r.Has("variant"), "variant", "not with external: (the program is the tracker)");
+    ReadExternal(r, t);
+    return;
+  }
   r.Get("variant", t.variant);
   const std::optional<tracker::ArmTrackerParams> preset = tracker::ArmTrackerVariant(t.variant);
   r.Check(preset.has_value(), "variant",

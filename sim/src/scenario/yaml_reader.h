@@ -28,7 +28,11 @@ namespace armsim::sim::yaml_reader {
 /// Where the errors of one scenario file point: file:line:col, or the --set that put the value.
 class Context {
  public:
-  explicit Context(std::string file) : file_(std::move(file)) {}
+  /// `dir`: where the file's relative paths start (default: the file's folder; a scenario read
+  /// back from a run folder's metrics.json gives the folder it was run from)
+  explicit Context(std::string file, std::string dir = {})
+      : file_(std::move(file)),
+        dir_(dir.empty() ? std::filesystem::path(file_).parent_path().string() : std::move(dir)) {}
   std::set<std::string> overridden;
 
   [[noreturn]] void Fail(const YAML::Node& at, const std::string& key,
@@ -49,9 +53,16 @@ class Context {
     return file_ + ":" + std::to_string(mk.line + 1) + ":" + std::to_string(mk.column + 1);
   }
   const std::string& file() const { return file_; }
+  const std::string& dir() const { return dir_; }
+  /// A path the file names: as it is when absolute, else from dir().
+  std::string Resolve(const std::string& path) const {
+    const std::filesystem::path p(path);
+    return p.is_absolute() ? p.string()
+                           : (std::filesystem::path(dir_) / p).lexically_normal().string();
+  }
 
  private:
-  std::string file_;
+  std::string file_, dir_;
 };
 
 inline std::string Join(const std::string& prefix, const std::string& key) {

@@ -152,6 +152,9 @@ Json FlattenMetrics(const Json& metrics) {
   m.erase("timing");  // wall-clock figures: not results
   m.erase("expect");
   m.erase("seed");  // results.csv has the run's seed in its own column
+  // the tracker's settings and how the run was scored: configuration, named by the variant column
+  m.erase("tracker");
+  m.erase("scoring");
   Flatten(m, "", out);
   return out;
 }

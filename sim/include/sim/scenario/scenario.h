@@ -9,6 +9,7 @@
 
 #include "sim/calibration/bench_calibration.h"
 #include "sim/calibration/calibration_run.h"
+#include "sim/external/external_tracker.h"
 #include "sim/io/errors.h"
 #include "sim/motion/motion_spec.h"
 #include "sim/sensors/sensor_errors.h"
@@ -65,6 +66,9 @@ struct TrackerConfig {
   /// tracker.calibrate: the run's `calibration:` fit corrects that IMU's accelerometer samples
   /// before tracking (imu_*.csv keep the measured samples)
   bool calibrate = false;
+  /// tracker.external: the tracker is a program of its own (variant "external"; params then
+  /// give only the segment lengths it is told): sim/external/external_tracker.h
+  std::optional<ExternalTrackerSpec> external;
 };
 
 /// One tracker of a comparison: run on the very same measured signals as the scenario's own.
@@ -90,6 +94,14 @@ struct ArmConfig {
 
 struct Scenario {
   std::string file;  ///< path as given
+  std::string dir;   ///< the file's folder, absolute: where its relative paths start
+  /// the file's YAML as run: every --set applied, comments dropped (metrics.json's
+  /// scenario_yaml; LoadScenarioText reads it back to the same scenario)
+  std::string resolved_yaml;
+  /// the file's own text and the --set overrides applied to it, in order: LoadScenarioText of
+  /// them (with `dir`) gives this scenario again, locations in messages included
+  std::string source_text;
+  std::vector<std::string> overrides;
   std::string name;  ///< defaults to the file's stem
   std::string description;
   std::string model;  ///< resolved path of the MJCF model
@@ -120,5 +132,12 @@ inline double ScoredFrom(const Scenario& sc) {
 /// Reads and checks a scenario. `overrides` are "dotted.key=value" strings applied on top of the
 /// file before it is checked (value parsed as YAML). Throws ScenarioError.
 Scenario LoadScenario(const std::string& path, const std::vector<std::string>& overrides = {});
+/// The folder of `file`, absolute and normalised, without a trailing '/'.
+std::string AbsoluteFolderOf(const std::string& file);
+/// The same with the file's text given (a scenario kept in a run folder's metrics.json):
+/// `path` names it in messages; its relative paths start at `dir` (default: path's folder).
+Scenario LoadScenarioText(const std::string& path, const std::string& text,
+                          const std::vector<std::string>& overrides = {},
+                          const std::string& dir = {});
 
 }  // namespace armsim::sim

@@ -1,0 +1,35 @@
+# The paper's square (scenarios/paper_square.yaml: 2 laps of 10 s, 25 Hz, ideal sensors) tracked
+# by complementary.cc — built as armsim-example-complementary and found on PATH (in a build tree:
+# PATH=build/bin:$PATH) — a program of its own that armsim runs over the external-tracker
+# protocol (docs/external-trackers.md); `armsim run --compare` puts two built-in trackers beside
+# it, on the very same signals.
+name: paper_square_cpp
+description: Paper's square, 25 Hz, ideal sensors, tracked by the C++ complementary filter
+model: ../../models/arm.xml
+seed: 1
+sim:
+  internal_rate_hz: 1000
+motion:
+  kind: wrist_path
+  path: square
+  side_m: 0.25
+  center_m: [0.33, -0.05, -0.25]
+  corner_radius_m: 0.02
+  lap_time_s: 10
+  laps: 2
+  ramp_s: 1.0
+  hold_start_s: 1.0
+  hold_end_s: 1.0
+  swivel_deg: 20
+  pronation_deg: 0
+imu:
+  upper: {rate_hz: 25}
+  fore: {rate_hz: 25}
+tracker:
+  external:
+    command: [armsim-example-complementary]
+    timeout_s: 60
+    name: complementary (C++)
+compare:
+  - {name: tilt_compensated, tracker: {variant: tilt_compensated}}
+  - {name: armsim, tracker: {variant: armsim}}
