@@ -33,3 +33,10 @@ tracker:
 compare:
   - {name: tilt_compensated, tracker: {variant: tilt_compensated}}
   - {name: armsim, tracker: {variant: armsim}}
+# regression guards around the figures of seed 1 (wrist 0.347 cm, elbow 0.195 cm, upper 0.40°,
+# fore 0.57°): they catch a broken protocol or filter, not sensor error
+expect:
+  - {metric: position.wrist.rmse_3d_cm, max: 0.5}
+  - {metric: position.elbow.rmse_3d_cm, max: 0.3}
+  - {metric: orientation.upper.rmse_deg, max: 0.6}
+  - {metric: orientation.fore.rmse_deg, max: 0.8}

@@ -31,13 +31,13 @@ if [ "$mode" = python ]; then
   export PATH=$dir/py:$PATH
   scenario=$ex/paper_square_python.yaml
   name="complementary (python)"
-  sweep=$ex/sweep_noise.yaml
+  sweep=$ex/sweeps/noise.yaml
   variants=3
 else
   scenario=$ex/paper_square_cpp.yaml
   name="complementary (C++)"
   # the sweep without its Python variant
-  grep -v 'complementary.py' "$ex/sweep_noise.yaml" |
+  grep -v 'complementary.py' "$ex/sweeps/noise.yaml" |
     sed "s|^base: .*|base: $ex/paper_square_cpp.yaml|" >"$dir/sweep.yaml"
   sweep=$dir/sweep.yaml
   variants=2
@@ -54,6 +54,17 @@ done
 [ "$mode" = python ] && { grep -q '^| complementary (C++) |' "$dir/run/comparison.md" ||
   fail "comparison.md has no complementary (C++) row"; }
 cat "$dir/out"
+
+# render and plot need only the run folder, from any working directory: a run made with a
+# relative scenario path, plotted from elsewhere, still finds its scenario (no note)
+(cd "$src" && "$armsim" run "examples/trackers/$(basename "$scenario")" -o "$dir/rel" -q >/dev/null 2>&1)
+(cd / && "$armsim" plot "$dir/rel" -o "$dir/rel_plots" >/dev/null 2>"$dir/err") || fail "plot from /"
+grep -q "note:" "$dir/err" && fail "plot from /: $(cat "$dir/err")"
+
+# regress: the example scenarios' expectations met (the folder in python mode: both scenarios)
+if [ "$mode" = python ]; then targets=("$ex"); else targets=("$scenario"); fi
+"$armsim" regress "${targets[@]}" -j 2 >"$dir/out" 2>&1 || fail "regress: $(cat "$dir/out")"
+grep -q "passed, 0 failed, 0 errors" "$dir/out" || fail "regress: $(tail -n1 "$dir/out")"
 
 # rerun: the example trackers are deterministic, so the folder is reproduced byte for byte
 (cd / && "$armsim" rerun "$dir/run" -q) >"$dir/out" 2>&1 || fail "rerun: $(cat "$dir/out")"

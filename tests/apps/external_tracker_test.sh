@@ -74,6 +74,25 @@ st=$?
 grep -q "external tracker 'no-such-tracker-program': cannot run 'no-such-tracker-program': not found on PATH" \
   "$dir/stderr" || fail "missing program: $(cat "$dir/stderr")"
 
+# tracker.calibrate beside external: the program runs after the playback, on the samples the
+# run's own fit corrected
+"$armsim" run "$src/scenarios/paper_calibration.yaml" -o "$dir/cal" -q \
+  --set "tracker={external: {command: [$fakes/echo_identity.sh], name: echo}, calibrate: true}" \
+  >/dev/null 2>"$dir/stderr"
+st=$?
+[ $st -eq 0 ] || fail "calibrate: exit $st (its bounds are on the fit only): $(cat "$dir/stderr")"
+grep -q '"applied": true' "$dir/cal/metrics.json" || fail "calibrate: the fit was not applied"
+
+# validate finds the program without starting it
+"$armsim" validate "$scenario" --set "tracker={external: {command: [no-such-tracker-program]}}" \
+  >/dev/null 2>"$dir/stderr"
+st=$?
+[ $st -eq 2 ] || fail "validate, missing program: exit $st"
+grep -q "tracker.external.command\[0\]: cannot run 'no-such-tracker-program': not found on PATH" \
+  "$dir/stderr" || fail "validate, missing program: $(cat "$dir/stderr")"
+"$armsim" validate "$scenario" --set "tracker={external: {command: [$fakes/echo_identity.sh]}}" \
+  >/dev/null 2>&1 || fail "validate of a good external tracker"
+
 # a flood of stderr: passed on with the tracker's name, cut after 200 lines, and the run succeeds
 "$armsim" run "$scenario" -o "$dir/flood" -q --set "$(tracker flood 60)" >/dev/null 2>"$dir/stderr"
 st=$?

@@ -14,6 +14,7 @@
 #include "run/run_csv.h"
 #include "sim/calibration/bench_calibration.h"
 #include "sim/calibration/calibration_run.h"
+#include "sim/external/child_process.h"
 #include "sim/metrics/metric_catalogue.h"
 #include "sim/model/arm_model.h"
 #include "sim/model/frames.h"
@@ -528,6 +529,18 @@ class ScenarioRun {
 void CheckScenarioRunnable(const Scenario& scenario, const RunLimits& limits) {
   CheckRunSize(scenario, limits);
   Prepare(scenario, scenario.seed);
+  // an external tracker's program must be there (it is not started)
+  auto check = [&](const TrackerConfig& t, const std::string& key) {
+    if (!t.external) return;
+    try {
+      ResolveProgram(t.external->command.front(), t.external->scenario_dir);
+    } catch (const std::runtime_error& e) {
+      throw ScenarioError(scenario.file + ": " + key + ".external.command[0]: " + e.what());
+    }
+  };
+  check(scenario.tracker, "tracker");
+  for (std::size_t k = 0; k < scenario.compare.size(); ++k)
+    check(scenario.compare[k].tracker, "compare[" + std::to_string(k) + "].tracker");
 }
 
 RunResult RunScenario(const Scenario& sc, std::optional<std::uint64_t> seed) {

@@ -67,8 +67,9 @@ RunResult RunScenario(const Scenario& scenario, const RunOptions& options);
 /// motion block; a model that does not load throws ScenarioError naming the model file.
 RunResult RunScenario(const Scenario& scenario, std::optional<std::uint64_t> seed = std::nullopt);
 
-/// Checks the run's size against `limits` (sim/scenario/run_size.h) and builds everything a run
-/// needs without playing it (used by `armsim validate`). Throws like RunScenario.
+/// Checks the run's size against `limits` (sim/scenario/run_size.h), builds everything a run
+/// needs without playing it and finds each external tracker's program without starting it
+/// (used by `armsim validate`). Throws like RunScenario.
 void CheckScenarioRunnable(const Scenario& scenario, const RunLimits& limits = {});
 
 /// Checks the scenario's `expect:` entries against metrics; one message per miss, e.g.

@@ -3,7 +3,7 @@
 # 3 noise levels × 3 trackers × 2 repeats.
 name: external_noise
 description: Gyro white noise on the paper's square (1 lap), the example trackers beside tilt_compensated
-base: paper_square_python.yaml
+base: ../paper_square_python.yaml
 set:
   motion.laps: 1
   imu.upper.gyro: {noise_density: 0.0}
