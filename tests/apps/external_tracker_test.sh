@@ -66,6 +66,24 @@ expect2 no-read 2 "took no input and wrote no estimate for 2 s.*killed"
 expect2 sleep-after 2 "wrote no estimate after its input ended for 2 s.*killed"
 expect2 exit-late 60 "exited with status 3; its last stderr line: 'segfault in the smoother"
 
+# armsim interrupted (SIGINT, SIGTERM) while its tracker stalls: the tracker's whole group goes
+# with it, and the folder keeps its earlier run
+for sig in INT TERM; do
+  "$armsim" run "$scenario" -o "$out" -q --set "$(tracker no-read 60)" >/dev/null 2>&1 &
+  pid=$!
+  sleep 1
+  kill -s $sig $pid
+  wait $pid 2>/dev/null
+  sleep 0.2
+  if pgrep -f "sleep 987[12]" >/dev/null; then
+    fail "SIG$sig: the tracker's process group was left running"
+    pkill -f "sleep 987[12]"
+  fi
+  [ "$(cat "$out"/*.csv "$out/metrics.json" | cksum)" = "$before" ] ||
+    fail "SIG$sig: the folder's earlier run was changed"
+  ls -a "$out" | grep -q '\.tmp' && fail "SIG$sig: temporaries left in the folder"
+done
+
 # a program that is not there
 "$armsim" run "$scenario" -o "$out" -q \
   --set "tracker={external: {command: [no-such-tracker-program]}}" >/dev/null 2>"$dir/stderr"

@@ -29,9 +29,14 @@ constexpr std::size_t kMaxPath = 4096;
 char g_tmp_paths[kSlots][kMaxPath];
 std::atomic<bool> g_tmp_used[kSlots];
 
+// The process groups of the child programs alive (external trackers), killed by the handler too.
+std::atomic<pid_t> g_groups[kSlots];
+
 extern "C" void RemoveTemporariesAndDie(int sig) {
   for (int i = 0; i < kSlots; ++i)
     if (g_tmp_used[i].load(std::memory_order_acquire)) ::unlink(g_tmp_paths[i]);
+  for (int i = 0; i < kSlots; ++i)
+    if (const pid_t g = g_groups[i].load(std::memory_order_acquire); g > 0) ::kill(-g, SIGKILL);
   std::signal(sig, SIG_DFL);
   std::raise(sig);
 }
@@ -103,6 +108,19 @@ void SyncFolderOf(const std::string& path) {
 }
 
 }  // namespace
+
+int RegisterChildGroup(pid_t group) {
+  InstallCleanupOnce();
+  for (int i = 0; i < kSlots; ++i) {
+    pid_t none = 0;
+    if (g_groups[i].compare_exchange_strong(none, group, std::memory_order_acq_rel)) return i;
+  }
+  return -1;  // more children than slots: this one is left to PR_SET_PDEATHSIG
+}
+
+void UnregisterChildGroup(int slot) {
+  if (slot >= 0) g_groups[slot].store(0, std::memory_order_release);
+}
 
 AtomicFileWriter::AtomicFileWriter(std::string path) : path_(std::move(path)) {
   InstallCleanupOnce();

@@ -94,8 +94,6 @@ void ReadConstraints(MapReader& r, TrackerConfig& t) {
   r.Check(t.params.pseudo.noise_rad > 0.0, "noise_deg", "must be > 0");
 }
 
-}  // namespace
-
 // `tracker.external:` — a program of its own (sim/external/external_tracker.h). Beside it the
 // tracker block takes only the keys that are not a built-in filter's: the segment lengths the
 // program is given and `calibrate`.
@@ -125,6 +123,8 @@ void ReadExternal(MapReader& outer, TrackerConfig& t) {
   outer.Get("calibrate", t.calibrate);
   ValidateAt(outer, [&] { t.params.geometry.Validate(); }, {});
 }
+
+}  // namespace
 
 void ReadTracker(MapReader& r, TrackerConfig& t) {
   if (r.Has("external")) {

@@ -1,5 +1,7 @@
 #pragma once
 
+#include <sys/types.h>
+
 #include <cstddef>
 #include <memory>
 #include <string>
@@ -84,5 +86,11 @@ class TemporaryFile {
 
 /// Shortest text that reads back as exactly `v` ("nan"/"inf" for non-finite values).
 std::string FormatDouble(double v);
+
+/// A child program's process group to kill (SIGKILL) when SIGINT or SIGTERM ends this process,
+/// beside the temporaries removed then (sim/external/child_process.h). Returns the slot for
+/// UnregisterChildGroup, or -1 when every slot is taken.
+int RegisterChildGroup(pid_t group);
+void UnregisterChildGroup(int slot);
 
 }  // namespace armsim::sim
