@@ -4,6 +4,7 @@ add_executable(armsim
   armsim.cc
   allan_cmd.cc
   calibrate_cmd.cc
+  export_cmd.cc
   provenance_cmds.cc
   regress.cc
   render_cmd.cc

@@ -12,6 +12,7 @@
 #include "calibrate_cmd.h"  // armsim calibrate
 #include "cli_checks.h"
 #include "exit_codes.h"
+#include "export_cmd.h"  // armsim export
 #include "provenance_cmds.h"  // armsim score / rerun
 #include "regress.h"
 #include "render_cmd.h"  // armsim render / plot / run --video
@@ -225,6 +226,10 @@ int main(int argc, char** argv) {
   armsim::apps::RenderCliState render_cli;
   armsim::apps::AddRenderCommands(app, render_cli);
 
+  // armsim export (export_cmd.h)
+  armsim::apps::ExportCliState export_cli;
+  armsim::apps::AddExportCommand(app, export_cli);
+
   // armsim score / armsim rerun (provenance_cmds.h)
   armsim::apps::ProvenanceCliState provenance_cli;
   armsim::apps::AddProvenanceCommands(app, provenance_cli);
@@ -278,6 +283,7 @@ int main(int argc, char** argv) {
     if (*calibrate_cli.command) return armsim::apps::RunCalibrate(calibrate_cli);
     if (*track_cli.command) return armsim::apps::RunTrack(track_cli);
     if (*sweep_cli.command) return armsim::apps::RunSweepCommand(sweep_cli, argv[0]);
+    if (*export_cli.command) return armsim::apps::RunExport(export_cli);
     if (*provenance_cli.score) return armsim::apps::RunScore(provenance_cli);
     if (*provenance_cli.rerun) return armsim::apps::RunRerun(provenance_cli);
     if (*validate) return CmdValidate(vfiles, overrides, Limits(max_duration_s, max_memory_mb));

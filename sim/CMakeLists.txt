@@ -24,9 +24,11 @@ add_library(armsim_sim
   src/motion/motion_builder.cc
   src/motion/playback.cc
   src/run/comparison.cc
+  src/run/export.cc
   src/run/regress.cc
   src/run/run.cc
   src/run/provenance.cc
+  src/run/run_folder_csv.cc
   src/run/run_outputs.cc
   src/run/score_estimate.cc
   src/run/seed_study.cc

@@ -153,6 +153,8 @@ case_ "$C" "empty folder" 2 run_empty -- "$armsim" render run_empty -o v.mp4
 case_ "$C" "no timeseries.csv" 2 run_no_ts -- "$armsim" render run_no_ts -o v.mp4
 case_ "$C" "truncated timeseries.csv" 2 run_cut -- "$armsim" plot run_cut
 case_ "$C" "rerun of a folder that is not a run" 2 run_empty -- "$armsim" rerun run_empty
+case_ "$C" "export of a folder that is not a run" 2 run_empty -- "$armsim" export run_empty --format opensim
+case_ "$C" "export of a truncated timeseries.csv" 2 run_cut -- "$armsim" export run_cut --format opensim
 C="external tracker"
 case_ "$C" "program not found" 2 "no-such-tracker" -- "$armsim" run "$sq" -o out_ext -q --set "tracker={external: {command: [no-such-tracker]}}"
 case_ "$C" "malformed output" 2 "stdout line 2" -- "$armsim" run "$sq" -o out_ext -q --set "tracker={external: {command: [$src/tests/apps/external/misbehave.sh, garbage], name: mine}}"

@@ -89,6 +89,13 @@ done
 "$armsim" plot "$dir/score" -o "$dir/plots" >/dev/null 2>&1 || fail "plot of the score folder"
 [ -s "$dir/plots/position_error.png" ] || fail "plot: no position_error.png"
 
+# export: the external tracker's run for OpenSim and as JSON Lines
+"$armsim" export "$dir/run" --format opensim -o "$dir/osim" >/dev/null 2>&1 || fail "export opensim"
+grep -q "^time	humerus_r_imu	radius_r_imu$" "$dir/osim/orientations_est.sto" || fail "export: .sto header"
+"$armsim" export "$dir/run" --format json-lines -o "$dir/jl" >/dev/null 2>&1 || fail "export json-lines"
+[ "$(grep -c . "$dir/jl/timeseries.jsonl")" = "$(($(grep -c . "$dir/run/timeseries.csv") - 1))" ] ||
+  fail "export: timeseries.jsonl rows"
+
 # render: the external tracker's estimate as a further ghost beside a built-in run's
 "$armsim" run "$scenario" -o "$dir/builtin" -q --set 'tracker={variant: tilt_compensated}' \
   --set 'compare=[{name: x, tracker: {variant: paper}}]' >/dev/null 2>&1

@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "run/run_csv.h"
+#include "run/run_folder_csv.h"
 #include "sim/external/estimate_csv.h"
 #include "sim/io/chunked_reader.h"
 #include "sim/io/errors.h"
@@ -24,41 +25,10 @@ namespace armsim::sim {
 namespace fs = std::filesystem;
 namespace {
 
-// Whole lines from a ChunkedReader, numbered from 1, '\n' and '\r' removed.
-class Lines {
- public:
-  explicit Lines(const std::string& path) : in_(path) {}
-  bool Next(std::string_view& line) {
-    while (window_.empty()) {
-      window_ = in_.Next(number_ + 1);
-      if (window_.empty()) return false;
-    }
-    const std::size_t nl = window_.find('\n');
-    line = window_.substr(0, nl);
-    window_.remove_prefix(nl == std::string_view::npos ? window_.size() : nl + 1);
-    if (!line.empty() && line.back() == '\r') line.remove_suffix(1);
-    ++number_;
-    return true;
-  }
-  std::size_t number() const { return number_; }
-
- private:
-  ChunkedReader in_;
-  std::string_view window_;
-  std::size_t number_ = 0;
-};
-
-Json ReadJsonFile(const std::string& path) {
-  if (const std::string why = NotARegularFile(path); !why.empty())
-    throw InputError(path + ": " + why);
-  std::ifstream in(path);
-  if (!in) throw InputError(path + ": cannot open");
-  try {
-    return Json::parse(in);
-  } catch (const Json::exception& e) {
-    throw InputError(path + ": not valid JSON: " + e.what());
-  }
-}
+using run_folder::Lines;
+using run_folder::Number;
+using run_folder::ReadJsonFile;
+using run_folder::Split;
 
 // The truth columns of timeseries.csv, by name.
 struct TruthColumns {
@@ -67,16 +37,6 @@ struct TruthColumns {
   std::vector<int> joints;  // true_<joint>_deg, kArmJointNames order
   std::size_t count = 0;
 };
-
-std::vector<std::string_view> Split(std::string_view line) {
-  std::vector<std::string_view> cells;
-  for (std::size_t at = 0;;) {
-    const std::size_t c = line.find(',', at);
-    cells.push_back(line.substr(at, c == std::string_view::npos ? std::string_view::npos : c - at));
-    if (c == std::string_view::npos) return cells;
-    at = c + 1;
-  }
-}
 
 TruthColumns FindColumns(const std::string& path, std::string_view header) {
   std::map<std::string, int, std::less<>> at;
@@ -106,14 +66,6 @@ TruthColumns FindColumns(const std::string& path, std::string_view header) {
   for (const char* joint : kArmJointNames)
     c.joints.push_back(need(std::string("true_") + joint + "_deg"));
   return c;
-}
-
-double Number(std::string_view cell, const std::string& where) {
-  double v = 0.0;
-  const auto [end, ec] = std::from_chars(cell.data(), cell.data() + cell.size(), v);
-  if (cell.empty() || ec != std::errc() || end != cell.data() + cell.size())
-    throw InputError(where + ": expected a number");
-  return v;
 }
 
 TruthSample TruthRow(const TruthColumns& c, std::string_view line, const std::string& where) {
