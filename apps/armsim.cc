@@ -12,7 +12,7 @@
 #include "calibrate_cmd.h"  // armsim calibrate
 #include "cli_checks.h"
 #include "exit_codes.h"
-#include "export_cmd.h"  // armsim export
+#include "export_cmd.h"       // armsim export
 #include "provenance_cmds.h"  // armsim score / rerun
 #include "regress.h"
 #include "render_cmd.h"  // armsim render / plot / run --video

@@ -10,13 +10,13 @@
 #include <vector>
 
 #include "exit_codes.h"
-#include "sim/run/score_estimate.h"
 #include "sim/io/errors.h"
 #include "sim/io/file_names.h"
 #include "sim/io/json.h"
 #include "sim/run/comparison.h"
 #include "sim/run/provenance.h"
 #include "sim/run/run.h"
+#include "sim/run/score_estimate.h"
 
 namespace armsim::apps {
 namespace {
