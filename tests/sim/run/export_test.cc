@@ -16,19 +16,20 @@ namespace armsim::sim {
 namespace {
 namespace fs = std::filesystem;
 
-std::string RunFolder() {
-  static const std::string dir = [] {
-    const std::string d = ::testing::TempDir() + "export_run";
-    fs::remove_all(d);
-    WriteRunOutputs(RunScenario(LoadScenario(testing::SourcePath("scenarios/paper_square.yaml"),
-                                             {"motion.laps=1", "tracker.variant=paper"})),
-                    d);
+// a fresh folder per test (parallel CTest runs each test in a process of its own)
+class ExportTest : public testing::ScratchTest {
+ protected:
+  std::string RunFolder() {
+    const std::string d = (dir_ / "run").string();
+    if (!fs::exists(d))
+      WriteRunOutputs(RunScenario(LoadScenario(testing::SourcePath("scenarios/paper_square.yaml"),
+                                               {"motion.laps=1", "tracker.variant=paper"})),
+                      d);
     return d;
-  }();
-  return dir;
-}
+  }
+};
 
-TEST(Export, OpenSimGroundIsForwardUpRight) {
+TEST_F(ExportTest, OpenSimGroundIsForwardUpRight) {
   // the person faces south (NED −x), up is −z, the person's right is west (−y)
   const Eigen::Quaterniond g = OpenSimGroundFromNed();
   EXPECT_TRUE((g * Eigen::Vector3d(-1, 0, 0)).isApprox(Eigen::Vector3d::UnitX()));
@@ -36,7 +37,7 @@ TEST(Export, OpenSimGroundIsForwardUpRight) {
   EXPECT_TRUE((g * Eigen::Vector3d(0, -1, 0)).isApprox(Eigen::Vector3d::UnitZ()));
 }
 
-TEST(Export, OpenSimFilesHaveOpenSensesLayout) {
+TEST_F(ExportTest, OpenSimFilesHaveOpenSensesLayout) {
   const std::string out = RunFolder() + "/opensim";
   const ExportResult r = ExportRun(RunFolder(), ExportFormat::kOpenSim, out);
   const std::vector<std::string> ts = testing::ReadLines(RunFolder() + "/timeseries.csv");
@@ -74,7 +75,7 @@ TEST(Export, OpenSimFilesHaveOpenSensesLayout) {
   EXPECT_EQ(mot.size(), 7 + r.rows);
 }
 
-TEST(Export, JsonLinesHoldTheCsvsRows) {
+TEST_F(ExportTest, JsonLinesHoldTheCsvsRows) {
   const std::string out = RunFolder() + "/jsonl";
   ExportRun(RunFolder(), ExportFormat::kJsonLines, out);
   const std::vector<std::string> csv = testing::ReadLines(RunFolder() + "/imu_fore.csv");
@@ -87,8 +88,8 @@ TEST(Export, JsonLinesHoldTheCsvsRows) {
     EXPECT_EQ(j[header[k]].get<double>(), std::stod(row[k])) << header[k];
 }
 
-TEST(Export, NotARunFolderIsNamed) {
-  const std::string empty = ::testing::TempDir() + "export_empty";
+TEST_F(ExportTest, NotARunFolderIsNamed) {
+  const std::string empty = (dir_ / "empty").string();
   fs::create_directories(empty);
   EXPECT_THROW(ExportRun(empty, ExportFormat::kCsv, empty + "/out"), InputError);
   EXPECT_EQ(ParseExportFormat("hdf5"), std::nullopt);

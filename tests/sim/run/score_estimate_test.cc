@@ -20,17 +20,16 @@ namespace fs = std::filesystem;
 // paper_square with the paper variant (a large, non-trivial error) written to a folder, and its
 // own estimate as an estimate CSV, every `stride`-th row
 struct Fixture {
-  std::string dir = ::testing::TempDir() + "score_estimate_run";
+  std::string dir;
   RunResult run;
-  Fixture() {
-    fs::remove_all(dir);
+  explicit Fixture(const fs::path& scratch) : dir((scratch / "run").string()) {
     const Scenario sc = LoadScenario(testing::SourcePath("scenarios/paper_square.yaml"),
                                      {"tracker.variant=paper", "motion.laps=1"});
     run = RunScenario(sc);
     WriteRunOutputs(run, dir);
   }
   std::string Estimate(const std::string& name, std::size_t stride) const {
-    const std::string path = ::testing::TempDir() + name;
+    const std::string path = dir + "/../" + name;
     std::ofstream out(path);
     out << kEstimateHeader << "\n";
     for (std::size_t i = 0; i < run.estimate.size(); i += stride) {
@@ -55,8 +54,10 @@ void ExpectNear(const Json& a, const Json& b, const std::string& path) {
   }
 }
 
-TEST(ScoreEstimate, ARunsOwnEstimateScoresAsTheRunDid) {
-  const Fixture f;
+class ScoreEstimateTest : public testing::ScratchTest {};
+
+TEST_F(ScoreEstimateTest, ARunsOwnEstimateScoresAsTheRunDid) {
+  const Fixture f(dir_);
   ScoreEstimateOptions o;
   o.run_dir = f.dir;
   o.estimate_path = f.Estimate("own.csv", 1);
@@ -73,8 +74,8 @@ TEST(ScoreEstimate, ARunsOwnEstimateScoresAsTheRunDid) {
     EXPECT_TRUE(fs::is_regular_file(o.out_dir + "/" + file)) << file;
 }
 
-TEST(ScoreEstimate, AnEstimateOfPartOfTheRunIsScoredOnThatPart) {
-  const Fixture f;
+TEST_F(ScoreEstimateTest, AnEstimateOfPartOfTheRunIsScoredOnThatPart) {
+  const Fixture f(dir_);
   ScoreEstimateOptions o;
   o.run_dir = f.dir;
   o.estimate_path = f.Estimate("every_third.csv", 3);
@@ -84,9 +85,9 @@ TEST(ScoreEstimate, AnEstimateOfPartOfTheRunIsScoredOnThatPart) {
   EXPECT_EQ(r.score["samples"]["total"], r.rows);
 }
 
-TEST(ScoreEstimate, ATimeWithoutTruthNamesTheLine) {
-  const Fixture f;
-  const std::string path = ::testing::TempDir() + "off_grid.csv";
+TEST_F(ScoreEstimateTest, ATimeWithoutTruthNamesTheLine) {
+  const Fixture f(dir_);
+  const std::string path = (dir_ / "off_grid.csv").string();
   {
     std::ofstream out(path);
     out << kEstimateHeader << "\n0,1,0,0,0,1,0,0,0\n0.02,1,0,0,0,1,0,0,0\n";
