@@ -24,8 +24,8 @@ work=$(cd "$work" && pwd)
 seed() {  # seed TARGET CORPUS: our own files as the starting corpus
   local t=$1 corpus=$2 f
   case $t in
-    scenario) cp "$src"/scenarios/*.yaml "$corpus"/ ;;
-    sweep) cp "$src"/scenarios/sweeps/*.yaml "$corpus"/ ;;
+    scenario) cp "$src"/scenarios/*.yaml "$src"/examples/trackers/*.yaml "$corpus"/ ;;
+    sweep) cp "$src"/scenarios/sweeps/*.yaml "$src"/examples/trackers/sweeps/*.yaml "$corpus"/ ;;
     imu_csv)
       # the first 4 KB of each recording: header and rows, and a cut last row
       for f in "$src"/tests/data/broad/*.csv "$src"/../shared/data/broad/*.csv; do
