@@ -76,6 +76,9 @@ echo "$hdr" >imu_header_only.csv
 # a 2 rad/s turn written in deg/s
 { echo "$hdr"; rows_ok 200 | awk -F, -v OFS=, '{$4=114.6; print}'; } >imu_degps.csv
 { echo "$hdr"; rows_ok 200 | awk -F, -v OFS=, '{$5=0.01; $6=0.02; $7=1.0; print}'; } >imu_g.csv
+# a slow 20 deg/s turn about x written in deg/s (far below the fast check's 35 "rad/s")
+{ echo "$hdr"; awk 'BEGIN { for (i = 0; i < 1000; i++) { t = i / 100; a = 20 * t * 3.14159265358979 / 180
+  printf "%.2f,20,0,0,0,%.6f,%.6f,20,%.6f,%.6f\n", t, -9.80665 * sin(a), -9.80665 * cos(a), 45 * sin(a), 45 * cos(a) } }'; } >imu_degps_slow.csv
 { echo "$hdr"; rows_ok 3; printf '0.03,0.01,0.0'; } >imu_truncated.csv
 { echo "$hdr"; rows_ok 3; echo '0.03,abc,0,0,0,0,9.8,20,0,40'; } >imu_text.csv
 { echo "$hdr"; rows_ok 3; echo '0.03,1e999,0,0,0,0,9.8,20,0,40'; } >imu_huge.csv
@@ -124,6 +127,7 @@ case_ "$C" "truncated last row" 2 imu_truncated.csv -- "$armsim" track --imu imu
 case_ "$C" "time going backwards" 2 imu_backwards.csv -- "$armsim" track --imu imu_backwards.csv -o o.csv -q
 case_ "$C" "duplicated time" 2 imu_duplicate.csv -- "$armsim" track --imu imu_duplicate.csv -o o.csv -q
 case_ "$C" "wrong units (deg/s)" 2 imu_degps.csv -- "$armsim" track --imu imu_degps.csv -o o.csv -q
+case_ "$C" "wrong units (deg/s), slow motion" 2 imu_degps_slow.csv -- "$armsim" track --imu imu_degps_slow.csv -o o.csv -q
 case_ "$C" "wrong units (g)" 2 imu_g.csv -- "$armsim" track --imu imu_g.csv -o o.csv -q
 case_ "$C" "wrong units (g), calibrate" 2 imu_g.csv -- "$armsim" calibrate imu_g.csv -o cal_g.json
 case_ "$C" "wrong units (deg/s), calibrate" 2 imu_degps.csv -- "$armsim" calibrate imu_degps.csv -o cal_d.json

@@ -598,8 +598,63 @@ namespace {
 constexpr double kDegPerSecondLimit_radps = 35.0;  // ≈ 2000°/s: no arm sustains it
 constexpr double kSustained_s = 0.1;               // … for this long (and ≥ 3 samples)
 constexpr double kAccMedianMin_mps2 = 5.0, kAccMedianMax_mps2 = 20.0;  // median |a| plausible
+// The slow-turn check. A turn of the accelerometer's gravity direction by kTurnRad, with |a|
+// within kQuasiStatic of its value at the start (little linear acceleration) and within
+// kTurnWindow_s, is predicted from the gyro read as rad/s and read as deg/s; a reading whose
+// prediction explains the turn (lands within half of it from the accelerometer's new direction)
+// and lands at least twice as close as the other's gets the turn's vote. A recording whose votes
+// go mostly (over kDegreesShare) to deg/s is refused.
+constexpr double kTurnRad = 2.0 * 3.14159265358979323846 / 180.0;  // 2°: above accel noise
+constexpr double kTurnWindow_s = 1.0, kMaxStep_s = 0.1, kQuasiStatic = 0.05;
+constexpr double kDegreesShare = 2.0 / 3.0;
+constexpr std::size_t kMinVotes = 10, kMaxTurns = 4096;
+constexpr double kRadPerDegree = 3.14159265358979323846 / 180.0;
+
+double AngleBetween(const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
+  return std::atan2(a.cross(b).norm(), a.dot(b));
+}
 
 }  // namespace
+
+void ImuUnitsCheck::Turns(const tracker::ImuSample& s) {
+  const double n = s.acc_mps2.norm();
+  if (!std::isfinite(n) || !(n > 0.0) || !s.gyr_radps.allFinite()) {
+    turn_open_ = false;
+    return;
+  }
+  const Eigen::Vector3d dir = s.acc_mps2 / n;
+  const double dt = s.t_s - turn_last_t_;
+  turn_last_t_ = s.t_s;
+  if (!turn_open_ || !(dt > 0.0) || dt > kMaxStep_s ||
+      std::abs(n - turn_norm_) > kQuasiStatic * turn_norm_) {
+    turn_open_ = true, turn_dir_ = dir, turn_norm_ = n, turn_t_ = s.t_s;
+    turn_q_ = turn_q_deg_ = Eigen::Quaterniond::Identity();
+    return;
+  }
+  const Eigen::Vector3d w = s.gyr_radps * dt;  // the sensor's turn over this step, as rad/s
+  const double a = w.norm();
+  if (a > 0.0) {
+    const Eigen::Vector3d axis = w / a;
+    turn_q_ = (turn_q_ * Eigen::Quaterniond(Eigen::AngleAxisd(a, axis))).normalized();
+    turn_q_deg_ =
+        (turn_q_deg_ * Eigen::Quaterniond(Eigen::AngleAxisd(a * kRadPerDegree, axis))).normalized();
+  }
+  if (const double turn = AngleBetween(turn_dir_, dir); turn >= kTurnRad) {
+    // a direction fixed in the world, as the sensor turned by q sees it: q⁻¹ d q
+    const double off_rad = AngleBetween(turn_q_.conjugate() * turn_dir_, dir);
+    const double off_deg = AngleBetween(turn_q_deg_.conjugate() * turn_dir_, dir);
+    if (turns_ < kMaxTurns) {
+      ++turns_;
+      // a reading votes when its prediction explains the turn (lands within half of it) and
+      // lands at least twice as close as the other's
+      if (off_deg < 0.5 * turn && off_deg < 0.5 * off_rad) ++votes_deg_;
+      if (off_rad < 0.5 * turn && off_rad < 0.5 * off_deg) ++votes_rad_;
+    }
+    turn_open_ = false;
+  } else if (s.t_s - turn_t_ > kTurnWindow_s) {
+    turn_open_ = false;  // too slow a turn to compare: start again
+  }
+}
 
 void ImuUnitsCheck::Reserve(std::size_t rows) {
   norms2_.reserve(rows);
@@ -625,9 +680,15 @@ void ImuUnitsCheck::Add(const tracker::ImuSample& s, std::size_t line) {
   }
   const double a2 = s.acc_mps2.squaredNorm();  // the median of |a|² is the median |a|, squared
   if (std::isfinite(a2)) norms2_.push_back(static_cast<float>(a2));
+  Turns(s);
 }
 
 void ImuUnitsCheck::Finish() {
+  FinishAccel();
+  FinishTurns();
+}
+
+void ImuUnitsCheck::FinishAccel() {
   if (norms2_.empty()) return;
   const auto mid = norms2_.begin() + static_cast<std::ptrdiff_t>(norms2_.size() / 2);
   std::nth_element(norms2_.begin(), mid, norms2_.end());
@@ -642,6 +703,18 @@ void ImuUnitsCheck::Finish() {
       ": the median |specific force| is " + FormatNumber(median) +
       ", expected m/s² (about 9.81 at rest; plausible " + FormatNumber(kAccMedianMin_mps2) + "–" +
       FormatNumber(kAccMedianMax_mps2) + ")" + hint);
+}
+
+void ImuUnitsCheck::FinishTurns() {
+  const std::size_t votes = votes_deg_ + votes_rad_;
+  if (votes < kMinVotes) return;  // too few slow turns to tell (a still or a fast recording)
+  if (!(static_cast<double>(votes_deg_) > kDegreesShare * static_cast<double>(votes))) return;
+  throw ImuUnitsError(path_ + ": columns " +
+                      (*short_ ? "gx,gy,gz" : "gyr_x_radps,gyr_y_radps,gyr_z_radps") + ": in " +
+                      std::to_string(votes_deg_) + " of " + std::to_string(votes) +
+                      " slow turns the gyro read as deg/s predicts the accelerometer's gravity "
+                      "direction better than read as rad/s: expected rad/s; these look like deg/s "
+                      "(multiply by pi/180)");
 }
 
 void CheckImuUnits(const std::string& path, const std::vector<tracker::ImuSample>& samples,

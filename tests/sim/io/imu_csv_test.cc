@@ -226,5 +226,50 @@ TEST_F(ImuCsvTest, ReferenceRows) {
   }
 }
 
+// A sensor turning slowly about a horizontal axis (20°/s, 100 Hz, 10 s), exact gravity: its gyro
+// in rad/s passes, the same gyro in deg/s is refused although it never exceeds the fast check's
+// 35 "rad/s"; a still recording cannot tell and passes. (The BROAD trials, real recordings in
+// rad/s, are tracked by apps.broad and apps.broad_excerpt: no turn vote refuses them.)
+std::vector<tracker::ImuSample> SlowTurn(double gyro_scale, double rate_deg_s) {
+  std::vector<tracker::ImuSample> out;
+  const double w = rate_deg_s * 3.14159265358979323846 / 180.0;
+  for (int i = 0; i < 1000; ++i) {
+    tracker::ImuSample x;
+    x.t_s = 0.01 * i;
+    const Eigen::Quaterniond q(Eigen::AngleAxisd(w * x.t_s, Eigen::Vector3d::UnitX()));
+    x.gyr_radps = Eigen::Vector3d(w, 0.0, 0.0) * gyro_scale;
+    x.acc_mps2 = q.conjugate() * Eigen::Vector3d(0.0, 0.0, -9.80665);  // specific force: up
+    x.mag_uT = q.conjugate() * Eigen::Vector3d(20.0, 0.0, 45.0);
+    out.push_back(x);
+  }
+  return out;
+}
+
+std::string UnitsMessage(const std::vector<tracker::ImuSample>& samples) {
+  bool short_names = true;
+  ImuUnitsCheck check("slow.csv", &short_names);
+  try {
+    for (std::size_t i = 0; i < samples.size(); ++i) check.Add(samples[i], i + 2);
+    check.Finish();
+  } catch (const ImuUnitsError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(ImuUnitsCheck, AGyroInDegreesPerSecondIsFoundOnSlowMotion) {
+  EXPECT_EQ(UnitsMessage(SlowTurn(1.0, 20.0)), "");
+  const std::string m = UnitsMessage(SlowTurn(180.0 / 3.14159265358979323846, 20.0));
+  EXPECT_EQ(m.rfind("slow.csv: columns gx,gy,gz: in ", 0), 0u) << m;
+  EXPECT_NE(m.find("slow turns the gyro read as deg/s predicts the accelerometer's gravity "
+                   "direction better than read as rad/s"),
+            std::string::npos)
+      << m;
+  EXPECT_NE(m.find("these look like deg/s"), std::string::npos) << m;
+  EXPECT_EQ(UnitsMessage(SlowTurn(180.0 / 3.14159265358979323846, 0.0)), "");  // still: no turns
+  // a 10 % scale error is still rad/s
+  EXPECT_EQ(UnitsMessage(SlowTurn(1.1, 20.0)), "");
+}
+
 }  // namespace
 }  // namespace armsim::sim

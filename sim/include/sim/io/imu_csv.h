@@ -1,5 +1,6 @@
 #pragma once
 
+#include <Eigen/Geometry>
 #include <cstdint>
 #include <functional>
 #include <map>
@@ -109,9 +110,12 @@ struct ImuUnitsError : std::runtime_error {
 /// Plausibility of a recording's units, sample by sample: a gyro in deg/s or an accelerometer in
 /// g (or mg) cannot be tracked or calibrated, and both are refused. Add() sees every sample in
 /// order and throws at the first |ω| above 35 "rad/s" (≈ 2000°/s, which no arm sustains) held
-/// for 0.1 s and 3 samples; Finish() throws when the median |a| over the recording is outside
-/// 5…20 m/s², naming g or mg where the median fits them. Messages name the file, the line (for
-/// the gyro) and the columns, in the header's own names.
+/// for 0.1 s and 3 samples. Finish() throws when the median |a| over the recording is outside
+/// 5…20 m/s², naming g or mg where the median fits them; and, for a gyro in deg/s on slow motion,
+/// when in over 2/3 of at least 10 decided slow turns (the accelerometer's gravity direction
+/// turning 2° within 1 s with |a| steady to 5 %) the gyro read as deg/s predicts the new direction
+/// to within half the turn and at least twice as well as read as rad/s. Messages name the file, the line (for the fast gyro)
+/// and the columns, in the header's own names.
 class ImuUnitsCheck {
  public:
   /// `short_names` is read when a message is made: ForEachImuSample sets it on the first row.
@@ -122,11 +126,21 @@ class ImuUnitsCheck {
   void Finish();
 
  private:
+  void Turns(const tracker::ImuSample& s);
+  void FinishAccel();
+  void FinishTurns();
   std::string path_;
   const bool* short_;
   std::size_t run_ = 0, run_line_ = 0;
   double run_t_ = 0.0, peak_ = 0.0;
   std::vector<float> norms2_;  // |a|² of every finite sample, for the median
+  // the slow turn under way: where the accelerometer's direction started, the gyro's turn since
+  bool turn_open_ = false;
+  Eigen::Vector3d turn_dir_ = Eigen::Vector3d::UnitZ();
+  Eigen::Quaterniond turn_q_ = Eigen::Quaterniond::Identity();      // the gyro read as rad/s
+  Eigen::Quaterniond turn_q_deg_ = Eigen::Quaterniond::Identity();  // … read as deg/s
+  double turn_norm_ = 0.0, turn_t_ = 0.0, turn_last_t_ = 0.0;
+  std::size_t turns_ = 0, votes_deg_ = 0, votes_rad_ = 0;  // turns counted up to 4096
 };
 
 /// ImuUnitsCheck over a recording ReadImuCsv read whole (`report` gives the file lines).
