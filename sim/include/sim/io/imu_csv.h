@@ -114,8 +114,8 @@ struct ImuUnitsError : std::runtime_error {
 /// 5…20 m/s², naming g or mg where the median fits them; and, for a gyro in deg/s on slow motion,
 /// when in over 2/3 of at least 10 decided slow turns (the accelerometer's gravity direction
 /// turning 2° within 1 s with |a| steady to 5 %) the gyro read as deg/s predicts the new direction
-/// to within half the turn and at least twice as well as read as rad/s. Messages name the file, the line (for the fast gyro)
-/// and the columns, in the header's own names.
+/// to within half the turn and at least twice as well as read as rad/s. Messages name the file, the
+/// line (for the fast gyro) and the columns, in the header's own names.
 class ImuUnitsCheck {
  public:
   /// `short_names` is read when a message is made: ForEachImuSample sets it on the first row.
