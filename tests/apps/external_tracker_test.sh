@@ -28,6 +28,18 @@ out=$dir/run
 [ -f "$out/metrics.json" ] || fail "echo tracker: no metrics.json"
 before=$(cat "$out"/*.csv "$out/metrics.json" | cksum)
 
+# expect_clean WHAT: no process of the tracker's group left, the folder's earlier run whole
+expect_clean() {
+  sleep 0.2
+  if pgrep -f "sleep 987[12]" >/dev/null; then
+    fail "$1: the tracker's process group was left running"
+    pkill -f "sleep 987[12]"
+  fi
+  [ "$(cat "$out"/*.csv "$out/metrics.json" | cksum)" = "$before" ] ||
+    fail "$1: the folder's earlier run was changed"
+  ls -a "$out" | grep -q '\.tmp' && fail "$1: temporaries left in the folder"
+}
+
 # expect2 MODE TIMEOUT_S PATTERN: exit 2, an error line matching PATTERN, quickly, nothing left
 expect2() {
   local mode=$1 timeout=$2 pattern=$3 start end st
@@ -45,14 +57,7 @@ expect2() {
   printf '%s\n' "$err" | grep -q -- "$pattern" || fail "$mode: message lacks '$pattern': $err"
   awk -v t="$took" -v lim="$timeout" 'BEGIN { exit !(t < lim + 10) }' ||
     fail "$mode: took $took s (timeout_s $timeout)"
-  sleep 0.2
-  if pgrep -f "sleep 987[12]" >/dev/null; then
-    fail "$mode: the tracker's process group was left running"
-    pkill -f "sleep 987[12]"
-  fi
-  [ "$(cat "$out"/*.csv "$out/metrics.json" | cksum)" = "$before" ] ||
-    fail "$mode: the folder's earlier run was changed"
-  ls -a "$out" | grep -q '\.tmp' && fail "$mode: temporaries left in the folder"
+  expect_clean "$mode"
   echo "$mode ($took s): $err"
 }
 
@@ -74,14 +79,7 @@ for sig in INT TERM; do
   sleep 1
   kill -s $sig $pid
   wait $pid 2>/dev/null
-  sleep 0.2
-  if pgrep -f "sleep 987[12]" >/dev/null; then
-    fail "SIG$sig: the tracker's process group was left running"
-    pkill -f "sleep 987[12]"
-  fi
-  [ "$(cat "$out"/*.csv "$out/metrics.json" | cksum)" = "$before" ] ||
-    fail "SIG$sig: the folder's earlier run was changed"
-  ls -a "$out" | grep -q '\.tmp' && fail "SIG$sig: temporaries left in the folder"
+  expect_clean "SIG$sig"
 done
 
 # a program that is not there

@@ -617,6 +617,7 @@ double AngleBetween(const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
 }  // namespace
 
 void ImuUnitsCheck::Turns(const tracker::ImuSample& s) {
+  if (turns_ >= kMaxTurns) return;  // enough evidence: the rest of a long file costs nothing
   const double n = s.acc_mps2.norm();
   if (!std::isfinite(n) || !(n > 0.0) || !s.gyr_radps.allFinite()) {
     turn_open_ = false;
@@ -643,13 +644,11 @@ void ImuUnitsCheck::Turns(const tracker::ImuSample& s) {
     // a direction fixed in the world, as the sensor turned by q sees it: q⁻¹ d q
     const double off_rad = AngleBetween(turn_q_.conjugate() * turn_dir_, dir);
     const double off_deg = AngleBetween(turn_q_deg_.conjugate() * turn_dir_, dir);
-    if (turns_ < kMaxTurns) {
-      ++turns_;
-      // a reading votes when its prediction explains the turn (lands within half of it) and
-      // lands at least twice as close as the other's
-      if (off_deg < 0.5 * turn && off_deg < 0.5 * off_rad) ++votes_deg_;
-      if (off_rad < 0.5 * turn && off_rad < 0.5 * off_deg) ++votes_rad_;
-    }
+    ++turns_;
+    // a reading votes when its prediction explains the turn (lands within half of it) and
+    // lands at least twice as close as the other's
+    if (off_deg < 0.5 * turn && off_deg < 0.5 * off_rad) ++votes_deg_;
+    if (off_rad < 0.5 * turn && off_rad < 0.5 * off_deg) ++votes_rad_;
     turn_open_ = false;
   } else if (s.t_s - turn_t_ > kTurnWindow_s) {
     turn_open_ = false;  // too slow a turn to compare: start again

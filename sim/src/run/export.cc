@@ -15,6 +15,7 @@
 
 namespace armsim::sim {
 namespace fs = std::filesystem;
+using run_folder::Header;
 using run_folder::Lines;
 using run_folder::Number;
 using run_folder::Split;
@@ -31,26 +32,10 @@ void Append(std::string& s, double v) {
   s.append(buf, std::isfinite(v) ? WriteShortest(buf, v) : WriteText(buf, "null"));
 }
 
-// the columns of a CSV header, by name
-struct Header {
-  std::vector<std::string> names;
-  std::map<std::string, std::size_t, std::less<>> at;
-  std::size_t Need(const std::string& name, const std::string& path) const {
-    const auto it = at.find(name);
-    if (it == at.end()) throw InputError(path + ":1: no column " + name);
-    return it->second;
-  }
-};
-
 Header ReadHeader(Lines& lines, const std::string& path) {
   std::string_view line;
   if (!lines.Next(line)) throw InputError(path + ": empty (a run folder's CSV has a header)");
-  Header h;
-  for (std::string_view c : Split(line)) {
-    h.at[std::string(c)] = h.names.size();
-    h.names.emplace_back(c);
-  }
-  return h;
+  return Header(line);
 }
 
 // Each row of a CSV as numbers, checked against the header's width.

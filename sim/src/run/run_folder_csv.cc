@@ -18,6 +18,19 @@ std::vector<std::string_view> Split(std::string_view line) {
   }
 }
 
+Header::Header(std::string_view line) {
+  for (std::string_view c : Split(line)) {
+    at[std::string(c)] = names.size();
+    names.emplace_back(c);
+  }
+}
+
+std::size_t Header::Need(const std::string& name, const std::string& path) const {
+  const auto it = at.find(name);
+  if (it == at.end()) throw InputError(path + ":1: no column " + name);
+  return it->second;
+}
+
 Json ReadJsonFile(const std::string& path) {
   if (const std::string why = NotARegularFile(path); !why.empty())
     throw InputError(path + ": " + why);

@@ -3,6 +3,7 @@
 // Internal to armsim::sim: reading a run folder's files back (metrics.json, the CSVs) for
 // `armsim score` (score_estimate.cc) and `armsim export` (export.cc).
 #include <cstddef>
+#include <map>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -38,6 +39,15 @@ class Lines {
 
 /// The cells of a CSV line (no quoting: the run folder's CSVs hold numbers only).
 std::vector<std::string_view> Split(std::string_view line);
+
+/// The columns of a CSV header line, by name.
+struct Header {
+  std::vector<std::string> names;
+  std::map<std::string, std::size_t, std::less<>> at;
+  explicit Header(std::string_view line);
+  /// The column `name`; InputError "PATH:1: no column NAME" when the header lacks it.
+  std::size_t Need(const std::string& name, const std::string& path) const;
+};
 
 /// A JSON file (InputError naming it when missing, not a file or not JSON).
 Json ReadJsonFile(const std::string& path);

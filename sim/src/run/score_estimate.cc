@@ -32,23 +32,17 @@ using run_folder::Split;
 
 // The truth columns of timeseries.csv, by name.
 struct TruthColumns {
-  int t = -1, q_upper[4], q_fore[4], elbow[3], wrist[3], flexion = -1, carrying = -1,
-      pronation = -1;
-  std::vector<int> joints;  // true_<joint>_deg, kArmJointNames order
+  std::size_t t = 0, q_upper[4], q_fore[4], elbow[3], wrist[3], flexion = 0, carrying = 0,
+              pronation = 0;
+  std::vector<std::size_t> joints;  // true_<joint>_deg, kArmJointNames order
   std::size_t count = 0;
 };
 
-TruthColumns FindColumns(const std::string& path, std::string_view header) {
-  std::map<std::string, int, std::less<>> at;
-  const auto cells = Split(header);
-  for (std::size_t i = 0; i < cells.size(); ++i) at[std::string(cells[i])] = static_cast<int>(i);
+TruthColumns FindColumns(const std::string& path, std::string_view line) {
+  const run_folder::Header h(line);
   TruthColumns c;
-  c.count = cells.size();
-  auto need = [&](const std::string& name) {
-    const auto it = at.find(name);
-    if (it == at.end()) throw InputError(path + ":1: no column " + name);
-    return it->second;
-  };
+  c.count = h.names.size();
+  auto need = [&](const std::string& name) { return h.Need(name, path); };
   c.t = need("t_s");
   const char* wxyz[4] = {"w", "x", "y", "z"};
   const char* xyz[3] = {"x", "y", "z"};
@@ -73,7 +67,7 @@ TruthSample TruthRow(const TruthColumns& c, std::string_view line, const std::st
   if (cells.size() != c.count)
     throw InputError(where + ": expected " + std::to_string(c.count) + " columns, got " +
                      std::to_string(cells.size()));
-  auto num = [&](int i) { return Number(cells[static_cast<std::size_t>(i)], where); };
+  auto num = [&](std::size_t i) { return Number(cells[i], where); };
   TruthSample t;
   t.t_s = num(c.t);
   t.q_world_upper = Eigen::Quaterniond(num(c.q_upper[0]), num(c.q_upper[1]), num(c.q_upper[2]),

@@ -44,10 +44,10 @@ void FailAt(MapReader& r, const tracker::ParamError& e, std::initializer_list<Ke
 
 }  // namespace scenario_blocks
 
-std::string AbsoluteFolderOf(const std::string& file) {
+std::string AbsoluteFolder(const std::string& dir) {
   std::error_code ec;
-  const fs::path dir = fs::path(file).parent_path();
-  std::string abs = fs::absolute(dir.empty() ? fs::path(".") : dir, ec).lexically_normal().string();
+  std::string abs =
+      fs::absolute(dir.empty() ? fs::path(".") : fs::path(dir), ec).lexically_normal().string();
   if (abs.size() > 1 && abs.back() == '/') abs.pop_back();
   return abs;
 }
@@ -184,7 +184,7 @@ Scenario LoadScenarioText(const std::string& path, const std::string& text,
     sc.resolved_yaml = std::string(out.c_str()) + "\n";
   }
   sc.file = path;
-  sc.dir = AbsoluteFolderOf(ctx.Resolve("scenario.yaml"));
+  sc.dir = AbsoluteFolder(ctx.dir());
   sc.source_text = text;
   sc.overrides = overrides;
   sc.name = fs::path(path).stem().string();

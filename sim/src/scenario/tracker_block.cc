@@ -115,7 +115,7 @@ void ReadExternal(MapReader& outer, TrackerConfig& t) {
   r.Check(e.timeout_s > 0.0 && e.timeout_s <= 86400.0, "timeout_s", "must be in (0, 86400] s");
   r.Get("name", e.name);
   r.Check(e.name.size() <= 80, "name", "at most 80 bytes");
-  e.scenario_dir = AbsoluteFolderOf(r.ctx().Resolve("scenario.yaml"));
+  e.scenario_dir = AbsoluteFolder(r.ctx().dir());
   r.Finish();
   t.variant = "external";
   outer.Get("upper_length_m", t.params.geometry.upper_length_m);

@@ -132,8 +132,8 @@ inline double ScoredFrom(const Scenario& sc) {
 /// Reads and checks a scenario. `overrides` are "dotted.key=value" strings applied on top of the
 /// file before it is checked (value parsed as YAML). Throws ScenarioError.
 Scenario LoadScenario(const std::string& path, const std::vector<std::string>& overrides = {});
-/// The folder of `file`, absolute and normalised, without a trailing '/'.
-std::string AbsoluteFolderOf(const std::string& file);
+/// `dir` absolute and normalised, without a trailing '/' ("" is the current folder).
+std::string AbsoluteFolder(const std::string& dir);
 /// The same with the file's text given (a scenario kept in a run folder's metrics.json):
 /// `path` names it in messages; its relative paths start at `dir` (default: path's folder).
 Scenario LoadScenarioText(const std::string& path, const std::string& text,
