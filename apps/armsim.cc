@@ -77,6 +77,7 @@ int CmdRun(const std::string& file, std::string out_dir, std::optional<std::uint
     std::fprintf(stderr, "armsim run: error: %s\n", e.what());
     return kOutputFailed;
   }
+  for (const auto& w : run.warnings) std::fprintf(stderr, "armsim run: warning: %s\n", w.c_str());
   const auto& m = run.metrics;
   std::printf(
       "%s: %.1f s simulated in %.3f s; wrist RMSE %.3f cm, elbow %.3f cm; orientation "

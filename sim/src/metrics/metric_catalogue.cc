@@ -55,6 +55,10 @@ const std::vector<std::string>& MetricPaths() {
     Flatten(Score({t}, {tracker::ArmEstimate{}}, 0.0), "", out);
     for (const char* k : {"timing.wall_s", "timing.simulated_s", "timing.realtime_factor"})
       out.push_back(k);
+    // each sensor's share of samples at full scale (sim/run/run.cc): `expect:` can bound them
+    for (const char* seg : {"upper", "fore"})
+      for (const char* sensor : {"accel", "gyro", "mag"})
+        out.push_back(std::string("imu.") + seg + ".saturated_fraction." + sensor);
     // written only by runs with a `calibration:` block (sim/calibration/calibration_run.h)
     for (const std::string& k : CalibrationMetricPaths()) out.push_back(k);
     // written only for IMUs with `bench_calibration` (sim/calibration/bench_calibration.h)

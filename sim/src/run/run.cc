@@ -325,6 +325,11 @@ class ScenarioRun {
       const ImuConfig& imu = Imu(unit);
       for (const tracker::ImuSample& raw : fresh_[unit]) {
         ++samples_[unit];
+        if (!imu.IsIdeal()) {
+          saturated_[unit][0] += AtFullScale(drawn_[unit].acc, raw.acc_mps2);
+          saturated_[unit][1] += AtFullScale(drawn_[unit].gyr, raw.gyr_radps);
+          saturated_[unit][2] += AtFullScale(drawn_[unit].mag, raw.mag_uT);
+        }
         if (csv_imu_[unit]) AppendImuRow(csv_imu_[unit]->text(), raw), csv_imu_[unit]->RowDone();
         if (keep_raw_) (unit == 0 ? run_.upper : run_.fore).push_back(raw);
         tracker::ImuSample x = raw;
@@ -452,6 +457,7 @@ class ScenarioRun {
     for (auto [name, imu] : {std::pair{"upper", &sc_.upper}, std::pair{"fore", &sc_.fore}})
       if (!imu->calibration_file.empty())
         m["imu"][name]["calibration_file"] = imu->calibration_file;
+    SaturationBlocks(m);
     for (int unit = 0; unit < 2; ++unit) {  // the injected mounting, segment ← sensor, w ≥ 0
       Eigen::Quaterniond q = p_.q_segment_sensor[unit];
       if (q.w() < 0.0) q.coeffs() = -q.coeffs();
@@ -502,6 +508,40 @@ class ScenarioRun {
     }
   }
 
+  // the share of each sensor's samples at full scale, and a warning for each that the motion
+  // saturated: the tracker then sees a clipped signal, whatever its quality
+  void SaturationBlocks(Json& m) {
+    static const char* kSensor[3] = {"accel", "gyro", "mag"};
+    static const char* kUnit[3] = {"m/s²", "rad/s", "µT"};
+    for (int unit = 0; unit < 2; ++unit) {
+      const char* name = unit == 0 ? "upper" : "fore";
+      const TriadErrors* triad[3] = {&drawn_[unit].acc, &drawn_[unit].gyr, &drawn_[unit].mag};
+      Json block = Json::object();
+      for (int j = 0; j < 3; ++j) {
+        const double share = samples_[unit] == 0 ? 0.0
+                                                 : static_cast<double>(saturated_[unit][j]) /
+                                                       static_cast<double>(samples_[unit]);
+        block[kSensor[j]] = share;
+        if (saturated_[unit][j] == 0) continue;
+        char line[256];
+        std::snprintf(line, sizeof line,
+                      "imu.%s.%s (%s) is at full scale (±%.6g %s) on %zu of %zu samples (%.2f %%): "
+                      "the motion exceeds its range; choose a wider-range part "
+                      "(docs/sensor-models.md, Presets)",
+                      name, kSensor[j],
+                      (j == 0   ? Imu(unit).accel_preset
+                       : j == 1 ? Imu(unit).gyro_preset
+                                : Imu(unit).mag_preset)
+                          .c_str(),
+                      triad[j]->range, kUnit[j], saturated_[unit][j], samples_[unit],
+                      100.0 * share);
+        run_.warnings.emplace_back(line);
+      }
+      m["imu"][name]["saturated_fraction"] = std::move(block);
+    }
+    m["warnings"] = run_.warnings;
+  }
+
   const Scenario& sc_;
   const RunOptions& options_;
   const std::chrono::steady_clock::time_point t0_;
@@ -520,6 +560,7 @@ class ScenarioRun {
   std::deque<tracker::ImuSample> upper_waiting_;  // until the forearm has passed its time
   double fore_newest_s_ = -std::numeric_limits<double>::infinity();
   std::size_t samples_[2] = {0, 0};
+  std::size_t saturated_[2][3] = {};  // samples at full scale on any axis: acc, gyr, mag
   TruthWindow truth_;
   PlaybackResult pb_;
 };

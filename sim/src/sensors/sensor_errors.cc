@@ -107,8 +107,16 @@ double DisturbanceWeight(const TriadErrors::Disturbance& d, double t) {
   return MinimumJerkBlend(std::min({up, down, 1.0})).s;
 }
 
-/// The part's filter: white noise of density N added at the internal rate (σ = N·√f_int), then
-/// y[n] = y[n−1] + α·(x[n] − y[n−1]) with α = 1 − exp(−2π·f_c/f_int), started at rest on x[0].
+/// The part's filter: white noise added at the internal rate, then
+/// y[n] = y[n−1] + α·(x[n] − y[n−1]) with α = 1 − exp(−2π·f_c/f_int), started at rest on x[0],
+/// and sampled every D = f_int/f_out internal samples. The sampled noise is a first-order
+/// autoregression of coefficient ρ^D (ρ = 1 − α) and variance σ²·α/(2 − α), so its white density
+/// (the low-frequency level an Allan deviation reads) is N_int·g with
+///   g² = D·α/(2 − α)·(1 + ρ^D)/(1 − ρ^D)   (NoiseFoldingGain),
+/// which exceeds 1 when the filter passes power above the output's Nyquist frequency (it folds
+/// into the band: ADXL345's ODR/2 filter gives g = 1.31). The internal-rate density is N/g, so
+/// the output shows the stated N at any bandwidth and rate, as a data sheet's figure is measured
+/// on the part's output.
 /// Noise is added to the true quantity (K and the offsets are applied after; they commute with
 /// the linear filter except for their noise, which is what a real part's noise does).
 /// It runs as the samples arrive. Its noise must be the draws the whole-record filter made,
@@ -118,11 +126,12 @@ double DisturbanceWeight(const TriadErrors::Disturbance& d, double t) {
 /// the same draws now, which costs each draw twice but holds nothing.
 class PartFilter {
  public:
-  PartFilter(double rate_hz, double bandwidth_hz, const Eigen::Vector3d& density, std::size_t n,
-             std::size_t buffer_limit, Rng& rng)
+  PartFilter(double rate_hz, double output_rate_hz, double bandwidth_hz,
+             const Eigen::Vector3d& density, std::size_t n, std::size_t buffer_limit, Rng& rng)
       : alpha_(1.0 - std::exp(-2.0 * tracker::kPi * bandwidth_hz / rate_hz)),
         // K acts on x, so noise in the sensor's output unit is referred to its input by K ≈ I
-        sigma_(density * std::sqrt(rate_hz)),
+        sigma_(density * std::sqrt(rate_hz) /
+               NoiseFoldingGain(rate_hz, output_rate_hz, bandwidth_hz)),
         y_(n) {
     std::normal_distribution<double> normal(0.0, 1.0);
     if (n <= buffer_limit) {
@@ -179,6 +188,21 @@ void DrawTolerances(TriadErrors& e, Rng& rng) {
 }
 
 }  // namespace
+
+bool AtFullScale(const TriadErrors& e, const Eigen::Vector3d& m) {
+  if (e.range <= 0.0) return false;
+  for (int i = 0; i < 3; ++i)
+    if (std::abs(m[i]) >= e.range || (e.overflow_value_set && m[i] == e.overflow_value))
+      return true;
+  return false;
+}
+
+double NoiseFoldingGain(double internal_rate_hz, double output_rate_hz, double bandwidth_hz) {
+  const double alpha = -std::expm1(-2.0 * tracker::kPi * bandwidth_hz / internal_rate_hz);
+  const double d = internal_rate_hz / output_rate_hz;
+  const double rho_d = std::exp(-2.0 * tracker::kPi * bandwidth_hz / output_rate_hz);  // ρ^D
+  return std::sqrt(d * alpha / (2.0 - alpha) * (1.0 + rho_d) / (1.0 - rho_d));
+}
 
 double GaussMarkovBankSigmaForBiasInstability(double b) {
   // a bank one decade apart has an Allan floor of 0.776·σ per process (measured in
@@ -319,7 +343,8 @@ class ErrorStream final : public MeasureStream {
     for (int j = 0; j < 3; ++j) {  // parts with their own filter: sampled without the FIR
       const double bw = triads[j]->BandwidthAt(output_rate_hz);
       if (bw > 0.0)
-        part_[j].emplace(input_rate_hz, bw, triads[j]->noise_density, n, noise_buffer_limit, rng);
+        part_[j].emplace(input_rate_hz, output_rate_hz, bw, triads[j]->noise_density, n,
+                         noise_buffer_limit, rng);
     }
     // how far before its nominal instant a jittered sample may read (12 σ: never, in practice;
     // a read further back throws rather than use a dropped sample)

@@ -58,19 +58,19 @@ TEST(RunScenario, StreamedSensorsGiveTheWholeRecordSamples) {
   ASSERT_EQ(run.fore.size(), 719u);  // 5 % dropped
   auto row = [](const tracker::ImuSample& x) { return ImuCsv({x}).substr(ImuCsv({}).size()); };
   EXPECT_EQ(row(run.upper.front()),
-            "0,0.0755964,-0.040470799999999994,-0.15699616,-10.249928,0.458952,2.371252,"
+            "0,0.07636,-0.04016536,-0.15760703999999998,-10.249928,0.458952,2.371252,"
             "43.761411,29.174274,-1.284402\n");
   EXPECT_EQ(row(run.upper.back()),
-            "30,0.07666543999999999,-0.04016536,-0.15562167999999998,-9.637992,3.212664,0.114738,"
+            "30,0.0771236,-0.03985992,-0.15653799999999998,-9.637992,3.212664,0.114738,"
             "49.082505000000005,14.220165000000001,9.633015\n");
   EXPECT_EQ(row(run.fore.front()),
-            "0,0.13576807999999999,0.14676392,0.01588288,-11.129586,-1.797562,1.415102,42.20178,"
+            "0,0.13622624,0.14691664,0.01618832,-11.129586,-1.797562,1.415102,42.20178,"
             "28.440330000000003,0.275229\n");
   EXPECT_EQ(row(run.fore[298]),
-            "12.56,0.13790616,-0.038485439999999996,-0.11820528,-0.57369,-10.632388,-1.9123,"
+            "12.56,0.1382116,-0.03863816,-0.11851071999999999,-0.57369,-10.632388,-1.9123,"
             "-26.238498,43.669668,10.825674000000001\n");
   EXPECT_EQ(row(run.fore.back()),
-            "30,0.14065512,0.14645848,0.019242719999999998,1.032642,-10.823618,-0.95615,"
+            "30,0.14004424,0.1466112,0.01878456,1.032642,-10.823618,-0.95615,"
             "-32.018307,38.715546,11.467875000000001\n");
 }
 
@@ -122,6 +122,28 @@ TEST(RunScenario, StreamedRunWritesWhatAKeptRunWrites) {
     EXPECT_GT(kept.estimate.size(), 100u);
   }
   std::filesystem::remove_all(scratch);
+}
+
+// A part whose range the motion exceeds: metrics give each sensor's share of samples at full
+// scale and the run warns; a part with room gives 0 and no warning. The square's forearm turns at
+// up to ≈ 0.5 rad/s: a ±0.3 rad/s gyro clips part of it, ±2000 °/s none of it.
+TEST(RunScenario, SaturatedPartsAreCountedAndWarned) {
+  const std::string path = testing::SourcePath("scenarios/paper_square.yaml");
+  const RunResult clipped =
+      RunScenario(LoadScenario(path, {"imu.fore.gyro={preset: l3g4200d, range: 0.3}"}));
+  const Json& f = clipped.metrics["imu"]["fore"]["saturated_fraction"];
+  EXPECT_GT(f["gyro"].get<double>(), 0.05);
+  EXPECT_LT(f["gyro"].get<double>(), 0.95);
+  EXPECT_EQ(f["accel"].get<double>(), 0.0);
+  EXPECT_EQ(clipped.metrics["imu"]["upper"]["saturated_fraction"]["gyro"].get<double>(), 0.0);
+  ASSERT_EQ(clipped.warnings.size(), 1u);
+  EXPECT_NE(clipped.warnings[0].find("imu.fore.gyro (l3g4200d*) is at full scale (±0.3 rad/s)"),
+            std::string::npos)
+      << clipped.warnings[0];
+  EXPECT_EQ(clipped.metrics["warnings"].size(), 1u);
+  const RunResult wide = RunScenario(LoadScenario(path, {"imu.fore.gyro=l3g4200d_2000dps"}));
+  EXPECT_EQ(wide.metrics["imu"]["fore"]["saturated_fraction"]["gyro"].get<double>(), 0.0);
+  EXPECT_TRUE(wide.warnings.empty());
 }
 
 TEST(RunScenario, PaperHeadingIsMeasurablyWorse) {

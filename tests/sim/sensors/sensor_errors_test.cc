@@ -5,9 +5,11 @@
 #include <Eigen/Dense>
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 
 #include "sim/analysis/allan.h"
 #include "sim/motion/motion.h"
+#include "sim/scenario/data_paths.h"
 #include "sim/scenario/scenario.h"
 #include "tracker/param_error.h"
 
@@ -360,23 +362,41 @@ TEST(SensorAllan, BiasInstabilityPeaksAtItsDefinition) {
 namespace armsim::sim {
 namespace {
 
-// with the part's own filter, the output variance is density² × the filter's noise bandwidth
-// (two-sided, B = f_int·Σh² = f_int·α/(2 − α) for the first-order filter)
-TEST(SensorPartFilter, VarianceIsDensitySquaredTimesBandwidth) {
+// with the part's own filter the sampled noise is a first-order autoregression: coefficient
+// r = ρ^D = exp(−2π·f_c/f_out) and a white density (its low-frequency level) equal to the stated
+// N, so its variance is N²·f_out·(1 − r)/(1 + r) — not N²·f_out as white noise, and not the
+// N²·f_int·α/(2 − α) the internal-rate noise would give unscaled (power folded into the band)
+TEST(SensorPartFilter, OutputDensityIsTheStatedOne) {
   ImuErrors e;
   e.acc.noise_density.setConstant(2.844e-3);
   e.acc.bandwidth_odr_ratio = 0.5;  // ADXL345: bandwidth = ODR/2
-  const double rate = 25.0, f_int = 1000.0;
+  const double rate = 25.0;
   const auto out = Measure(e,
                            Signal(400.0, Eigen::Vector3d(0, 0, -9.8), Eigen::Vector3d::Zero(),
                                   Eigen::Vector3d(20, 0, 40)),
                            rate, 9);
-  const double alpha = 1.0 - std::exp(-2.0 * kPi * 12.5 / f_int);
-  const double expected = 2.844e-3 * 2.844e-3 * f_int * alpha / (2.0 - alpha);
-  double sum = 0, sq = 0;
-  for (const auto& s : out) sum += s.acc_mps2.x(), sq += s.acc_mps2.x() * s.acc_mps2.x();
-  const double n = static_cast<double>(out.size());
-  EXPECT_NEAR((sq / n - (sum / n) * (sum / n)) / expected, 1.0, 0.06);
+  const double r = std::exp(-2.0 * kPi * 12.5 / rate);
+  const double expected = 2.844e-3 * 2.844e-3 * rate * (1.0 - r) / (1.0 + r);
+  double sum = 0, sq = 0, lag1 = 0;
+  for (std::size_t i = 0; i < out.size(); ++i) {
+    const double x = out[i].acc_mps2.x();
+    sum += x, sq += x * x;
+    if (i > 0) lag1 += x * out[i - 1].acc_mps2.x();
+  }
+  const double n = static_cast<double>(out.size()), mean = sum / n, var = sq / n - mean * mean;
+  EXPECT_NEAR(var / expected, 1.0, 0.06);
+  EXPECT_NEAR((lag1 / (n - 1) - mean * mean) / var, r, 0.03);  // 10⁴ samples: ±0.01 (1σ)
+}
+
+// the gain in closed form: 1 for a filter far below the output's Nyquist frequency, √D for one
+// far above it (the sampled noise is then white of the internal variance), and ADXL345's case
+TEST(SensorPartFilter, NoiseFoldingGainLimits) {
+  EXPECT_NEAR(NoiseFoldingGain(1000.0, 100.0, 0.01), 1.0, 1e-4);
+  EXPECT_NEAR(NoiseFoldingGain(1000.0, 100.0, 1e5), std::sqrt(10.0), 1e-6);
+  const double alpha = 1.0 - std::exp(-2.0 * kPi * 50.0 / 1000.0), rd = std::exp(-kPi);
+  EXPECT_NEAR(NoiseFoldingGain(1000.0, 100.0, 50.0),
+              std::sqrt(10.0 * alpha / (2.0 - alpha) * (1.0 + rd) / (1.0 - rd)), 1e-12);
+  EXPECT_NEAR(NoiseFoldingGain(1000.0, 100.0, 50.0), 1.3034, 1e-4);
 }
 
 TEST(SensorPartFilter, StepResponseHasTheFiltersLag) {
@@ -415,6 +435,93 @@ TEST(SensorAllan, FlickerBankBiasInstabilityRecoveredByTheFit) {
     const AllanFit f = FitAllan(OverlappingAllan(x, rate, AllanTaus(x.size(), rate)));
     EXPECT_NEAR(f.bias_instability / 1e-4, 1.0, 0.20) << "seed " << seed << ": " << f.message;
   }
+}
+
+}  // namespace
+}  // namespace armsim::sim
+
+namespace armsim::sim {
+namespace {
+
+// Var[q·round(X/q)] for X ~ N(μ, σ²): the output variance after quantisation. With σ below an
+// LSB it depends on where μ sits between two codes (ADXL345 at 100 Hz: σ = 0.74 LSB).
+double QuantisedVariance(double mu, double sigma, double q) {
+  const auto phi = [&](double x) { return 0.5 * std::erfc(-(x - mu) / (sigma * std::sqrt(2.0))); };
+  double m = 0.0, m2 = 0.0;
+  for (long k = std::lround((mu - 10 * sigma) / q); k <= std::lround((mu + 10 * sigma) / q); ++k) {
+    const double p = phi((k + 0.5) * q) - phi((k - 0.5) * q), v = k * q;
+    m += p * v, m2 += p * v * v;
+  }
+  return m2 - m * m;
+}
+
+// Every shipped preset's output, as an independent Allan deviation of a static 30-minute record
+// at 100 Hz reads it: the white level at τ = 1 s is the stated density, with quantisation's
+// share added (the variance it adds to a sample, Var[Q(x)] − σ², as white noise: exact for the
+// parts whose noise spans many codes, and within 1 % for ADXL345's nearly white ODR/2 output),
+// within 5 % per axis. 1.8·10⁵ samples give the overlapping estimate at τ = 1 s to about ±1.3 %
+// (1σ); the seed is fixed.
+TEST(SensorPresets, EveryPresetShowsItsStatedWhiteDensity) {
+  const double rate = 100.0, seconds = 1800.0;
+  int checked = 0;
+  for (const auto& entry : std::filesystem::directory_iterator(PresetDir())) {
+    if (entry.path().extension() != ".yaml") continue;
+    const std::string name = entry.path().stem().string();
+    // a preset goes only where its kind fits: try each slot
+    const char* slots[3] = {"accel", "gyro", "mag"};
+    int slot = -1;
+    Scenario sc;
+    for (int j = 0; j < 3 && slot < 0; ++j) {
+      try {
+        sc = LoadScenarioText("preset.yaml", "motion: {kind: elbow_cycles}\nimu: {fore: {" +
+                                                 std::string(slots[j]) + ": " + name + "}}\n");
+        slot = j;
+      } catch (const ScenarioError&) {
+      }
+    }
+    ASSERT_GE(slot, 0) << name << ": fits no sensor slot";
+    const TriadErrors& t = slot == 0   ? sc.fore.errors.acc
+                           : slot == 1 ? sc.fore.errors.gyr
+                                       : sc.fore.errors.mag;
+    const std::uint64_t seed = 31;
+    const ErrorSensorModel model(sc.fore.errors, 1000 + seed);  // the unit Measure draws
+    const ImuErrors& unit = model.unit();
+    const Eigen::Matrix3d k = (slot == 0 ? unit.acc : slot == 1 ? unit.gyr : unit.mag).Matrix();
+    // a static pose well inside every range: 1 g on z, no rotation, a 45 µT field
+    const auto out = Measure(sc.fore.errors,
+                             Signal(seconds, Eigen::Vector3d(0, 0, 9.80665),
+                                    Eigen::Vector3d::Zero(), Eigen::Vector3d(20, 0, 40)),
+                             rate, seed);
+    for (int a = 0; a < 3; ++a) {
+      std::vector<double> x;
+      x.reserve(out.size());
+      for (const auto& s : out)
+        x.push_back(slot == 0 ? s.acc_mps2[a] : slot == 1 ? s.gyr_radps[a] : s.mag_uT[a]);
+      const AllanCurve c = OverlappingAllan(x, rate, {1.0});
+      // white noise is added in output units; a part filter's noise enters with the quantity,
+      // so the unit's own K scales it (a sensitivity error of +7 % reads 7 % noisier): row a of
+      // K applied to the noise
+      const double bw = t.BandwidthAt(rate), r = bw > 0.0 ? std::exp(-2.0 * kPi * bw / rate) : 0.0;
+      double n2 = 0.0;
+      for (int j = 0; j < 3; ++j)
+        n2 += std::pow((bw > 0.0 ? k(a, j) : double(a == j)) * t.noise_density[j], 2);
+      // the unquantised sample variance: white, or the part filter's autoregression
+      const double sigma = std::sqrt(n2 * rate * (1.0 - r) / (1.0 + r));
+      double added = 0.0;
+      if (t.resolution > 0.0) {
+        double mean = 0.0;
+        for (double v : x) mean += v;
+        mean /= static_cast<double>(x.size());
+        added = QuantisedVariance(mean, sigma, t.resolution) - sigma * sigma;
+      }
+      const double expected = std::sqrt(n2 + added / rate);
+      EXPECT_NEAR(c.adev[0] / expected, 1.0, 0.05)
+          << name << " axis " << a << ": Allan deviation at 1 s " << c.adev[0] << ", expected "
+          << expected << " (density " << t.noise_density[a] << ")";
+    }
+    ++checked;
+  }
+  EXPECT_GE(checked, 4);
 }
 
 }  // namespace

@@ -33,7 +33,10 @@ struct RunResult {
   /// tracker would have written it as the scenario's own (scenario-level blocks shared)
   std::vector<Json> variant_metrics;
   std::vector<std::string> failures;  ///< missed expectations, one line each
-  std::size_t steps = 0;              ///< internal steps played
+  /// what the run noticed that may spoil it (a part saturated by the motion), one line each;
+  /// also in metrics.json's `warnings`
+  std::vector<std::string> warnings;
+  std::size_t steps = 0;  ///< internal steps played
 };
 
 struct RunOptions {

@@ -111,6 +111,15 @@ class ErrorSensorModel final : public SensorModel {
   std::size_t noise_buffer_limit_ = std::size_t{1} << 17;
 };
 
+/// True when a reading `m` of triad `e` is at full scale on any axis: ±range (saturated) or the
+/// part's overflow code. A triad without a range never is.
+bool AtFullScale(const TriadErrors& e, const Eigen::Vector3d& m);
+
+/// A part's own first-order filter of −3 dB `bandwidth_hz`, run at `internal_rate_hz` and sampled
+/// at `output_rate_hz`: how much it multiplies the white density of noise added before it, as an
+/// Allan deviation of the output reads it (≥ 1: power above the output's Nyquist frequency folds
+/// into the band; → 1 as the bandwidth falls). The internal noise is divided by it.
+double NoiseFoldingGain(double internal_rate_hz, double output_rate_hz, double bandwidth_hz);
 /// σ of the first-order Gauss–Markov bias whose Allan deviation peak equals 0.664·B.
 double GaussMarkovSigmaForBiasInstability(double b);
 /// σ of each process of a bank one decade apart whose Allan floor is 0.664·B.
