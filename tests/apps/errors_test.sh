@@ -57,6 +57,16 @@ printf 'name: x\nmotion: {kind: elbow_cycles, count: 0}\n' >out_of_range.yaml
 printf 'name: x\nmotion: {kind: elbow_cycles, period_s: 1e300}\n' >huge.yaml
 : >empty.yaml
 head -c 300 "$sq" >truncated.yaml
+# joint-angle files (motion.kind: joint_angles), each played by a scenario of its own name
+for f in ja_no_column ja_nan ja_backwards ja_beyond ja_unknown_format; do
+  printf 'name: x\nmotion: {kind: joint_angles, file: %s.csv}\n' "$f" >"$f.yaml"
+done
+printf 't_s,elbow_flexion\n0,10\n0.01\n' >ja_no_column.csv
+printf 't_s,elbow_flexion\n0,10\n0.01,nan\n' >ja_nan.csv
+printf 't_s,elbow_flexion\n0,10\n0.02,11\n0.01,12\n' >ja_backwards.csv
+printf 't_s,elbow_flexion\n0,10\n1,170\n2,10\n' >ja_beyond.csv
+cp ja_nan.csv ja_unknown_format.csv
+printf 'name: x\nmotion: {kind: joint_angles, file: ja_unknown_format.csv, format: c3d}\n' >ja_unknown_format.yaml
 
 printf 'base: %s\naxes:\n  - {key: imu.fore.gyro.no_such_key, values: [1]}\n' "$sq" >sweep_key.yaml
 printf 'base: %s\naxes:\n  - {key: imu.fore.gyro.noise_density, values: []}\n' "$sq" >sweep_empty.yaml
@@ -113,6 +123,12 @@ case_ $C "empty file" 2 empty.yaml -- "$armsim" validate empty.yaml
 case_ $C "truncated file" 2 truncated.yaml -- "$armsim" validate truncated.yaml
 case_ $C "unreachable motion" 2 paper_square.yaml -- "$armsim" validate "$sq" --set "motion.center_m=[0.50,-0.05,-0.25]"
 case_ $C "missing file" 2 nowhere.yaml -- "$armsim" run nowhere.yaml -o out_nowhere -q
+C="joint-angle file"
+case_ "$C" "short row" 2 "ja_no_column.csv:3" -- "$armsim" validate ja_no_column.yaml
+case_ "$C" "NaN" 2 "ja_nan.csv:3: column 'elbow_flexion'" -- "$armsim" validate ja_nan.yaml
+case_ "$C" "time going backwards" 2 "ja_backwards.csv:4: column 't_s'" -- "$armsim" validate ja_backwards.yaml
+case_ "$C" "beyond the joint's range" 2 "ja_beyond.csv:3: column 'elbow_flexion'" -- "$armsim" validate ja_beyond.yaml
+case_ "$C" "unknown format" 2 "ja_unknown_format.yaml" -- "$armsim" validate ja_unknown_format.yaml
 C=sweep
 case_ $C "unknown key path" 2 sweep_key.yaml -- "$armsim" sweep sweep_key.yaml -o out_sweep1 -q
 case_ $C "empty axis" 2 sweep_empty.yaml -- "$armsim" sweep sweep_empty.yaml -o out_sweep2 -q

@@ -177,6 +177,94 @@ double SquarePathDistance(const WristPathMotionSpec& spec, double t_s) {
   return v * (0.5 * ramp) + v * (t_s - ramp);
 }
 
+namespace {
+
+/// The window of the file a joint_angles spec plays: sample indices [first, last].
+std::pair<std::size_t, std::size_t> Window(const JointAnglesMotionSpec& spec) {
+  const JointAngleTrack& tr = *spec.track;
+  std::size_t first = 0, last = tr.t_s.size();
+  while (first < tr.t_s.size() && tr.t_s[first] < spec.start_s) ++first;
+  if (spec.end_s >= 0.0)
+    while (last > first && tr.t_s[last - 1] > spec.end_s) --last;
+  if (last < first + 2)
+    throw MotionError("joint_angles: " + tr.path + ": the window start_s…end_s holds " +
+                      std::to_string(last - first) + " samples: at least 2 are needed");
+  return {first, last - 1};
+}
+
+/// The knots (rad) of the window, every joint in range: a sample beyond a joint's range by at
+/// most clamp_tolerance_deg is moved onto it (and counted in `clamps`), by more it is refused.
+std::vector<Eigen::VectorXd> WindowKnots(const mjModel* m, const JointAnglesMotionSpec& spec,
+                                         std::array<JointClamp, kArmDof>& clamps) {
+  const ArmModel arm(m);
+  const JointAngleTrack& tr = *spec.track;
+  Eigen::VectorXd held = ModelRestPose(m, arm);
+  ApplyJoints(m, arm, spec.posture_deg, held, "joint_angles.posture_deg");
+  const auto [first, last] = Window(spec);
+  std::vector<Eigen::VectorXd> knots;
+  knots.reserve(last - first + 1);
+  clamps = {};
+  for (std::size_t i = first; i <= last; ++i) {
+    Eigen::VectorXd q = held;
+    for (int j = 0; j < kArmDof; ++j) {
+      if (!tr.has[j]) continue;
+      const double deg = tr.deg[i][j];
+      const int id = arm.jnt_id[j];
+      double lo = -1e300, hi = 1e300;
+      if (m->jnt_limited[id])
+        lo = m->jnt_range[2 * id] / kRad, hi = m->jnt_range[2 * id + 1] / kRad;
+      const double excess = std::max(lo - deg, deg - hi);
+      if (excess > spec.clamp_tolerance_deg)
+        throw MotionError(
+            tr.path + ":" + std::to_string(tr.line[i]) + ": column " + Quoted(kArmJointNames[j]) +
+            ": " + Fmt("%g° is beyond the joint's range %.1f…%.1f° by more than ", deg, lo, hi) +
+            Fmt("clamp_tolerance_deg (%g°)", spec.clamp_tolerance_deg));
+      if (excess > 0.0) {
+        ++clamps[j].samples;
+        clamps[j].max_deg = std::max(clamps[j].max_deg, excess);
+      }
+      q[j] = std::clamp(deg, lo, hi) * kRad;
+    }
+    knots.push_back(std::move(q));
+  }
+  return knots;
+}
+
+std::unique_ptr<Motion> Build(const mjModel* m, const JointAnglesMotionSpec& spec) {
+  if (!spec.track) throw MotionError("joint_angles: no file was read");
+  std::array<JointClamp, kArmDof> clamps;
+  std::vector<Eigen::VectorXd> knots = WindowKnots(m, spec, clamps);
+  const auto [first, last] = Window(spec);
+  const Eigen::VectorXd start = knots.front(), end = knots.back();
+  std::vector<double> t(spec.track->t_s.begin() + static_cast<long>(first),
+                        spec.track->t_s.begin() + static_cast<long>(last) + 1);
+  auto hold = [](const Eigen::VectorXd& q, double s) -> std::unique_ptr<Motion> {
+    return std::make_unique<MinimumJerkMotion>(std::vector<Waypoint>{{0.0, q}, {s, q}});
+  };
+  const SampledTrajectoryMotion play(std::move(t), std::move(knots), spec.speed, spec.ramp_s);
+  std::vector<std::unique_ptr<Motion>> parts;
+  if (spec.rest_s > 0.0) parts.push_back(hold(start, spec.rest_s));
+  for (int k = 0; k < spec.repeat; ++k) {
+    parts.push_back(std::make_unique<SampledTrajectoryMotion>(play));  // shares the spline
+    if (spec.rest_s > 0.0) parts.push_back(hold(end, spec.rest_s));
+    if (k + 1 < spec.repeat) {
+      parts.push_back(std::make_unique<MinimumJerkMotion>(
+          std::vector<Waypoint>{{0.0, end}, {spec.return_s, start}}));
+      if (spec.rest_s > 0.0) parts.push_back(hold(start, spec.rest_s));
+    }
+  }
+  return std::make_unique<SequenceMotion>(std::move(parts));
+}
+
+}  // namespace
+
+std::array<JointClamp, kArmDof> JointAngleClamps(const mjModel* m,
+                                                 const JointAnglesMotionSpec& spec) {
+  std::array<JointClamp, kArmDof> clamps;
+  if (spec.track) WindowKnots(m, spec, clamps);
+  return clamps;
+}
+
 std::unique_ptr<Motion> BuildMotion(const mjModel* m, const MotionSpec& spec) {
   return std::visit([m](const auto& s) { return Build(m, s); }, spec);
 }
@@ -198,6 +286,13 @@ double Duration(const ElbowCyclesMotionSpec& spec) {
 }
 double Duration(const WristPathMotionSpec& spec) {
   return spec.hold_start_s + spec.laps * spec.lap_time_s + spec.ramp_s + spec.hold_end_s;
+}
+double Duration(const JointAnglesMotionSpec& spec) {  // as Build(JointAnglesMotionSpec) lays it out
+  if (!spec.track) return 0.0;
+  const auto [first, last] = Window(spec);
+  const double play = (spec.track->t_s[last] - spec.track->t_s[first]) / spec.speed + spec.ramp_s;
+  return spec.rest_s + spec.repeat * (play + spec.rest_s) +
+         (spec.repeat - 1) * (spec.return_s + spec.rest_s);
 }
 
 }  // namespace

@@ -458,6 +458,19 @@ class ScenarioRun {
       if (!imu->calibration_file.empty())
         m["imu"][name]["calibration_file"] = imu->calibration_file;
     SaturationBlocks(m);
+    if (const auto* ja = std::get_if<JointAnglesMotionSpec>(&sc_.motion)) {
+      // what the file's samples needed to fit the model's joint ranges
+      Json clamped = Json::object();
+      const auto clamps = JointAngleClamps(p_.model.get(), *ja);
+      for (int j = 0; j < kArmDof; ++j)
+        if (ja->track->has[j])
+          clamped[kArmJointNames[j]] =
+              Json{{"samples", clamps[j].samples}, {"max_deg", clamps[j].max_deg}};
+      m["motion"] = Json{{"kind", "joint_angles"},
+                         {"file", ja->track->path},
+                         {"file_samples", ja->track->t_s.size()},
+                         {"clamped", std::move(clamped)}};
+    }
     for (int unit = 0; unit < 2; ++unit) {  // the injected mounting, segment ← sensor, w ≥ 0
       Eigen::Quaterniond q = p_.q_segment_sensor[unit];
       if (q.w() < 0.0) q.coeffs() = -q.coeffs();

@@ -4,6 +4,7 @@
 #include <string>
 
 #include "scenario/blocks.h"
+#include "sim/io/errors.h"
 #include "sim/io/one_line.h"
 
 namespace armsim::sim::scenario_blocks {
@@ -87,11 +88,71 @@ void ReadWristPath(MapReader& r, WristPathMotionSpec& s) {
           "must be in [10, 10000] Hz");
 }
 
+void ReadJointAngles(MapReader& r, JointAnglesMotionSpec& s) {
+  if (!r.Has("file")) r.Check(false, "file", "required for kind joint_angles");
+  r.Get("file", s.file);
+  r.Get("format", s.format);
+  r.Get("posture_deg", s.posture_deg);
+  r.Get("start_s", s.start_s);
+  r.Get("end_s", s.end_s);
+  r.Get("speed", s.speed);
+  r.Get("repeat", s.repeat);
+  r.Get("rest_s", s.rest_s);
+  r.Get("ramp_s", s.ramp_s);
+  r.Get("return_s", s.return_s);
+  r.Get("clamp_tolerance_deg", s.clamp_tolerance_deg);
+  r.Check(s.format == "armsim", "format",
+          "unknown format " + Quoted(s.format) +
+              " (known: armsim — t_s and columns named after the model's joints, degrees)");
+  r.Check(std::isfinite(s.start_s), "start_s", "must be finite");
+  r.Check(std::isfinite(s.end_s), "end_s", "must be finite");
+  r.Check(s.end_s < 0.0 || s.end_s > s.start_s, "end_s",
+          "must exceed start_s (or be < 0: the end)");
+  r.Check(s.speed >= 0.1 && s.speed <= 10.0, "speed", "must be in [0.1, 10]");
+  r.Check(s.repeat >= 1 && s.repeat <= 1000, "repeat", "must be in [1, 1000]");
+  r.Check(s.rest_s >= 0.0 && s.rest_s <= 3600.0, "rest_s", "must be in [0, 3600] s");
+  r.Check(s.ramp_s > 0.0 && s.ramp_s <= 10.0, "ramp_s", "must be in (0, 10] s");
+  r.Check(s.return_s > 0.0 && s.return_s <= 60.0, "return_s", "must be in (0, 60] s");
+  r.Check(s.clamp_tolerance_deg >= 0.0 && s.clamp_tolerance_deg <= 45.0, "clamp_tolerance_deg",
+          "must be in [0, 45]°");
+  r.Check(s.posture_deg.size() <= kArmDof, "posture_deg", "names more joints than the arm has");
+  const std::string path = r.ctx().Resolve(s.file);
+  r.Check(IsFile(path), "file", "cannot open joint-angle file " + Quoted(path));
+  try {
+    s.track = std::make_shared<const JointAngleTrack>(ReadJointAngleCsv(path));
+  } catch (const InputError& e) {
+    throw ScenarioError(e.what());  // names the data file, its line and column
+  }
+  for (const auto& [name, deg] : s.posture_deg) {
+    const int j = ArmModel::JointIndex(name);
+    r.Check(j >= 0, "posture_deg", "unknown joint " + Quoted(name));
+    r.Check(!s.track->has[j], "posture_deg",
+            "joint " + Quoted(name) + " is a column of the file: the file sets it");
+  }
+  // the played length must hold both speed ramps
+  double first = s.track->t_s.front(), last = s.track->t_s.back();
+  for (double t : s.track->t_s)
+    if (t >= s.start_s) {
+      first = t;
+      break;
+    }
+  if (s.end_s >= 0.0)
+    for (auto it = s.track->t_s.rbegin(); it != s.track->t_s.rend(); ++it)
+      if (*it <= s.end_s) {
+        last = *it;
+        break;
+      }
+  r.Check(last > first, "start_s", "the window start_s…end_s holds fewer than 2 samples");
+  r.Check(s.ramp_s <= (last - first) / s.speed, "ramp_s",
+          "must not exceed the played window (" + Num((last - first) / s.speed) + " s)");
+}
+
 }  // namespace
 
 void ReadMotion(const Context& ctx, const YAML::Node& root, MapReader& top, Scenario& sc) {
   if (!top.Has("motion"))
-    ctx.Fail(root, "motion", "required (kind: keyframes | elbow_cycles | wrist_path)");
+    ctx.Fail(root, "motion",
+             "required (kind: keyframes | elbow_cycles | wrist_path | joint_angles)");
   {
     const YAML::Node mn = top.Node("motion");
     sc.motion_where = ctx.Where(mn, "motion");
@@ -125,10 +186,14 @@ void ReadMotion(const Context& ctx, const YAML::Node& root, MapReader& top, Scen
       WristPathMotionSpec s;
       ReadWristPath(r, s);
       sc.motion = s;
+    } else if (sc.motion_kind == "joint_angles") {
+      JointAnglesMotionSpec s;
+      ReadJointAngles(r, s);
+      sc.motion = s;
     } else {
       r.Check(false, "kind",
               "unknown motion kind '" + sc.motion_kind +
-                  "' (known: keyframes, elbow_cycles, wrist_path)");
+                  "' (known: keyframes, elbow_cycles, wrist_path, joint_angles)");
     }
   }
 }

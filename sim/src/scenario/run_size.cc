@@ -67,6 +67,10 @@ RunSize EstimateRunSize(const Scenario& sc) {
             using T = std::decay_t<decltype(s)>;
             if constexpr (std::is_same_v<T, WristPathMotionSpec>)  // knots, spline, build copy
               return IkKnotCount(s) * (2.0 * 8.0 * kDof + kPoseBytes);
+            else if constexpr (std::is_same_v<T, JointAnglesMotionSpec>)  // file, spline, copy
+              return s.track ? static_cast<double>(s.track->t_s.size()) *
+                                   (sizeof(double) * (2.0 + 3.0 * kDof) + kPoseBytes)
+                             : 0.0;
             else if constexpr (std::is_same_v<T, ElbowCyclesMotionSpec>)
               return (2.0 * s.count + 3.0) * (8.0 + kPoseBytes);
             else

@@ -115,5 +115,53 @@ TEST(BuildMotion, ElbowCyclesReachTheirBounds) {
   EXPECT_DOUBLE_EQ(qd[kShoulderFlexion], 0.0);
 }
 
+// a joint-angle file: the built motion holds, plays, holds, returns and plays again, its length
+// as MotionDurationS says; the file's joint follows its samples exactly in the constant-speed
+// part; a joint without a column holds its posture; samples just past a range are clamped and
+// counted, and one far past it is refused naming the file's line and column
+class JointAnglesBuild : public testing::ScratchTest {};
+
+TEST_F(JointAnglesBuild, PlaysTheFileClampsAndRefuses) {
+  ModelPtr m = testing::ArmModelForTest();
+  std::string text = "t_s,elbow_flexion\n";
+  for (int i = 0; i <= 200; ++i)  // 2 s at 100 Hz, 10°…130° and a dip to −2° (range 0…145°)
+    text += std::to_string(0.01 * i) + "," +
+            std::to_string(i == 100 ? -2.0 : 70.0 - 60.0 * std::cos(0.0314 * i)) + "\n";
+  JointAnglesMotionSpec s;
+  s.track = std::make_shared<const JointAngleTrack>(ReadJointAngleCsv(Write("e.csv", text)));
+  s.posture_deg = {{"shoulder_flexion", 30.0}};
+  s.repeat = 2, s.rest_s = 0.5, s.ramp_s = 0.4, s.return_s = 1.0;
+  const auto motion = BuildMotion(m.get(), s);
+  const double play = 2.0 + s.ramp_s;
+  EXPECT_NEAR(motion->duration_s(), 0.5 + 2 * (play + 0.5) + (1.0 + 0.5), 1e-12);
+  EXPECT_NEAR(motion->duration_s(), MotionDurationS(s, {}), 1e-12);
+  double q[kArmDof], qd[kArmDof], qdd[kArmDof];
+  for (int i = 30; i <= 170; i += 7) {  // first play: from 0.5 s; sample i at 0.5 + 0.2 + 0.01·i
+    motion->Evaluate(0.5 + 0.5 * s.ramp_s + 0.01 * i, q, qd, qdd);
+    const double want = i == 100 ? 0.0 : s.track->deg[i][kElbowFlexion];  // as written
+    EXPECT_NEAR(q[kElbowFlexion] * 180.0 / kPi, want, 1e-9) << "sample " << i;
+    EXPECT_NEAR(q[kShoulderFlexion] * 180.0 / kPi, 30.0, 1e-12);
+  }
+  // the second play starts where the first did, after the return
+  const double second = 0.5 + play + 0.5 + 1.0 + 0.5;
+  double q1[kArmDof];
+  motion->Evaluate(0.0, q, qd, qdd);
+  motion->Evaluate(second, q1, qd, qdd);
+  EXPECT_NEAR(q1[kElbowFlexion], q[kElbowFlexion], 1e-12);
+  const auto clamps = JointAngleClamps(m.get(), s);
+  EXPECT_EQ(clamps[kElbowFlexion].samples, 1u);
+  EXPECT_NEAR(clamps[kElbowFlexion].max_deg, 2.0, 1e-9);
+  s.clamp_tolerance_deg = 1.0;
+  try {
+    BuildMotion(m.get(), s);
+    ADD_FAILURE() << "a sample 2° past the range with a 1° tolerance was accepted";
+  } catch (const MotionError& e) {
+    EXPECT_EQ(std::string(e.what()),
+              (dir_ / "e.csv").string() +
+                  ":102: column 'elbow_flexion': -2° is beyond the joint's range 0.0…145.0° by "
+                  "more than clamp_tolerance_deg (1°)");
+  }
+}
+
 }  // namespace
 }  // namespace armsim::sim

@@ -3,6 +3,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <memory>
+#include <stdexcept>
 
 namespace armsim::sim {
 namespace {
@@ -75,6 +77,79 @@ TEST(SplineMotion, InterpolatesKnotsWithConsistentDerivatives) {
   m.Evaluate(0.5 + 1e-12, &q, &qd, &qdd);  // clamped: at rest where the holds join
   EXPECT_NEAR(qd, 0.0, 1e-9);
   for (double t : {0.61, 1.0, 1.333, 2.2}) ExpectDerivativesConsistent(m, t);
+}
+
+// a sampled trajectory on uneven knots: through every knot (at the warped time), derivatives
+// consistent with its values, at rest with zero acceleration at both ends, and continuous in
+// acceleration where the ramps join the constant-speed part
+TEST(SampledTrajectoryMotion, ThroughTheKnotsAndAtRestAtBothEnds) {
+  std::vector<double> t;
+  std::vector<Eigen::VectorXd> knots;
+  for (int i = 0; i <= 60; ++i) {
+    const double ti = 0.05 * i + 0.01 * std::sin(1.3 * i);  // uneven spacing
+    t.push_back(2.0 + ti);                                  // file time need not start at 0
+    Eigen::VectorXd k(2);
+    k << std::sin(1.7 * ti), 0.3 * std::cos(0.9 * ti);
+    knots.push_back(k);
+  }
+  const double speed = 1.5, ramp = 0.4;
+  SampledTrajectoryMotion m(t, knots, speed, ramp);
+  const double length = (t.back() - t.front()) / speed;
+  EXPECT_DOUBLE_EQ(m.duration_s(), length + ramp);
+  // in the constant-speed part, u = u₀ + speed·(ramp/2 + (τ − ramp)): knot i is at τ_i
+  double q[2], qd[2], qdd[2];
+  for (std::size_t i = 0; i < t.size(); ++i) {
+    const double tau = (t[i] - t.front()) / speed - 0.5 * ramp + ramp;
+    if (tau < ramp || tau > m.duration_s() - ramp) continue;
+    m.Evaluate(tau, q, qd, qdd);
+    EXPECT_NEAR(q[0], knots[i][0], 1e-12) << "knot " << i;
+    EXPECT_NEAR(q[1], knots[i][1], 1e-12) << "knot " << i;
+  }
+  for (double at : {0.0, m.duration_s()}) {
+    m.Evaluate(at, q, qd, qdd);
+    for (int j = 0; j < 2; ++j) {
+      EXPECT_EQ(qd[j], 0.0);
+      EXPECT_EQ(qdd[j], 0.0);
+    }
+  }
+  m.Evaluate(0.0, q, qd, qdd);
+  EXPECT_NEAR(q[0], knots.front()[0], 1e-12);
+  m.Evaluate(m.duration_s(), q, qd, qdd);
+  EXPECT_NEAR(q[1], knots.back()[1], 1e-12);
+  for (double at : {0.1, 0.39, 0.41, 1.0, 1.234, m.duration_s() - 0.41, m.duration_s() - 0.2})
+    ExpectDerivativesConsistent(m, at);
+  // acceleration continuous across the ramp joins (and a knot)
+  for (double join : {ramp, m.duration_s() - ramp, (t[30] - t[0]) / speed + 0.5 * ramp}) {
+    double a0[2], a1[2];
+    m.Evaluate(join - 1e-9, q, qd, a0);
+    m.Evaluate(join + 1e-9, q, qd, a1);
+    for (int j = 0; j < 2; ++j) EXPECT_NEAR(a0[j], a1[j], 1e-5) << "join " << join;
+  }
+}
+
+TEST(SampledTrajectoryMotion, RejectsBadKnotsAndRamps) {
+  const Eigen::VectorXd k = Eigen::VectorXd::Zero(1);
+  EXPECT_THROW(SampledTrajectoryMotion({0.0}, {k}, 1.0, 0.1), std::invalid_argument);
+  EXPECT_THROW(SampledTrajectoryMotion({0.0, 0.0}, {k, k}, 1.0, 0.0), std::invalid_argument);
+  EXPECT_THROW(SampledTrajectoryMotion({0.0, 1.0}, {k, k}, 1.0, 1.5), std::invalid_argument);
+  EXPECT_THROW(SampledTrajectoryMotion({0.0, 1.0}, {k, k}, 0.0, 0.1), std::invalid_argument);
+}
+
+TEST(SequenceMotion, PartsFollowEachOther) {
+  const Eigen::VectorXd a = Eigen::VectorXd::Zero(1), b = Eigen::VectorXd::Ones(1);
+  std::vector<std::unique_ptr<Motion>> parts;
+  parts.push_back(std::make_unique<MinimumJerkMotion>(std::vector<Waypoint>{{0.0, a}, {1.0, b}}));
+  parts.push_back(std::make_unique<MinimumJerkMotion>(std::vector<Waypoint>{{0.0, b}, {2.0, a}}));
+  const SequenceMotion m(std::move(parts));
+  EXPECT_DOUBLE_EQ(m.duration_s(), 3.0);
+  double q, qd, qdd;
+  m.Evaluate(1.0, &q, &qd, &qdd);
+  EXPECT_NEAR(q, 1.0, 1e-12);
+  m.Evaluate(2.0, &q, &qd, &qdd);  // half way back
+  EXPECT_NEAR(q, 0.5, 1e-12);
+  m.Evaluate(5.0, &q, &qd, &qdd);  // after the end: the last pose, at rest
+  EXPECT_NEAR(q, 0.0, 1e-12);
+  EXPECT_EQ(qd, 0.0);
 }
 
 }  // namespace

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <iterator>
@@ -144,6 +145,35 @@ TEST(RunScenario, SaturatedPartsAreCountedAndWarned) {
   const RunResult wide = RunScenario(LoadScenario(path, {"imu.fore.gyro=l3g4200d_2000dps"}));
   EXPECT_EQ(wide.metrics["imu"]["fore"]["saturated_fraction"]["gyro"].get<double>(), 0.0);
   EXPECT_TRUE(wide.warnings.empty());
+}
+
+// A joint-angle file played on the model: the true elbow flexion is the file's column at every
+// sample of the constant-speed part of the play (first play: after rest_s and half the ramp), and
+// metrics say nothing needed clamping. The file is a real drinking movement.
+TEST(RunScenario, JointAngleFileDrivesTheModel) {
+  const Scenario sc = LoadScenario(testing::SourcePath("scenarios/drinking_elbow.yaml"));
+  const auto& spec = std::get<JointAnglesMotionSpec>(sc.motion);
+  const RunResult run = RunScenario(sc);
+  const JointAngleTrack& tr = *spec.track;
+  const double rate = sc.upper.rate_hz, offset = spec.rest_s + 0.5 * spec.ramp_s;
+  double sq = 0.0;
+  std::size_t n = 0;
+  for (std::size_t i = 0; i < tr.t_s.size(); ++i) {
+    const double t = offset + tr.t_s[i];
+    if (tr.t_s[i] < spec.ramp_s || tr.t_s[i] > tr.t_s.back() - spec.ramp_s) continue;
+    const auto k = static_cast<std::size_t>(std::lround(t * rate));
+    ASSERT_LT(k, run.truth.size());
+    ASSERT_NEAR(run.truth[k].t_s, t, 1e-9);
+    const double d =
+        run.truth[k].flexion_rad * 180.0 / 3.14159265358979323846 - tr.deg[i][kElbowFlexion];
+    sq += d * d, ++n;
+  }
+  ASSERT_GT(n, 400u);
+  EXPECT_LT(std::sqrt(sq / n), 1e-6);
+  const Json& mo = run.metrics["motion"];
+  EXPECT_EQ(mo["kind"], "joint_angles");
+  EXPECT_EQ(mo["clamped"]["elbow_flexion"]["samples"].get<std::size_t>(), 0u);
+  EXPECT_FALSE(mo["clamped"].contains("shoulder_flexion"));  // not a column of the file
 }
 
 TEST(RunScenario, PaperHeadingIsMeasurablyWorse) {

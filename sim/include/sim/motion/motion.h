@@ -63,6 +63,47 @@ class SplineMotion final : public Motion {
   double hold_end_s_;
 };
 
+/// A sampled trajectory through a natural cubic spline per joint over non-uniform knots (C²), its
+/// time warped so that it starts and ends at rest: with u the trajectory's own time,
+/// u(t) = u₀ + speed·S(t), Ṡ rising from 0 to 1 over ramp_s by the minimum-jerk blend, 1 in
+/// between, and falling back to 0 over the last ramp_s (Ṡ and S̈ are 0 at both ends, so q̇ = Q′·u̇
+/// and q̈ = Q″·u̇² + Q′·ü are continuous and 0 there). The play lasts (u_end − u₀)/speed + ramp_s.
+class SampledTrajectoryMotion final : public Motion {
+ public:
+  /// knot_t: strictly increasing, ≥ 2; knots: q at each knot (kArmDof-long vectors, rad).
+  /// ramp_s ≤ (u_end − u₀)/speed; speed > 0.
+  SampledTrajectoryMotion(std::vector<double> knot_t, std::vector<Eigen::VectorXd> knots,
+                          double speed, double ramp_s);
+  /// A copy shares the spline (a repeated play holds it once).
+  SampledTrajectoryMotion(const SampledTrajectoryMotion&) = default;
+  int dof() const override { return static_cast<int>(d_->q.rows()); }
+  double duration_s() const override { return play_s_; }
+  void Evaluate(double t_s, double* q, double* qd, double* qdd) const override;
+
+ private:
+  struct Spline {
+    std::vector<double> t;
+    Eigen::MatrixXd q, m;  // dof × n: knots and the spline's second derivatives there
+  };
+  std::shared_ptr<const Spline> d_;
+  double speed_, ramp_s_, play_s_;
+};
+
+/// Motions one after the other: the second starts where the first ends in time (each should end
+/// at rest on the pose the next starts from; nothing is checked).
+class SequenceMotion final : public Motion {
+ public:
+  /// Non-empty, equal dof().
+  explicit SequenceMotion(std::vector<std::unique_ptr<Motion>> parts);
+  int dof() const override { return parts_.front()->dof(); }
+  double duration_s() const override { return start_.back() + parts_.back()->duration_s(); }
+  void Evaluate(double t_s, double* q, double* qd, double* qdd) const override;
+
+ private:
+  std::vector<std::unique_ptr<Motion>> parts_;
+  std::vector<double> start_;  // each part's start time
+};
+
 /// Arm laxity (the paper's α moving): adds to one joint a band-limited random signal, the sum of
 /// `components` sinusoids of equal amplitude at frequencies evenly spaced over [band_lo, band_hi]
 /// with random phases — a flat spectrum of the given RMS in that band. Derivatives are analytic.

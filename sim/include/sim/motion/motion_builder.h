@@ -2,6 +2,7 @@
 
 #include <mujoco/mujoco.h>
 
+#include <array>
 #include <memory>
 #include <stdexcept>
 #include <string>
@@ -17,6 +18,16 @@ class MotionError : public std::runtime_error {
  public:
   using std::runtime_error::runtime_error;
 };
+
+/// What a joint_angles motion moved onto a joint's range: samples beyond it (within the spec's
+/// clamp_tolerance_deg) and the largest excess, degrees.
+struct JointClamp {
+  std::size_t samples = 0;
+  double max_deg = 0.0;
+};
+/// Per joint (ArmJoint order), for the window the spec plays. Throws MotionError as BuildMotion.
+std::array<JointClamp, kArmDof> JointAngleClamps(const mjModel* m,
+                                                 const JointAnglesMotionSpec& spec);
 
 /// Turns a motion spec into a playable motion for this model. Throws MotionError.
 std::unique_ptr<Motion> BuildMotion(const mjModel* m, const MotionSpec& spec);

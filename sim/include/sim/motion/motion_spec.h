@@ -3,11 +3,13 @@
 #include <Eigen/Core>
 #include <array>
 #include <map>
+#include <memory>
 #include <string>
 #include <variant>
 #include <vector>
 
 #include "sim/model/arm_model.h"
+#include "sim/motion/joint_angle_file.h"
 
 /// What a scenario's `motion:` block says, before it is turned into a Motion. Field names are the
 /// scenario keys (docs/scenarios.md). Angles are degrees here (scenario files), radians after.
@@ -57,7 +59,32 @@ struct WristPathMotionSpec {
   double ik_rate_hz = 100.0;   ///< inverse-kinematics knots per second (spline in between)
 };
 
-using MotionSpec = std::variant<KeyframesMotionSpec, ElbowCyclesMotionSpec, WristPathMotionSpec>;
+/// `kind: joint_angles`: a recorded trajectory (sim/motion/joint_angle_file.h) played through a C²
+/// cubic spline, starting and ending at rest. The window [start_s, end_s] of the file is played
+/// `repeat` times at `speed`; each play ramps its speed up from rest over ramp_s and down over
+/// ramp_s at the end (a minimum-jerk speed profile: it adds ramp_s to the play), so velocity and
+/// acceleration are continuous and zero at both ends. rest_s is held before the first play,
+/// between plays and after the last; between plays the arm returns to the window's first pose by
+/// a minimum-jerk move of return_s.
+struct JointAnglesMotionSpec {
+  std::shared_ptr<const JointAngleTrack> track;  ///< the file, read when the scenario loaded
+  std::string file;                              ///< as the scenario names it
+  std::string format = "armsim";
+  JointAnglesDeg posture_deg;  ///< joints the file does not give (default 0)
+  double start_s = 0.0;        ///< window start, file time (default: the first sample)
+  double end_s = -1.0;         ///< window end, file time; < 0: the last sample
+  double speed = 1.0;          ///< playback speed (2: twice as fast)
+  int repeat = 1;
+  double rest_s = 1.0;
+  double ramp_s = 0.5;
+  double return_s = 1.5;
+  /// a sample beyond a joint's range by at most this much is clamped onto it (and counted); by
+  /// more, the file is refused
+  double clamp_tolerance_deg = 5.0;
+};
+
+using MotionSpec = std::variant<KeyframesMotionSpec, ElbowCyclesMotionSpec, WristPathMotionSpec,
+                                JointAnglesMotionSpec>;
 
 /// `motion.calibration_posture: true` (any kind): the sensor-to-segment calibration posture
 /// (tracker/mounting_alignment.h) played before the motion. The arm hangs straight down (every
