@@ -3,6 +3,7 @@
 #include <charconv>
 #include <cmath>
 #include <fstream>
+#include <istream>
 
 #include "sim/io/errors.h"
 #include "sim/io/one_line.h"
@@ -32,6 +33,24 @@ std::vector<std::string> Fields(const std::string& line) {
   throw InputError(path + ":" + std::to_string(line) + ": " + what);
 }
 
+/// The longest line a joint-angle file may have: a header of every joint is ~110 bytes, a row of
+/// full-precision numbers ~170; a file without line ends is refused before it fills memory.
+constexpr std::size_t kMaxLineBytes = 4096;
+
+/// One line into `line` (without its '\n'); false at the end of the file. Throws past
+/// kMaxLineBytes.
+bool ReadLine(std::istream& in, std::string& line, const std::string& path, std::size_t line_no) {
+  line.clear();
+  for (int c = in.get(); c != EOF; c = in.get()) {
+    if (c == '\n') return true;
+    if (line.size() == kMaxLineBytes)
+      Fail(path, line_no,
+           "line longer than " + std::to_string(kMaxLineBytes) + " bytes: not a joint-angle CSV");
+    line.push_back(static_cast<char>(c));
+  }
+  return !line.empty();
+}
+
 std::string KnownJoints() {
   std::string s;
   for (const char* n : kArmJointNames) s += (s.empty() ? "" : ", ") + std::string(n);
@@ -49,7 +68,7 @@ JointAngleTrack ReadJointAngleCsv(const std::string& path) {
   std::size_t line_no = 0, t_col = 0;
   std::vector<int> joint_of;  // per column: ArmJoint, −1 for t_s
   bool header = false;
-  while (std::getline(in, text)) {
+  while (ReadLine(in, text, path, line_no + 1)) {
     ++line_no;
     const std::string row = Trim(text);
     if (row.empty() || row[0] == '#') continue;

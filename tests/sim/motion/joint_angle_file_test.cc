@@ -61,7 +61,10 @@ TEST_F(JointAngleFile, BadFilesNameFileLineAndColumn) {
             p + ":4: column 't_s': time 0.02 s does not increase (previous 0.02 s)");
   EXPECT_EQ(ErrorOf("t_s,elbow_flexion\n0,1\n"), p + ": 1 samples: a trajectory needs at least 2");
   EXPECT_EQ(ErrorOf("# nothing\n"), p + ": empty joint-angle file (no header)");
+  EXPECT_EQ(ErrorOf("t_s,elbow_flexion\n0,1\n" + std::string(5000, '1')),
+            p + ":3: line longer than 4096 bytes: not a joint-angle CSV");
   EXPECT_EQ(ErrorOf("t_s,elbow_flexion\n0,1\n1,2\n"), "");
+  EXPECT_EQ(ErrorOf("t_s,elbow_flexion\n0,1\n1,2"), "");  // no line end at the end
   EXPECT_THROW(ReadJointAngleCsv((dir_ / "missing.csv").string()), InputError);
 }
 
