@@ -135,4 +135,16 @@ JointAngleTrack ReadJointAngleCsv(const std::string& path) {
   return tr;
 }
 
+std::pair<std::size_t, std::size_t> JointAngleWindow(const JointAngleTrack& tr, double start_s,
+                                                     double end_s) {
+  std::size_t first = 0, last = tr.t_s.size();
+  while (first < tr.t_s.size() && tr.t_s[first] < start_s) ++first;
+  if (end_s >= 0.0)
+    while (last > first && tr.t_s[last - 1] > end_s) --last;
+  if (last < first + 2)
+    throw InputError(tr.path + ": the window start_s…end_s holds " + std::to_string(last - first) +
+                     " samples: at least 2 are needed");
+  return {first, last - 1};
+}
+
 }  // namespace armsim::sim

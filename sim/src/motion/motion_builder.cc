@@ -3,6 +3,7 @@
 #include <cmath>
 #include <cstdio>
 
+#include "sim/io/errors.h"
 #include "sim/io/one_line.h"
 #include "sim/model/arm_ik.h"
 #include "tracker/rotation.h"
@@ -181,15 +182,11 @@ namespace {
 
 /// The window of the file a joint_angles spec plays: sample indices [first, last].
 std::pair<std::size_t, std::size_t> Window(const JointAnglesMotionSpec& spec) {
-  const JointAngleTrack& tr = *spec.track;
-  std::size_t first = 0, last = tr.t_s.size();
-  while (first < tr.t_s.size() && tr.t_s[first] < spec.start_s) ++first;
-  if (spec.end_s >= 0.0)
-    while (last > first && tr.t_s[last - 1] > spec.end_s) --last;
-  if (last < first + 2)
-    throw MotionError("joint_angles: " + tr.path + ": the window start_s…end_s holds " +
-                      std::to_string(last - first) + " samples: at least 2 are needed");
-  return {first, last - 1};
+  try {
+    return JointAngleWindow(*spec.track, spec.start_s, spec.end_s);
+  } catch (const InputError& e) {
+    throw MotionError(std::string("joint_angles: ") + e.what());
+  }
 }
 
 /// The knots (rad) of the window, every joint in range: a sample beyond a joint's range by at

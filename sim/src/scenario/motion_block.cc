@@ -129,22 +129,16 @@ void ReadJointAngles(MapReader& r, JointAnglesMotionSpec& s) {
     r.Check(!s.track->has[j], "posture_deg",
             "joint " + Quoted(name) + " is a column of the file: the file sets it");
   }
-  // the played length must hold both speed ramps
-  double first = s.track->t_s.front(), last = s.track->t_s.back();
-  for (double t : s.track->t_s)
-    if (t >= s.start_s) {
-      first = t;
-      break;
-    }
-  if (s.end_s >= 0.0)
-    for (auto it = s.track->t_s.rbegin(); it != s.track->t_s.rend(); ++it)
-      if (*it <= s.end_s) {
-        last = *it;
-        break;
-      }
-  r.Check(last > first, "start_s", "the window start_s…end_s holds fewer than 2 samples");
-  r.Check(s.ramp_s <= (last - first) / s.speed, "ramp_s",
-          "must not exceed the played window (" + Num((last - first) / s.speed) + " s)");
+  // the played window must hold both speed ramps
+  std::pair<std::size_t, std::size_t> w;
+  try {
+    w = JointAngleWindow(*s.track, s.start_s, s.end_s);
+  } catch (const InputError& e) {
+    r.Check(false, "start_s", e.what());
+  }
+  const double played = (s.track->t_s[w.second] - s.track->t_s[w.first]) / s.speed;
+  r.Check(s.ramp_s <= played, "ramp_s",
+          "must not exceed the played window (" + Num(played) + " s)");
 }
 
 }  // namespace

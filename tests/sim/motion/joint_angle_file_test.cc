@@ -68,5 +68,15 @@ TEST_F(JointAngleFile, BadFilesNameFileLineAndColumn) {
   EXPECT_THROW(ReadJointAngleCsv((dir_ / "missing.csv").string()), InputError);
 }
 
+// the window a scenario plays: samples with start_s ≤ t ≤ end_s (end_s < 0: to the last)
+TEST_F(JointAngleFile, WindowHoldsTheSamplesBetweenItsEnds) {
+  const JointAngleTrack tr =
+      ReadJointAngleCsv(Write("a.csv", "t_s,elbow_flexion\n0,1\n1,2\n2,3\n3,4\n"));
+  EXPECT_EQ(JointAngleWindow(tr, 0.0, -1.0), (std::pair<std::size_t, std::size_t>{0, 3}));
+  EXPECT_EQ(JointAngleWindow(tr, 0.5, 2.5), (std::pair<std::size_t, std::size_t>{1, 2}));
+  EXPECT_THROW(JointAngleWindow(tr, 2.5, -1.0), InputError);  // one sample
+  EXPECT_THROW(JointAngleWindow(tr, 9.0, -1.0), InputError);  // none
+}
+
 }  // namespace
 }  // namespace armsim::sim

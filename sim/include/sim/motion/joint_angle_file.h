@@ -3,6 +3,7 @@
 #include <array>
 #include <cstddef>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "sim/model/arm_model.h"
@@ -30,5 +31,10 @@ constexpr std::size_t kMaxJointAngleSamples = 4'000'000;
 /// or unknown column, a short or long row, a value that is not a finite number, time that does
 /// not increase, fewer than 2 samples or more than kMaxJointAngleSamples.
 JointAngleTrack ReadJointAngleCsv(const std::string& path);
+
+/// The samples a window [start_s, end_s] of file time holds (end_s < 0: to the last sample), as
+/// indices {first, last}. Throws InputError when it holds fewer than 2.
+std::pair<std::size_t, std::size_t> JointAngleWindow(const JointAngleTrack& track, double start_s,
+                                                     double end_s);
 
 }  // namespace armsim::sim
