@@ -114,9 +114,9 @@ double DisturbanceWeight(const TriadErrors::Disturbance& d, double t) {
 /// (the low-frequency level an Allan deviation reads) is N_int·g with
 ///   g² = D·α/(2 − α)·(1 + ρ^D)/(1 − ρ^D)   (NoiseFoldingGain),
 /// which exceeds 1 when the filter passes power above the output's Nyquist frequency (it folds
-/// into the band: ADXL345's ODR/2 filter gives g = 1.31). The internal-rate density is N/g, so
-/// the output shows the stated N at any bandwidth and rate, as a data sheet's figure is measured
-/// on the part's output.
+/// into the band: ADXL345's ODR/2 filter, 1 kHz → 100 Hz, gives g = 1.30). The internal-rate
+/// density is N/g, so the output shows the stated N at any bandwidth and rate, as a data sheet's
+/// figure is measured on the part's output.
 /// Noise is added to the true quantity (K and the offsets are applied after; they commute with
 /// the linear filter except for their noise, which is what a real part's noise does).
 /// It runs as the samples arrive. Its noise must be the draws the whole-record filter made,
