@@ -66,6 +66,8 @@ printf 't_s,elbow_flexion\n0,10\n0.01,nan\n' >ja_nan.csv
 printf 't_s,elbow_flexion\n0,10\n0.02,11\n0.01,12\n' >ja_backwards.csv
 printf 't_s,elbow_flexion\n0,10\n1,170\n2,10\n' >ja_beyond.csv
 cp ja_nan.csv ja_unknown_format.csv
+printf 'name: x\nmotion: {kind: sequence, parts: [{kind: sequence, parts: []}]}\n' >seq_nested.yaml
+printf 'name: x\nmotion: {kind: sequence, parts: [{kind: elbow_cycles}, {kind: dance}]}\n' >seq_unknown.yaml
 printf 'name: x\nmotion: {kind: joint_angles, file: ja_unknown_format.csv, format: c3d}\n' >ja_unknown_format.yaml
 
 printf 'base: %s\naxes:\n  - {key: imu.fore.gyro.no_such_key, values: [1]}\n' "$sq" >sweep_key.yaml
@@ -129,6 +131,9 @@ case_ "$C" "NaN" 2 "ja_nan.csv:3: column 'elbow_flexion'" -- "$armsim" validate 
 case_ "$C" "time going backwards" 2 "ja_backwards.csv:4: column 't_s'" -- "$armsim" validate ja_backwards.yaml
 case_ "$C" "beyond the joint's range" 2 "ja_beyond.csv:3: column 'elbow_flexion'" -- "$armsim" validate ja_beyond.yaml
 case_ "$C" "unknown format" 2 "ja_unknown_format.yaml" -- "$armsim" validate ja_unknown_format.yaml
+C="motion sequence"
+case_ "$C" "a sequence as a part" 2 "seq_nested.yaml" -- "$armsim" validate seq_nested.yaml
+case_ "$C" "unknown kind of a part" 2 "seq_unknown.yaml" -- "$armsim" validate seq_unknown.yaml
 C=sweep
 case_ $C "unknown key path" 2 sweep_key.yaml -- "$armsim" sweep sweep_key.yaml -o out_sweep1 -q
 case_ $C "empty axis" 2 sweep_empty.yaml -- "$armsim" sweep sweep_empty.yaml -o out_sweep2 -q

@@ -262,6 +262,38 @@ std::array<JointClamp, kArmDof> JointAngleClamps(const mjModel* m,
   return clamps;
 }
 
+namespace {
+
+std::unique_ptr<Motion> BuildSingle(const mjModel* m, const SingleMotionSpec& spec) {
+  return std::visit([m](const auto& s) { return Build(m, s); }, spec);
+}
+
+std::unique_ptr<Motion> Build(const mjModel* m, const SequenceMotionSpec& spec) {
+  if (spec.parts.empty()) throw MotionError("sequence: at least one part is needed");
+  std::vector<std::unique_ptr<Motion>> out;
+  Eigen::VectorXd end(kArmDof), start(kArmDof), qd(kArmDof), qdd(kArmDof);
+  for (std::size_t k = 0; k < spec.parts.size(); ++k) {
+    std::unique_ptr<Motion> part;
+    try {
+      part = BuildSingle(m, spec.parts[k]);
+    } catch (const MotionError& e) {
+      throw MotionError("parts[" + std::to_string(k) + "] (" + spec.kinds[k] + "): " + e.what());
+    }
+    if (k > 0) {  // hold the previous part's end, then move onto this part's start
+      part->Evaluate(0.0, start.data(), qd.data(), qdd.data());
+      std::vector<Waypoint> w{{0.0, end}};
+      if (spec.rest_s > 0.0) w.push_back({spec.rest_s, end});
+      w.push_back({spec.rest_s + spec.move_s, start});
+      out.push_back(std::make_unique<MinimumJerkMotion>(std::move(w)));
+    }
+    part->Evaluate(part->duration_s(), end.data(), qd.data(), qdd.data());
+    out.push_back(std::move(part));
+  }
+  return std::make_unique<SequenceMotion>(std::move(out));
+}
+
+}  // namespace
+
 std::unique_ptr<Motion> BuildMotion(const mjModel* m, const MotionSpec& spec) {
   return std::visit([m](const auto& s) { return Build(m, s); }, spec);
 }
@@ -290,6 +322,15 @@ double Duration(const JointAnglesMotionSpec& spec) {  // as Build(JointAnglesMot
   const double play = (spec.track->t_s[last] - spec.track->t_s[first]) / spec.speed + spec.ramp_s;
   return spec.rest_s + spec.repeat * (play + spec.rest_s) +
          (spec.repeat - 1) * (spec.return_s + spec.rest_s);
+}
+
+double DurationSingle(const SingleMotionSpec& spec) {
+  return std::visit([](const auto& s) { return Duration(s); }, spec);
+}
+double Duration(const SequenceMotionSpec& spec) {  // as Build(SequenceMotionSpec) lays it out
+  double t = 0.0;
+  for (const SingleMotionSpec& p : spec.parts) t += DurationSingle(p);
+  return t + (spec.parts.empty() ? 0.0 : (spec.parts.size() - 1.0) * (spec.rest_s + spec.move_s));
 }
 
 }  // namespace

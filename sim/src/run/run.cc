@@ -458,18 +458,28 @@ class ScenarioRun {
       if (!imu->calibration_file.empty())
         m["imu"][name]["calibration_file"] = imu->calibration_file;
     SaturationBlocks(m);
-    if (const auto* ja = std::get_if<JointAnglesMotionSpec>(&sc_.motion)) {
-      // what the file's samples needed to fit the model's joint ranges
+    // a joint-angle file's block: what its samples needed to fit the model's joint ranges
+    auto file_block = [&](const JointAnglesMotionSpec& ja) {
       Json clamped = Json::object();
-      const auto clamps = JointAngleClamps(p_.model.get(), *ja);
+      const auto clamps = JointAngleClamps(p_.model.get(), ja);
       for (int j = 0; j < kArmDof; ++j)
-        if (ja->track->has[j])
+        if (ja.track->has[j])
           clamped[kArmJointNames[j]] =
               Json{{"samples", clamps[j].samples}, {"max_deg", clamps[j].max_deg}};
-      m["motion"] = Json{{"kind", "joint_angles"},
-                         {"file", ja->track->path},
-                         {"file_samples", ja->track->t_s.size()},
-                         {"clamped", std::move(clamped)}};
+      return Json{{"kind", "joint_angles"},
+                  {"file", ja.track->path},
+                  {"file_samples", ja.track->t_s.size()},
+                  {"clamped", std::move(clamped)}};
+    };
+    if (const auto* ja = std::get_if<JointAnglesMotionSpec>(&sc_.motion)) {
+      m["motion"] = file_block(*ja);
+    } else if (const auto* seq = std::get_if<SequenceMotionSpec>(&sc_.motion)) {
+      Json parts = Json::array();
+      for (std::size_t k = 0; k < seq->parts.size(); ++k) {
+        const auto* part = std::get_if<JointAnglesMotionSpec>(&seq->parts[k]);
+        parts.push_back(part ? file_block(*part) : Json{{"kind", seq->kinds[k]}});
+      }
+      m["motion"] = Json{{"kind", "sequence"}, {"parts", std::move(parts)}};
     }
     for (int unit = 0; unit < 2; ++unit) {  // the injected mounting, segment ← sensor, w ≥ 0
       Eigen::Quaterniond q = p_.q_segment_sensor[unit];

@@ -141,12 +141,70 @@ void ReadJointAngles(MapReader& r, JointAnglesMotionSpec& s) {
           "must not exceed the played window (" + Num(played) + " s)");
 }
 
+constexpr const char* kKnownKinds = "keyframes, elbow_cycles, wrist_path, joint_angles, sequence";
+
+/// A motion of one of the single kinds into `out`; false for another kind.
+bool ReadSingle(MapReader& r, const std::string& kind, SingleMotionSpec& out) {
+  if (kind == "keyframes") {
+    KeyframesMotionSpec s;
+    ReadKeyframes(r, s);
+    out = s;
+  } else if (kind == "elbow_cycles") {
+    ElbowCyclesMotionSpec s;
+    ReadElbowCycles(r, s);
+    out = s;
+  } else if (kind == "wrist_path") {
+    WristPathMotionSpec s;
+    ReadWristPath(r, s);
+    out = s;
+  } else if (kind == "joint_angles") {
+    JointAnglesMotionSpec s;
+    ReadJointAngles(r, s);
+    out = std::move(s);
+  } else {
+    return false;
+  }
+  return true;
+}
+
+// the most parts one sequence may chain (each is a motion of its own)
+constexpr std::size_t kMaxSequenceParts = 1000;
+
+void ReadSequence(MapReader& r, SequenceMotionSpec& s) {
+  r.Get("rest_s", s.rest_s);
+  r.Get("move_s", s.move_s);
+  r.Check(s.rest_s >= 0.0 && s.rest_s <= 3600.0, "rest_s", "must be in [0, 3600] s");
+  r.Check(s.move_s > 0.0 && s.move_s <= 60.0, "move_s", "must be in (0, 60] s");
+  if (!r.Has("parts")) r.Check(false, "parts", "required for kind sequence");
+  const YAML::Node list = r.Node("parts");
+  if (!list.IsSequence() || list.size() == 0)
+    r.ctx().Fail(list, r.Key("parts"), "expected a non-empty list of motions");
+  if (list.size() > kMaxSequenceParts)
+    r.ctx().Fail(
+        list, r.Key("parts"),
+        std::to_string(list.size()) + " parts: at most " + std::to_string(kMaxSequenceParts));
+  std::size_t i = 0;
+  for (auto it = list.begin(); it != list.end(); ++it, ++i) {
+    MapReader p(r.ctx(), *it, r.Key("parts") + "[" + std::to_string(i) + "]");
+    std::string kind;
+    if (!p.Has("kind")) p.Check(false, "kind", "required (" + std::string(kKnownKinds) + ")");
+    p.Get("kind", kind);
+    p.Check(kind != "sequence", "kind", "a part cannot itself be a sequence");
+    SingleMotionSpec part;
+    if (!ReadSingle(p, kind, part))
+      p.Check(false, "kind",
+              "unknown motion kind " + Quoted(kind) + " (known: " + kKnownKinds + ")");
+    s.parts.push_back(std::move(part));
+    s.kinds.push_back(kind);
+  }
+}
+
 }  // namespace
 
 void ReadMotion(const Context& ctx, const YAML::Node& root, MapReader& top, Scenario& sc) {
   if (!top.Has("motion"))
     ctx.Fail(root, "motion",
-             "required (kind: keyframes | elbow_cycles | wrist_path | joint_angles)");
+             "required (kind: keyframes | elbow_cycles | wrist_path | joint_angles | sequence)");
   {
     const YAML::Node mn = top.Node("motion");
     sc.motion_where = ctx.Where(mn, "motion");
@@ -168,26 +226,16 @@ void ReadMotion(const Context& ctx, const YAML::Node& root, MapReader& top, Scen
     } else {
       r.Get("calibration_posture", sc.calibration_posture.enabled);
     }
-    if (sc.motion_kind == "keyframes") {
-      KeyframesMotionSpec s;
-      ReadKeyframes(r, s);
-      sc.motion = s;
-    } else if (sc.motion_kind == "elbow_cycles") {
-      ElbowCyclesMotionSpec s;
-      ReadElbowCycles(r, s);
-      sc.motion = s;
-    } else if (sc.motion_kind == "wrist_path") {
-      WristPathMotionSpec s;
-      ReadWristPath(r, s);
-      sc.motion = s;
-    } else if (sc.motion_kind == "joint_angles") {
-      JointAnglesMotionSpec s;
-      ReadJointAngles(r, s);
-      sc.motion = s;
+    SingleMotionSpec single;
+    if (sc.motion_kind == "sequence") {
+      SequenceMotionSpec s;
+      ReadSequence(r, s);
+      sc.motion = std::move(s);
+    } else if (ReadSingle(r, sc.motion_kind, single)) {
+      std::visit([&](auto& s) { sc.motion = std::move(s); }, single);
     } else {
       r.Check(false, "kind",
-              "unknown motion kind '" + sc.motion_kind +
-                  "' (known: keyframes, elbow_cycles, wrist_path, joint_angles)");
+              "unknown motion kind '" + sc.motion_kind + "' (known: " + kKnownKinds + ")");
     }
   }
 }

@@ -62,19 +62,30 @@ RunSize EstimateRunSize(const Scenario& sc) {
     z.memory_bytes += bytes;
     if (bytes > best) best = bytes, z.memory_key = key;
   };
+  const auto single = [](const auto& s) -> double {
+    using T = std::decay_t<decltype(s)>;
+    if constexpr (std::is_same_v<T, WristPathMotionSpec>)  // knots, spline, build copy
+      return IkKnotCount(s) * (2.0 * 8.0 * kDof + kPoseBytes);
+    else if constexpr (std::is_same_v<T, JointAnglesMotionSpec>)  // file, spline, copy
+      return s.track ? static_cast<double>(s.track->t_s.size()) *
+                           (sizeof(double) * (2.0 + 3.0 * kDof) + kPoseBytes)
+                     : 0.0;
+    else if constexpr (std::is_same_v<T, ElbowCyclesMotionSpec>)
+      return (2.0 * s.count + 3.0) * (8.0 + kPoseBytes);
+    else
+      return 2.0 * static_cast<double>(s.keyframes.size()) * (8.0 + kPoseBytes);
+  };
   add(std::visit(
-          [](const auto& s) -> double {
+          [&](const auto& s) -> double {
             using T = std::decay_t<decltype(s)>;
-            if constexpr (std::is_same_v<T, WristPathMotionSpec>)  // knots, spline, build copy
-              return IkKnotCount(s) * (2.0 * 8.0 * kDof + kPoseBytes);
-            else if constexpr (std::is_same_v<T, JointAnglesMotionSpec>)  // file, spline, copy
-              return s.track ? static_cast<double>(s.track->t_s.size()) *
-                                   (sizeof(double) * (2.0 + 3.0 * kDof) + kPoseBytes)
-                             : 0.0;
-            else if constexpr (std::is_same_v<T, ElbowCyclesMotionSpec>)
-              return (2.0 * s.count + 3.0) * (8.0 + kPoseBytes);
-            else
-              return 2.0 * static_cast<double>(s.keyframes.size()) * (8.0 + kPoseBytes);
+            if constexpr (std::is_same_v<T, SequenceMotionSpec>) {  // every part held at once
+              double sum = 0.0;
+              for (const SingleMotionSpec& p : s.parts)
+                sum += std::visit(single, p) + 4.0 * (8.0 + kPoseBytes);
+              return sum;
+            } else {
+              return single(s);
+            }
           },
           sc.motion),
       "motion");

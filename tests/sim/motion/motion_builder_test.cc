@@ -163,5 +163,40 @@ TEST_F(JointAnglesBuild, PlaysTheFileClampsAndRefuses) {
   }
 }
 
+// a sequence: each part as built alone, shifted in time, with a rest and a minimum-jerk move
+// between parts; continuous in position and at rest at every join; its length as
+// MotionDurationS says
+TEST_F(JointAnglesBuild, SequenceChainsPartsWithRestsAndMoves) {
+  ModelPtr m = testing::ArmModelForTest();
+  KeyframesMotionSpec a;
+  a.keyframes = {{{{"shoulder_flexion", 40.0}}, 1.0, 0.5}, {{{"elbow_flexion", 60.0}}, 1.0, 0.5}};
+  ElbowCyclesMotionSpec b;
+  b.count = 1;
+  SequenceMotionSpec seq;
+  seq.parts = {a, b};
+  seq.kinds = {"keyframes", "elbow_cycles"};
+  seq.rest_s = 0.7, seq.move_s = 1.2;
+  const auto motion = BuildMotion(m.get(), seq);
+  const auto pa = BuildMotion(m.get(), a), pb = BuildMotion(m.get(), b);
+  const double join = pa->duration_s() + 0.7 + 1.2;
+  EXPECT_NEAR(motion->duration_s(), join + pb->duration_s(), 1e-12);
+  EXPECT_NEAR(motion->duration_s(), MotionDurationS(seq, {}), 1e-12);
+  double q[kArmDof], qd[kArmDof], qdd[kArmDof], r[kArmDof];
+  for (double t : {0.3, 1.2, 1.9}) {  // the first part as it is (2 s long)
+    motion->Evaluate(t, q, qd, qdd);
+    pa->Evaluate(t, r, qd, qdd);
+    for (int j = 0; j < kArmDof; ++j) EXPECT_NEAR(q[j], r[j], 1e-12);
+  }
+  for (double t : {0.0, 1.1, 3.9}) {  // the second, shifted
+    motion->Evaluate(join + t, q, qd, qdd);
+    pb->Evaluate(t, r, qd, qdd);
+    for (int j = 0; j < kArmDof; ++j) EXPECT_NEAR(q[j], r[j], 1e-12);
+  }
+  for (double t : {pa->duration_s(), pa->duration_s() + 0.7, join}) {  // at rest at each join
+    motion->Evaluate(t, q, qd, qdd);
+    for (int j = 0; j < kArmDof; ++j) EXPECT_NEAR(qd[j], 0.0, 1e-9) << "t " << t;
+  }
+}
+
 }  // namespace
 }  // namespace armsim::sim

@@ -83,8 +83,22 @@ struct JointAnglesMotionSpec {
   double clamp_tolerance_deg = 5.0;
 };
 
+/// One motion of the kinds above (a part of a sequence).
+using SingleMotionSpec = std::variant<KeyframesMotionSpec, ElbowCyclesMotionSpec,
+                                      WristPathMotionSpec, JointAnglesMotionSpec>;
+
+/// `kind: sequence`: several motions one after the other — a "session" of daily activities in
+/// one scenario. Every part starts and ends at rest; between two parts the arm holds the first's
+/// end pose for rest_s and moves (minimum jerk, move_s) onto the next's start pose.
+struct SequenceMotionSpec {
+  std::vector<SingleMotionSpec> parts;  ///< ≥ 1
+  std::vector<std::string> kinds;       ///< each part's kind, as the scenario names it
+  double rest_s = 1.0;
+  double move_s = 1.5;
+};
+
 using MotionSpec = std::variant<KeyframesMotionSpec, ElbowCyclesMotionSpec, WristPathMotionSpec,
-                                JointAnglesMotionSpec>;
+                                JointAnglesMotionSpec, SequenceMotionSpec>;
 
 /// `motion.calibration_posture: true` (any kind): the sensor-to-segment calibration posture
 /// (tracker/mounting_alignment.h) played before the motion. The arm hangs straight down (every
