@@ -43,6 +43,7 @@ add_library(armsim_sim
   src/scenario/tracker_block.cc
   src/sensors/decimator.cc
   src/sensors/sensor_errors.cc
+  src/sensors/magnetic_field.cc
   src/sensors/sensor_model.cc
   src/sensors/soft_tissue.cc
   src/sweep/slurm.cc

@@ -67,6 +67,7 @@ printf 't_s,elbow_flexion\n0,10\n0.02,11\n0.01,12\n' >ja_backwards.csv
 printf 't_s,elbow_flexion\n0,10\n1,170\n2,10\n' >ja_beyond.csv
 cp ja_nan.csv ja_unknown_format.csv
 printf 'name: x\nmotion: {kind: sequence, parts: [{kind: sequence, parts: []}]}\n' >seq_nested.yaml
+printf 'name: x\nmotion: {kind: elbow_cycles}\nmagnetic: {dipoles: [{position_m: [0.4, 0, -0.3]}]}\n' >dipole_no_moment.yaml
 printf 'name: x\nmotion: {kind: sequence, parts: [{kind: elbow_cycles}, {kind: dance}]}\n' >seq_unknown.yaml
 printf 'name: x\nmotion: {kind: joint_angles, file: ja_unknown_format.csv, format: c3d}\n' >ja_unknown_format.yaml
 
@@ -134,6 +135,7 @@ case_ "$C" "unknown format" 2 "ja_unknown_format.yaml" -- "$armsim" validate ja_
 C="motion sequence"
 case_ "$C" "a sequence as a part" 2 "seq_nested.yaml" -- "$armsim" validate seq_nested.yaml
 case_ "$C" "unknown kind of a part" 2 "seq_unknown.yaml" -- "$armsim" validate seq_unknown.yaml
+case_ scenario "a dipole without its moment" 2 "dipole_no_moment.yaml" -- "$armsim" validate dipole_no_moment.yaml
 C=sweep
 case_ $C "unknown key path" 2 sweep_key.yaml -- "$armsim" sweep sweep_key.yaml -o out_sweep1 -q
 case_ $C "empty axis" 2 sweep_empty.yaml -- "$armsim" sweep sweep_empty.yaml -o out_sweep2 -q

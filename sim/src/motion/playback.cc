@@ -51,7 +51,8 @@ PlaybackResult Play(const mjModel* m, const Motion& motion, double internal_rate
 PlaybackResult Play(const mjModel* m, const Motion& motion, double internal_rate_hz,
                     double truth_rate_hz, const SoftTissueParams& tissue_upper,
                     const SoftTissueParams& tissue_fore, mjData* reuse, const PlaybackSink& sink,
-                    const TruthSink& truth_sink) {
+                    const TruthSink& truth_sink, const FieldSources* field) {
+  if (field != nullptr && field->IsOff()) field = nullptr;
   const ArmModel arm(m);
   if (motion.dof() != kArmDof) throw std::invalid_argument("motion does not match the arm model");
   const double ratio = internal_rate_hz / truth_rate_hz;
@@ -100,6 +101,15 @@ PlaybackResult Play(const mjModel* m, const Motion& motion, double internal_rate
     point[1].acc_mps2 = Vec(sd + arm.fore_acc);
     point[1].gyr_radps = Vec(sd + arm.fore_gyr);
     point[1].mag_uT = Vec(sd + arm.fore_mag);
+    if (field != nullptr) {  // the room's sources at each site, in the site's frame
+      const Eigen::Vector3d shoulder = Vec(d->site_xpos + 3 * arm.site_shoulder);
+      for (int k = 0; k < 2; ++k) {
+        const int site = k == 0 ? arm.site_imu_upper : arm.site_imu_fore;
+        const Eigen::Map<const Eigen::Matrix<mjtNum, 3, 3, Eigen::RowMajor>> R(d->site_xmat +
+                                                                               9 * site);
+        point[k].mag_uT += R.transpose() * field->At(Vec(d->site_xpos + 3 * site) - shoulder);
+      }
+    }
     for (Tissue& ts : tissues) {
       if (!ts.on) continue;
       // the site's rate, angular acceleration and specific force, site frame

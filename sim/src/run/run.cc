@@ -374,7 +374,7 @@ class ScenarioRun {
           measure[1]->Push(fore);
           if (!fresh_[0].empty() || !fresh_[1].empty()) Take(false);
         },
-        [&](const TruthSample& t) { truth_.Push(t); });
+        [&](const TruthSample& t) { truth_.Push(t); }, &sc_.magnetic);
     measure[0]->Finish();
     measure[1]->Finish();
     Take(true);

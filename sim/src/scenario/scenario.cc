@@ -258,6 +258,43 @@ Scenario LoadScenarioText(const std::string& path, const std::string& text,
     r.Check(a.laxity_components >= 1 && a.laxity_components <= 100, "laxity_components",
             "must be in [1, 100]");
   }
+  if (top.Has("magnetic")) {
+    MapReader r(ctx, top.Node("magnetic"), "magnetic");
+    FieldSources& f = sc.magnetic;
+    if (r.Has("dipoles")) {
+      const YAML::Node list = r.Node("dipoles");
+      if (!list.IsSequence()) ctx.Fail(list, "magnetic.dipoles", "expected a list of dipoles");
+      if (list.size() > 100)
+        ctx.Fail(list, "magnetic.dipoles", std::to_string(list.size()) + " dipoles: at most 100");
+      std::size_t i = 0;
+      for (auto it = list.begin(); it != list.end(); ++it, ++i) {
+        MapReader d(ctx, *it, "magnetic.dipoles[" + std::to_string(i) + "]");
+        MagneticDipole dip;
+        d.Check(d.Has("position_m"), "position_m", "required");
+        d.Check(d.Has("moment_Am2"), "moment_Am2", "required");
+        d.Get("position_m", dip.position_m);
+        d.Get("moment_Am2", dip.moment_Am2);
+        d.Check(dip.position_m.allFinite() && dip.position_m.norm() <= 100.0, "position_m",
+                "must be finite, within 100 m of the shoulder");
+        d.Check(dip.moment_Am2.allFinite() && dip.moment_Am2.norm() <= 1000.0, "moment_Am2",
+                "must be finite, at most 1000 A·m² (a strong permanent magnet is ~1–10)");
+        f.dipoles.push_back(dip);
+      }
+    }
+    if (r.Has("gradient_uT_per_m")) {
+      const YAML::Node n = r.At("gradient_uT_per_m");
+      if (!n.IsSequence() || n.size() != 3)
+        ctx.Fail(n, "magnetic.gradient_uT_per_m", "expected 3 rows of 3 numbers");
+      for (int i = 0; i < 3; ++i) {
+        if (!n[i].IsSequence() || n[i].size() != 3)
+          ctx.Fail(n[i], "magnetic.gradient_uT_per_m", "expected 3 rows of 3 numbers");
+        for (int j = 0; j < 3; ++j)
+          f.gradient_uT_per_m(i, j) = r.Number(n[i][j], "magnetic.gradient_uT_per_m");
+      }
+      r.Check(f.gradient_uT_per_m.cwiseAbs().maxCoeff() <= 1000.0, "gradient_uT_per_m",
+              "must be within ±1000 µT/m per entry");
+    }
+  }
   if (top.Has("tracker")) {
     MapReader r(ctx, top.Node("tracker"), "tracker");
     ReadTracker(r, sc.tracker);

@@ -100,5 +100,49 @@ TEST(Playback, RejectsRateThatDoesNotDivide) {
   EXPECT_THROW(Play(m.get(), motion, 1000.0, 30.0), std::invalid_argument);
 }
 
+// Field sources in the room: each magnetometer reads the model's uniform field plus the sources'
+// field at its own site, in its frame; with no sources, the uniform field alone. The arm moves, so
+// the forearm's added field changes while the upper arm's stays.
+TEST(Playback, FieldSourcesAddTheirFieldAtEachSite) {
+  ModelPtr m = testing::ArmModelForTest();
+  const ArmModel arm(m.get());
+  MinimumJerkMotion motion({{0.0, Pose(90, 10)}, {1.0, Pose(90, 100)}});
+  FieldSources field;
+  field.dipoles.push_back({Eigen::Vector3d(0.4, -0.2, -0.1), Eigen::Vector3d(0.0, 0.0, 2.0)});
+  field.gradient_uT_per_m.diagonal() << 5.0, -2.0, -3.0;
+  std::vector<IdealImuPoint> plain, with;
+  const auto collect = [](std::vector<IdealImuPoint>& v) {
+    return [&v](const IdealImuPoint& u, const IdealImuPoint& f) {
+      v.push_back(u);
+      v.push_back(f);
+    };
+  };
+  Play(m.get(), motion, 1000.0, 25.0, {}, {}, nullptr, collect(plain));
+  Play(m.get(), motion, 1000.0, 25.0, {}, {}, nullptr, collect(with), {}, &field);
+  ASSERT_EQ(plain.size(), with.size());
+  DataPtr d = MakeData(m.get());
+  double q[kArmDof], qd[kArmDof], qdd[kArmDof];
+  double fore_change = 0.0;
+  for (std::size_t i = 0; i < plain.size() / 2; i += 97) {
+    motion.Evaluate(i / 1000.0, q, qd, qdd);
+    for (int j = 0; j < kArmDof; ++j) d->qpos[arm.qpos_adr[j]] = q[j];
+    mj_kinematics(m.get(), d.get());
+    const Eigen::Vector3d shoulder =
+        Eigen::Map<const Eigen::Vector3d>(d->site_xpos + 3 * arm.site_shoulder);
+    for (int k = 0; k < 2; ++k) {
+      const int site = k == 0 ? arm.site_imu_upper : arm.site_imu_fore;
+      const Eigen::Map<const Eigen::Matrix<mjtNum, 3, 3, Eigen::RowMajor>> R(d->site_xmat +
+                                                                             9 * site);
+      const Eigen::Vector3d p =
+          Eigen::Map<const Eigen::Vector3d>(d->site_xpos + 3 * site) - shoulder;
+      const Eigen::Vector3d added = with[2 * i + k].mag_uT - plain[2 * i + k].mag_uT;
+      EXPECT_LT((added - R.transpose() * field.At(p)).norm(), 1e-9) << "step " << i << " imu " << k;
+      if (k == 1)
+        fore_change = std::max(fore_change, (added - (with[1].mag_uT - plain[1].mag_uT)).norm());
+    }
+  }
+  EXPECT_GT(fore_change, 1.0);  // µT: the forearm moved through the inhomogeneous field
+}
+
 }  // namespace
 }  // namespace armsim::sim

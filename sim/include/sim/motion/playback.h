@@ -9,6 +9,7 @@
 #include "sim/model/arm_model.h"
 #include "sim/model/mujoco_model.h"
 #include "sim/motion/motion.h"
+#include "sim/sensors/magnetic_field.h"
 #include "sim/sensors/sensor_model.h"
 #include "sim/sensors/soft_tissue.h"
 
@@ -53,10 +54,12 @@ using TruthSink = std::function<void(const TruthSample&)>;
 /// (the result's upper and fore signals stay empty), so a run's memory does not grow with the
 /// internal rate (sim/src/run/run.cc feeds the sensor models' MeasureStreams). With a `truth_sink`,
 /// the truth goes there and the result's truth stays empty too.
+/// With `field` (sim/sensors/magnetic_field.h), each magnetometer also measures the sources' field
+/// at its site's position, in its frame.
 PlaybackResult Play(const mjModel* m, const Motion& motion, double internal_rate_hz,
                     double truth_rate_hz, const SoftTissueParams& tissue_upper,
                     const SoftTissueParams& tissue_fore, mjData* data, const PlaybackSink& sink,
-                    const TruthSink& truth_sink = {});
+                    const TruthSink& truth_sink = {}, const FieldSources* field = nullptr);
 
 /// How many internal steps Play makes of `motion`: t = 0 to its end inclusive.
 std::size_t PlaybackSteps(const Motion& motion, double internal_rate_hz);

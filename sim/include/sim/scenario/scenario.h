@@ -12,6 +12,7 @@
 #include "sim/external/external_tracker.h"
 #include "sim/io/errors.h"
 #include "sim/motion/motion_spec.h"
+#include "sim/sensors/magnetic_field.h"
 #include "sim/sensors/sensor_errors.h"
 #include "sim/sensors/soft_tissue.h"
 #include "tracker/accel_calibration.h"
@@ -118,6 +119,7 @@ struct Scenario {
   ImuConfig fore = ImuConfig::Named("imu_fore");
   TrackerConfig tracker;
   ArmConfig arm;
+  FieldSources magnetic;  ///< `magnetic:` — field sources in the room (none: a uniform field)
   CalibrationConfig calibration;         ///< `calibration:` (sim/calibration/calibration_run.h)
   std::vector<ComparisonEntry> compare;  ///< `compare:` — trackers run beside `tracker:`
   std::vector<Expectation> expect;
