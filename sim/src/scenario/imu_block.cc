@@ -212,8 +212,9 @@ void ReadImu(MapReader& r, ImuConfig& imu) {
   if (r.Has("mounting_random_deg")) {
     double deg = 0.0;
     r.Get("mounting_random_deg", deg);
-    r.Check(deg >= 0.0 && deg <= 90.0, "mounting_random_deg",
-            "must be in [0, 90]° (got " + Num(deg) + ")");
+    // any orientation: a sensor strapped on whichever way (180° turns it over)
+    r.Check(deg >= 0.0 && deg <= 180.0, "mounting_random_deg",
+            "must be in [0, 180]° (got " + Num(deg) + ")");
     imu.mounting_random_rad = deg * kRadPerDeg;
   }
   // below 1 Hz no MEMS part delivers, and the anti-alias decimator's span (±8 output periods at
@@ -252,9 +253,9 @@ void ReadImu(MapReader& r, ImuConfig& imu) {
     SoftTissueParams& st = imu.soft_tissue;
     auto preset = [&](const YAML::Node& at, const std::string& key, const std::string& name) {
       if (!SoftTissuePreset(name, st))
-        r.ctx().Fail(
-            at, key,
-            "unknown soft-tissue preset " + Quoted(name) + " (known: none, upper_arm, forearm)");
+        r.ctx().Fail(at, key,
+                     "unknown soft-tissue preset " + Quoted(name) +
+                         " (known: none, upper_arm, forearm, foam)");
       imu.soft_tissue_preset = name;
     };
     if (n.IsScalar()) {

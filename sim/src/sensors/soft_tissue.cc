@@ -202,6 +202,19 @@ bool SoftTissuePreset(const std::string& name, SoftTissueParams& out) {
     out = p;
     return true;
   }
+  if (name == "foam") {
+    // a sensor strapped on a foam pad (as in the published two-segment chain recordings with
+    // "foam-mounted" units): a softer, slower spring than skin, weakly damped, tilting more per
+    // millimetre, and a slow random rocking of a few degrees
+    p.frequency_hz = 4.0;
+    p.damping_ratio = 0.3;
+    p.rocking_rad_per_m = 2.0 * kDeg * 1e3;  // 2°/mm
+    p.random_rot_rms_rad = Eigen::Vector3d(2.0, 3.0, 3.0) * kDeg;
+    p.random_disp_rms_m = Eigen::Vector3d(0.5e-3, 2e-3, 2e-3);
+    p.random_band_hz = {0.2, 3.0};
+    out = p;
+    return true;
+  }
   if (name == "forearm") {
     p.frequency_hz = 14.0;
     p.damping_ratio = 0.5;

@@ -174,12 +174,12 @@ TEST_F(PostureScenario, KeysDefaultsAndErrors) {
     EXPECT_NE(error.find(message), std::string::npos) << value << ": " << error;
   }
   const std::string base = std::string(kMinimal) + "imu:\n  upper:\n";
-  EXPECT_NE(ErrorOf(base + "    mounting_random_deg: 91\n")
-                .find(":6:26: imu.upper.mounting_random_deg: must be in [0, 90]° (got 91)"),
+  EXPECT_NE(ErrorOf(base + "    mounting_random_deg: 181\n")
+                .find(":6:26: imu.upper.mounting_random_deg: must be in [0, 180]° (got 181)"),
             std::string::npos)
-      << ErrorOf(base + "    mounting_random_deg: 91\n");
+      << ErrorOf(base + "    mounting_random_deg: 181\n");
   EXPECT_NE(ErrorOf(base + "    mounting_random_deg: -1\n")
-                .find("imu.upper.mounting_random_deg: must be in [0, 90]°"),
+                .find("imu.upper.mounting_random_deg: must be in [0, 180]°"),
             std::string::npos);
   EXPECT_NE(ErrorOf(base + "    mounting_random_deg: .inf\n")
                 .find("imu.upper.mounting_random_deg: must be finite"),

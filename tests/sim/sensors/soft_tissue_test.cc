@@ -501,3 +501,25 @@ TEST(SoftTissueRandom, PresetsAloneIgnoreTheTissueSeed) {
 
 }  // namespace
 }  // namespace armsim::sim
+
+namespace armsim::sim {
+namespace {
+
+// the foam mount: a slower, weaker-damped, more rocking spring than either skin preset, and a
+// random rocking of its own; an unknown name is not a preset
+TEST(SoftTissuePresets, FoamIsSofterAndSlowerThanSkin) {
+  SoftTissueParams foam, skin;
+  ASSERT_TRUE(SoftTissuePreset("foam", foam));
+  for (const char* name : {"upper_arm", "forearm"}) {
+    ASSERT_TRUE(SoftTissuePreset(name, skin));
+    EXPECT_LT(foam.frequency_hz, skin.frequency_hz) << name;
+    EXPECT_LT(foam.damping_ratio, skin.damping_ratio) << name;
+    EXPECT_GT(foam.rocking_rad_per_m, skin.rocking_rad_per_m) << name;
+  }
+  EXPECT_TRUE(foam.HasRandom());
+  EXPECT_FALSE(foam.IsOff());
+  EXPECT_FALSE(SoftTissuePreset("velcro", skin));
+}
+
+}  // namespace
+}  // namespace armsim::sim
