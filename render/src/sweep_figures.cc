@@ -83,7 +83,7 @@ std::vector<std::string> PlotSweep(const sim::SweepSpec& spec, const sim::SweepT
         for (std::size_t b = 0; b < spec.axes.size() && !spec.zip; ++b) {
           if (b == a) continue;
           panel.title += (panel.title.empty() ? "" : ", ") + spec.axes[b].name + " = " +
-                         ShortValue(spec.axes[b].values[key[o++]]);
+                         ShortValue(spec.axes[b].Shown(key[o++]));
         }
         if (panel.title.empty()) panel.title = spec.zip ? "axes in step (zip)" : "all points";
         for (std::size_t v = 0; v < variants.size(); ++v) {

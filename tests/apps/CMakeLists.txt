@@ -81,6 +81,10 @@ add_test(NAME apps.limits
 set_tests_properties(apps.limits PROPERTIES TIMEOUT 600 LABELS cli)
 
 # The console excerpts in README.md and docs/ are what the binary prints (tools/docs-figures.sh).
+add_test(NAME apps.scorecard
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/scorecard_test.sh $<TARGET_FILE:armsim>
+                 ${PROJECT_SOURCE_DIR})
+set_tests_properties(apps.scorecard PROPERTIES TIMEOUT 300 LABELS cli)
 add_test(NAME apps.docs_figures
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/docs_figures_test.sh $<TARGET_FILE:armsim>
                  ${PROJECT_SOURCE_DIR})

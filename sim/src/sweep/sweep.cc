@@ -117,6 +117,22 @@ SweepAxis ReadAxis(const Context& ctx, const YAML::Node& node, const std::string
                     r.Key(a.log ? "logspace" : "linspace"));
     a.values = Range(range, a.log);
   }
+  if (r.Has("labels")) {
+    const YAML::Node list = r.Node("labels");
+    if (!list.IsSequence() || list.size() != a.values.size())
+      ctx.Fail(list, r.Key("labels"),
+               "expected a list of " + std::to_string(a.values.size()) + " labels, one per value");
+    for (std::size_t i = 0; i < list.size(); ++i) {
+      const std::string key = r.Key("labels") + "[" + std::to_string(i) + "]";
+      if (!list[i].IsScalar()) ctx.Fail(list[i], key, "expected a label");
+      const std::string label = list[i].Scalar();
+      if (label.empty() || label.find_first_of(",\"\n") != std::string::npos)
+        ctx.Fail(list[i], key, "must be non-empty, without commas, quotes or newlines");
+      for (const std::string& other : a.labels)
+        if (other == label) ctx.Fail(list[i], key, "repeats label " + Quoted(label));
+      a.labels.push_back(label);
+    }
+  }
   r.Finish();  // before the return: see ~MapReader
   return a;
 }
@@ -178,8 +194,8 @@ SweepRun ExpandRun(const SweepSpec& spec, std::size_t index) {
   r.overrides = spec.set;
   const std::vector<std::size_t> idx = spec.PointIndices(r.point);
   for (std::size_t i = 0; i < spec.axes.size(); ++i) {
-    r.values.push_back(spec.axes[i].values[idx[i]]);
-    for (const std::string& o : AxisOverrides(spec.axes[i], r.values.back()))
+    r.values.push_back(spec.axes[i].Shown(idx[i]));
+    for (const std::string& o : AxisOverrides(spec.axes[i], spec.axes[i].values[idx[i]]))
       r.overrides.push_back(o);
   }
   return r;
@@ -356,6 +372,7 @@ std::string SweepFingerprint(const SweepSpec& spec) {
     s += "axis " + a.name;
     for (const std::string& k : a.keys) s += " " + k;
     for (const std::string& v : a.values) s += " | " + v;
+    for (const std::string& l : a.labels) s += " label " + l;  // none: as before labels existed
     s += "\n";
   }
   s += std::string(spec.zip ? "zip" : "grid") + " repeats " + std::to_string(spec.repeats) +

@@ -116,7 +116,11 @@ Json ParseLine(const std::string& path, std::uint64_t offset, const std::string&
 Json PlanJson(const SweepSpec& spec, const Shard& shard) {
   Json axes = Json::array();
   for (const SweepAxis& a : spec.axes)
-    axes.push_back({{"name", a.name}, {"keys", a.keys}, {"values", a.values}, {"log", a.log}});
+    axes.push_back({{"name", a.name},
+                    {"keys", a.keys},
+                    {"values", a.values},
+                    {"labels", a.labels},
+                    {"log", a.log}});
   Json variants = Json::array();
   for (const SweepVariant& v : spec.variants)
     variants.push_back({{"name", v.name}, {"tracker", v.tracker_yaml}});
@@ -249,6 +253,10 @@ SweepPlan ReadPlan(const std::string& dir) {
       ax.name = a.at("name").get<std::string>();
       ax.keys = a.at("keys").get<std::vector<std::string>>();
       ax.values = a.at("values").get<std::vector<std::string>>();
+      if (a.contains("labels")) ax.labels = a.at("labels").get<std::vector<std::string>>();
+      if (!ax.labels.empty() && ax.labels.size() != ax.values.size())
+        throw std::runtime_error("an axis with " + std::to_string(ax.labels.size()) +
+                                 " labels for " + std::to_string(ax.values.size()) + " values");
       ax.log = a.at("log").get<bool>();
       s.axes.push_back(ax);
     }

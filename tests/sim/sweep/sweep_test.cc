@@ -74,6 +74,35 @@ TEST_F(SweepTest, GridIsCartesianLastAxisFastest) {
   EXPECT_EQ(r.overrides, (std::vector<std::string>{"motion.side_m=0.25", "motion.laps=2"}));
 }
 
+// labels name an axis's values in the tables; the runs still set the values; a wrong count, an
+// empty or repeated label is refused; labels change the fingerprint, and no labels leave it as it
+// was
+TEST_F(SweepTest, LabelsNameValuesInTheTablesOnly) {
+  const SweepSpec s = LoadSweep(
+      Sweep("axes:\n"
+            "  - {keys: [imu.upper, imu.fore], labels: [ideal, noisy],\n"
+            "     values: [{rate_hz: 25}, {rate_hz: 25, gyro: {noise_density: 1.0e-3}}]}\n"));
+  const SweepRun r = ExpandRun(s, 1);
+  EXPECT_EQ(r.values, (std::vector<std::string>{"noisy"}));
+  EXPECT_EQ(r.overrides,
+            (std::vector<std::string>{"imu.upper={rate_hz: 25, gyro: {noise_density: 1.0e-3}}",
+                                      "imu.fore={rate_hz: 25, gyro: {noise_density: 1.0e-3}}"}));
+  EXPECT_NE(ErrorOf("axes:\n  - {key: motion.laps, values: [1, 2], labels: [one]}\n")
+                .find("axes[0].labels: expected a list of 2 labels, one per value"),
+            std::string::npos);
+  EXPECT_NE(ErrorOf("axes:\n  - {key: motion.laps, values: [1, 2], labels: [a, a]}\n")
+                .find("axes[0].labels[1]: repeats label 'a'"),
+            std::string::npos);
+  EXPECT_NE(ErrorOf("axes:\n  - {key: motion.laps, values: [1, 2], labels: [a, '']}\n")
+                .find("axes[0].labels[1]: must be non-empty"),
+            std::string::npos);
+  const std::string plain =
+      SweepFingerprint(LoadSweep(Sweep("axes:\n  - {key: motion.laps, values: [1, 2]}\n")));
+  const std::string named = SweepFingerprint(
+      LoadSweep(Sweep("axes:\n  - {key: motion.laps, values: [1, 2], labels: [one, two]}\n")));
+  EXPECT_NE(plain, named);
+}
+
 TEST_F(SweepTest, ZipAdvancesAxesTogether) {
   const SweepSpec s = LoadSweep(
       Sweep("axes:\n"

@@ -18,7 +18,12 @@ struct SweepAxis {
   std::string name;               ///< column name in results.csv (default: the first key)
   std::vector<std::string> keys;  ///< dotted scenario key paths
   std::vector<std::string> values;
-  bool log = false;   ///< from `logspace`: plots use a log axis
+  /// `labels`: what results.csv, summary.csv and plots show for each value (a motion or a sensor
+  /// block is long YAML); empty: the values themselves
+  std::vector<std::string> labels;
+  bool log = false;  ///< from `logspace`: plots use a log axis
+  /// what the tables show for value i
+  const std::string& Shown(std::size_t i) const { return labels.empty() ? values[i] : labels[i]; }
   std::string where;  ///< "file:line:col" of the axis, for messages
 };
 
@@ -57,7 +62,7 @@ struct SweepRun {
   std::size_t index = 0, point = 0;
   int repeat = 0;
   std::uint64_t seed = 0;
-  std::vector<std::string> values;     ///< one per axis
+  std::vector<std::string> values;     ///< one per axis, as the tables show it (its label)
   std::vector<std::string> overrides;  ///< spec.set, then "key=value" of every axis key
 };
 
