@@ -75,6 +75,12 @@ void ScoreAccumulator::Add(const TruthSample& tr, const tracker::ArmEstimate& es
     a->max = std::max(a->max, oe.total_rad);
     a->drift.Add(tr.t_s, oe.total_rad);  // drift: the total error's least-squares slope
   }
+  {
+    const Eigen::Quaterniond rel_est = es.q_world_upper.conjugate() * es.q_world_fore;
+    const Eigen::Quaterniond rel_true = tr.q_world_upper.conjugate() * tr.q_world_fore;
+    const double e = rel_est.angularDistance(rel_true);
+    sum_rel_sq_ += e * e, sum_rel_abs_ += e, max_rel_ = std::max(max_rel_, e);
+  }
   for (auto [p, err] : {std::pair{&elbow_, Eigen::Vector3d(es.pose.elbow_m - tr.elbow_m)},
                         std::pair{&wrist_, Eigen::Vector3d(es.pose.wrist_m - tr.wrist_m)}}) {
     for (int k = 0; k < 3; ++k) p->axis[k].Add(100.0 * err[k]);
@@ -111,7 +117,14 @@ Json ScoreAccumulator::Result() const {
     return block;
   };
   Json j;
-  j["orientation"] = Json{{"upper", orientation(upper_)}, {"fore", orientation(fore_)}};
+  j["orientation"] =
+      Json{{"upper", orientation(upper_)},
+           {"fore", orientation(fore_)},
+           {"relative",
+            Json{{"rmse_deg", RmsOf(sum_rel_sq_, scored_) * kDegPerRad},
+                 {"mean_abs_deg",
+                  scored_ == 0 ? 0.0 : sum_rel_abs_ / static_cast<double>(scored_) * kDegPerRad},
+                 {"max_deg", max_rel_ * kDegPerRad}}}};
   j["position"] = Json{{"elbow", position(elbow_)}, {"wrist", position(wrist_)}};
   j["angles"] = Json{{"flexion_rmse_deg", RmsOf(sum_flexion_, scored_) * kDegPerRad},
                      {"pronation_rmse_deg", RmsOf(sum_pronation_, scored_) * kDegPerRad},

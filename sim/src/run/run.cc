@@ -10,6 +10,7 @@
 #include <limits>
 #include <memory>
 #include <system_error>
+#include <tuple>
 
 #include "run/run_csv.h"
 #include "sim/calibration/bench_calibration.h"
@@ -65,7 +66,16 @@ Prepared Prepare(const Scenario& sc, std::uint64_t seed, const mjModel* shared =
       p.model = LoadModel(sc.model);
     }
     const ArmModel arm(p.model.get());
-    // an IMU moved along its segment (e.g. the paper's mid-forearm placement, Fig. 8)
+    // an IMU moved along its segment (e.g. the paper's mid-forearm placement, Fig. 8), on it
+    for (auto [imu, length, key] :
+         {std::tuple{&sc.upper, arm.upper_length_m, "imu.upper.position_m"},
+          std::tuple{&sc.fore, arm.fore_length_m, "imu.fore.position_m"}})
+      if (imu->position_m && *imu->position_m > length + 1e-12) {
+        char buf[160];
+        std::snprintf(buf, sizeof buf, "%s: %.3g m is beyond the segment (%.3g m in this model)",
+                      key, *imu->position_m, length);
+        throw std::runtime_error(buf);
+      }
     if (sc.upper.position_m) p.model->site_pos[3 * arm.site_imu_upper] = *sc.upper.position_m;
     if (sc.fore.position_m) p.model->site_pos[3 * arm.site_imu_fore] = *sc.fore.position_m;
     // the sensor's mounting rotation on its segment:

@@ -201,7 +201,8 @@ void ReadImu(MapReader& r, ImuConfig& imu) {
     double p = 0.0;
     r.Get("position_m", p);
     imu.position_m = p;
-    r.Check(p > 0.0 && p <= 0.30, "position_m", "must be in (0, 0.30] m along the segment");
+    // the run checks it against the model's segment (0.30 m in arm.xml, 0.20 m in hinge_chain.xml)
+    r.Check(p > 0.0 && p <= 1.0, "position_m", "must be in (0, 1] m along the segment");
   }
   if (r.Has("mounting_deg")) {
     r.Get("mounting_deg", imu.mounting_rad);

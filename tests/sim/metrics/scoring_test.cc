@@ -90,6 +90,30 @@ TEST(Score, KnownOffsets) {
   EXPECT_THROW(ScoreAccumulator(0.0).Add(truth[3], est[3]), std::invalid_argument);
 }
 
+// the relative orientation: a common heading error on both segments is no error of the joint;
+// a 3° error of the forearm alone about any axis is 3° of it
+TEST(Score, RelativeOrientationIgnoresACommonHeading) {
+  const auto truth = Truth(20);
+  std::vector<tracker::ArmEstimate> est(20);
+  const Eigen::Quaterniond yaw(Eigen::AngleAxisd(0.7, Eigen::Vector3d::UnitZ()));
+  for (int i = 0; i < 20; ++i) {
+    est[i].t_s = truth[i].t_s;
+    est[i].q_world_upper = yaw * truth[i].q_world_upper;
+    est[i].q_world_fore = yaw * truth[i].q_world_fore;
+  }
+  Json j = Score(truth, est, 0.0);
+  EXPECT_NEAR(j["orientation"]["upper"]["heading_rmse_deg"].get<double>(), 0.7 * 180 / M_PI, 1e-9);
+  EXPECT_NEAR(j["orientation"]["relative"]["rmse_deg"].get<double>(), 0.0, 1e-6);
+  const Eigen::Quaterniond tilt(
+      Eigen::AngleAxisd(3.0 * M_PI / 180, Eigen::Vector3d(1, 2, 2).normalized()));
+  for (int i = 0; i < 20; ++i) est[i].q_world_fore = yaw * truth[i].q_world_fore * tilt;
+  j = Score(truth, est, 0.0);
+  EXPECT_NEAR(j["orientation"]["relative"]["rmse_deg"].get<double>(), 3.0, 1e-6);
+  EXPECT_NEAR(j["orientation"]["relative"]["mean_abs_deg"].get<double>(), 3.0, 1e-6);
+  EXPECT_NEAR(j["orientation"]["relative"]["max_deg"].get<double>(), 3.0, 1e-6);
+  EXPECT_TRUE(IsKnownMetric("orientation.relative.mean_abs_deg"));
+}
+
 TEST(Score, MismatchedSeriesThrow) {
   EXPECT_THROW(Score(Truth(3), std::vector<tracker::ArmEstimate>(2), 0.0), std::invalid_argument);
 }

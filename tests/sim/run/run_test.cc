@@ -16,6 +16,7 @@ namespace armsim::sim {
 namespace {
 
 // Whole chain with ideal sensors: almost exact (the same bounds as the scenarios' expect: entries)
+constexpr double kPi = 3.14159265358979323846;
 constexpr double kWristIdeal_cm = 0.3;
 constexpr double kElbowIdeal_cm = 0.2;
 constexpr double kOrientationIdeal_deg = 0.3;
@@ -174,6 +175,37 @@ TEST(RunScenario, JointAngleFileDrivesTheModel) {
   EXPECT_EQ(mo["kind"], "joint_angles");
   EXPECT_EQ(mo["clamped"]["elbow_flexion"]["samples"].get<std::size_t>(), 0u);
   EXPECT_FALSE(mo["clamped"].contains("shoulder_flexion"));  // not a column of the file
+}
+
+// the generic hinge chain: the arm's names on two 0.20 m links, a hinge that bends both ways
+// (the human elbow does not), and an IMU placed beyond a link is refused naming the key
+class HingeChain : public testing::ScratchTest {};
+
+TEST_F(HingeChain, PlaysWithTheArmsNamesAndItsOwnGeometry) {
+  const std::string model = testing::SourcePath("models/hinge_chain.xml");
+  ModelPtr m = LoadModel(model);
+  const ArmModel arm(m.get());
+  EXPECT_NEAR(arm.upper_length_m, 0.20, 1e-12);
+  EXPECT_NEAR(arm.fore_length_m, 0.20, 1e-12);
+  const std::string body = "model: " + model +
+                           "\nmotion: {kind: keyframes, keyframes: [{joints_deg: {elbow_flexion: "
+                           "0}}, {joints_deg: {elbow_flexion: -90}, move_s: 1}]}\n";
+  const RunResult run = RunScenario(LoadScenario(Write("c.yaml", body)));
+  EXPECT_NEAR(run.truth.back().flexion_rad, -kPi / 2, 1e-9);  // bent the other way
+  EXPECT_NEAR(run.truth.back().wrist_m.norm(), std::sqrt(0.2 * 0.2 * 2), 1e-9);
+  // the same motion on the human arm is refused: its elbow does not bend backwards
+  const std::string arm_body =
+      "model: " + testing::SourcePath("models/arm.xml") + body.substr(body.find("\nmotion"));
+  EXPECT_THROW(RunScenario(LoadScenario(Write("a.yaml", arm_body))), ScenarioError);
+  try {
+    RunScenario(LoadScenario(Write("p.yaml", body + "imu: {fore: {position_m: 0.25}}\n")));
+    ADD_FAILURE() << "an IMU 0.25 m along a 0.20 m link was accepted";
+  } catch (const ScenarioError& e) {
+    EXPECT_NE(std::string(e.what()).find(
+                  "imu.fore.position_m: 0.25 m is beyond the segment (0.2 m in this model)"),
+              std::string::npos)
+        << e.what();
+  }
 }
 
 TEST(RunScenario, PaperHeadingIsMeasurablyWorse) {

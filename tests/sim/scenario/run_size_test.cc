@@ -15,12 +15,12 @@ namespace fs = std::filesystem;
 // The size is computed from the spec, before anything is built: it must be the length of the
 // motion that is then built, for every kind (each shipped scenario, with its posture).
 TEST(RunSize, DurationIsTheBuiltMotionsForEveryShippedScenario) {
-  const ModelPtr model = testing::ArmModelForTest();
   int n = 0;
   for (const auto& e : fs::directory_iterator(testing::SourcePath("scenarios"))) {
     if (e.path().extension() != ".yaml") continue;
     const Scenario sc = LoadScenario(e.path().string());
     SCOPED_TRACE(sc.name);
+    const ModelPtr model = LoadModel(sc.model);  // the arm, or the hinge chain
     const auto motion = BuildMotion(model.get(), sc.motion, sc.calibration_posture);
     EXPECT_NEAR(EstimateRunSize(sc).simulated_s, motion->duration_s(), 1e-9);
     ++n;

@@ -64,6 +64,9 @@ class ScoreAccumulator {
   double warmup_s_;
   std::size_t total_ = 0, scored_ = 0;
   Angle upper_, fore_;
+  /// the joint's relative orientation q_rel = q_upper⁻¹·q_fore, estimated against true: the
+  /// figure two-segment chain papers report (it needs no common heading between the segments)
+  double sum_rel_sq_ = 0.0, sum_rel_abs_ = 0.0, max_rel_ = 0.0;
   Position elbow_, wrist_;
   double sum_flexion_ = 0.0, sum_pronation_ = 0.0, sum_carrying_ = 0.0;
 };
