@@ -176,6 +176,7 @@ Json TrackScorer::Row(const ComparisonEntry& entry, const tracker::ArmTrack& tra
   row["elbow_rmse_cm"] = s["position"]["elbow"]["rmse_3d_cm"];
   row["upper_rmse_deg"] = s["orientation"]["upper"]["rmse_deg"];
   row["fore_rmse_deg"] = s["orientation"]["fore"]["rmse_deg"];
+  row["relative_rmse_deg"] = s["orientation"]["relative"]["rmse_deg"];
   row["flexion_rmse_deg"] = s["angles"]["flexion_rmse_deg"];
   row["pronation_rmse_deg"] = s["angles"]["pronation_rmse_deg"];
   const Json c = ConstraintsBlock(track);
@@ -188,17 +189,18 @@ Json TrackScorer::Row(const ComparisonEntry& entry, const tracker::ArmTrack& tra
 std::string ComparisonMarkdown(const std::string& scenario_name, const Json& rows) {
   std::string s = "# Tracker comparison: " + scenario_name + "\n\n";
   s += "Every tracker ran on the very same measured signals (metrics.json, `comparison`).\n\n";
-  s += "| tracker | wrist RMSE cm | elbow RMSE cm | upper deg | fore deg | flexion deg | "
-       "violation after (RMS deg) | held | projected |\n";
-  s += "|---|---|---|---|---|---|---|---|---|\n";
+  s += "| tracker | wrist RMSE cm | elbow RMSE cm | upper deg | fore deg | relative deg | "
+       "flexion deg | violation after (RMS deg) | held | projected |\n";
+  s += "|---|---|---|---|---|---|---|---|---|---|\n";
   char buf[512];
   for (const Json& r : rows) {
-    std::snprintf(buf, sizeof buf, "| %s | %.3f | %.3f | %.2f | %.2f | %.2f | %.3f | %zu | %zu |\n",
+    std::snprintf(buf, sizeof buf,
+                  "| %s | %.3f | %.3f | %.2f | %.2f | %.2f | %.2f | %.3f | %zu | %zu |\n",
                   r["name"].get<std::string>().c_str(), r["wrist_rmse_cm"].get<double>(),
                   r["elbow_rmse_cm"].get<double>(), r["upper_rmse_deg"].get<double>(),
-                  r["fore_rmse_deg"].get<double>(), r["flexion_rmse_deg"].get<double>(),
-                  r["violation_after_rms_deg"].get<double>(), r["held"].get<std::size_t>(),
-                  r["projected"].get<std::size_t>());
+                  r["fore_rmse_deg"].get<double>(), r["relative_rmse_deg"].get<double>(),
+                  r["flexion_rmse_deg"].get<double>(), r["violation_after_rms_deg"].get<double>(),
+                  r["held"].get<std::size_t>(), r["projected"].get<std::size_t>());
     s += buf;
   }
   return s;
