@@ -48,7 +48,18 @@ std::vector<std::string> PlotSweep(const sim::SweepSpec& spec, const sim::SweepT
     std::vector<double> x(spec.axes[a].values.size());
     bool numeric = true;
     for (std::size_t i = 0; i < x.size(); ++i) numeric &= ParseNumber(spec.axes[a].values[i], x[i]);
-    if (!numeric) continue;  // e.g. preset names: no x axis to draw them on
+    // other values (preset names, motions): a categorical x axis, value i at x = i, its tick
+    // labelled as the tables show it; a single value is no axis
+    std::vector<std::string> categories;
+    if (!numeric) {
+      if (x.size() < 2) continue;
+      for (std::size_t i = 0; i < x.size(); ++i) {
+        x[i] = static_cast<double>(i);
+        std::string c = spec.axes[a].Shown(i);  // a tick label: long YAML cut (label the axis)
+        if (c.size() > 24) c = c.substr(0, 21) + "...";
+        categories.push_back(c);
+      }
+    }
     // panels: one per combination of the other axes' value indices (zip: one panel)
     std::map<std::vector<std::size_t>, std::vector<std::size_t>> panel_points;
     for (std::size_t p = 0; p < n_points; ++p) {
@@ -76,6 +87,7 @@ std::vector<std::string> PlotSweep(const sim::SweepSpec& spec, const sim::SweepT
                                             : spec.band == "minmax" ? " (median, band min-max)"
                                                                     : " (median, band p25-p75)");
       fig.log_x = spec.axes[a].log;
+      fig.x_categories = categories;
       fig.log_y = spec.plot_log_y;
       for (const auto& key : shown) {
         SweepPanel panel;

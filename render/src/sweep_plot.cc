@@ -80,8 +80,18 @@ void Validate(const SweepFigure& figure, int width, int height) {
       check(s.center, "center");
       check(s.lo, "lo");
       check(s.hi, "hi");
+      if (figure.x_categories.empty()) continue;
+      for (double x : s.x)
+        if (!(x >= 0.0 && x <= figure.x_categories.size() - 1.0 && x == std::floor(x)))
+          throw OptionError("sweep plot: " + where + "[" + std::to_string(k) +
+                            "].x: " + std::to_string(x) + " is not the index of one of the " +
+                            std::to_string(figure.x_categories.size()) + " x_categories");
     }
   }
+  if (figure.x_categories.size() == 1)
+    throw OptionError("sweep plot: x_categories has 1 entry: at least 2 (one is not an axis)");
+  if (figure.log_x && !figure.x_categories.empty())
+    throw OptionError("sweep plot: log_x and x_categories exclude each other");
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -420,13 +430,16 @@ struct Ticks {
   int max_width_px = 0;
 };
 
-Ticks TicksOf(const AxisMap& a, const Font& font) {
+Ticks TicksOf(const AxisMap& a, const Font& font, const std::vector<std::string>& names = {}) {
   Ticks t;
   for (int i = 0; i < a.nice.gridsize; ++i) {
     double v = a.nice.lo + i * a.nice.step;
     if (std::abs(v) < 1e-9 * a.nice.step) v = 0.0;  // a rounding residue would print as "-0.0"
     char text[64];
-    std::snprintf(text, sizeof text, a.format.c_str(), v);
+    if (!names.empty())  // a categorical axis: tick i is category i
+      std::snprintf(text, sizeof text, "%s", names[static_cast<std::size_t>(i)].c_str());
+    else
+      std::snprintf(text, sizeof text, a.format.c_str(), v);
     t.at.push_back(v);
     t.text.emplace_back(text);
     t.width_px.push_back(font.TextWidth(text));
@@ -596,14 +609,19 @@ void DrawFigure(Raster& r, const PageFonts& fonts, const SweepFigure& figure) {
 
   const int x_intervals = std::clamp((cell_w - 8 * digit_w) / (7 * digit_w), 2, 6);
   const int y_intervals = std::clamp(plot_h * 5 / (8 * m.ch), 2, 5);
-  const AxisMap xa = MakeAxis(figure.log_x, ex.any, ex.lo, ex.hi, x_intervals);
+  AxisMap xa = MakeAxis(figure.log_x, ex.any, ex.lo, ex.hi, x_intervals);
+  if (!figure.x_categories.empty()) {  // one tick per category, at 0 … n − 1
+    const int n = static_cast<int>(figure.x_categories.size());
+    xa = AxisMap{};
+    xa.nice = {0.0, static_cast<double>(n - 1), 1.0, n};
+  }
   const AxisMap ya = MakeAxis(figure.log_y, ey.any, ey.lo, ey.hi, y_intervals);
   const std::string panel_x_label = panel_labels ? Fit(font, x_label, cell_w) : "";
 
   // the plot area within a panel's rectangle: the y tick labels on its left, half the first and
   // last x tick label on either side of it, the x tick labels and x label under it (the same for
   // every panel: the ticks are shared)
-  const Ticks xt = TicksOf(xa, font), yt = TicksOf(ya, font);
+  const Ticks xt = TicksOf(xa, font, figure.x_categories), yt = TicksOf(ya, font);
   const int margin_l = std::max(yt.max_width_px + m.tick_gap, xt.width_px.front() / 2 + 1);
   const int margin_r = std::max(m.pad / 2, xt.width_px.back() / 2 + 1);
   const int margin_b = m.pad / 4 + (panel_labels ? m.label_h : 0) + m.ch + m.tick_gap;

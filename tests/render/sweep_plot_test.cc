@@ -413,6 +413,36 @@ TEST(SweepPlotTest, BadOptionsAreRefusedByName) {
   EXPECT_FALSE(fs::exists(testing::ScratchDir() / "refused.png"));
 }
 
+// A categorical x axis: each category's name is its tick label, the series are drawn (value i at
+// x = i); an x that is not a category's index, a single category, or categories on a log axis
+// are refused by name
+TEST(SweepPlotTest, CategoricalAxesLabelTheirTicks) {
+  constexpr int kW = 900, kH = 600;
+  SweepFigure f = TwoPanelsTwoVariants();
+  f.x_categories = {"square", "drinking", "reaches", "session", "other"};
+  for (SweepPanel& p : f.panels)
+    for (SweepSeries& s : p.series) s.x = {0, 1, 2, 3, 4};
+  const Image img = WriteAndRead(f, "categories.png", kW, kH);
+  ASSERT_FALSE(img.rgb.empty());
+  for (const char* text : {"square", "drinking", "reaches", "session"})
+    EXPECT_TRUE(FindText(img, text)) << "\"" << text << "\" not found";
+  EXPECT_GT(CountColor(img, SweepColor(0)), 800);
+  SweepFigure bad = f;
+  bad.panels[1].series[0].x[2] = 2.5;
+  ExpectRefused(bad, kW, kH, "panels[1].series[0].x");
+  bad = f;
+  bad.panels[0].series[0].x[4] = 5;
+  ExpectRefused(bad, kW, kH, "panels[0].series[0].x");
+  bad = f;
+  bad.x_categories = {"one"};
+  for (SweepPanel& p : bad.panels)
+    for (SweepSeries& s : p.series) s.x.assign(s.x.size(), 0.0);
+  ExpectRefused(bad, kW, kH, "x_categories");
+  bad = f;
+  bad.log_x = true;
+  ExpectRefused(bad, kW, kH, "x_categories");
+}
+
 std::string FileBytes(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
   return std::string(std::istreambuf_iterator<char>(in), {});

@@ -40,7 +40,10 @@ struct SweepFigure {
   std::string x_label;  ///< the axis key
   std::string y_label;  ///< the metric
   bool log_x = false;   ///< the axis is a logspace: whole-decade ticks labelled 1e-3 etc.
-  bool log_y = false;   ///< y likewise
+  /// a categorical axis (e.g. motion families): value i is drawn at x = i, its tick labelled
+  /// x_categories[i]; x values must be indices into it. Empty: a numeric axis.
+  std::vector<std::string> x_categories;
+  bool log_y = false;              ///< y likewise
   std::vector<SweepPanel> panels;  ///< 1 … 12, laid out in a grid of up to 4 columns
 };
 
