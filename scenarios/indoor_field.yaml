@@ -1,6 +1,6 @@
 # The paper's square in an indoor field: a steel object under the table (a point dipole of
-# 3 A·m², 20 cm below the table top, under the square's centre) adds 10–73 µT to what the forearm
-# IMU measures and less to the upper arm's, and the added field changes as the arm moves — the two
+# 3 A·m², 17 cm below the table top, under the square's far side) adds 10–73 µT to what the forearm
+# IMU measures and 2–8 µT to the upper arm's, and the added field changes as the arm moves — the two
 # magnetometers no longer see one field. Ideal sensors otherwise, so the figures are the field's
 # alone: trackers that trust both magnetometers lose the forearm heading (seed 1: armsim wrist
 # 2.27 cm, forearm 4.29°; in the uniform field 0.17 cm, 0.33°).

@@ -1,5 +1,5 @@
-# Analog Devices ADXL345 3-axis accelerometer at ±16 g, full resolution: its widest range (impacts,
-# throws; a forearm swing reaches 3–5 g, and the power-on ±2 g clips it).
+# Analog Devices ADXL345 3-axis accelerometer at ±16 g, full resolution: its widest range
+# (impacts, throws).
 # Source: ADXL345 data sheet Rev. G (Analog Devices, 2013), Table 1 "Specifications" and the
 # DATA_FORMAT register (FULL_RES = 1 keeps 3.9 mg/LSB at every range). Everything but the range is
 # the ±2 g preset's (adxl345.yaml): in full resolution the scale factor, noise and offsets do not

@@ -1,5 +1,6 @@
-# Analog Devices ADXL345 3-axis accelerometer at ±8 g, full resolution: the range for arm motion
-# (a forearm swinging reaches 3–5 g; the power-on ±2 g clips it).
+# Analog Devices ADXL345 3-axis accelerometer at ±8 g, full resolution: a range for arm motion
+# (the scorecard's fast reaches already give the forearm 1.9 g on one axis, near the power-on
+# ±2 g; ±8 g leaves room for faster motion and impacts).
 # Source: ADXL345 data sheet Rev. G (Analog Devices, 2013), Table 1 "Specifications" and the
 # DATA_FORMAT register (FULL_RES = 1 keeps 3.9 mg/LSB at every range). Everything but the range is
 # the ±2 g preset's (adxl345.yaml): in full resolution the scale factor, noise and offsets do not

@@ -1,5 +1,6 @@
-# STMicroelectronics L3G4200D 3-axis gyroscope at ±2000 dps: the range for arm motion (a forearm
-# turns at up to 450–1000 dps in daily activities and sport; the power-on ±250 dps clips it).
+# STMicroelectronics L3G4200D 3-axis gyroscope at ±2000 dps: a range for arm motion (the
+# power-on ±250 dps clips it: the scorecard's fast reaches turn the forearm at 299 dps about one
+# axis).
 # Source: L3G4200D data sheet Doc ID 17116 Rev 3 (ST, 2010), Table 4 "Mechanical characteristics"
 # (FS = 2000 dps column).
 kind: gyroscope

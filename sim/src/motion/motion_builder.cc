@@ -189,17 +189,17 @@ std::pair<std::size_t, std::size_t> Window(const JointAnglesMotionSpec& spec) {
   }
 }
 
-/// The knots (rad) of the window, every joint in range: a sample beyond a joint's range by at
-/// most clamp_tolerance_deg is moved onto it (and counted in `clamps`), by more it is refused.
-std::vector<Eigen::VectorXd> WindowKnots(const mjModel* m, const JointAnglesMotionSpec& spec,
-                                         std::array<JointClamp, kArmDof>& clamps) {
+/// The knots (rad) of the window [first, last], every joint in range: a sample beyond a joint's
+/// range by at most clamp_tolerance_deg is moved onto it (and counted in `clamps`), by more it is
+/// refused. `knots` null: only counted (metrics.json's clamping block, without a second copy).
+void WindowKnots(const mjModel* m, const JointAnglesMotionSpec& spec, std::size_t first,
+                 std::size_t last, std::array<JointClamp, kArmDof>& clamps,
+                 std::vector<Eigen::VectorXd>* knots) {
   const ArmModel arm(m);
   const JointAngleTrack& tr = *spec.track;
   Eigen::VectorXd held = ModelRestPose(m, arm);
   ApplyJoints(m, arm, spec.posture_deg, held, "joint_angles.posture_deg");
-  const auto [first, last] = Window(spec);
-  std::vector<Eigen::VectorXd> knots;
-  knots.reserve(last - first + 1);
+  if (knots != nullptr) knots->reserve(last - first + 1);
   clamps = {};
   for (std::size_t i = first; i <= last; ++i) {
     Eigen::VectorXd q = held;
@@ -222,16 +222,16 @@ std::vector<Eigen::VectorXd> WindowKnots(const mjModel* m, const JointAnglesMoti
       }
       q[j] = std::clamp(deg, lo, hi) * kRad;
     }
-    knots.push_back(std::move(q));
+    if (knots != nullptr) knots->push_back(std::move(q));
   }
-  return knots;
 }
 
 std::unique_ptr<Motion> Build(const mjModel* m, const JointAnglesMotionSpec& spec) {
   if (!spec.track) throw MotionError("joint_angles: no file was read");
-  std::array<JointClamp, kArmDof> clamps;
-  std::vector<Eigen::VectorXd> knots = WindowKnots(m, spec, clamps);
   const auto [first, last] = Window(spec);
+  std::array<JointClamp, kArmDof> clamps;
+  std::vector<Eigen::VectorXd> knots;
+  WindowKnots(m, spec, first, last, clamps, &knots);
   const Eigen::VectorXd start = knots.front(), end = knots.back();
   std::vector<double> t(spec.track->t_s.begin() + static_cast<long>(first),
                         spec.track->t_s.begin() + static_cast<long>(last) + 1);
@@ -258,7 +258,10 @@ std::unique_ptr<Motion> Build(const mjModel* m, const JointAnglesMotionSpec& spe
 std::array<JointClamp, kArmDof> JointAngleClamps(const mjModel* m,
                                                  const JointAnglesMotionSpec& spec) {
   std::array<JointClamp, kArmDof> clamps;
-  if (spec.track) WindowKnots(m, spec, clamps);
+  if (spec.track) {
+    const auto [first, last] = Window(spec);
+    WindowKnots(m, spec, first, last, clamps, nullptr);
+  }
   return clamps;
 }
 

@@ -145,26 +145,16 @@ constexpr const char* kKnownKinds = "keyframes, elbow_cycles, wrist_path, joint_
 
 /// A motion of one of the single kinds into `out`; false for another kind.
 bool ReadSingle(MapReader& r, const std::string& kind, SingleMotionSpec& out) {
-  if (kind == "keyframes") {
-    KeyframesMotionSpec s;
-    ReadKeyframes(r, s);
-    out = s;
-  } else if (kind == "elbow_cycles") {
-    ElbowCyclesMotionSpec s;
-    ReadElbowCycles(r, s);
-    out = s;
-  } else if (kind == "wrist_path") {
-    WristPathMotionSpec s;
-    ReadWristPath(r, s);
-    out = s;
-  } else if (kind == "joint_angles") {
-    JointAnglesMotionSpec s;
-    ReadJointAngles(r, s);
-    out = std::move(s);
-  } else {
-    return false;
-  }
-  return true;
+  const auto read = [&](auto spec, auto reader) {
+    reader(r, spec);
+    out = std::move(spec);
+    return true;
+  };
+  if (kind == "keyframes") return read(KeyframesMotionSpec{}, ReadKeyframes);
+  if (kind == "elbow_cycles") return read(ElbowCyclesMotionSpec{}, ReadElbowCycles);
+  if (kind == "wrist_path") return read(WristPathMotionSpec{}, ReadWristPath);
+  if (kind == "joint_angles") return read(JointAnglesMotionSpec{}, ReadJointAngles);
+  return false;
 }
 
 // the most parts one sequence may chain (each is a motion of its own)

@@ -277,7 +277,7 @@ Scenario LoadScenarioText(const std::string& path, const std::string& text,
         d.Check(dip.position_m.allFinite() && dip.position_m.norm() <= 100.0, "position_m",
                 "must be finite, within 100 m of the shoulder");
         d.Check(dip.moment_Am2.allFinite() && dip.moment_Am2.norm() <= 1000.0, "moment_Am2",
-                "must be finite, at most 1000 A·m² (a strong permanent magnet is ~1–10)");
+                "must be finite, at most 1000 A·m²");
         f.dipoles.push_back(dip);
       }
     }
