@@ -13,6 +13,18 @@ set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 option(ARMSIM_BUILD_TESTS "Build the GoogleTest suites and scenario regressions" ON)
 option(ARMSIM_BUILD_BENCH "Build the Google Benchmark programs" ON)
 option(ARMSIM_TRACKER_ONLY "Build only armsim::tracker (no MuJoCo needed)" OFF)
+# The Python module (docs/python.md): pybind11 and Debian's python3 (python3-dev). Off in the
+# sanitizer and fuzz builds (an instrumented extension needs the sanitizer runtime preloaded into
+# Python) and without the simulation.
+set(armsim_python_default ON)
+if(ARMSIM_SANITIZE OR ARMSIM_FUZZ OR ARMSIM_TRACKER_ONLY)
+  set(armsim_python_default OFF)
+endif()
+option(ARMSIM_PYTHON "Build the Python module armsim (pybind11)" ${armsim_python_default})
+if(ARMSIM_PYTHON)
+  # the extension links the static libraries into a shared object
+  set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+endif()
 # `make test-asan`: e.g. -DARMSIM_SANITIZE=address,undefined builds everything instrumented
 set(ARMSIM_SANITIZE "" CACHE STRING "Sanitizers for every target (-fsanitize=…), empty: none")
 if(ARMSIM_SANITIZE)
@@ -48,6 +60,20 @@ if(NOT ARMSIM_TRACKER_ONLY)
   add_subdirectory(apps)
   # the example external trackers (docs/external-trackers.md): the C++ one is built beside armsim
   add_subdirectory(examples/trackers)
+  if(ARMSIM_PYTHON)
+    # Debian's interpreter (whose python3-numpy the tests use), not one earlier on PATH
+    if(NOT Python3_EXECUTABLE AND EXISTS /usr/bin/python3)
+      set(Python3_EXECUTABLE /usr/bin/python3)
+    endif()
+    find_package(Python3 COMPONENTS Interpreter Development.Module)
+    find_package(pybind11 CONFIG)
+    if(NOT Python3_FOUND OR NOT pybind11_FOUND)
+      message(FATAL_ERROR "the Python module needs python3-dev and pybind11-dev "
+                          "(tools/install-deps.sh installs them), or configure with "
+                          "-DARMSIM_PYTHON=OFF")
+    endif()
+    add_subdirectory(python)
+  endif()
 endif()
 
 if(ARMSIM_BUILD_TESTS)

@@ -11,6 +11,7 @@
 #include "sim/io/json.h"
 #include "sim/model/arm_model.h"
 #include "sim/run/run.h"
+#include "sim/run/run_columns.h"
 #include "sim/run/tracker_report.h"
 #include "tracker/rotation.h"
 
@@ -21,69 +22,111 @@ const char* const kImuCsvHeader =
     "t_s,gyr_x_radps,gyr_y_radps,gyr_z_radps,acc_x_mps2,acc_y_mps2,acc_z_mps2,mag_x_uT,mag_y_uT,"
     "mag_z_uT";
 
+const std::vector<std::string>& ImuColumns() {
+  static const std::vector<std::string> columns = [] {
+    std::vector<std::string> c;
+    std::string h = kImuCsvHeader;
+    for (std::size_t b = 0, e; b <= h.size(); b = e + 1) {
+      e = h.find(',', b);
+      if (e == std::string::npos) e = h.size();
+      c.push_back(h.substr(b, e - b));
+    }
+    return c;
+  }();
+  return columns;
+}
+
+void AppendImuValues(const tracker::ImuSample& x, std::vector<double>& out) {
+  out.push_back(x.t_s);
+  for (const Eigen::Vector3d* v : {&x.gyr_radps, &x.acc_mps2, &x.mag_uT})
+    out.insert(out.end(), v->data(), v->data() + 3);
+}
+
+const std::vector<std::string>& TimeseriesColumns() {
+  static const std::vector<std::string> columns = [] {
+    std::vector<std::string> c = {"t_s"};
+    auto add = [&c](std::initializer_list<const char*> parts) {
+      std::string name;
+      for (const char* p : parts) name += p;
+      c.push_back(std::move(name));
+    };
+    for (const char* who : {"true", "est"}) {
+      for (const char* seg : {"upper", "fore"})
+        for (const char* k : {"w", "x", "y", "z"}) add({who, "_q_world_", seg, "_", k});
+      for (const char* joint : {"elbow", "wrist"})
+        for (const char* k : {"x", "y", "z"}) add({who, "_", joint, "_", k, "_m"});
+      for (const char* a : {"flexion", "carrying", "pronation"}) add({who, "_", a, "_deg"});
+    }
+    for (const char* err : {"err_upper_deg", "err_fore_deg", "err_elbow_cm", "err_wrist_cm"})
+      add({err});
+    for (const char* joint : kArmJointNames) add({"true_", joint, "_deg"});
+    return c;
+  }();
+  return columns;
+}
+
+void AppendTimeseriesValues(const TruthSample& t, const tracker::ArmEstimate& e,
+                            std::vector<double>& out) {
+  using tracker::kDegPerRad;
+  auto quat = [&out](const Eigen::Quaterniond& q) {
+    double wxyz[4];
+    tracker::QuatToWxyz(q, wxyz);
+    out.insert(out.end(), wxyz, wxyz + 4);
+  };
+  auto vec = [&out](const Eigen::Vector3d& v) { out.insert(out.end(), v.data(), v.data() + 3); };
+  out.push_back(t.t_s);
+  quat(t.q_world_upper);
+  quat(t.q_world_fore);
+  vec(t.elbow_m);
+  vec(t.wrist_m);
+  for (double a : {t.flexion_rad, t.carrying_rad, t.pronation_rad}) out.push_back(a * kDegPerRad);
+  quat(e.q_world_upper);
+  quat(e.q_world_fore);
+  vec(e.pose.elbow_m);
+  vec(e.pose.wrist_m);
+  for (double a : {e.angles.flexion_rad, e.angles.carrying_rad, e.angles.pronation_rad})
+    out.push_back(a * kDegPerRad);
+  out.push_back(tracker::ErrorBetween(e.q_world_upper, t.q_world_upper).total_rad * kDegPerRad);
+  out.push_back(tracker::ErrorBetween(e.q_world_fore, t.q_world_fore).total_rad * kDegPerRad);
+  out.push_back(100.0 * (e.pose.elbow_m - t.elbow_m).norm());
+  out.push_back(100.0 * (e.pose.wrist_m - t.wrist_m).norm());
+  for (double q : t.q_rad) out.push_back(q * kDegPerRad);
+}
+
 namespace run_csv {
 namespace {
 
-void Append(std::string& s, double v) { s += FormatDouble(v); }
-void AppendVec(std::string& s, const Eigen::Vector3d& v) {
-  for (int i = 0; i < 3; ++i) s += ',', Append(s, v[i]);
+// Appends `values` as one CSV row, shortest round-trip numbers; `values` is cleared for reuse.
+void AppendRow(std::string& s, std::vector<double>& values) {
+  for (std::size_t i = 0; i < values.size(); ++i) {
+    if (i > 0) s += ',';
+    s += FormatDouble(values[i]);
+  }
+  s += '\n';
+  values.clear();
 }
-void AppendQuat(std::string& s, const Eigen::Quaterniond& q) {
-  double wxyz[4];
-  tracker::QuatToWxyz(q, wxyz);
-  for (double c : wxyz) s += ',', Append(s, c);
+
+std::string HeaderLine(const std::vector<std::string>& columns) {
+  std::string s;
+  for (const std::string& c : columns) s += (s.empty() ? "" : ","), s += c;
+  s += '\n';
+  return s;
 }
 
 }  // namespace
 
 void AppendImuRow(std::string& s, const tracker::ImuSample& x) {
-  Append(s, x.t_s);
-  AppendVec(s, x.gyr_radps);
-  AppendVec(s, x.acc_mps2);
-  AppendVec(s, x.mag_uT);
-  s += '\n';
+  thread_local std::vector<double> values;
+  AppendImuValues(x, values);
+  AppendRow(s, values);
 }
 
-std::string TimeseriesHeader() {
-  std::string s = "t_s";
-  for (const char* who : {"true", "est"}) {
-    for (const char* seg : {"upper", "fore"})
-      for (const char* c : {"w", "x", "y", "z"})
-        s += std::string(",") + who + "_q_world_" + seg + "_" + c;
-    for (const char* joint : {"elbow", "wrist"})
-      for (const char* c : {"x", "y", "z"})
-        s += std::string(",") + who + "_" + joint + "_" + c + "_m";
-    for (const char* a : {"flexion", "carrying", "pronation"})
-      s += std::string(",") + who + "_" + a + "_deg";
-  }
-  s += ",err_upper_deg,err_fore_deg,err_elbow_cm,err_wrist_cm";
-  for (const char* joint : kArmJointNames) s += std::string(",true_") + joint + "_deg";
-  s += '\n';
-  return s;
-}
+std::string TimeseriesHeader() { return HeaderLine(TimeseriesColumns()); }
 
 void AppendTimeseriesRow(std::string& s, const TruthSample& t, const tracker::ArmEstimate& e) {
-  using tracker::kDegPerRad;
-  Append(s, t.t_s);
-  AppendQuat(s, t.q_world_upper);
-  AppendQuat(s, t.q_world_fore);
-  AppendVec(s, t.elbow_m);
-  AppendVec(s, t.wrist_m);
-  for (double a : {t.flexion_rad, t.carrying_rad, t.pronation_rad})
-    s += ',', Append(s, a * kDegPerRad);
-  AppendQuat(s, e.q_world_upper);
-  AppendQuat(s, e.q_world_fore);
-  AppendVec(s, e.pose.elbow_m);
-  AppendVec(s, e.pose.wrist_m);
-  for (double a : {e.angles.flexion_rad, e.angles.carrying_rad, e.angles.pronation_rad})
-    s += ',', Append(s, a * kDegPerRad);
-  s += ',',
-      Append(s, tracker::ErrorBetween(e.q_world_upper, t.q_world_upper).total_rad * kDegPerRad);
-  s += ',', Append(s, tracker::ErrorBetween(e.q_world_fore, t.q_world_fore).total_rad * kDegPerRad);
-  s += ',', Append(s, 100.0 * (e.pose.elbow_m - t.elbow_m).norm());
-  s += ',', Append(s, 100.0 * (e.pose.wrist_m - t.wrist_m).norm());
-  for (double q : t.q_rad) s += ',', Append(s, q * kDegPerRad);
-  s += '\n';
+  thread_local std::vector<double> values;
+  AppendTimeseriesValues(t, e, values);
+  AppendRow(s, values);
 }
 
 }  // namespace run_csv

@@ -25,6 +25,31 @@ const char* const kArmCsvHeader =
     "pronation_deg,q_world_upper_w,q_world_upper_x,q_world_upper_y,q_world_upper_z,"
     "q_world_fore_w,q_world_fore_x,q_world_fore_y,q_world_fore_z\n";
 
+const std::vector<std::string>& ArmColumns() {
+  static const std::vector<std::string> columns = [] {
+    std::vector<std::string> c;
+    const std::string h = kArmCsvHeader;
+    for (std::size_t b = 0, e; b < h.size(); b = e + 1) {
+      e = h.find_first_of(",\n", b);
+      c.push_back(h.substr(b, e - b));
+    }
+    return c;
+  }();
+  return columns;
+}
+
+void AppendArmValues(const tracker::ArmEstimate& e, std::vector<double>& out) {
+  out.push_back(e.t_s);
+  for (const Eigen::Vector3d* v : {&e.pose.elbow_m, &e.pose.wrist_m})
+    out.insert(out.end(), v->data(), v->data() + 3);
+  for (double a : {e.angles.flexion_rad, e.angles.carrying_rad, e.angles.pronation_rad})
+    out.push_back(a * tracker::kDegPerRad);
+  for (const Eigen::Quaterniond* q : {&e.q_world_upper, &e.q_world_fore}) {
+    const double sign = q->w() < 0.0 ? -1.0 : 1.0;  // w ≥ 0, as the CSV writes it
+    for (double c : {q->w(), q->x(), q->y(), q->z()}) out.push_back(sign * c);
+  }
+}
+
 ImuRecording LoadImuRecording(const std::string& path, const std::string& calibration_path,
                               const RecordingFormat& format) {
   ImuRecording r;

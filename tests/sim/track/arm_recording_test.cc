@@ -154,6 +154,29 @@ TEST_F(ArmRecordingTest, TracksTwoStaticRecordingsIntoArmCsv) {
   }
 }
 
+// ArmColumns names kArmCsvHeader's columns; AppendArmValues gives one value per column in that
+// order: degrees for the angles, quaternions with w ≥ 0 (q and −q are one rotation).
+TEST(ArmColumns, OneValuePerHeaderColumnInItsOrderAndUnits) {
+  std::string joined;
+  for (const std::string& c : ArmColumns()) joined += (joined.empty() ? "" : ","), joined += c;
+  EXPECT_EQ(joined + "\n", kArmCsvHeader);
+  tracker::ArmEstimate e;
+  e.t_s = 1.5;
+  e.pose.elbow_m = {0.1, 0.2, 0.3};
+  e.pose.wrist_m = {0.4, 0.5, 0.6};
+  e.angles.flexion_rad = M_PI / 2, e.angles.carrying_rad = -M_PI / 18,
+  e.angles.pronation_rad = M_PI;
+  e.q_world_upper = Eigen::Quaterniond(-0.5, 0.5, -0.5, 0.5);  // w < 0: written as −q
+  e.q_world_fore = Eigen::Quaterniond(0.5, 0.5, 0.5, 0.5);
+  std::vector<double> v;
+  AppendArmValues(e, v);
+  const std::vector<double> expected = {1.5,   0.1, 0.2,  0.3, 0.4,  0.5, 0.6, 90.0, -10.0,
+                                        180.0, 0.5, -0.5, 0.5, -0.5, 0.5, 0.5, 0.5,  0.5};
+  ASSERT_EQ(v.size(), ArmColumns().size());
+  for (std::size_t i = 0; i < v.size(); ++i)
+    EXPECT_NEAR(v[i], expected[i], 1e-12) << ArmColumns()[i];
+}
+
 TEST_F(ArmRecordingTest, ForearmWithNoValidSampleIsAnInputError) {
   const ImuRecording upper = LoadImuRecording(Write("upper.csv", StaticImuCsv()), "");
   ImuRecording fore;

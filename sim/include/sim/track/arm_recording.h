@@ -27,6 +27,10 @@ ImuRecording LoadImuRecording(const std::string& path, const std::string& calibr
 /// The arm.csv header: joint positions (NED, m, from the shoulder), elbow angles (deg), segment
 /// orientations (segment → NED, w ≥ 0).
 extern const char* const kArmCsvHeader;
+/// The same columns as names, and one estimate's values in their order (full precision: the CSV
+/// rounds positions to 6 decimals, angles to 4, quaternions to 9).
+const std::vector<std::string>& ArmColumns();
+void AppendArmValues(const tracker::ArmEstimate& e, std::vector<double>& out);
 
 /// Runs tracker::TrackArm on both recordings with `params` and writes `out_dir`/arm.csv (the
 /// folder created when missing) atomically; returns its path. Throws InputError when the
