@@ -3,11 +3,13 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <optional>
 #include <string>
 #include <system_error>
 #include <utility>
+#include <variant>
 
 #include "cli_checks.h"
 #include "exit_codes.h"
@@ -18,9 +20,28 @@
 #include "sim/io/one_line.h"
 #include "sim/track/arm_recording.h"
 #include "sim/track/single_imu.h"
+#include "tracker/quat_filter.h"
+#include "tracker/quat_smoother.h"
 #include "tracker/variants.h"
 
 namespace armsim::apps {
+namespace {
+
+// "0.012" → 0.012; false for anything that is not one finite number
+bool ParseDelay(const std::string& v, double& out) {
+  char* end = nullptr;
+  out = std::strtod(v.c_str(), &end);
+  return !v.empty() && end == v.c_str() + v.size() && std::isfinite(out);
+}
+
+// --mag-delay onto the quat filter's parameters (the value was checked by its option)
+void ApplyMagDelay(const std::string& v, tracker::QuatFilterParams& q) {
+  double d = 0.0;
+  q.estimate_mag_delay = v == "estimate";
+  if (!q.estimate_mag_delay && ParseDelay(v, d)) q.mag_delay_s = d;
+}
+
+}  // namespace
 
 namespace {
 
@@ -68,6 +89,14 @@ int RunSingle(const TrackCliState& st) {
   o.reference = ref ? &*ref : nullptr;
   o.calibration = cal ? &*cal : nullptr;
   o.format = FormatOf(st.time_unit, st.columns);
+  tracker::GyroSamplesFromString(st.gyro_samples, o.quat.gyro_samples);  // checked by CLI11
+  ApplyMagDelay(st.mag_delay, o.quat);
+  o.offline = st.offline;
+  tracker::OfflineHeadingFromString(st.offline_heading, o.offline_heading);  // checked by CLI11
+  if (o.offline && o.filter != "quat") {
+    throw InputError("--offline smooths the quat filter; --filter " + o.filter +
+                     " has no offline form");
+  }
   if (!st.quiet) {  // a line per million rows on long files
     o.progress = [&](std::size_t rows, double s) {
       std::fprintf(stderr, "armsim track: %s: %zu rows tracked in %.1f s\n", st.imu_path.c_str(),
@@ -82,10 +111,11 @@ int RunSingle(const TrackCliState& st) {
     std::fprintf(stderr, "armsim track: %zu rows read, tracked and written in %.2f s (%.2f M/s)\n",
                  res.rows, s, static_cast<double>(res.rows) / s / 1e6);
   }
-  std::printf("%s: %zu samples, %s s at %s Hz, filter %s: wrote %s (sensor -> %s)\n",
+  std::printf("%s: %zu samples, %s s at %s Hz, filter %s%s: wrote %s (sensor -> %s)\n",
               st.imu_path.c_str(), res.rows, sim::FormatFixed(res.t_last_s - res.t_first_s).c_str(),
               sim::FormatFixed(res.median_step_s > 0.0 ? 1.0 / res.median_step_s : 0.0).c_str(),
-              o.filter.c_str(), st.out_path.c_str(), o.enu ? "ENU" : "NED");
+              o.filter.c_str(), o.offline ? " (offline)" : "", st.out_path.c_str(),
+              o.enu ? "ENU" : "NED");
   if (!ref) return kOk;
 
   const sim::BroadScore& score = res.score;
@@ -123,6 +153,10 @@ int RunArm(const TrackCliState& st) {
   if (!params) throw InputError("--variant " + st.variant + ": unknown");
   params->geometry.upper_length_m = st.upper_length_m;
   params->geometry.fore_length_m = st.fore_length_m;
+  for (tracker::SegmentFilterParams* seg : {&params->upper, &params->fore})
+    if (auto* q = std::get_if<tracker::QuatFilterParams>(seg))
+      tracker::GyroSamplesFromString(st.gyro_samples, q->gyro_samples),
+          ApplyMagDelay(st.mag_delay, *q);
   const std::string path = sim::TrackArmRecording(upper, fore, *params, st.out_path);
   std::printf(
       "arm: %zu upper samples (%s), %zu forearm samples (%s), segments %.3f m + %.3f m, tracker "
@@ -178,6 +212,19 @@ void AddTrackCommand(CLI::App& app, TrackCliState& st) {
   st.opt_score_json = c->add_option("--score-json", st.score_json_path,
                                     "Score JSON (default: <OUT stem>.score.json beside OUT)")
                           ->group(one);
+  st.opt_offline =
+      c->add_flag("--offline", st.offline,
+                  "Smooth the whole recording (quat filter): forward pass, then a "
+                  "Rauch-Tung-Striebel backward pass, so every estimate uses the later samples "
+                  "too; holds about 0.7 KB per row (docs/track.md)")
+          ->group(one);
+  st.opt_offline_heading =
+      c->add_option("--offline-heading", st.offline_heading,
+                    "With --offline: forward (default: the smoothed inclination, the forward "
+                    "pass's heading; the magnetometer's heading errors indoors are correlated "
+                    "and smoothing moves them) | smoothed (the heading smoothed too)")
+          ->check(CLI::IsMember({"forward", "smoothed"}))
+          ->group(one);
   st.opt_upper = c->add_option("--upper", st.upper_path, "Upper-arm IMU CSV")->group(arm);
   st.opt_fore = c->add_option("--fore", st.fore_path, "Forearm IMU CSV")->group(arm);
   st.opt_upper_length =
@@ -202,6 +249,23 @@ void AddTrackCommand(CLI::App& app, TrackCliState& st) {
                 "Output: OUT.csv (t_s,qw,qx,qy,qz,flags) with --imu; a folder for arm.csv with "
                 "--upper/--fore")
       ->required();
+  c->add_option("--gyro-samples", st.gyro_samples,
+                "What a gyro sample is, for the quat filter (both modes): interval_mean (default: "
+                "the mean rate over the interval ending at its time, as a real part's decimation "
+                "filter delivers; the newest sample turns the interval) | instantaneous (the rate "
+                "at its time; trapezoidal). EulerKf variants keep their own integration")
+      ->check(CLI::IsMember({"interval_mean", "instantaneous"}));
+  c->add_option(
+       "--mag-delay", st.mag_delay,
+       "How far the magnetometer's samples lag the gyro's, for the quat filter (both "
+       "modes): a fixed delay in seconds, |d| <= 0.1 (default 0: the field as sampled), or "
+       "estimate (from the field's turn against the gyro, tracker/mag_delay.h)")
+      ->check([](const std::string& v) {
+        double d = 0.0;
+        return v == "estimate" || (ParseDelay(v, d) && std::abs(d) <= 0.1)
+                   ? std::string()
+                   : std::string("must be estimate or a number of seconds in [-0.1, 0.1]");
+      });
   c->add_flag("-q,--quiet", st.quiet, "No progress lines on stderr for long files");
   AddTimeUnitOption(c, st.time_unit);
   AddColumnsOption(c, st.columns);
@@ -225,6 +289,8 @@ int RunTrack(const TrackCliState& st) {
       }
       if (Given(st.opt_score_json) && !Given(st.opt_reference))
         throw InputError("--score-json needs --reference");
+      if (Given(st.opt_offline_heading) && !st.offline)
+        throw InputError("--offline-heading needs --offline");
       const std::string score_path =
           st.reference_path.empty()
               ? std::string()
@@ -244,8 +310,8 @@ int RunTrack(const TrackCliState& st) {
     }
     if (!Given(st.opt_upper) || !Given(st.opt_fore))
       throw InputError("the arm needs both --upper FILE and --fore FILE");
-    for (const CLI::Option* o :
-         {st.opt_frame, st.opt_filter, st.opt_reference, st.opt_score_json}) {
+    for (const CLI::Option* o : {st.opt_frame, st.opt_filter, st.opt_reference, st.opt_score_json,
+                                 st.opt_offline, st.opt_offline_heading}) {
       if (Given(o)) {
         throw InputError(
             o->get_name() +

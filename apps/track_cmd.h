@@ -5,9 +5,9 @@
 
 /// `armsim track`: runs the tracker on real recordings (docs/track.md).
 /// - One IMU: `armsim track --imu FILE.csv [--frame enu|ned] [--filter quat|euler|euler_paper]
-///   [--calibration CAL.json] [--reference REF.csv [--score-json FILE]] -o OUT.csv` writes the
-///   orientation sensor → world per sample, `t_s,qw,qx,qy,qz,flags`, and with a reference scores
-///   it with BROAD's metric.
+///   [--calibration CAL.json] [--reference REF.csv [--score-json FILE]] [--offline
+///   [--offline-heading forward|smoothed]] -o OUT.csv` writes the orientation sensor → world per
+///   sample, `t_s,qw,qx,qy,qz,flags`, and with a reference scores it with BROAD's metric.
 /// - Two IMUs on an arm: `armsim track --upper U.csv --fore F.csv -o DIR [--upper-length M
 ///   --fore-length M] [--calibration-upper CAL --calibration-fore CAL]` runs tracker::TrackArm and
 ///   writes DIR/arm.csv (joint positions in NED relative to the shoulder, elbow angles, segment
@@ -23,6 +23,8 @@ struct TrackCliState {
   std::string calibration_path;
   std::string reference_path;
   std::string score_json_path;  ///< default: <OUT stem>.score.json beside OUT
+  bool offline = false;         ///< --offline: the quat filter smoothed over the whole recording
+  std::string offline_heading = "forward";  ///< --offline-heading forward|smoothed
   // arm
   std::string upper_path, fore_path;
   std::string calibration_upper_path, calibration_fore_path;
@@ -31,14 +33,16 @@ struct TrackCliState {
   // both
   std::string out_path;  ///< OUT.csv (one IMU) or DIR (arm)
   bool quiet = false;
-  std::string time_unit = "s";  ///< --time-unit, both modes
-  std::string columns;          ///< --columns, both modes
+  std::string time_unit = "s";                 ///< --time-unit, both modes
+  std::string columns;                         ///< --columns, both modes
+  std::string gyro_samples = "interval_mean";  ///< --gyro-samples, both modes (quat filter)
+  std::string mag_delay = "0";  ///< --mag-delay: "estimate" or a fixed delay in seconds
   // the options, to tell which were given (mode checks)
   CLI::Option *opt_imu = nullptr, *opt_frame = nullptr, *opt_filter = nullptr,
               *opt_calibration = nullptr, *opt_reference = nullptr, *opt_score_json = nullptr,
               *opt_upper = nullptr, *opt_fore = nullptr, *opt_cal_upper = nullptr,
               *opt_cal_fore = nullptr, *opt_upper_length = nullptr, *opt_fore_length = nullptr,
-              *opt_variant = nullptr;
+              *opt_variant = nullptr, *opt_offline = nullptr, *opt_offline_heading = nullptr;
 };
 
 void AddTrackCommand(CLI::App& app, TrackCliState& state);

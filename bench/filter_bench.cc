@@ -8,11 +8,13 @@
 
 #include <Eigen/Geometry>
 #include <cmath>
+#include <cstdint>
 #include <random>
 #include <vector>
 
 #include "tracker/euler_kf.h"
 #include "tracker/quat_filter.h"
+#include "tracker/quat_smoother.h"
 #include "tracker/rotation.h"
 
 namespace {
@@ -93,6 +95,47 @@ void BM_QuatFilterUpdate6D(benchmark::State& state) {
   RunUpdates<QuatFilter>(state, samples, params);
 }
 BENCHMARK(BM_QuatFilterUpdate6D);
+
+// armsim track's defaults for real recordings: interval-mean gyro samples
+void BM_QuatFilterUpdateIntervalMean(benchmark::State& state) {
+  static const std::vector<ImuSample> samples = MakeSignal(Eigen::Vector3d::Zero());
+  QuatFilterParams params;
+  params.gyro_samples = GyroSamples::kIntervalMean;
+  RunUpdates<QuatFilter>(state, samples, params);
+}
+BENCHMARK(BM_QuatFilterUpdateIntervalMean);
+
+// the magnetometer's delay estimated and compensated (tracker/mag_delay.h)
+void BM_QuatFilterUpdateMagDelay(benchmark::State& state) {
+  static const std::vector<ImuSample> samples = MakeSignal(Eigen::Vector3d::Zero());
+  QuatFilterParams params;
+  params.gyro_samples = GyroSamples::kIntervalMean;
+  params.estimate_mag_delay = true;
+  RunUpdates<QuatFilter>(state, samples, params);
+}
+BENCHMARK(BM_QuatFilterUpdateMagDelay);
+
+// the offline mode's extra cost (tracker/quat_smoother.h): the forward pass keeping its steps,
+// then the backward pass, per sample of the ≈ 115 s signal (armsim track --offline's defaults)
+void BM_QuatSmootherOffline(benchmark::State& state) {
+  static const std::vector<ImuSample> samples = MakeSignal(Eigen::Vector3d::Zero());
+  QuatFilterParams params;
+  params.gyro_samples = GyroSamples::kIntervalMean;
+  std::vector<QuatFilterStep> steps;
+  steps.reserve(samples.size());
+  for (auto _ : state) {
+    QuatFilter filter(params);
+    steps.clear();
+    for (const ImuSample& s : samples) {
+      steps.emplace_back();
+      if (!filter.Update(s, steps.back())) steps.pop_back();
+    }
+    SmoothSteps(steps, params.estimate_gyro_bias, OfflineHeading::kForward);
+    benchmark::DoNotOptimize(steps.front().q);
+  }
+  state.SetItemsProcessed(state.iterations() * static_cast<std::int64_t>(samples.size()));
+}
+BENCHMARK(BM_QuatSmootherOffline)->Unit(benchmark::kMillisecond);
 
 void BM_EulerKfUpdate(benchmark::State& state) {
   static const std::vector<ImuSample> samples = MakeSignal(Eigen::Vector3d::Zero());

@@ -4,7 +4,7 @@
 # `taskset -c CORE`, timed with /usr/bin/time; the best of RUNS runs (wall and user + sys) is
 # reported in samples per second, beside nproc.
 # Usage: bench/track_speed.sh ARMSIM [BROAD_DIR (../shared/data/broad)] [COPIES (7)] [RUNS (5)]
-#        [FILTER (armsim track's default)]
+#        [TRACK_ARGS (none: armsim track's defaults; a filter name alone means --filter NAME)]
 # Environment: TRACK_SPEED_DIR (default /tmp/armsim_track_speed) holds the big file; CORE (1).
 set -euo pipefail
 armsim=$1
@@ -13,7 +13,9 @@ data=${2:-$src/../shared/data/broad}
 copies=${3:-7}
 runs=${4:-5}
 filter=()
-[ -n "${5:-}" ] && filter=(--filter "$5")
+if [ -n "${5:-}" ]; then
+  if [ "${5#-}" = "$5" ]; then filter=(--filter "$5"); else read -r -a filter <<<"$5"; fi
+fi
 dir=${TRACK_SPEED_DIR:-/tmp/armsim_track_speed}
 core=${CORE:-1}
 mkdir -p "$dir"

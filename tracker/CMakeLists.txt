@@ -2,6 +2,8 @@ add_library(armsim_tracker
   src/rotation.cc
   src/euler_kf.cc
   src/quat_filter.cc
+  src/mag_delay.cc
+  src/quat_smoother.cc
   src/arm_kinematics.cc
   src/elbow_constraints.cc
   src/arm_pipeline.cc

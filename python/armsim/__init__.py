@@ -288,7 +288,8 @@ def _imu_arrays(imu, name, need_mag):
     return t, gyr, acc, mag
 
 
-def track(upper, fore, variant="armsim", upper_length_m=0.30, fore_length_m=0.30):
+def track(upper, fore, variant="armsim", upper_length_m=0.30, fore_length_m=0.30,
+          gyro_samples="interval_mean"):
     """Runs the arm tracker on two IMUs' samples, as ``armsim track --upper --fore`` does.
 
     Args:
@@ -297,6 +298,9 @@ def track(upper, fore, variant="armsim", upper_length_m=0.30, fore_length_m=0.30
             (N), ``"gyr"`` (N×3, rad/s), ``"acc"`` (N×3, m/s²) and ``"mag"`` (N×3, µT).
         variant: the tracker (``ARM_VARIANTS``; a scenario's ``tracker.variant``).
         upper_length_m, fore_length_m: shoulder→elbow and elbow→wrist, metres.
+        gyro_samples: what a gyro sample is, for the quat filter of the ``armsim`` variant:
+            ``"interval_mean"`` (a real part's output, ``armsim track``'s default) or
+            ``"instantaneous"`` (the harness's own simulated signals, as a scenario runs them).
 
     Returns a structured array with arm.csv's columns (docs/track.md) at full precision: elbow
     and wrist positions (NED, m, from the shoulder), elbow angles (deg), segment orientations
@@ -304,10 +308,15 @@ def track(upper, fore, variant="armsim", upper_length_m=0.30, fore_length_m=0.30
     """
     u = _imu_arrays(upper, "upper", need_mag=True)
     f = _imu_arrays(fore, "fore", need_mag=True)
-    return _table(_armsim.track_arm(*u, *f, variant, upper_length_m, fore_length_m))
+    return _table(
+        _armsim.track_arm(*u, *f, variant, upper_length_m, fore_length_m, gyro_samples)
+    )
 
 
-def orientation(imu, filter="quat", frame="enu"):
+def orientation(
+    imu, filter="quat", frame="enu", gyro_samples="interval_mean", offline=False,
+    offline_heading="forward",
+):
     """One IMU's attitude filter over its samples, as ``armsim track --imu`` does.
 
     Args:
@@ -315,6 +324,11 @@ def orientation(imu, filter="quat", frame="enu"):
             ``quat`` filter runs 6-D (heading from the gyro alone).
         filter: ``"quat"`` (the QuatFilter), ``"euler"`` or ``"euler_paper"`` (``FILTERS``).
         frame: ``"enu"`` or ``"ned"``, the world frame of the output.
+        gyro_samples: for ``quat``, as for :func:`track`.
+        offline: for ``quat``, smooth the whole recording (``armsim track --offline``): every
+            estimate uses the later samples too.
+        offline_heading: with ``offline``, ``"forward"`` (the smoothed inclination, the forward
+            pass's heading) or ``"smoothed"`` (the heading smoothed too), as ``--offline-heading``.
 
     Returns a structured array ``t_s, qw, qx, qy, qz``: sensor → world, w ≥ 0, NaN before the
     filter has initialised.
@@ -322,7 +336,11 @@ def orientation(imu, filter="quat", frame="enu"):
     if frame not in ("enu", "ned"):
         raise ValueError(f'frame {frame!r}: "enu" or "ned"')
     t, gyr, acc, mag = _imu_arrays(imu, "imu", need_mag=False)
-    return _table(_armsim.filter(t, gyr, acc, mag, filter, frame == "enu"))
+    return _table(
+        _armsim.filter(
+            t, gyr, acc, mag, filter, frame == "enu", gyro_samples, offline, offline_heading
+        )
+    )
 
 
 def _read_mixed_csv(path):

@@ -13,6 +13,7 @@
 #include <optional>
 #include <string>
 #include <utility>
+#include <variant>
 #include <vector>
 
 #include "sim/io/errors.h"
@@ -28,6 +29,7 @@
 #include "tracker/euler_kf.h"
 #include "tracker/imu_sample.h"
 #include "tracker/quat_filter.h"
+#include "tracker/quat_smoother.h"
 #include "tracker/variants.h"
 
 namespace py = pybind11;
@@ -129,10 +131,18 @@ void CheckUnits(const std::string& name, const std::vector<tracker::ImuSample>& 
   }
 }
 
+tracker::GyroSamples GyroSamplesOf(const std::string& name) {
+  tracker::GyroSamples g;
+  if (!tracker::GyroSamplesFromString(name, g))
+    throw std::invalid_argument("gyro_samples " + name +
+                                ": unknown (known: interval_mean, instantaneous)");
+  return g;
+}
+
 py::dict TrackArmForPython(const Array& tu, const Array& gu, const Array& au, const Array& mu,
                            const Array& tf, const Array& gf, const Array& af, const Array& mf,
-                           const std::string& variant, double upper_length_m,
-                           double fore_length_m) {
+                           const std::string& variant, double upper_length_m, double fore_length_m,
+                           const std::string& gyro_samples) {
   std::optional<tracker::ArmTrackerParams> params = tracker::ArmTrackerVariant(variant);
   if (!params)
     throw std::invalid_argument("variant " + variant +
@@ -142,6 +152,9 @@ py::dict TrackArmForPython(const Array& tu, const Array& gu, const Array& au, co
       throw std::invalid_argument("segment lengths must be in (0, 2] m");
   params->geometry.upper_length_m = upper_length_m;
   params->geometry.fore_length_m = fore_length_m;
+  const tracker::GyroSamples samples = GyroSamplesOf(gyro_samples);
+  for (tracker::SegmentFilterParams* seg : {&params->upper, &params->fore})
+    if (auto* q = std::get_if<tracker::QuatFilterParams>(seg)) q->gyro_samples = samples;
   std::vector<tracker::ImuSample> upper = Samples("upper", tu, gu, au, mu);
   std::vector<tracker::ImuSample> fore = Samples("fore", tf, gf, af, mf);
   std::vector<double> v;
@@ -156,50 +169,72 @@ py::dict TrackArmForPython(const Array& tu, const Array& gu, const Array& au, co
   return Table(sim::ArmColumns(), v);
 }
 
-template <class Filter>
-std::vector<double> RunFilter(Filter filter, const std::vector<tracker::ImuSample>& s, bool enu) {
+// rows t_s, qw, qx, qy, qz (w ≥ 0) from sensor → NED per sample (NaN: no estimate)
+std::vector<double> QuatRows(const std::vector<tracker::ImuSample>& s,
+                             const std::vector<Eigen::Quaterniond>& q_ned, bool enu) {
   std::vector<double> q;
   q.reserve(s.size() * 5);
-  for (const auto& x : s) {
-    filter.Update(x);
-    q.push_back(x.t_s);
-    if (!filter.state().initialised) {
-      for (int k = 0; k < 4; ++k) q.push_back(std::nan(""));
-      continue;
-    }
-    Eigen::Quaterniond r = filter.q_world_sensor();
-    if (enu) r = sim::QuatEnuFromNed() * r;
+  for (std::size_t i = 0; i < s.size(); ++i) {
+    q.push_back(s[i].t_s);
+    Eigen::Quaterniond r = q_ned[i];
+    if (enu && !std::isnan(r.w())) r = sim::QuatEnuFromNed() * r;
     const double sign = r.w() < 0.0 ? -1.0 : 1.0;
     for (double c : {r.w(), r.x(), r.y(), r.z()}) q.push_back(sign * c);
   }
   return q;
 }
 
+template <class Filter>
+std::vector<Eigen::Quaterniond> RunFilter(Filter filter, const std::vector<tracker::ImuSample>& s) {
+  const double nan = std::nan("");
+  std::vector<Eigen::Quaterniond> q;
+  q.reserve(s.size());
+  for (const auto& x : s) {
+    filter.Update(x);
+    q.push_back(filter.state().initialised ? filter.q_world_sensor()
+                                           : Eigen::Quaterniond(nan, nan, nan, nan));
+  }
+  return q;
+}
+
 py::dict FilterForPython(const Array& t, const Array& gyr, const Array& acc,
-                         const std::optional<Array>& mag, const std::string& filter, bool enu) {
+                         const std::optional<Array>& mag, const std::string& filter, bool enu,
+                         const std::string& gyro_samples, bool offline,
+                         const std::string& offline_heading) {
+  const tracker::GyroSamples samples_kind = GyroSamplesOf(gyro_samples);
   std::vector<tracker::ImuSample> s = Samples("imu", t, gyr, acc, mag);
   if (filter != "quat" && filter != "euler" && filter != "euler_paper")
     throw std::invalid_argument("filter " + filter + ": unknown (known: quat, euler, euler_paper)");
   if (!mag && filter != "quat")
     throw std::invalid_argument("filter " + filter + ": needs mag (only quat runs without one)");
-  std::vector<double> q;
+  if (offline && filter != "quat")
+    throw std::invalid_argument("offline smooths the quat filter; filter " + filter +
+                                " has no offline form");
+  tracker::OfflineHeading heading = tracker::OfflineHeading::kForward;
+  if (!tracker::OfflineHeadingFromString(offline_heading, heading)) {
+    throw std::invalid_argument("offline_heading " + offline_heading +
+                                ": unknown (known: forward, smoothed)");
+  }
+  std::vector<Eigen::Quaterniond> q;
   {
     py::gil_scoped_release release;
     CheckUnits("imu", s);
     if (filter == "quat") {
       tracker::QuatFilterParams p;
       p.use_mag = mag.has_value();
-      q = RunFilter(tracker::QuatFilter(p), s, enu);
+      p.gyro_samples = samples_kind;
+      q = offline ? tracker::SmoothOrientation(p, s, heading)
+                  : RunFilter(tracker::QuatFilter(p), s);
     } else {
       tracker::EulerKfParams p;
       if (filter == "euler_paper") {
         p.heading = tracker::HeadingMode::kPaper;
         p.integration = tracker::GyroIntegration::kFirstOrder;
       }
-      q = RunFilter(tracker::EulerKf(p), s, enu);
+      q = RunFilter(tracker::EulerKf(p), s);
     }
   }
-  return Table({"t_s", "qw", "qx", "qy", "qz"}, q);
+  return Table({"t_s", "qw", "qx", "qy", "qz"}, QuatRows(s, q, enu));
 }
 
 }  // namespace
@@ -241,9 +276,10 @@ PYBIND11_MODULE(_armsim, m) {
   m.def("track_arm", &TrackArmForPython, py::arg("t_upper"), py::arg("gyr_upper"),
         py::arg("acc_upper"), py::arg("mag_upper"), py::arg("t_fore"), py::arg("gyr_fore"),
         py::arg("acc_fore"), py::arg("mag_fore"), py::arg("variant"), py::arg("upper_length_m"),
-        py::arg("fore_length_m"));
+        py::arg("fore_length_m"), py::arg("gyro_samples"));
   m.def("filter", &FilterForPython, py::arg("t"), py::arg("gyr"), py::arg("acc"),
-        py::arg("mag").none(true), py::arg("filter"), py::arg("enu"));
+        py::arg("mag").none(true), py::arg("filter"), py::arg("enu"), py::arg("gyro_samples"),
+        py::arg("offline"), py::arg("offline_heading"));
   m.def("imu_columns", [] { return sim::ImuColumns(); });
   m.def("timeseries_columns", [] { return sim::TimeseriesColumns(); });
   m.def("arm_columns", [] { return sim::ArmColumns(); });

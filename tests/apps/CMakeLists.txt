@@ -26,19 +26,40 @@ add_test(NAME apps.track_cli
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/track_cli_test.sh $<TARGET_FILE:armsim> ${PROJECT_SOURCE_DIR})
 set_tests_properties(apps.track_cli PROPERTIES TIMEOUT 300 LABELS cli)
 
-# BROAD (docs/accuracy.md): total RMSE per trial and mean, BROAD's metric, with the filter armsim
-# track uses by default (the QuatFilter).
-set(ARMSIM_BROAD_MEAN 3.5)
+# BROAD (docs/accuracy.md): total RMSE per trial and mean, BROAD's metric, with armsim track's
+# defaults (the QuatFilter, interval-mean gyro samples). Regression bounds: about 1.15× each
+# trial's figure when they were set, the mean 2.1° (today 1.97°).
+set(ARMSIM_BROAD_MEAN 2.1)
 set(ARMSIM_BROAD_TRIALS
-    01_undisturbed_slow_rotation_A=2.8 06_undisturbed_fast_rotation_A=5.5
-    10_undisturbed_slow_translation_A=2.9 24_disturbed_tapping_A=2.2
-    28_disturbed_stationary_magnet_A=2.9 32_disturbed_attached_magnet_1cm=2.2)
+    01_undisturbed_slow_rotation_A=2.7 02_undisturbed_slow_rotation_B=1.8
+    06_undisturbed_fast_rotation_A=5.0 07_undisturbed_fast_rotation_B=2.0
+    09_undisturbed_fast_rotation_with_breaks_B=1.6 10_undisturbed_slow_translation_A=2.6
+    12_undisturbed_slow_translation_C=1.2 16_undisturbed_fast_translation_B=1.1
+    24_disturbed_tapping_A=1.8 26_disturbed_phone_vibration_A=2.9
+    28_disturbed_stationary_magnet_A=2.3 30_disturbed_stationary_magnet_C=3.4
+    32_disturbed_attached_magnet_1cm=2.1 34_disturbed_attached_magnet_3cm=1.7)
 set(ARMSIM_BROAD_EXCERPT 5.0)
-# the six full trials beside the source tree (../shared/data/broad): skipped where absent
+# --offline (the forward pass's heading, the smoothed inclination): the same rule, today 1.90°.
+set(ARMSIM_BROAD_OFFLINE_MEAN 1.95)
+set(ARMSIM_BROAD_OFFLINE_TRIALS
+    01_undisturbed_slow_rotation_A=2.6 02_undisturbed_slow_rotation_B=1.7
+    06_undisturbed_fast_rotation_A=5.0 07_undisturbed_fast_rotation_B=1.95
+    09_undisturbed_fast_rotation_with_breaks_B=1.55 10_undisturbed_slow_translation_A=2.6
+    12_undisturbed_slow_translation_C=1.15 16_undisturbed_fast_translation_B=1.0
+    24_disturbed_tapping_A=1.75 26_disturbed_phone_vibration_A=2.8
+    28_disturbed_stationary_magnet_A=1.8 30_disturbed_stationary_magnet_C=3.2
+    32_disturbed_attached_magnet_1cm=2.05 34_disturbed_attached_magnet_3cm=1.6)
+# the 14 full trials beside the source tree (../shared/data/broad): skipped where absent
 add_test(NAME apps.broad
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/broad_test.sh $<TARGET_FILE:armsim>
                  ${PROJECT_SOURCE_DIR}/../shared/data/broad ${ARMSIM_BROAD_MEAN} ${ARMSIM_BROAD_TRIALS})
 set_tests_properties(apps.broad PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300 LABELS "cli;broad")
+add_test(NAME apps.broad_offline
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/broad_test.sh $<TARGET_FILE:armsim>
+                 ${PROJECT_SOURCE_DIR}/../shared/data/broad ${ARMSIM_BROAD_OFFLINE_MEAN} --offline
+                 ${ARMSIM_BROAD_OFFLINE_TRIALS})
+set_tests_properties(apps.broad_offline PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300
+                     LABELS "cli;broad")
 # the committed excerpt of trial 01 (tests/data/broad/README.md): always runs, default filter
 # and EulerKf
 add_test(NAME apps.broad_excerpt

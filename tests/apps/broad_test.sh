@@ -2,10 +2,10 @@
 # `armsim track --reference` on real recordings of BROAD (Laidig et al., Data 2021, 6(7), 72; CC BY
 # 4.0; docs/accuracy.md): each trial's total RMSE (BROAD's metric, movement = 1 rows) must stay
 # within its bound, and the mean over the trials within MEAN_BOUND.
-# Usage: broad_test.sh ARMSIM DATA_DIR MEAN_BOUND_DEG [--filter NAME] TRIAL=BOUND_DEG...
-#   TRIAL is a file prefix in DATA_DIR: TRIAL_imu.csv and TRIAL_ref.csv; --filter is passed on
-#   (default: armsim track's default filter).
-# Exits 77 (CTest SKIP_RETURN_CODE) when DATA_DIR does not exist: the six full trials live in
+# Usage: broad_test.sh ARMSIM DATA_DIR MEAN_BOUND_DEG [TRACK_OPTIONS...] TRIAL=BOUND_DEG...
+#   TRIAL is a file prefix in DATA_DIR: TRIAL_imu.csv and TRIAL_ref.csv; TRACK_OPTIONS (those
+#   before the first TRIAL, e.g. --filter euler, --offline) are passed on to armsim track.
+# Exits 77 (CTest SKIP_RETURN_CODE) when DATA_DIR does not exist: the full trials live in
 # ../shared/data/broad beside the source tree, which not every checkout has.
 set -uo pipefail
 armsim=$1
@@ -13,10 +13,18 @@ data=$2
 mean_bound=$3
 shift 3
 filter=()
-if [ "${1:-}" = --filter ]; then
-  filter=(--filter "$2")
-  shift 2
-fi
+while [ $# -gt 0 ] && [ "${1#--}" != "$1" ]; do
+  case $1 in
+    --filter | --offline-heading | --gyro-samples | --mag-delay)
+      filter+=("$1" "$2")
+      shift 2
+      ;;
+    *)
+      filter+=("$1")
+      shift
+      ;;
+  esac
+done
 if [ ! -d "$data" ]; then
   echo "SKIP: BROAD data not found at $data (the full trials are in ../shared/data/broad beside the source tree)"
   exit 77
@@ -27,7 +35,7 @@ json_total() { awk '/"rmse_deg"/ { inside = 1 } inside && /"total":/ { sub(/.*: 
 
 sum=0
 n=0
-echo "armsim track ${filter[*]:-(default filter)} on $data"
+echo "armsim track ${filter[*]:-(defaults)} on $data"
 printf '%-44s %9s %9s %9s %9s\n' trial "total°" "heading°" "incl°" "bound°"
 for spec in "$@"; do
   trial=${spec%=*}

@@ -20,7 +20,8 @@ run "$armsim" track --help
 check "help exits 0" test "$rc" -eq 0
 check "help prints usage" grep -q -i "usage" "$tmp/out"
 for opt in --imu --frame --filter --calibration --reference --score-json --upper --fore \
-  --upper-length --fore-length --calibration-upper --calibration-fore --variant --quiet; do
+  --upper-length --fore-length --calibration-upper --calibration-fore --variant --quiet \
+  --gyro-samples --mag-delay --offline --offline-heading; do
   check "help names $opt" grep -q -- "$opt" "$tmp/out"
 done
 check "help documents the flag bits" grep -q "128 at rest" "$tmp/out"
@@ -59,6 +60,23 @@ check "NED orientation within 1 degree of the truth" awk_ok 'NR == FNR { if (FNR
   FNR > 1 { d = w[FNR]*$2 + x[FNR]*$3 + y[FNR]*$4 + z[FNR]*$5; if (d < 0) d = -d; if (d > 1) d = 1;
     a = 2 * atan2(sqrt(1 - d*d), d) * 57.29578; if (a > m) m = a }
   END { print "max error " m " deg" > "/dev/stderr"; exit !(m < 1.0) }' "$tmp/sq/timeseries.csv" "$tmp/ned.csv"
+# --gyro-samples: the paper square's simulated samples are instantaneous rates; read as interval
+# means they give another estimate (half a sample of lead), still within 1° here
+run "$armsim" track --imu "$tmp/sq/imu_fore.csv" --gyro-samples instantaneous -o "$tmp/inst.csv"
+check "--gyro-samples instantaneous exits 0" test "$rc" -eq 0
+check "--gyro-samples changes the estimate" test "$(md5sum <"$tmp/inst.csv")" != "$(md5sum <"$tmp/enu.csv")"
+run "$armsim" track --imu "$tmp/sq/imu_fore.csv" --gyro-samples trapezoidal -o "$tmp/bad.csv"
+check "--gyro-samples trapezoidal refused with exit 2 (got $rc)" test "$rc" -eq 2
+check "--gyro-samples error names the option (got: $err)" grep -q -- "--gyro-samples" "$tmp/err"
+# --mag-delay: a fixed delay, or estimate; out of range refused
+run "$armsim" track --imu "$tmp/sq/imu_fore.csv" --mag-delay 0.01 -o "$tmp/md.csv"
+check "--mag-delay 0.01 exits 0" test "$rc" -eq 0
+check "--mag-delay changes the estimate" test "$(md5sum <"$tmp/md.csv")" != "$(md5sum <"$tmp/enu.csv")"
+for bad in 0.5 -0.2 abc; do
+  run "$armsim" track --imu "$tmp/sq/imu_fore.csv" --mag-delay "$bad" -o "$tmp/bad.csv"
+  check "--mag-delay $bad refused with exit 2 (got $rc)" test "$rc" -eq 2
+done
+check "--mag-delay error names the range (got: $err)" grep -q "0.1" "$tmp/err"
 for f in euler euler_paper quat; do
   run "$armsim" track --imu "$tmp/sq/imu_fore.csv" --filter "$f" -o "$tmp/f_$f.csv"
   check "--filter $f exits 0" test "$rc" -eq 0
@@ -145,6 +163,9 @@ bad good "--filter: .*magic" --filter magic
 bad good "--frame: .*xyz" --frame xyz
 bad good "--upper-length is for the arm" --upper-length 0.3
 bad good "--score-json needs --reference" --score-json "$tmp/s.json"
+bad good "--offline smooths the quat filter; --filter euler has no offline form" --offline --filter euler
+bad good "--offline-heading needs --offline" --offline-heading smoothed
+bad good "--offline-heading: .*sideways" --offline --offline-heading sideways
 bad good "--imu \(one IMU\) and --upper/--fore \(arm\) cannot be combined" --upper "$tmp/good.csv"
 bad no_such "no_such\.csv: cannot open: No such file"
 run "$armsim" track -o "$tmp/x.csv"
@@ -173,6 +194,28 @@ check "score printed" grep -q "score against .*RMSE total [0-9.]*°, heading [0-
 check "score JSON at the default path" test -s "$tmp/broad01.score.json"
 check "score JSON has the RMSEs" grep -q '"inclination":' "$tmp/broad01.score.json"
 check "score JSON counts the scored samples" grep -q '"scored_samples": [1-9]' "$tmp/broad01.score.json"
+check "score JSON says online" grep -q '"offline": false' "$tmp/broad01.score.json"
+
+# --offline: one row per input row, the forward pass's time column and flags, another estimate
+# (except at the last row, where the forward estimate already has every sample), and recorded in
+# the score JSON; the arm refuses it
+for h in forward smoothed; do
+  run "$armsim" track --imu "$excerpt_imu" --reference "$excerpt_ref" -o "$tmp/off_$h.csv" \
+    --offline --offline-heading "$h"
+  check "--offline --offline-heading $h exits 0 (got $rc: $err)" test "$rc" -eq 0
+  check "--offline ($h) named in the summary" grep -q "filter quat (offline):" "$tmp/out"
+  check "--offline ($h): same rows, times and flags" test \
+    "$(cut -d, -f1,6 "$tmp/off_$h.csv" | md5sum)" = "$(cut -d, -f1,6 "$tmp/broad01.csv" | md5sum)"
+  check "--offline ($h): another estimate" test "$(md5sum <"$tmp/off_$h.csv")" != "$(md5sum <"$tmp/broad01.csv")"
+  check "--offline ($h): the last row is the forward one" test \
+    "$(tail -1 "$tmp/off_$h.csv")" = "$(tail -1 "$tmp/broad01.csv")"
+  check "--offline ($h): score JSON says so" grep -q "\"offline_heading\": \"$h\"" "$tmp/off_$h.score.json"
+done
+check "--offline-heading forward and smoothed differ" \
+  test "$(md5sum <"$tmp/off_forward.csv")" != "$(md5sum <"$tmp/off_smoothed.csv")"
+run "$armsim" track --upper "$tmp/sq/imu_upper.csv" --fore "$tmp/sq/imu_fore.csv" -o "$tmp/arm_off" --offline
+check "arm --offline exits 2 (got $rc)" test "$rc" -eq 2
+check "arm --offline: says it is for --imu (got: $err)" grep -q -- "--offline is for --imu" "$tmp/err"
 
 # --calibration: a known accelerometer error a_m = K a + b (g) put on the clean recording and
 # taken off again gives the clean result

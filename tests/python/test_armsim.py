@@ -220,6 +220,25 @@ class TrackTest(Scratch):
                     np.testing.assert_allclose(q[name][ok], values[ok, j], rtol=0, atol=2e-9,
                                                err_msg=f"{flt} {frame} {name}")
 
+    def test_orientation_offline_equals_armsim_track_offline(self):
+        imu_csv = os.path.join(self.run_dir, "imu_upper.csv")
+        online = armsim.orientation(self.parts.imu("upper"))
+        for heading in ("forward", "smoothed"):
+            out = os.path.join(self.tmp, f"q_offline_{heading}.csv")
+            cli("track", "--imu", imu_csv, "--offline", "--offline-heading", heading, "-o", out,
+                "-q")
+            header, values = read_csv(out)
+            q = armsim.orientation(self.parts.imu("upper"), offline=True, offline_heading=heading)
+            for j, name in enumerate(header[:5]):
+                np.testing.assert_allclose(q[name], values[:, j], rtol=0, atol=2e-9,
+                                           err_msg=f"offline {heading} {name}")
+            self.assertFalse(np.array_equal(q["qw"], online["qw"]))
+        with self.assertRaises(ValueError) as e:
+            armsim.orientation(self.parts.imu("upper"), filter="euler", offline=True)
+        self.assertIn("offline", str(e.exception))
+        with self.assertRaises(ValueError):
+            armsim.orientation(self.parts.imu("upper"), offline=True, offline_heading="up")
+
     def test_orientation_without_magnetometer(self):
         up = self.parts.imu("upper")
         six = {k: up[k] for k in up.dtype.names if not k.startswith("mag")}

@@ -1,6 +1,7 @@
 armsim_test(tracker_rotation_test SOURCES rotation_test.cc LIBS armsim::tracker)
 armsim_test(tracker_euler_kf_test SOURCES euler_kf_test.cc LIBS armsim::tracker)
 armsim_test(tracker_quat_filter_test SOURCES quat_filter_test.cc LIBS armsim::tracker)
+armsim_test(tracker_mag_delay_test SOURCES mag_delay_test.cc LIBS armsim::tracker)
 armsim_test(tracker_arm_kinematics_test SOURCES arm_kinematics_test.cc LIBS armsim::tracker)
 armsim_test(tracker_arm_pipeline_test SOURCES arm_pipeline_test.cc LIBS armsim::tracker)
 armsim_test(tracker_orientation_smoother_test SOURCES orientation_smoother_test.cc LIBS armsim::tracker)
@@ -13,3 +14,4 @@ armsim_test(tracker_triad_alignment_test SOURCES triad_alignment_test.cc LIBS ar
 armsim_test(tracker_sample_health_test SOURCES sample_health_test.cc LIBS armsim::tracker)
 armsim_test(tracker_param_error_test SOURCES param_error_test.cc LIBS armsim::tracker)
 armsim_test(tracker_variants_test SOURCES variants_test.cc LIBS armsim::tracker)
+armsim_test(tracker_quat_smoother_test SOURCES quat_smoother_test.cc LIBS armsim::tracker)

@@ -14,14 +14,13 @@
 #include <vector>
 
 #include "count_allocations.h"  // g_allocations
+#include "quat_synthetic.h"
 #include "tracker/rotation.h"
 
 namespace armsim::tracker {
 namespace {
 
-constexpr double kGravity_mps2 = 9.80665;
-constexpr double kFieldNorth_uT = 27.6;  // horizontal component H, NED x
-constexpr double kFieldDown_uT = 44.1;   // vertical component V, NED z (dip 58°)
+using namespace quat_synthetic;  // NOLINT: the test's vocabulary
 
 constexpr double kClosedFormTol_rad = 1e-12;  // ideal signals, a few trig calls of rounding
 // ideal signals over 1000 steps: each step's corrections are rounding-sized.
@@ -29,14 +28,6 @@ constexpr double kIntegrationTol_rad = 1e-9;
 
 double AngleBetween(const Eigen::Quaterniond& a, const Eigen::Quaterniond& b) {
   return a.normalized().angularDistance(b.normalized());
-}
-
-Eigen::Quaterniond Quat(double roll_deg, double pitch_deg, double yaw_deg) {
-  EulerZyx e;
-  e.roll_rad = roll_deg * kRadPerDeg;
-  e.pitch_rad = pitch_deg * kRadPerDeg;
-  e.yaw_rad = yaw_deg * kRadPerDeg;
-  return QuatFromEuler(e);
 }
 
 // heading and inclination parts of the error, as BROAD splits them (world vertical = NED z).
@@ -54,87 +45,6 @@ double SignedHeadingError(const Eigen::Quaterniond& q_est, const Eigen::Quaterni
   if (e.w() < 0.0) e.coeffs() *= -1.0;
   return 2.0 * std::atan2(e.z(), e.w());
 }
-
-const Eigen::Vector3d kField_uT(kFieldNorth_uT, 0.0, kFieldDown_uT);
-
-// ideal readings of a sensor at q_world_sensor: specific force Rᵀ·(0,0,−g), field Rᵀ·(H,0,V).
-ImuSample IdealSample(const Eigen::Quaterniond& q_world_sensor, double t_s,
-                      const Eigen::Vector3d& gyr_radps = Eigen::Vector3d::Zero(),
-                      const Eigen::Vector3d& field_world_uT = kField_uT) {
-  const Eigen::Quaterniond q_sensor_world = q_world_sensor.normalized().conjugate();
-  ImuSample s;
-  s.t_s = t_s;
-  s.gyr_radps = gyr_radps;
-  s.acc_mps2 = q_sensor_world * Eigen::Vector3d(0.0, 0.0, -kGravity_mps2);
-  s.mag_uT = q_sensor_world * field_world_uT;
-  return s;
-}
-
-// a smoothly varying body rate that sweeps the sensor through most orientations.
-Eigen::Vector3d RichRate(double t_s) {
-  return Eigen::Vector3d(0.9 * std::sin(0.50 * t_s), 0.7 * std::sin(0.31 * t_s + 1.0),
-                         1.1 * std::cos(0.23 * t_s));
-}
-
-struct Recording {
-  std::vector<ImuSample> samples;
-  std::vector<Eigen::Quaterniond> truth;  // q_world_sensor at each sample
-};
-
-struct SimOptions {
-  double rate_hz = 100.0;
-  double duration_s = 60.0;
-  Eigen::Quaterniond q0 = Quat(10.0, -20.0, 30.0);
-  Eigen::Vector3d (*rate)(double) = RichRate;
-  Eigen::Vector3d gyr_bias_radps = Eigen::Vector3d::Zero();
-  double gyr_noise_radps = 0.0;
-  double acc_noise_mps2 = 0.0;
-  double mag_noise_uT = 0.0;
-  double lin_acc_mps2 = 0.0;  // amplitude of a world-frame sinusoidal linear acceleration
-  Eigen::Vector3d hard_iron_uT = Eigen::Vector3d::Zero();
-  double hard_iron_from_s = 0.0;
-  double hard_iron_until_s = 1e9;
-  unsigned seed = 1;
-};
-
-// the truth is integrated in 20 exact sub-steps per sample, so the filter's own trapezoidal step
-// is not the reference.
-Recording Simulate(const SimOptions& o) {
-  Recording rec;
-  std::mt19937 rng(o.seed);
-  std::normal_distribution<double> n01(0.0, 1.0);
-  // the explicit return type keeps the product from being a lazy expression over a temporary.
-  const auto noise = [&](double sigma) -> Eigen::Vector3d {
-    return Eigen::Vector3d(n01(rng), n01(rng), n01(rng)) * sigma;
-  };
-  const double dt_s = 1.0 / o.rate_hz;
-  const int steps = static_cast<int>(o.duration_s * o.rate_hz);
-  constexpr int kSub = 20;
-  Eigen::Quaterniond q = o.q0;
-  for (int k = 0; k <= steps; ++k) {
-    const double t_s = k * dt_s;
-    if (k > 0) {
-      for (int j = 0; j < kSub; ++j) {
-        const double tm_s = t_s - dt_s + (j + 0.5) * dt_s / kSub;
-        q = (q * QuatFromRotationVector(o.rate(tm_s) * (dt_s / kSub))).normalized();
-      }
-    }
-    const Eigen::Vector3d lin_world_mps2 =
-        o.lin_acc_mps2 *
-        Eigen::Vector3d(std::sin(2.1 * t_s), std::cos(1.7 * t_s), 0.5 * std::sin(2.9 * t_s));
-    ImuSample s = IdealSample(q, t_s, o.rate(t_s) + o.gyr_bias_radps);
-    s.acc_mps2 += q.conjugate() * lin_world_mps2;
-    if (t_s >= o.hard_iron_from_s && t_s < o.hard_iron_until_s) s.mag_uT += o.hard_iron_uT;
-    s.gyr_radps += noise(o.gyr_noise_radps);
-    s.acc_mps2 += noise(o.acc_noise_mps2);
-    s.mag_uT += noise(o.mag_noise_uT);
-    rec.samples.push_back(s);
-    rec.truth.push_back(q);
-  }
-  return rec;
-}
-
-Eigen::Vector3d ZeroRate(double) { return Eigen::Vector3d::Zero(); }
 
 std::string ThrownMessage(const QuatFilterParams& params) {
   try {
@@ -178,6 +88,7 @@ TEST(QuatFilterParamsTest, ValidateNamesTheField) {
       {"hard_iron_step_rad", &QuatFilterParams::hard_iron_step_rad, 0.0},
       {"hard_iron_min_spread", &QuatFilterParams::hard_iron_min_spread, 1.5},
       {"hard_iron_max_rms_uT", &QuatFilterParams::hard_iron_max_rms_uT, -2.0},
+      {"mag_delay_s", &QuatFilterParams::mag_delay_s, 0.2},
       {"rest_gyro_radps", &QuatFilterParams::rest_gyro_radps, 0.0},
       {"rest_acc_mps2", &QuatFilterParams::rest_acc_mps2, nan},
       {"rest_min_s", &QuatFilterParams::rest_min_s, -1.0},
@@ -237,6 +148,95 @@ TEST(QuatFilterTest, ConstantRateMatchesClosedForm) {
     EXPECT_LE(f.state().gyr_bias_radps.norm(), kIntegrationTol_rad) << rate_hz;
     EXPECT_EQ(f.state().rest_samples, 0u);
   }
+}
+
+// A turn about a fixed axis at a rate growing linearly, θ(t) = a·t + c·t²/2, sampled both ways:
+// the rate at each time stamp, and the mean rate over the interval ending at it. Each convention
+// integrates its own samples exactly (a linear rate's trapezoid is exact, and so is the interval
+// mean's rectangle); read the other way, a sample is half a step off in time and the estimate
+// lags or leads.
+TEST(QuatFilterTest, GyroSamplesInstantaneousOrIntervalMeanEachExact) {
+  const Eigen::Vector3d axis = Eigen::Vector3d(0.4, -0.7, 1.1).normalized();
+  const double a = 0.3, c = 0.2;  // rad/s, rad/s²
+  const Eigen::Quaterniond q0 = Quat(20.0, 35.0, -70.0);
+  auto theta = [&](double t) { return a * t + 0.5 * c * t * t; };
+  const double rate_hz = 100.0;
+  const int steps = 1000;
+  for (const GyroSamples samples : {GyroSamples::kInstantaneous, GyroSamples::kIntervalMean}) {
+    for (const GyroSamples read_as : {GyroSamples::kInstantaneous, GyroSamples::kIntervalMean}) {
+      QuatFilterParams p;
+      p.gyro_samples = read_as;
+      QuatFilter f(p);
+      for (int k = 0; k <= steps; ++k) {
+        const double t = k / rate_hz, t_prev = (k - 1) / rate_hz;
+        const double w = samples == GyroSamples::kInstantaneous
+                             ? a + c * t
+                             : (theta(t) - theta(t_prev)) * rate_hz;  // the interval's mean
+        f.Update(IdealSample(q0 * QuatFromRotationVector(axis * theta(t)), t, axis * w));
+      }
+      const Eigen::Quaterniond q_true = q0 * QuatFromRotationVector(axis * theta(steps / rate_hz));
+      const double err = AngleBetween(f.q_world_sensor(), q_true);
+      if (samples == read_as)
+        EXPECT_LE(err, kIntegrationTol_rad) << GyroSamplesName(samples);
+      else  // the ideal acc and mag pull it back, but not all the way
+        EXPECT_GE(err, 1e3 * kIntegrationTol_rad)
+            << GyroSamplesName(samples) << " read as " << GyroSamplesName(read_as);
+    }
+  }
+}
+
+TEST(QuatFilterTest, GyroSamplesNamesRoundTrip) {
+  for (const GyroSamples g : {GyroSamples::kInstantaneous, GyroSamples::kIntervalMean}) {
+    GyroSamples back =
+        g == GyroSamples::kInstantaneous ? GyroSamples::kIntervalMean : GyroSamples::kInstantaneous;
+    EXPECT_TRUE(GyroSamplesFromString(GyroSamplesName(g), back));
+    EXPECT_EQ(back, g);
+  }
+  GyroSamples unchanged = GyroSamples::kIntervalMean;
+  EXPECT_FALSE(GyroSamplesFromString("trapezoidal", unchanged));
+  EXPECT_EQ(unchanged, GyroSamples::kIntervalMean);
+  QuatFilterParams bad;
+  bad.gyro_samples = static_cast<GyroSamples>(7);
+  EXPECT_THROW(bad.Validate(), std::invalid_argument);
+}
+
+// A sensor turning steadily about a tilted axis whose magnetometer samples the field 12 ms late:
+// the field it reads is turned by ω·δ (2° about the vertical here), and the heading follows it.
+// Estimated (or given) the delay, each field sample is turned back and the heading error shrinks;
+// the estimate finds the 12 ms.
+TEST(QuatFilterTest, MagDelayEstimatedAndCompensated) {
+  const Eigen::Vector3d axis = Eigen::Vector3d(0.3, -0.4, 0.9).normalized();
+  const Eigen::Quaterniond q0 = Quat(5.0, -10.0, 40.0);
+  auto theta = [](double t) { return 3.0 * t + 0.5 * std::sin(2 * kPi * 0.5 * t); };
+  auto rate = [](double t) { return 3.0 + 0.5 * 2 * kPi * 0.5 * std::cos(2 * kPi * 0.5 * t); };
+  auto truth = [&](double t) { return q0 * QuatFromRotationVector(axis * theta(t)); };
+  const double delay_s = 0.012, rate_hz = 200.0, seconds = 60.0;
+  struct Run {
+    double heading_rms_rad;
+    double delay_s;
+  };
+  auto run = [&](bool estimate, double fixed_s) {
+    QuatFilterParams p;
+    p.estimate_mag_delay = estimate;
+    p.mag_delay_s = fixed_s;
+    QuatFilter f(p);
+    double sum = 0.0;
+    int n = 0;
+    for (int k = 0; k <= seconds * rate_hz; ++k) {
+      const double t = k / rate_hz;
+      ImuSample s = IdealSample(truth(t), t, axis * rate(t));
+      s.mag_uT = truth(t - delay_s).conjugate() * kField_uT;  // sampled late
+      f.Update(s);
+      if (t > seconds / 2) sum += std::pow(Error(f, truth(t)).heading_rad, 2), ++n;
+    }
+    return Run{std::sqrt(sum / n), f.state().mag_delay.delay_s()};
+  };
+  const Run as_sampled = run(false, 0.0), estimated = run(true, 0.0), told = run(false, delay_s);
+  EXPECT_NEAR(estimated.delay_s, delay_s, 1e-3);
+  EXPECT_EQ(as_sampled.delay_s, 0.0);
+  // as sampled 0.40°; estimated 0.12° (the estimate settles over the first half); told 0.001°
+  EXPECT_GT(as_sampled.heading_rms_rad, 2.0 * estimated.heading_rms_rad);
+  EXPECT_GT(as_sampled.heading_rms_rad, 100.0 * told.heading_rms_rad);
 }
 
 TEST(QuatFilterTest, StaticBiasIsLearnedAtRestAndHeadingStopsDrifting) {
@@ -554,6 +554,41 @@ TEST(QuatFilterTest, ReverseTimeRetracesTheRecordingBackwards) {
   EXPECT_EQ(f.state().t_s, rec.samples.front().t_s);
   EXPECT_LE((f.state().gyr_bias_radps - o.gyr_bias_radps).norm(), 1e-4);
   EXPECT_LE(AngleBetween(f.q_world_sensor(), rec.truth.front()), 1e-4);
+}
+
+// Interval-mean samples backwards: the interval just left is covered by the previous sample fed
+// (the later in time), so a backward pass over exact interval means is exact too: at every
+// sample it is where the turn was (the growing-rate turn of the test above).
+TEST(QuatFilterTest, ReverseTimeRetracesIntervalMeanSamples) {
+  const Eigen::Vector3d axis = Eigen::Vector3d(-0.2, 0.9, 0.3).normalized();
+  const double a = -0.4, c = 0.3;  // rad/s, rad/s²
+  const Eigen::Quaterniond q0 = Quat(-15.0, 25.0, 110.0);
+  auto theta = [&](double t) { return a * t + 0.5 * c * t * t; };
+  auto truth = [&](double t) { return q0 * QuatFromRotationVector(axis * theta(t)); };
+  const double rate_hz = 100.0;
+  const int steps = 500;
+  std::vector<ImuSample> rec;
+  for (int k = 0; k <= steps; ++k) {
+    const double t = k / rate_hz;
+    rec.push_back(IdealSample(truth(t), t, axis * (theta(t) - theta(t - 1 / rate_hz)) * rate_hz));
+  }
+  QuatFilterParams params;
+  params.gyro_samples = GyroSamples::kIntervalMean;
+  QuatFilter f(params);
+  for (const ImuSample& s : rec) f.Update(s);
+  f.ReverseTime();
+  EXPECT_TRUE(f.state().time_reversed);
+  double worst = 0.0;
+  for (std::size_t i = rec.size() - 1; i-- > 0;) {
+    ImuSample s = rec[i];
+    s.t_s = -s.t_s;
+    s.gyr_radps = -s.gyr_radps;
+    f.Update(s);
+    worst = std::max(worst, AngleBetween(f.q_world_sensor(), truth(rec[i].t_s)));
+  }
+  EXPECT_LE(worst, kIntegrationTol_rad);
+  f.ReverseTime();
+  EXPECT_FALSE(f.state().time_reversed);
 }
 
 TEST(QuatFilterTest, WarmStartLearnsTheBiasFromTheHead) {

@@ -20,6 +20,8 @@ using Vec6 = Eigen::Matrix<double, 6, 1>;
 
 // a vector shorter than this carries no direction (acc in m/s², mag in µT).
 constexpr double kMinNorm = 1e-9;
+// the magnetometer delay estimator's window, memory and prior (tracker/mag_delay.h)
+constexpr MagDelayEstimator::Settings kMagDelaySettings{};
 // error-state layout: δθ (world frame) then δb (sensor frame).
 constexpr int kTheta = 0;
 constexpr int kBias = 3;
@@ -80,9 +82,26 @@ FieldLook Look(const Eigen::Quaterniond& q_world_sensor, const Eigen::Vector3d& 
 
 }  // namespace
 
+const char* GyroSamplesName(GyroSamples g) {
+  return g == GyroSamples::kIntervalMean ? "interval_mean" : "instantaneous";
+}
+
+bool GyroSamplesFromString(std::string_view name, GyroSamples& out) {
+  for (GyroSamples g : {GyroSamples::kInstantaneous, GyroSamples::kIntervalMean}) {
+    if (name == GyroSamplesName(g)) {
+      out = g;
+      return true;
+    }
+  }
+  return false;
+}
+
 void QuatFilterParams::Validate() const {
   const ParamCheck check("QuatFilterParams");
   check.Positive("gravity_mps2", gravity_mps2);
+  check.Require(
+      gyro_samples == GyroSamples::kInstantaneous || gyro_samples == GyroSamples::kIntervalMean,
+      "gyro_samples", "must be kInstantaneous or kIntervalMean", static_cast<double>(gyro_samples));
   check.Positive("gyro_noise_radps", gyro_noise_radps);
   check.NonNegative("gyro_scale_noise", gyro_scale_noise);
   check.Positive("gyro_bias_walk_radps2", gyro_bias_walk_radps2);
@@ -109,29 +128,58 @@ void QuatFilterParams::Validate() const {
   check.NonNegative("rest_min_s", rest_min_s);
   check.Positive("rest_bias_noise_radps", rest_bias_noise_radps);
   check.Positive("max_gap_s", max_gap_s);
+  check.Require(std::isfinite(mag_delay_s) && std::abs(mag_delay_s) <= 0.1, "mag_delay_s",
+                "must be in [-0.1, 0.1] s", mag_delay_s);
 }
 
 QuatFilter::QuatFilter(const QuatFilterParams& params) : params_(params) { params_.Validate(); }
 
-void QuatFilter::Update(const ImuSample& sample) {
+void QuatFilter::Update(const ImuSample& sample) { Step(sample, nullptr); }
+
+bool QuatFilter::Update(const ImuSample& sample, QuatFilterStep& step) {
+  return Step(sample, &step);
+}
+
+bool QuatFilter::Step(const ImuSample& sample, QuatFilterStep* step) {
   if (!IsFinite(sample) || (state_.initialised && !(sample.t_s > state_.t_s))) {
     ++state_.rejected;
-    return;
+    return false;
   }
   const double dt_s = sample.t_s - state_.t_s;
   if (!state_.initialised || dt_s > params_.max_gap_s) {
     Initialise(sample);
+    if (step != nullptr) step->linked = false;
   } else {
     Predict(sample.gyr_radps, dt_s);
+    if (step != nullptr) {
+      step->linked = true;
+      step->dt_s = dt_s;
+      step->q_pred = state_.q_world_sensor;
+      step->b_pred = state_.gyr_bias_radps;
+      step->P_pred = state_.P;
+    }
     UpdateRest(sample, dt_s);
     UpdateAcc(sample, dt_s);
     UpdateMag(sample, dt_s);
+    if (params_.use_mag && params_.estimate_mag_delay) {
+      const QuatFilterState& st = state_;
+      const bool usable = st.mag_ref_valid && st.mag_ref_settle_left_s <= 0.0 &&
+                          !st.mag_disturbed && !st.hard_iron_in_use && !st.mag_raw_bad;
+      state_.mag_delay.Add(st.q_world_sensor, sample.mag_uT, sample.gyr_radps - st.gyr_bias_radps,
+                           sample.t_s, dt_s, usable, kMagDelaySettings);
+    }
     // the updates are symmetric in exact arithmetic; rounding is not.
     state_.P = 0.5 * (state_.P + state_.P.transpose()).eval();
   }
   state_.t_s = sample.t_s;
   state_.last_gyr_radps = sample.gyr_radps;
   ++state_.samples;
+  if (step != nullptr) {
+    step->q = state_.q_world_sensor;
+    step->b = state_.gyr_bias_radps;
+    step->P = state_.P;
+  }
+  return true;
 }
 
 void QuatFilter::Initialise(const ImuSample& sample) {
@@ -201,9 +249,15 @@ void QuatFilter::Initialise(const ImuSample& sample) {
 
 void QuatFilter::Predict(const Eigen::Vector3d& gyr_radps, double dt_s) {
   QuatFilterState& st = state_;
-  // trapezoidal: the exact rotation by the mean of the two bracketing rates, bias removed; a
-  // body-frame increment, so it multiplies q_world_sensor from the right.
-  const Eigen::Vector3d rate_radps = 0.5 * (st.last_gyr_radps + gyr_radps) - st.gyr_bias_radps;
+  // the exact rotation by the interval's rate (GyroSamples: the mean of the two bracketing
+  // samples, or the interval's own mean), bias removed; a body-frame increment, so it multiplies
+  // q_world_sensor from the right.
+  Eigen::Vector3d sample_rate_radps;
+  if (params_.gyro_samples == GyroSamples::kInstantaneous)
+    sample_rate_radps = 0.5 * (st.last_gyr_radps + gyr_radps);
+  else  // the interval's own mean: the newest sample, or backwards the one just left
+    sample_rate_radps = st.time_reversed ? st.last_gyr_radps : gyr_radps;
+  const Eigen::Vector3d rate_radps = sample_rate_radps - st.gyr_bias_radps;
   st.q_world_sensor = (st.q_world_sensor * QuatFromRotationVector(rate_radps * dt_s)).normalized();
 
   // with a global attitude error, a bias error δb turns the world frame by −R·δb·Δt:
@@ -312,7 +366,13 @@ void QuatFilter::UpdateMag(const ImuSample& sample, double dt_s) {
   st.mag_disturbed = false;
   st.hard_iron_in_use = false;
   if (!params_.use_mag) return;
-  const Eigen::Vector3d& raw_uT = sample.mag_uT;
+  // the field as it was when the gyro's sample was taken: turned back by the field's lag
+  const double delay_s = params_.estimate_mag_delay ? st.mag_delay.delay_s() : params_.mag_delay_s;
+  const Eigen::Vector3d raw_uT =
+      delay_s == 0.0 ? sample.mag_uT
+                     : Eigen::Vector3d(QuatFromRotationVector(
+                                           -delay_s * (sample.gyr_radps - st.gyr_bias_radps)) *
+                                       sample.mag_uT);
   if (!(raw_uT.norm() > kMinNorm)) return;
 
   const FieldLook raw = Look(st.q_world_sensor, raw_uT);
@@ -449,6 +509,8 @@ void QuatFilter::ReverseTime() {
   // backwards, the reading −ω = −(ω_true + b) is the rate −ω_true plus the bias −b: δb changes
   // sign with b, δθ does not, so only the cross blocks of P do.
   st.t_s = -st.t_s;
+  st.time_reversed = !st.time_reversed;
+  st.mag_delay.ReverseTime();
   st.gyr_bias_radps = -st.gyr_bias_radps;
   st.last_gyr_radps = -st.last_gyr_radps;
   st.rest_gyr_lp = -st.rest_gyr_lp;

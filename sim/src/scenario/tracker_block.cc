@@ -34,6 +34,12 @@ void GetDeg(MapReader& r, const char* key, double& out_rad) {
 // `tracker.quat:` — QuatFilterParams, the same for both IMUs (angles in degrees in files).
 void ReadQuatFilter(MapReader& r, tracker::QuatFilterParams& q) {
   r.Get("gravity_mps2", q.gravity_mps2);
+  if (r.Has("gyro_samples")) {
+    std::string samples;
+    r.Get("gyro_samples", samples);
+    r.Check(tracker::GyroSamplesFromString(samples, q.gyro_samples), "gyro_samples",
+            "unknown gyro_samples " + Quoted(samples) + " (known: instantaneous, interval_mean)");
+  }
   r.Get("gyro_noise_radps", q.gyro_noise_radps);
   r.Get("gyro_bias_walk_radps2", q.gyro_bias_walk_radps2);
   r.Get("gyro_bias_init_radps", q.gyro_bias_init_radps);
@@ -42,6 +48,8 @@ void ReadQuatFilter(MapReader& r, tracker::QuatFilterParams& q) {
   r.Get("acc_gate_mps2", q.acc_gate_mps2);
   r.Get("heading_noise_rad", q.heading_noise_rad);
   r.Get("use_mag", q.use_mag);
+  r.Get("estimate_mag_delay", q.estimate_mag_delay);
+  r.Get("mag_delay_s", q.mag_delay_s);
   r.Get("mag_norm_tol", q.mag_norm_tol);
   GetDeg(r, "mag_dip_tol_deg", q.mag_dip_tol_rad);
   r.Get("rest_gyro_radps", q.rest_gyro_radps);

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <limits>
 #include <stdexcept>
+#include <type_traits>
 #include <utility>
 
 #include "sim/calibration/calibration_run.h"
@@ -15,6 +16,7 @@
 #include "sim/model/frames.h"
 #include "tracker/euler_kf.h"
 #include "tracker/quat_filter.h"
+#include "tracker/quat_smoother.h"
 #include "tracker/rotation.h"
 #include "tracker/sample_health.h"
 
@@ -30,6 +32,12 @@ constexpr std::size_t kProgressRows = 1000000;  // a progress call per this many
 std::uint64_t AccUpdates(const tracker::EulerKfState& s) { return s.tilt_updates; }
 unsigned FilterFlags(const tracker::EulerKfState&) { return 0u; }
 std::uint64_t AccUpdates(const tracker::QuatFilterState& s) { return s.acc_updates; }
+void MagDelayOf(const tracker::EulerKf&, SingleImuResult&) {}
+void MagDelayOf(const tracker::QuatFilter& f, SingleImuResult& r) {
+  const bool estimated = f.params().estimate_mag_delay && f.params().use_mag;
+  r.mag_delay_s = estimated ? f.state().mag_delay.delay_s() : f.params().mag_delay_s;
+  r.mag_delay_sd_s = estimated ? f.state().mag_delay.sd_s() : 0.0;
+}
 unsigned FilterFlags(const tracker::QuatFilterState& s) {
   return (s.mag_disturbed ? kFlagMagDisturbed : 0u) | (s.at_rest ? kFlagAtRest : 0u);
 }
@@ -61,6 +69,56 @@ Pass TrackPass(Filter& filter, const SingleImuOptions& o, double known_median_s)
   std::size_t row = 0;
   double prev_t = 0.0;
 
+  // one output row: scored against the reference row of the same index, then formatted
+  std::size_t emitted = 0;
+  auto emit = [&](double t_s, const Eigen::Quaterniond* q_ned, unsigned flags, std::size_t line) {
+    Eigen::Quaterniond q_enu = q_nan, q_out = q_nan;
+    if (q_ned != nullptr) {
+      q_enu = QuatEnuFromNed() * *q_ned;
+      q_out = o.enu ? q_enu : *q_ned;
+    }
+    if (ref != nullptr && emitted < ref->csv.rows.size()) {
+      const ReferenceRow& r = ref->csv.rows[emitted];
+      if (!(std::abs(r.t_s - t_s) <= kReferenceTimeTol_s)) {
+        throw InputError(ref->path + ":" + std::to_string(ref->csv.lines[emitted]) + ": time " +
+                         FormatDouble(r.t_s) + " s differs from " + o.imu_path + ":" +
+                         std::to_string(line) + "'s " + FormatDouble(t_s) +
+                         " s: the reference needs one row per IMU row, at the same times (±1 µs)");
+      }
+      if (r.movement && !std::isnan(ref->q[emitted].w())) {
+        if (q_ned == nullptr) {
+          ++res.score.no_estimate;
+        } else {
+          const tracker::OrientationError e = tracker::ErrorBetween(q_enu, ref->q[emitted]);
+          ++res.score.scored;
+          res.score.sum_total += e.total_rad * e.total_rad;
+          res.score.sum_heading += e.heading_rad * e.heading_rad;
+          res.score.sum_inclination += e.inclination_rad * e.inclination_rad;
+        }
+      }
+    }
+    char* p = out.Reserve(kMaxRow);
+    p = WriteShortest(p, t_s);
+    p = WriteQuatWxyz(p, q_out);
+    *p++ = ',';
+    p = std::to_chars(p, p + 4, flags).ptr;
+    *p++ = '\n';
+    out.Advance(p);
+    ++emitted;
+  };
+
+  // offline (QuatFilter only): every accepted sample's step is kept and the rows wait for the
+  // backward pass; `step` is the index in filter_steps of the row's estimate (−1: none yet).
+  constexpr bool kSmoothable = std::is_same_v<Filter, tracker::QuatFilter>;
+  struct HeldRow {
+    double t_s;
+    unsigned flags;
+    std::size_t line;
+    std::ptrdiff_t step;
+  };
+  std::vector<HeldRow> held;
+  std::vector<tracker::QuatFilterStep> filter_steps;
+
   tracker::SampleHealth health;
   auto track = [&](ImuSample s, std::size_t line) {
     unsigned flags = res.faults.Add(health.Check(s), line);
@@ -75,7 +133,16 @@ Pass TrackPass(Filter& filter, const SingleImuOptions& o, double known_median_s)
                         head0 = state.heading_updates;
     const bool was_initialised = state.initialised;
     const double t_prev = state.t_s;
-    filter.Update(s);
+    if constexpr (kSmoothable) {
+      if (o.offline) {
+        filter_steps.emplace_back();  // filled in place: a step is 0.7 KB
+        if (!filter.Update(s, filter_steps.back())) filter_steps.pop_back();
+      } else {
+        filter.Update(s);
+      }
+    } else {
+      filter.Update(s);
+    }
     if (state.samples == accepted0) {
       flags |= kFlagNotFinite;
     } else {
@@ -87,41 +154,13 @@ Pass TrackPass(Filter& filter, const SingleImuOptions& o, double known_median_s)
       }
       flags |= FilterFlags(state);
     }
-    Eigen::Quaterniond q_enu = q_nan, q_out = q_nan;
-    if (state.initialised) {
-      const Eigen::Quaterniond q_ned = filter.q_world_sensor();
-      q_enu = QuatEnuFromNed() * q_ned;
-      q_out = o.enu ? q_enu : q_ned;
+    if (!state.initialised) flags |= kFlagNotInitialised;
+    if (kSmoothable && o.offline) {
+      held.push_back({s.t_s, flags, line, static_cast<std::ptrdiff_t>(filter_steps.size()) - 1});
     } else {
-      flags |= kFlagNotInitialised;
+      const Eigen::Quaterniond q_ned = filter.q_world_sensor();
+      emit(s.t_s, state.initialised ? &q_ned : nullptr, flags, line);
     }
-    if (ref != nullptr && row < ref->csv.rows.size()) {
-      const ReferenceRow& r = ref->csv.rows[row];
-      if (!(std::abs(r.t_s - s.t_s) <= kReferenceTimeTol_s)) {
-        throw InputError(ref->path + ":" + std::to_string(ref->csv.lines[row]) + ": time " +
-                         FormatDouble(r.t_s) + " s differs from " + o.imu_path + ":" +
-                         std::to_string(line) + "'s " + FormatDouble(s.t_s) +
-                         " s: the reference needs one row per IMU row, at the same times (±1 µs)");
-      }
-      if (r.movement && !std::isnan(ref->q[row].w())) {
-        if (!state.initialised) {
-          ++res.score.no_estimate;
-        } else {
-          const tracker::OrientationError e = tracker::ErrorBetween(q_enu, ref->q[row]);
-          ++res.score.scored;
-          res.score.sum_total += e.total_rad * e.total_rad;
-          res.score.sum_heading += e.heading_rad * e.heading_rad;
-          res.score.sum_inclination += e.inclination_rad * e.inclination_rad;
-        }
-      }
-    }
-    char* p = out.Reserve(kMaxRow);
-    p = WriteShortest(p, s.t_s);
-    p = WriteQuatWxyz(p, q_out);
-    *p++ = ',';
-    p = std::to_chars(p, p + 4, flags).ptr;
-    *p++ = '\n';
-    out.Advance(p);
     ++row;
   };
 
@@ -163,6 +202,11 @@ Pass TrackPass(Filter& filter, const SingleImuOptions& o, double known_median_s)
         [&](std::size_t rows) {  // address space only: untouched pages cost nothing
           steps.reserve(rows);
           AdviseHugePages(steps.data(), rows * sizeof(double));
+          if (kSmoothable && o.offline) {
+            held.reserve(rows);
+            filter_steps.reserve(rows);
+            AdviseHugePages(filter_steps.data(), rows * sizeof(tracker::QuatFilterStep));
+          }
           units.Reserve(rows);
         });
   } catch (const InputError&) {
@@ -196,8 +240,18 @@ Pass TrackPass(Filter& filter, const SingleImuOptions& o, double known_median_s)
   pass.gaps_consistent =
       std::none_of(steps.begin(), steps.end(), [&](double dt) { return dt > lo && !(dt > hi); });
   if (!pass.gaps_consistent) return pass;  // the output is dropped; run again with the median
+  if constexpr (kSmoothable) {
+    if (o.offline) {
+      tracker::SmoothSteps(filter_steps, filter.params().estimate_gyro_bias, o.offline_heading);
+      for (const HeldRow& h : held) {
+        const auto i = static_cast<std::size_t>(h.step);
+        emit(h.t_s, h.step >= 0 ? &filter_steps[i].q : nullptr, h.flags, h.line);
+      }
+    }
+  }
   out.Commit();
   res.bytes = out.bytes();
+  MagDelayOf(filter, res);
   return pass;
 }
 
@@ -268,7 +322,7 @@ SingleImuResult TrackSingleImu(const SingleImuOptions& o) {
     }
     return TrackExact(tracker::EulerKf(params), o);
   }
-  if (o.filter == "quat") return TrackExact(tracker::QuatFilter(tracker::QuatFilterParams{}), o);
+  if (o.filter == "quat") return TrackExact(tracker::QuatFilter(o.quat), o);
   throw InputError("--filter " + o.filter + ": unknown (known: quat, euler, euler_paper)");
 }
 
@@ -279,6 +333,16 @@ nlohmann::json SingleImuScoreJson(const SingleImuOptions& o, const SingleImuResu
   j["imu"] = o.imu_path;
   j["reference"] = o.reference != nullptr ? o.reference->path : std::string();
   j["filter"] = o.filter;
+  if (o.filter == "quat") {
+    j["gyro_samples"] = tracker::GyroSamplesName(o.quat.gyro_samples);
+    j["mag_delay_s"] = res.mag_delay_s;
+    j["mag_delay_sd_s"] = res.mag_delay_sd_s;
+    j["mag_delay_estimated"] = o.quat.estimate_mag_delay && o.quat.use_mag;
+    j["offline"] = o.offline;
+    j["offline_heading"] = o.offline
+                               ? nlohmann::json(tracker::OfflineHeadingName(o.offline_heading))
+                               : nlohmann::json();
+  }
   j["calibration"] = calibration_path.empty() ? nlohmann::json() : nlohmann::json(calibration_path);
   j["metric"] =
       "BROAD (Laidig et al. 2021): q_err = q_est * q_ref^-1 in ENU; total = 2 acos|w|, heading = "

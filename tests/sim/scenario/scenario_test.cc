@@ -96,6 +96,8 @@ TEST_F(ScenarioFile, ParamErrorsNameTheKeyInItsUnit) {
                 "--set tracker.constraints.carrying_tol_deg: must be >= 0 (got -1°)"},
            Case{"tracker.quat.mag_norm_tol=2",
                 "--set tracker.quat.mag_norm_tol: must be in (0, 1) (got 2)"},
+           Case{"tracker.quat.mag_delay_s=0.5",
+                "--set tracker.quat.mag_delay_s: must be in [-0.1, 0.1] s (got 0.5)"},
        }) {
     SCOPED_TRACE(c.set);
     try {
@@ -127,6 +129,23 @@ TEST_F(ScenarioFile, ArmsimVariantDefaultsAndOverrides) {
   EXPECT_DOUBLE_EQ(std::get<tracker::QuatFilterParams>(off.tracker.params.upper).mag_ref_settle_s,
                    1.0);
   EXPECT_DOUBLE_EQ(std::get<tracker::QuatFilterParams>(off.tracker.params.fore).acc_lp_tau_s, 1.0);
+  // the harness's signals are instantaneous rates, and its magnetometers have no lag
+  EXPECT_EQ(std::get<tracker::QuatFilterParams>(p.upper).gyro_samples,
+            tracker::GyroSamples::kInstantaneous);
+  EXPECT_FALSE(std::get<tracker::QuatFilterParams>(p.upper).estimate_mag_delay);
+  const Scenario timing = LoadScenario(
+      Write(std::string(kMinimal) + "tracker: {variant: armsim}\n"),
+      {"tracker.quat.gyro_samples=interval_mean", "tracker.quat.estimate_mag_delay=true"});
+  for (const auto* seg : {&timing.tracker.params.upper, &timing.tracker.params.fore}) {
+    EXPECT_EQ(std::get<tracker::QuatFilterParams>(*seg).gyro_samples,
+              tracker::GyroSamples::kIntervalMean);
+    EXPECT_TRUE(std::get<tracker::QuatFilterParams>(*seg).estimate_mag_delay);
+  }
+  EXPECT_NE(ErrorOf(std::string(kMinimal) +
+                    "tracker: {variant: armsim, quat: {gyro_samples: trapezoidal}}\n")
+                .find("tracker.quat.gyro_samples: unknown gyro_samples 'trapezoidal' (known: "
+                      "instantaneous, interval_mean)"),
+            std::string::npos);
 
   EXPECT_NE(ErrorOf(std::string(kMinimal) + "tracker: {variant: armsim, smoothing_s: -1}\n")
                 .find("tracker.smoothing_s: must be in [0, 10] s (got -1)"),

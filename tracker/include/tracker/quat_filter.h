@@ -3,9 +3,11 @@
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 #include <cstdint>
+#include <string_view>
 #include <vector>
 
 #include "tracker/imu_sample.h"
+#include "tracker/mag_delay.h"
 
 /// armsim's own attitude filter for one IMU: a multiplicative (error-state) Kalman filter on the
 /// unit quaternion with gyro-bias estimation, tilt-compensated magnetic heading, acceleration
@@ -18,8 +20,27 @@
 /// state, apply its own correction to q, b and P, and write it back with set_state().
 namespace armsim::tracker {
 
+/// What a gyro sample is, which decides how two samples become a rotation.
+enum class GyroSamples {
+  /// the rate at the sample's time stamp (the harness's zero-phase decimated signals): the
+  /// rotation over (t_{k−1}, t_k] is by the mean of the two bracketing samples, (ω_{k−1} + ω_k)/2
+  /// (trapezoidal, second order)
+  kInstantaneous,
+  /// the mean rate over the interval that ends at its time stamp (what a part's decimation filter
+  /// delivers; its group delay is then at least half a sample): the rotation over (t_{k−1}, t_k]
+  /// is by ω_k, exact for such samples
+  kIntervalMean,
+};
+
+/// "instantaneous" | "interval_mean" (scenario files, `armsim track --gyro-samples`).
+const char* GyroSamplesName(GyroSamples g);
+/// The value of a name above; false (and `out` unchanged) for any other text.
+bool GyroSamplesFromString(std::string_view name, GyroSamples& out);
+
 struct QuatFilterParams {
   double gravity_mps2 = 9.80665;  ///< local gravity, m/s²
+  /// instantaneous for simulated signals; real recordings: kIntervalMean (armsim track's default)
+  GyroSamples gyro_samples = GyroSamples::kInstantaneous;
   // Process noise.
   double gyro_noise_radps = 0.005;  ///< σ of the rate error, rad/s (white, per sample: σ·Δt)
   /// σ of the gyro's scale/misalignment error as a fraction of the rate (0.2 %): adds
@@ -38,6 +59,13 @@ struct QuatFilterParams {
   // Magnetometer (heading only: the update never tilts the estimate).
   double heading_noise_rad = 0.10;  ///< σ of the tilt-compensated heading, rad
   bool use_mag = true;              ///< false: 6-D filter, heading on the gyro alone
+  /// estimate how far the field's samples lag the gyro's from the recording (tracker/mag_delay.h)
+  /// and read each field sample as turned back by that delay, Exp(−ω·δ)·m. false (default): use
+  /// the fixed mag_delay_s (0: the field as sampled). Off by default: on BROAD the estimate is
+  /// consistent (12–13 ms on every trial), but the compensated field then passes the disturbance
+  /// tests near a stationary magnet that the delayed one failed (docs/tracker.md).
+  bool estimate_mag_delay = false;
+  double mag_delay_s = 0.0;         ///< the fixed delay, s, when not estimated (|δ| ≤ 0.1 s)
   double mag_norm_tol = 0.10;       ///< disturbed if | |m| − reference | > tol·reference
   double mag_dip_tol_rad = 0.0873;  ///< disturbed if |dip − reference dip| > tol (5°)
   double mag_ref_tau_s = 30.0;      ///< the reference follows undisturbed samples with this τ, s
@@ -83,6 +111,9 @@ struct QuatFilterState {
   Eigen::Vector3d gyr_bias_radps = Eigen::Vector3d::Zero();            ///< sensor frame
   Eigen::Matrix<double, 6, 6> P = Eigen::Matrix<double, 6, 6>::Identity();
   Eigen::Vector3d last_gyr_radps = Eigen::Vector3d::Zero();  ///< for trapezoidal integration
+  /// fed backwards in time (ReverseTime): an interval-mean sample then belongs to the interval
+  /// after it, the one just left, so the last sample is the one that covers it
+  bool time_reversed = false;
   /// low-passed specific force in the estimated world frame; rotated with every correction, so it
   /// stays expressed in the current estimate's frame.
   Eigen::Vector3d acc_lp_world_mps2 = Eigen::Vector3d::Zero();
@@ -122,6 +153,7 @@ struct QuatFilterState {
   Eigen::Vector3d rest_acc_lp = Eigen::Vector3d::Zero();
   Eigen::Vector3d rest_mag_lp = Eigen::Vector3d::Zero();
   bool mag_disturbed = false;
+  MagDelayEstimator mag_delay;  ///< the field's lag behind the gyro (estimate_mag_delay)
   // Counters.
   std::uint64_t samples = 0;
   std::uint64_t acc_updates = 0;
@@ -132,6 +164,19 @@ struct QuatFilterState {
   std::uint64_t rejected = 0;  ///< samples ignored: non-finite values or time not increasing
 };
 
+/// One accepted sample as the fixed-interval smoother needs it (tracker/quat_smoother.h): the
+/// prediction to this sample from the previous one and the estimate after this sample's updates.
+struct QuatFilterStep {
+  bool linked = false;  ///< predicted from the previous accepted sample (false: initialised here)
+  double dt_s = 0.0;    ///< the prediction's time step (linked)
+  Eigen::Quaterniond q_pred = Eigen::Quaterniond::Identity();  ///< after Predict (linked)
+  Eigen::Vector3d b_pred = Eigen::Vector3d::Zero();
+  Eigen::Matrix<double, 6, 6> P_pred = Eigen::Matrix<double, 6, 6>::Zero();
+  Eigen::Quaterniond q = Eigen::Quaterniond::Identity();  ///< after the updates
+  Eigen::Vector3d b = Eigen::Vector3d::Zero();
+  Eigen::Matrix<double, 6, 6> P = Eigen::Matrix<double, 6, 6>::Zero();
+};
+
 class QuatFilter {
  public:
   explicit QuatFilter(const QuatFilterParams& params = {});  ///< validates params
@@ -140,6 +185,8 @@ class QuatFilter {
   /// from the accelerometer and magnetometer. Non-finite samples and samples whose time does not
   /// increase are counted in state().rejected and ignored. Does not allocate or throw.
   void Update(const ImuSample& sample);
+  /// The same, and for an accepted sample fills `step` (returns true); false for an ignored one.
+  bool Update(const ImuSample& sample, QuatFilterStep& step);
 
   /// Current orientation, sensor → world (NED).
   Eigen::Quaterniond q_world_sensor() const { return state_.q_world_sensor; }
@@ -153,6 +200,7 @@ class QuatFilter {
   void ReverseTime();
 
  private:
+  bool Step(const ImuSample& sample, QuatFilterStep* step);
   void Initialise(const ImuSample& sample);
   void Predict(const Eigen::Vector3d& gyr_radps, double dt_s);
   void UpdateRest(const ImuSample& sample, double dt_s);

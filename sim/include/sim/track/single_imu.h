@@ -3,6 +3,7 @@
 #include <Eigen/Geometry>
 #include <cstddef>
 #include <functional>
+#include <limits>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
@@ -10,6 +11,8 @@
 #include "sim/io/imu_csv.h"
 #include "sim/io/recording_checks.h"
 #include "tracker/accel_calibration.h"
+#include "tracker/quat_filter.h"
+#include "tracker/quat_smoother.h"
 
 /// One IMU's recording through an attitude filter of the tracker library, written as
 /// `t_s,qw,qx,qy,qz,flags` and optionally scored against an orientation reference with BROAD's
@@ -49,6 +52,13 @@ struct SingleImuOptions {
   const OrientationReference* reference = nullptr;         ///< scored against when given
   const tracker::AccelCalibration* calibration = nullptr;  ///< applied before the filter
   RecordingFormat format;                                  ///< --time-unit, --columns
+  /// filter "quat": its parameters (armsim track sets gyro_samples from --gyro-samples)
+  tracker::QuatFilterParams quat;
+  /// filter "quat": smooth the whole recording (tracker/quat_smoother.h) before writing: every
+  /// estimate uses the later samples too. Holds ≈ 0.7 KB per row until the end.
+  bool offline = false;
+  /// offline: what the output keeps of the smoothed heading (tracker/quat_smoother.h)
+  tracker::OfflineHeading offline_heading = tracker::OfflineHeading::kForward;
   /// called every 10^6 rows with the rows tracked so far and the seconds taken
   std::function<void(std::size_t rows, double seconds)> progress;
 };
@@ -62,15 +72,19 @@ struct SingleImuResult {
   ImuCsvReport report;
   BroadScore score;
   std::size_t bytes = 0;  ///< of OUT.csv
+  /// filter "quat": the magnetometer's lag behind the gyro at the end, estimated or fixed (s),
+  /// and its posterior σ (0 when fixed); NaN for the other filters
+  double mag_delay_s = std::numeric_limits<double>::quiet_NaN();
+  double mag_delay_sd_s = std::numeric_limits<double>::quiet_NaN();
   /// The recording's warnings (NaN/Inf rows, gaps, faulty rows), one line each.
   std::vector<std::string> Warnings(const std::string& path) const;
 };
 
-/// Tracks the recording in one streamed pass (no recording is held in memory): rows are parsed,
-/// checked, calibrated, filtered, scored and formatted a block at a time. Gaps need the whole
-/// recording's median step: when the first block's estimate of it misjudged a step, the pass is
-/// run again with the true median. Throws InputError for bad input (nothing is then written) and
-/// OutputError when OUT.csv cannot be written.
+/// Tracks the recording in one streamed pass (no recording is held in memory, unless offline):
+/// rows are parsed, checked, calibrated, filtered, scored and formatted a block at a time. Gaps
+/// need the whole recording's median step: when the first block's estimate of it misjudged a step,
+/// the pass is run again with the true median. Throws InputError for bad input (nothing is then
+/// written) and OutputError when OUT.csv cannot be written.
 SingleImuResult TrackSingleImu(const SingleImuOptions& options);
 
 /// The score file of a scored run (`--score-json`): inputs, metric, counts, RMSEs.
