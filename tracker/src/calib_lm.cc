@@ -77,7 +77,7 @@ CalibrationResult FitLm(const std::vector<Eigen::Vector3d>& pose_averages_g, con
     if (!accepted) {
       // no step lowers the cost at any damping: x is a minimum to rounding
       status = CalibStatus::kConverged;
-      why = "no descent step at any damping (minimum to rounding)";
+      why = "a minimum to rounding (no step at any damping lowers the cost)";
       break;
     }
     if (status == CalibStatus::kConverged) {
@@ -92,7 +92,12 @@ CalibrationResult FitLm(const std::vector<Eigen::Vector3d>& pose_averages_g, con
   result.objective = 2.0 * cost / n;
   result.status = std::isfinite(cost) ? status : CalibStatus::kDiverged;
   std::ostringstream msg;
-  msg << "lm (" << ToString(p) << "): " << why << " after " << iter << " iterations";
+  // a converged fit says so first: its reason must not read like a failure
+  const char* iterations = iter == 1 ? " iteration" : " iterations";
+  if (result.status == CalibStatus::kConverged)
+    msg << "lm (" << ToString(p) << "): converged after " << iter << iterations << ": " << why;
+  else
+    msg << "lm (" << ToString(p) << "): " << why << " after " << iter << iterations;
   result.message = msg.str();
   return result;
 }
