@@ -101,20 +101,42 @@ int RunCalibrate(const CalibrateCliState& st) {
   for (const auto& w : j["warnings"])
     std::fprintf(stderr, "armsim calibrate: warning: %s\n", w.get<std::string>().c_str());
   const std::size_t samples = j["samples"].get<std::size_t>();
+  const std::string status = j.value("status", "unknown");
+  const int poses = j.value("poses", 0);
+  const std::string message = j.value("message", std::string());
+  // too few or too similar poses: the recording cannot determine a calibration, which is the
+  // input's fault (exit 2, one line); nothing is written, so no file looks like a result.
+  if (status == "ill_conditioned") {
+    std::string hint;
+    if (poses == 0) {
+      hint = " (no static pose found with a " + sim::FormatNumber(st.window_s, "%g") +
+             " s window, shortest pose " + sim::FormatNumber(st.min_interval_s, "%g") +
+             " s, accelerometer σ " + sim::FormatNumber(st.acc_noise_mps2, "%g") +
+             " m/s²: for shorter holds or a noisier part give --window-s, --min-interval-s, "
+             "--acc-noise)";
+    }
+    std::fprintf(stderr,
+                 "armsim calibrate: error: %s: %zu samples, %d static poses: %s%s; no calibration "
+                 "written\n",
+                 st.csv_path.c_str(), samples, poses, message.c_str(), hint.c_str());
+    return kBadInput;
+  }
+  const bool fitted = status == "converged" || status == "iteration_cap" || status == "stalled";
   const std::string out = st.out_path.empty()
                               ? (fs::path(st.csv_path).parent_path() /
                                  (fs::path(st.csv_path).stem().string() + "_cal.json"))
                                     .string()
                               : st.out_path;
-  try {
-    sim::WriteFileAtomic(out, sim::DumpJson(j) + "\n");
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "armsim calibrate: error: %s\n", e.what());
-    return kOutputFailed;
+  if (fitted) {
+    try {
+      sim::WriteFileAtomic(out, sim::DumpJson(j) + "\n");
+    } catch (const std::exception& e) {
+      std::fprintf(stderr, "armsim calibrate: error: %s\n", e.what());
+      return kOutputFailed;
+    }
   }
-  const std::string status = j.value("status", "unknown");
   std::printf("%s: %zu samples, %d static poses, solver %s: %s\n", st.csv_path.c_str(), samples,
-              j.value("poses", 0), st.solver.c_str(), status.c_str());
+              poses, st.solver.c_str(), status.c_str());
   if (j.contains("raw") && j.contains("corrected")) {
     std::printf("  |a| raw mean %.4f g std %.4f g -> corrected mean %.4f g std %.4f g",
                 j["raw"]["mean_g"].get<double>(), j["raw"]["std_g"].get<double>(),
@@ -123,10 +145,13 @@ int RunCalibrate(const CalibrateCliState& st) {
       std::printf(" (held-out %.4f g)", j["heldout"]["std_g"].get<double>());
     std::printf("\n");
   }
-  if (j.contains("message")) std::printf("  %s\n", j["message"].get<std::string>().c_str());
+  if (!message.empty()) std::printf("  %s\n", message.c_str());
+  if (!fitted) {  // diverged: the solver's failure, not the input's
+    std::printf("no calibration written\n");
+    return kNoCalibration;
+  }
   std::printf("wrote %s\n", out.c_str());
-  const bool fitted = status == "converged" || status == "iteration_cap" || status == "stalled";
-  return fitted ? kOk : kNoCalibration;
+  return kOk;
 }
 
 }  // namespace armsim::apps

@@ -23,8 +23,9 @@ struct CalibrateCliState {
 };
 
 void AddCalibrateCommand(CLI::App& app, CalibrateCliState& state);
-/// Exit status: 0 a calibration was fitted, 1 the recording does not determine one (status
-/// ill_conditioned or diverged: the file says why), 2 bad input, 3 the output could not be written.
+/// Exit status: 0 a calibration was fitted and written, 1 the solver diverged (nothing written),
+/// 2 bad input (the recording's poses too few or too similar to determine a calibration among it:
+/// nothing written), 3 the output could not be written.
 int RunCalibrate(const CalibrateCliState& state);
 
 }  // namespace armsim::apps

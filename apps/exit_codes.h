@@ -4,8 +4,8 @@
 namespace armsim::apps {
 
 constexpr int kOk = 0;
-/// run / regress / sweep: an expectation missed (or a sweep run failed); calibrate: no
-/// calibration could be fitted from the recording.
+/// run / regress / sweep: an expectation missed (or a sweep run failed); calibrate: the solver
+/// diverged (nothing written; poses too few to fit are bad input, kBadInput).
 constexpr int kExpectFailed = 1;
 constexpr int kNoCalibration = 1;
 /// Bad input: a scenario, an option, a file (one line on stderr names file, line and field).

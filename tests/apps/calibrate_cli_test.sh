@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # `armsim calibrate` as a user meets it: a recording of scenarios/paper_calibration.yaml is fitted
 # (exit 0, status and Table 1 figures in the JSON), a recording whose poses the detector cannot
-# find says so (exit 1), bad input exits 2 with one line, an unwritable output exits 3.
+# find says so (exit 2, nothing written), a diverged solver exits 1 (nothing written), bad input
+# exits 2 with one line, an unwritable output exits 3.
 # Usage: calibrate_cli_test.sh ARMSIM SOURCE_DIR
 set -uo pipefail
 armsim=$1
@@ -23,12 +24,20 @@ check "no truth in a user's calibration" test -z "$(grep -E '"(floor_g|true|para
 run "$armsim" calibrate "$tmp/rec/imu_fore.csv" -o "$tmp/acor.json" --solver acor "${det[@]}"
 check "acor fit exits 0" test "$rc" -eq 0
 
-run "$armsim" calibrate "$tmp/rec/imu_fore.csv" -o "$tmp/none.json"
-check "default detector on 2 s holds: no calibration, exit 1" test "$rc" -eq 1
-check "says ill_conditioned" grep -q '"status": "ill_conditioned"' "$tmp/none.json"
+run "$armsim" calibrate "$tmp/rec/imu_fore.csv" -o "$tmp/none.json" --window-s 1 --min-interval-s 2.5
+check "a detector too slow for 2 s holds: exit 2 (got $rc)" test "$rc" -eq 2
+check "no poses: one line on stderr" test "$(wc -l <"$tmp/err")" -eq 1
+check "no poses: says how many it needs and what to change (got: $(cat "$tmp/err"))" \
+  grep -q "0 static poses: .*at least 9 are needed.*give --window-s, --min-interval-s, --acc-noise); no calibration written" "$tmp/err"
+check "no poses: no calibration file" test ! -e "$tmp/none.json"
+echo keep >"$tmp/kept.json"
+run "$armsim" calibrate "$tmp/rec/imu_fore.csv" -o "$tmp/kept.json" --window-s 1 --min-interval-s 2.5
+check "no poses: an existing file is left as it was" test "$(cat "$tmp/kept.json")" = keep
 run "$armsim" calibrate "$tmp/rec/imu_fore.csv" -o "$tmp/s.json" --solver aco_paper --objective signed "${det[@]}"
 check "the printed signed objective diverges: exit 1" test "$rc" -eq 1
-check "says diverged" grep -q '"status": "diverged"' "$tmp/s.json"
+check "says diverged" grep -q "solver aco_paper: diverged" "$tmp/out"
+check "diverged: says nothing was written" grep -q "no calibration written" "$tmp/out"
+check "diverged: no calibration file" test ! -e "$tmp/s.json"
 
 run "$armsim" calibrate "$tmp/missing.csv"
 check "missing file exits 2" test "$rc" -eq 2
