@@ -36,6 +36,11 @@ void AddCalibrateCommand(CLI::App& app, CalibrateCliState& st) {
       ->check(CLI::IsMember({"full12", "upper9"}));
   c->add_option("--folds", st.folds, "k of the k-fold held-out evaluation")
       ->check(CLI::Range(2, 50));
+  c->add_option("--bootstrap", st.bootstrap,
+                "Resamples of the poses refitted for the parameters' uncertainty (default 200; "
+                "0: none): σ of the upper-triangular correction and the bias in the JSON's "
+                "uncertainty block")
+      ->check(CLI::Range(0, 10000));
   c->add_option("--window-s", st.window_s, "Static detector: moving-variance window, s");
   c->add_option("--acc-noise", st.acc_noise_mps2,
                 "Static detector: accelerometer σ per sample, m/s²");
@@ -65,6 +70,7 @@ int RunCalibrate(const CalibrateCliState& st) {
     cfg.enabled = true;
     cfg.solver = st.solver;
     cfg.folds = st.folds;
+    cfg.bootstrap = st.bootstrap;
     // the option values were checked by CLI11 against the names FromString knows
     tracker::CalibObjective o{};
     if (tracker::FromString(st.objective, o)) cfg.objective = o;
@@ -84,6 +90,7 @@ int RunCalibrate(const CalibrateCliState& st) {
         {"detector.threshold_factor", "--threshold-factor"},
         {"detector.min_interval_s", "--min-interval-s"},
         {"folds", "--folds"},
+        {"bootstrap", "--bootstrap"},
         {"solver", "--solver"},
         {"objective", "--objective"},
         {"parameterisation", "--parameterisation"}};

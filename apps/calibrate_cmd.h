@@ -16,6 +16,7 @@ struct CalibrateCliState {
   std::string objective;         ///< empty: the solver's default
   std::string parameterisation;  ///< empty: the solver's default
   int folds = 5;
+  int bootstrap = 200;  ///< --bootstrap: resamples for the parameters' σ (0: none)
   double window_s = 1.0, acc_noise_mps2 = 0.03, threshold_factor = 2.0, min_interval_s = 2.0;
   std::uint64_t seed = 1;
   std::string time_unit = "s";  ///< --time-unit

@@ -19,6 +19,23 @@ set_tests_properties(apps.allan_cli PROPERTIES TIMEOUT 120 LABELS cli)
 add_test(NAME apps.calibrate_cli
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/calibrate_cli_test.sh $<TARGET_FILE:armsim> ${PROJECT_SOURCE_DIR})
 set_tests_properties(apps.calibrate_cli PROPERTIES TIMEOUT 120 LABELS cli)
+# IMU-TK's real Xsens recording (docs/calibration.md): armsim calibrate against IMU-TK's own
+# calibration of it, within the bootstrap σ; the full file beside the source tree (skipped where
+# absent) and the committed excerpt (tests/data/imu_tk, always). Standard-library Python only.
+find_package(Python3 COMPONENTS Interpreter)
+if(Python3_Interpreter_FOUND)
+  add_test(NAME apps.calibrate_imu_tk
+           COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/imu_tk_test.py
+                   $<TARGET_FILE:armsim> ${PROJECT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/../shared/data/imu_tk)
+  set_tests_properties(apps.calibrate_imu_tk PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 120
+                       LABELS "cli;calibration")
+  add_test(NAME apps.calibrate_imu_tk_excerpt
+           COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/imu_tk_test.py
+                   $<TARGET_FILE:armsim> ${PROJECT_SOURCE_DIR}
+                   --csv ${PROJECT_SOURCE_DIR}/tests/data/imu_tk/xsens_every20th.csv)
+  set_tests_properties(apps.calibrate_imu_tk_excerpt PROPERTIES TIMEOUT 120
+                       LABELS "cli;calibration")
+endif()
 
 # armsim track (docs/track.md): help, ENU/NED, flags, every bad input, atomic output, the arm
 # against a paper_square run's truth, --calibration, --reference.

@@ -21,6 +21,14 @@ check "status converged" grep -q '"status": "converged"' "$tmp/cal.json"
 check "26 poses found" grep -q '"poses": 26' "$tmp/cal.json"
 check "summary printed" grep -q "raw mean 1.05.* g -> corrected mean 1.00" "$tmp/out"
 check "no truth in a user's calibration" test -z "$(grep -E '"(floor_g|true|parameter_error)"' "$tmp/cal.json")"
+check "the poses are listed" test "$(grep -c '"t_begin_s"' "$tmp/cal.json")" -eq 26
+check "bootstrap uncertainty by default (200 resamples)" grep -q '"resamples": 200' "$tmp/cal.json"
+check "bootstrap: σ of the correction" grep -q '"C_upper_sd"' "$tmp/cal.json"
+run "$armsim" calibrate "$tmp/rec/imu_fore.csv" -o "$tmp/nob.json" --bootstrap 0 "${det[@]}"
+check "--bootstrap 0 exits 0" test "$rc" -eq 0
+check "--bootstrap 0: no uncertainty block" test -z "$(grep '"uncertainty"' "$tmp/nob.json")"
+run "$armsim" calibrate "$tmp/rec/imu_fore.csv" -o "$tmp/nob.json" --bootstrap -3 "${det[@]}"
+check "--bootstrap -3 refused, exit 2 (got $rc)" test "$rc" -eq 2
 run "$armsim" calibrate "$tmp/rec/imu_fore.csv" -o "$tmp/acor.json" --solver acor "${det[@]}"
 check "acor fit exits 0" test "$rc" -eq 0
 

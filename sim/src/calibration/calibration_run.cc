@@ -1,11 +1,13 @@
 #include "sim/calibration/calibration_run.h"
 
 #include <Eigen/LU>
+#include <algorithm>
 #include <cerrno>
 #include <chrono>
 #include <cmath>
 #include <cstring>
 #include <fstream>
+#include <random>
 #include <stdexcept>
 
 #include "sim/io/errors.h"
@@ -26,6 +28,8 @@ void CalibrationConfig::Validate() const {
                 std::string("solver lm minimises squared only (got '") +
                     (objective ? tracker::ToString(*objective) : "") + "')");
   check.Require(folds >= 2 && folds <= 50, "folds", "must be in [2, 50]", folds);
+  check.Require(bootstrap >= 0 && bootstrap <= 10000, "bootstrap", "must be in [0, 10000]",
+                bootstrap);
   check.Nested("detector", detector);
 }
 namespace {
@@ -82,6 +86,52 @@ Json MatrixJson(const Eigen::Matrix3d& m) {
 }
 Json VectorJson(const Eigen::Vector3d& v) { return Json{v.x(), v.y(), v.z()}; }
 
+// The parameters' spread over fits to resampled pose sets (Efron's bootstrap: the poses drawn
+// with replacement, as many as there are): σ of each entry of the upper-triangular correction Ĉ
+// and of b. A resample whose fit fails is counted and left out.
+Json BootstrapJson(const CalibrationConfig& cfg, const std::vector<Eigen::Vector3d>& poses,
+                   std::uint64_t seed, const tracker::AccelCalibration& fitted) {
+  std::mt19937_64 rng(seed ^ 0x9e3779b97f4a7c15ULL);
+  std::uniform_int_distribution<std::size_t> pick(0, poses.size() - 1);
+  Eigen::Matrix3d c_sum = Eigen::Matrix3d::Zero(), c_sq = Eigen::Matrix3d::Zero();
+  Eigen::Vector3d b_sum = Eigen::Vector3d::Zero(), b_sq = Eigen::Vector3d::Zero();
+  int ok = 0, failed = 0;
+  std::vector<Eigen::Vector3d> sample(poses.size());
+  for (int r = 0; r < cfg.bootstrap; ++r) {
+    for (auto& p : sample) p = poses[pick(rng)];
+    const CalibrationResult res = Fit(cfg, sample, seed + 101 + static_cast<std::uint64_t>(r));
+    if (!IsResult(res.status)) {
+      ++failed;
+      continue;
+    }
+    const Eigen::Matrix3d c = tracker::UpperTriangularCorrection(res.calibration.C);
+    c_sum += c;
+    c_sq += c.cwiseProduct(c);
+    b_sum += res.calibration.b_g;
+    b_sq += res.calibration.b_g.cwiseProduct(res.calibration.b_g);
+    ++ok;
+  }
+  Json u{{"method", "bootstrap over the poses (drawn with replacement, refitted)"},
+         {"resamples", cfg.bootstrap},
+         {"failed", failed}};
+  if (ok >= 2) {
+    const double n = ok;
+    const auto sd = [n](double sum, double sq) {
+      return std::sqrt(std::max(0.0, (sq - sum * sum / n) / (n - 1.0)));
+    };
+    Eigen::Matrix3d c_sd;
+    Eigen::Vector3d b_sd;
+    for (int i = 0; i < 3; ++i) {
+      b_sd[i] = sd(b_sum[i], b_sq[i]);
+      for (int k = 0; k < 3; ++k) c_sd(i, k) = sd(c_sum(i, k), c_sq(i, k));
+    }
+    u["C_upper"] = MatrixJson(tracker::UpperTriangularCorrection(fitted.C));
+    u["C_upper_sd"] = MatrixJson(c_sd);
+    u["b_g_sd"] = VectorJson(b_sd);
+  }
+  return u;
+}
+
 }  // namespace
 
 Json RunCalibration(const CalibrationConfig& cfg, const std::vector<tracker::ImuSample>& measured,
@@ -99,6 +149,14 @@ Json RunCalibration(const CalibrationConfig& cfg, const std::vector<tracker::Imu
       tracker::DetectStatic(measured, cfg.detector);
   const std::vector<Eigen::Vector3d> poses = tracker::PoseAveragesG(intervals, kGravity);
   j["poses"] = poses.size();
+  Json listed = Json::array();
+  for (const tracker::StaticInterval& iv : intervals) {
+    listed.push_back(Json{{"t_begin_s", iv.t_begin_s},
+                          {"t_end_s", iv.t_end_s},
+                          {"samples", iv.samples},
+                          {"acc_mean_g", VectorJson(iv.acc_mean_mps2 / kGravity)}});
+  }
+  j["intervals"] = listed;
 
   const auto t0 = std::chrono::steady_clock::now();
   const CalibrationResult res = Fit(cfg, poses, seed);
@@ -129,6 +187,7 @@ Json RunCalibration(const CalibrationConfig& cfg, const std::vector<tracker::Imu
     j["parameter_error"] =
         Json{{"ctc_frobenius", (cal.C.transpose() * cal.C - truth.C.transpose() * truth.C).norm()},
              {"bias_g", (cal.b_g - truth.b_g).norm()}};
+    if (cfg.bootstrap > 0) j["uncertainty"] = BootstrapJson(cfg, poses, seed, cal);
   }
 
   // k-fold: pose i belongs to fold i mod k (the poses are in recording order, which walks the

@@ -2,12 +2,15 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <random>
 
 #include "sim/metrics/metric_catalogue.h"
 #include "sim/run/run.h"
 #include "test_util.h"
+#include "tracker/param_error.h"
 
 namespace armsim::sim {
 namespace {
@@ -103,6 +106,57 @@ void ExpectError(const std::vector<std::string>& overrides, const std::string& n
   } catch (const ScenarioError& e) {
     EXPECT_NE(std::string(e.what()).find(needle), std::string::npos) << e.what();
   }
+}
+
+TEST(CalibrationRun, IntervalsAreListedOnePerPose) {
+  const Json& c = LmRun().metrics["calibration"];
+  ASSERT_TRUE(c["intervals"].is_array());
+  ASSERT_EQ(c["intervals"].size(), c["poses"].get<std::size_t>());
+  double last_end = -1.0;
+  for (const Json& iv : c["intervals"]) {
+    EXPECT_LT(last_end, iv["t_begin_s"].get<double>());  // in time order, not overlapping
+    EXPECT_LE(iv["t_begin_s"].get<double>(), iv["t_end_s"].get<double>());
+    EXPECT_GT(iv["samples"].get<int>(), 0);
+    last_end = iv["t_end_s"].get<double>();
+  }
+  EXPECT_FALSE(c.contains("uncertainty"));  // a scenario does not bootstrap
+}
+
+TEST(CalibrationRun, BootstrapSigmaFollowsTheNoise) {
+  // the same poses with twice the noise on the measured stream: the bootstrap σ of the bias
+  // (and of Ĉ) about doubles; noise-free, it is rounding-sized. (The pose averages' own noise
+  // is what the resampling sees: σ ∝ noise for a fixed pose set.)
+  // expected 1.94 (the recording's own ≈ 0.015 m/s² adds in quadrature); a σ estimated from 26
+  // poses scatters by ≈ 1/√(2·26) = 14 %, the ratio of two by ≈ 20 %: the bounds are ±2 of that
+  constexpr double kRatioLo = 1.5, kRatioHi = 2.7;
+  const Scenario sc = LoadScenario(testing::SourcePath(kScenario));
+  const std::vector<tracker::ImuSample>& measured = LmRun().fore;
+  CalibrationConfig cfg = sc.calibration;
+  cfg.bootstrap = 200;
+  const auto sigma_b = [&](double extra_noise_mps2, unsigned seed) {
+    std::vector<tracker::ImuSample> s = measured;
+    std::mt19937 rng(seed);
+    std::normal_distribution<double> n01(0.0, 1.0);
+    for (auto& x : s)
+      x.acc_mps2 += extra_noise_mps2 * Eigen::Vector3d(n01(rng), n01(rng), n01(rng));
+    CalibrationConfig c = cfg;  // the detector told the noise, as a user would
+    c.detector.acc_noise_mps2 = std::hypot(cfg.detector.acc_noise_mps2, extra_noise_mps2);
+    const Json m = RunCalibration(c, s, TriadErrors{}, 1);
+    EXPECT_EQ(m["poses"], 26);
+    EXPECT_EQ(m["uncertainty"]["failed"], 0);
+    EXPECT_EQ(m["uncertainty"]["resamples"], 200);
+    double sum = 0.0;
+    for (int i = 0; i < 3; ++i) sum += m["uncertainty"]["b_g_sd"][i].get<double>();
+    return sum;
+  };
+  // noise well above the recording's own (≈ 0.015 m/s² per sample) dominates it
+  const double s1 = sigma_b(0.05, 3), s2 = sigma_b(0.10, 4);
+  EXPECT_GT(s1, 0.0);
+  EXPECT_GE(s2 / s1, kRatioLo);
+  EXPECT_LE(s2 / s1, kRatioHi);
+  CalibrationConfig bad = cfg;
+  bad.bootstrap = -1;
+  EXPECT_THROW(bad.Validate(), tracker::ParamError);
 }
 
 TEST(CalibrationRun, BadKeysNameTheKey) {

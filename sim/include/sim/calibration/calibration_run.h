@@ -33,12 +33,18 @@ struct CalibrationConfig {
   std::string imu = "fore";  ///< whose accelerometer: upper | fore
   int folds = 5;             ///< k of the k-fold held-out evaluation over poses, in [2, 50]
   tracker::StaticDetectorParams detector;  ///< window_s, acc_noise_mps2, threshold_factor, …
+  /// resamples of the poses (with replacement) refitted for the parameters' uncertainty, in
+  /// [0, 10000]; 0: none (`armsim calibrate --bootstrap`; scenarios do not set it)
+  int bootstrap = 0;
   /// The rules that combine keys (lm fits the squared residual only; folds in [2, 50]; the
   /// detector's own checks). Throws tracker::ParamError.
   void Validate() const;
 };
 
-/// Runs the calibration on `measured` (that IMU's samples, m/s²). `true_acc` is the unit's drawn
+/// Runs the calibration on `measured` (that IMU's samples, m/s²). The block lists the static
+/// intervals found (`intervals`: times, samples, mean in g) and, with cfg.bootstrap > 0, the
+/// bootstrap σ of the upper-triangular correction Ĉ (C made upper-triangular, ĈᵀĈ = CᵀC: what
+/// magnitudes determine) and of b (`uncertainty`). `true_acc` is the unit's drawn
 /// accelerometer instance (ErrorSensorModel::unit().acc; a default TriadErrors for an ideal IMU).
 /// `seed` feeds the random solvers. Returns the `calibration` metrics block; `fitted` (if given)
 /// receives the in-sample calibration when the fit gave a result (status converged,
