@@ -1,6 +1,8 @@
 #include "calibrate_cmd.h"
 
+#include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <map>
 #include <stdexcept>
@@ -28,27 +30,59 @@ void AddCalibrateCommand(CLI::App& app, CalibrateCliState& st) {
       ->required();
   c->add_option("-o,--out", st.out_path, "Calibration JSON (default: <csv stem>_cal.json)");
   c->add_option("--solver", st.solver, "lm | acor | aco_paper")
-      ->check(CLI::IsMember({"lm", "acor", "aco_paper"}));
+      ->check(CLI::IsMember({"lm", "acor", "aco_paper"}))
+      ->capture_default_str();
   c->add_option("--objective", st.objective, "signed | abs | squared (default: the solver's)")
       ->check(CLI::IsMember({"signed", "abs", "squared"}));
   c->add_option("--parameterisation", st.parameterisation,
                 "full12 | upper9 (default: the solver's)")
       ->check(CLI::IsMember({"full12", "upper9"}));
   c->add_option("--folds", st.folds, "k of the k-fold held-out evaluation")
-      ->check(CLI::Range(2, 50));
+      ->check(CLI::Range(2, 50))
+      ->capture_default_str();
   c->add_option("--bootstrap", st.bootstrap,
-                "Resamples of the poses refitted for the parameters' uncertainty (default 200; "
-                "0: none): σ of the upper-triangular correction and the bias in the JSON's "
-                "uncertainty block")
-      ->check(CLI::Range(0, 10000));
-  c->add_option("--window-s", st.window_s, "Static detector: moving-variance window, s");
-  c->add_option("--acc-noise", st.acc_noise_mps2,
-                "Static detector: accelerometer σ per sample, m/s²");
+                "Resamples of the poses refitted for the parameters' uncertainty (0: none): σ "
+                "of the upper-triangular correction and the bias in the JSON's uncertainty "
+                "block")
+      ->check(CLI::Range(0, 10000))
+      ->capture_default_str();
+  c->add_option("--window-s", st.window_s, "Static detector: moving-variance window, s")
+      ->capture_default_str();
+  c->add_option("--acc-noise", st.acc_noise,
+                "Static detector: accelerometer σ per sample, m/s², or rest (default: measured "
+                "on the recording's first --init-s seconds, which must be at rest, with the "
+                "quantisation a pose can add)")
+      ->check([](const std::string& v) {
+        char* end = nullptr;
+        const double x = std::strtod(v.c_str(), &end);
+        return v == "rest" ||
+                       (!v.empty() && end == v.c_str() + v.size() && x > 0.0 && std::isfinite(x))
+                   ? std::string()
+                   : std::string("must be rest or a number of m/s² > 0");
+      })
+      ->capture_default_str();
+  c->add_option("--init-s", st.init_s,
+                "With --acc-noise rest: the initial rest the noise is measured on, s (at least 10 "
+                "samples)")
+      ->check(CLI::Range(0.1, 60.0))
+      ->capture_default_str();
   c->add_option("--threshold-factor", st.threshold_factor,
-                "Static detector: variance threshold factor");
-  c->add_option("--min-interval-s", st.min_interval_s, "Static detector: shortest pose, s");
+                "Static detector: static while the moving variance <= factor x 3 sigma^2")
+      ->capture_default_str();
+  c->add_option("--min-interval-s", st.min_interval_s, "Static detector: shortest pose, s")
+      ->capture_default_str();
+  c->add_flag("--no-gyro", st.no_gyro,
+              "Fit the accelerometer only (default: the gyroscope too, its offset from the initial "
+              "rest and its scale and misalignment from the moves between the poses)");
+  c->add_option("--gyro-bias", st.gyro_bias,
+                "The gyro's offset during each move of its fit: adjacent_holds (the mean rate of "
+                "the two poses the move joins, which follows a drifting offset) or initial_rest "
+                "(IMU-TK's); the calibration's offset is the initial rest's either way")
+      ->check(CLI::IsMember({"adjacent_holds", "initial_rest"}))
+      ->capture_default_str();
   c->add_option("--seed", st.seed, "Seed of the random solvers (acor, aco_paper)")
-      ->check(SeedValidator());
+      ->check(SeedValidator())
+      ->capture_default_str();
   AddTimeUnitOption(c, st.time_unit);
   AddColumnsOption(c, st.columns);
 }
@@ -71,13 +105,18 @@ int RunCalibrate(const CalibrateCliState& st) {
     cfg.solver = st.solver;
     cfg.folds = st.folds;
     cfg.bootstrap = st.bootstrap;
+    cfg.gyro = !st.no_gyro;
+    sim::FromString(st.gyro_bias, cfg.gyro_move_bias);  // checked above
     // the option values were checked by CLI11 against the names FromString knows
     tracker::CalibObjective o{};
     if (tracker::FromString(st.objective, o)) cfg.objective = o;
     tracker::CalibParameterisation p{};
     if (tracker::FromString(st.parameterisation, p)) cfg.parameterisation = p;
     cfg.detector.window_s = st.window_s;
-    cfg.detector.acc_noise_mps2 = st.acc_noise_mps2;
+    if (st.acc_noise == "rest")
+      cfg.noise_from_rest_s = st.init_s;  // the detector's σ is measured there
+    else
+      cfg.detector.acc_noise_mps2 = std::strtod(st.acc_noise.c_str(), nullptr);  // checked above
     cfg.detector.threshold_factor = st.threshold_factor;
     cfg.detector.min_interval_s = st.min_interval_s;
     cfg.Validate();  // the same rules as a scenario's calibration: block
@@ -90,6 +129,7 @@ int RunCalibrate(const CalibrateCliState& st) {
         {"detector.threshold_factor", "--threshold-factor"},
         {"detector.min_interval_s", "--min-interval-s"},
         {"folds", "--folds"},
+        {"noise_from_rest_s", "--init-s"},
         {"bootstrap", "--bootstrap"},
         {"solver", "--solver"},
         {"objective", "--objective"},
@@ -116,10 +156,12 @@ int RunCalibrate(const CalibrateCliState& st) {
   if (status == "ill_conditioned") {
     std::string hint;
     if (poses == 0) {
+      const sim::Json& d = j["detector"];
       hint = " (no static pose found with a " + sim::FormatNumber(st.window_s, "%g") +
              " s window, shortest pose " + sim::FormatNumber(st.min_interval_s, "%g") +
-             " s, accelerometer σ " + sim::FormatNumber(st.acc_noise_mps2, "%g") +
-             " m/s²: for shorter holds or a noisier part give --window-s, --min-interval-s, "
+             " s, accelerometer σ " + sim::FormatNumber(d.value("acc_noise_mps2", 0.0), "%.3g") +
+             " m/s² (" + d.value("acc_noise_from", std::string()) +
+             "): for shorter holds or a noisier part give --window-s, --min-interval-s, "
              "--acc-noise)";
     }
     std::fprintf(stderr,
@@ -153,6 +195,24 @@ int RunCalibrate(const CalibrateCliState& st) {
     std::printf("\n");
   }
   if (!message.empty()) std::printf("  %s\n", message.c_str());
+  if (j.contains("gyro")) {
+    const sim::Json& g = j["gyro"];
+    if (g.contains("T")) {
+      std::printf(
+          "  gyro: offset from the rest at %.1f-%.1f s; T from %d moves (offset during each: "
+          "%s): gravity after a move raw %.3f° -> fitted %.3f° RMS",
+          g["bias_from"]["t_begin_s"].get<double>(), g["bias_from"]["t_end_s"].get<double>(),
+          g["moves_used"].get<int>(), g["bias_during_moves"].get<std::string>().c_str(),
+          g["angle_error_deg"]["raw"]["rms_deg"].get<double>(),
+          g["angle_error_deg"]["fitted"]["rms_deg"].get<double>());
+      if (g["heldout"].contains("rms_deg"))
+        std::printf(" (held-out %.3f°)", g["heldout"]["rms_deg"].get<double>());
+      std::printf("\n");
+    } else {
+      std::printf("  gyro: not calibrated (%s): %s\n", g.value("status", "").c_str(),
+                  g.value("message", "").c_str());
+    }
+  }
   if (!fitted) {  // diverged: the solver's failure, not the input's
     std::printf("no calibration written\n");
     return kNoCalibration;

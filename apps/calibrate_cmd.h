@@ -16,8 +16,13 @@ struct CalibrateCliState {
   std::string objective;         ///< empty: the solver's default
   std::string parameterisation;  ///< empty: the solver's default
   int folds = 5;
+  bool no_gyro = false;                      ///< --no-gyro: the accelerometer only
+  std::string gyro_bias = "adjacent_holds";  ///< --gyro-bias
   int bootstrap = 200;  ///< --bootstrap: resamples for the parameters' σ (0: none)
-  double window_s = 1.0, acc_noise_mps2 = 0.03, threshold_factor = 2.0, min_interval_s = 2.0;
+  /// the detector: a window and shortest pose that suit holds of 2 s and more; the noise measured
+  /// on the first init_s seconds unless --acc-noise gives it
+  double window_s = 0.5, threshold_factor = 2.0, min_interval_s = 0.5, init_s = 1.0;
+  std::string acc_noise = "rest";  ///< --acc-noise: "rest" or σ in m/s²
   std::uint64_t seed = 1;
   std::string time_unit = "s";  ///< --time-unit
   std::string columns;          ///< --columns

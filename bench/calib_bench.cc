@@ -1,10 +1,12 @@
 // armsim_calib_bench: time of one accelerometer calibration on 30 static poses (σ = 0.01 g),
-// one core, for each solver (docs/calibration.md). The trial's seed changes per iteration range
-// so the figure is not one lucky draw.
+// one core, for each solver, and of the gyro's fit on a 500 s session (docs/calibration.md). The
+// trial's seed changes per iteration range so the figure is not one lucky draw.
 #include <benchmark/benchmark.h>
 
 #include "calib_synthetic.h"
+#include "gyro_synthetic.h"
 #include "tracker/calib_solvers.h"
+#include "tracker/triad_alignment.h"
 
 namespace {
 
@@ -60,6 +62,20 @@ void BM_Objective30(benchmark::State& state) {
   }
 }
 
+// The gyro's T from the moves of a 500 s session at 100 Hz: 100 poses, each held 3 s after a
+// 2 s move (99 moves, 20 000 gyro samples integrated per residual evaluation), noise 1e-3 rad/s.
+void BM_GyroFit500s(benchmark::State& state) {
+  const std::vector<GyroMove> moves =
+      gyro_synthetic::Moves(gyro_synthetic::Poses(100), gyro_synthetic::TrueT(),
+                            Eigen::Vector3d(0.01, -0.02, 0.015), 100.0, 2.0, 1e-3, 7);
+  for (auto _ : state) {
+    const GyroAlignmentResult r = FitGyroToAccel(moves, Eigen::Vector3d(0.01, -0.02, 0.015));
+    benchmark::DoNotOptimize(r.T(0, 0));
+    state.counters["iterations"] = r.iterations;
+    state.counters["evaluations"] = static_cast<double>(r.evaluations);
+  }
+}
+
 BENCHMARK(BM_Objective30);
 BENCHMARK(BM_Linear)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_LmUpper9)->Unit(benchmark::kMillisecond);
@@ -69,6 +85,7 @@ BENCHMARK(BM_AcorFull12)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_AcoPaperFull12Abs)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_AcoPaperFull12Squared)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_AcoPaperUpper9Abs)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_GyroFit500s)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 

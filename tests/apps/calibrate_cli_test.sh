@@ -21,7 +21,7 @@ check "status converged" grep -q '"status": "converged"' "$tmp/cal.json"
 check "26 poses found" grep -q '"poses": 26' "$tmp/cal.json"
 check "summary printed" grep -q "raw mean 1.05.* g -> corrected mean 1.00" "$tmp/out"
 check "no truth in a user's calibration" test -z "$(grep -E '"(floor_g|true|parameter_error)"' "$tmp/cal.json")"
-check "the poses are listed" test "$(grep -c '"t_begin_s"' "$tmp/cal.json")" -eq 26
+check "the poses are listed" test "$(grep -c '"acc_mean_g"' "$tmp/cal.json")" -eq 26
 check "bootstrap uncertainty by default (200 resamples)" grep -q '"resamples": 200' "$tmp/cal.json"
 check "bootstrap: σ of the correction" grep -q '"C_upper_sd"' "$tmp/cal.json"
 run "$armsim" calibrate "$tmp/rec/imu_fore.csv" -o "$tmp/nob.json" --bootstrap 0 "${det[@]}"
@@ -29,6 +29,42 @@ check "--bootstrap 0 exits 0" test "$rc" -eq 0
 check "--bootstrap 0: no uncertainty block" test -z "$(grep '"uncertainty"' "$tmp/nob.json")"
 run "$armsim" calibrate "$tmp/rec/imu_fore.csv" -o "$tmp/nob.json" --bootstrap -3 "${det[@]}"
 check "--bootstrap -3 refused, exit 2 (got $rc)" test "$rc" -eq 2
+# the defaults: the noise measured on the first second (at rest), a window and shortest pose for
+# 2 s holds
+run "$armsim" calibrate "$tmp/rec/imu_fore.csv" -o "$tmp/defaults.json"
+check "defaults: exit 0 (got $rc: $err)" test "$rc" -eq 0
+check "defaults: all 26 poses" grep -q '"poses": 26' "$tmp/defaults.json"
+check "defaults: noise from the initial rest" grep -q '"acc_noise_from": "initial rest"' "$tmp/defaults.json"
+check "defaults: a converged fit says converged" grep -q "solver lm: converged" "$tmp/out"
+check "defaults: nothing reads like a failure" test -z "$(grep -i -E "fail|no descent|error" "$tmp/out")"
+check "defaults: the gyro fitted" grep -q "gyro: offset from the rest at 0.0-.* s; T from 25 moves (offset during each: adjacent_holds)" "$tmp/out"
+awk -F, 'NR == 1 || $1 >= 3.2' "$tmp/rec/imu_fore.csv" >"$tmp/moving_start.csv"
+run "$armsim" calibrate "$tmp/moving_start.csv" -o "$tmp/ms.json"
+check "no initial rest: exit 2 (got $rc)" test "$rc" -eq 2
+check "no initial rest: one line" test "$(wc -l <"$tmp/err")" -eq 1
+check "no initial rest: says so (got: $(cat "$tmp/err"))" grep -q "does not start at rest: .*give --acc-noise" "$tmp/err"
+check "no initial rest: nothing written" test ! -e "$tmp/ms.json"
+run "$armsim" calibrate "$tmp/moving_start.csv" -o "$tmp/ms.json" --acc-noise 0.025
+check "no initial rest but --acc-noise given: exit 0 (got $rc: $err)" test "$rc" -eq 0
+awk -F, 'NR == 1 || $1 < 2.9' "$tmp/rec/imu_fore.csv" >"$tmp/one_pose.csv"
+run "$armsim" calibrate "$tmp/one_pose.csv" -o "$tmp/one.json"
+check "one pose: exit 2 (got $rc)" test "$rc" -eq 2
+check "one pose: says how many it needs (got: $(cat "$tmp/err"))" grep -q "1 static poses: .*at least 9 are needed" "$tmp/err"
+check "one pose: nothing written" test ! -e "$tmp/one.json"
+run "$armsim" calibrate "$tmp/rec/imu_fore.csv" -o "$tmp/nogyro.json" --no-gyro
+check "--no-gyro: exit 0 (got $rc)" test "$rc" -eq 0
+check "--no-gyro: no gyro block" test -z "$(grep '"gyro"' "$tmp/nogyro.json")"
+run "$armsim" calibrate "$tmp/rec/imu_fore.csv" -o "$tmp/x.json" --gyro-bias sometimes
+check "--gyro-bias sometimes refused, exit 2 (got $rc)" test "$rc" -eq 2
+run "$armsim" calibrate "$tmp/rec/imu_fore.csv" -o "$tmp/x.json" --acc-noise loud
+check "--acc-noise loud refused, exit 2 (got $rc)" test "$rc" -eq 2
+run "$armsim" calibrate --help
+for d in "--window-s FLOAT=0.5" "--min-interval-s FLOAT=0.5" "--acc-noise TEXT=rest" \
+  "--init-s FLOAT:FLOAT in [0.1 - 60]=1" "--solver TEXT:{lm,acor,aco_paper}=lm" \
+  "--bootstrap INT:INT in [0 - 10000]=200" "--threshold-factor FLOAT=2" "--folds INT:INT in [2 - 50]=5" \
+  "--gyro-bias TEXT:{adjacent_holds,initial_rest}=adjacent_holds"; do
+  check "help prints the default: $d" grep -q -F -e "$d" "$tmp/out"
+done
 run "$armsim" calibrate "$tmp/rec/imu_fore.csv" -o "$tmp/acor.json" --solver acor "${det[@]}"
 check "acor fit exits 0" test "$rc" -eq 0
 

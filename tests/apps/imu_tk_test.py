@@ -143,6 +143,28 @@ def main():
     for name, m, b in (("IMU-TK", m_tk, IMU_TK["b"]), ("armsim", m_ours, ours["b"])):
         r1, r2 = residuals(m, b, poses)
         print(f"| {name} | {r1:.4f} | {r2:.5f} |")
+
+    # the gyro from the same recording: its fit and the held-out error of the gravity direction
+    # after a move. At the recording's 100 Hz the fitted T must explain most of the raw error; a
+    # decimated excerpt cannot integrate the moves (5 Hz misses most of a turn), so it is only
+    # required to report the fit.
+    g = j.get("gyro", {})
+    if "T" not in g:
+        failures.append(f"gyro not calibrated: {g.get('status')}: {g.get('message')}")
+    else:
+        raw, fit = g["angle_error_deg"]["raw"]["rms_deg"], g["angle_error_deg"]["fitted"]["rms_deg"]
+        held = g["heldout"].get("rms_deg", float("nan"))
+        print()
+        print("| gyro (offset during each move: " + g["bias_during_moves"] + ") | value |")
+        print("|---|---:|")
+        print(f"| moves | {g['moves_used']} |")
+        print(f"| gravity after a move, raw T = I, RMS ° | {raw:.3f} |")
+        print(f"| fitted, RMS ° | {fit:.3f} |")
+        print(f"| held-out ({g['heldout']['folds']} folds), RMS ° | {held:.3f} |")
+        print("| scale (T's column norms) | " + ", ".join(f"{x:.5f}" for x in g["scale"]) + " |")
+        print(f"| fit time, ms | {1e3 * g['time_s']:.1f} |")
+        if step == 1 and not csv_given and not held < 0.25 * raw:
+            failures.append(f"gyro: held-out {held:.3f}° not below a quarter of the raw {raw:.3f}°")
     for f in failures:
         print("FAIL: " + f)
     return 1 if failures else 0

@@ -111,16 +111,80 @@ TEST(StaticDetectorTest, AllStaticIsOneIntervalAndShortHoldsAreDropped) {
   EXPECT_TRUE(DetectStatic({}, params).empty());
 }
 
-TEST(StaticDetectorTest, NonFiniteSampleSplitsAnInterval) {
+TEST(StaticDetectorTest, NonFiniteSampleSplitsAnIntervalAndTheSamePoseIsMerged) {
   std::vector<Eigen::Vector3d> truth;
   auto rec = Recording({Eigen::Quaterniond::Identity()}, 4, &truth);
   rec[rec.size() / 2].acc_mps2.x() = std::nan("");
   StaticDetectorParams params;
   params.acc_noise_mps2 = kAccNoise_mps2;
   params.min_interval_s = 1.0;
+  params.merge_angle_rad = 0.0;  // not merged: the NaN splits the hold in two
   const auto parts = DetectStatic(rec, params);
   ASSERT_EQ(parts.size(), 2u);
   for (const auto& p : parts) EXPECT_TRUE(p.acc_mean_mps2.allFinite());
+  params.merge_angle_rad = StaticDetectorParams{}.merge_angle_rad;  // the default: one pose
+  const auto merged = DetectStatic(rec, params);
+  ASSERT_EQ(merged.size(), 1u);
+  EXPECT_EQ(merged[0].samples, parts[0].samples + parts[1].samples);
+  EXPECT_EQ(merged[0].t_begin_s, parts[0].t_begin_s);
+  EXPECT_EQ(merged[0].t_end_s, parts[1].t_end_s);
+  const Eigen::Vector3d weighted =
+      (parts[0].samples * parts[0].acc_mean_mps2 + parts[1].samples * parts[1].acc_mean_mps2) /
+      (parts[0].samples + parts[1].samples);
+  EXPECT_LE((merged[0].acc_mean_mps2 - weighted).norm(), 1e-12);
+}
+
+TEST(StaticDetectorTest, ADisturbedHoldIsOnePoseButDistinctPosesStayApart) {
+  // a tap in the middle of a hold (0.3 s of 1 m/s² shaking) splits it; the two pieces point the
+  // same way and are merged. Two held poses 5° apart stay two.
+  std::vector<Eigen::Vector3d> truth;
+  const Eigen::Quaterniond a = Eigen::Quaterniond::Identity();
+  const Eigen::Quaterniond b(Eigen::AngleAxisd(5.0 * M_PI / 180.0, Eigen::Vector3d::UnitX()));
+  auto rec = Recording({a, b}, 6, &truth);
+  std::mt19937_64 rng(9);
+  std::normal_distribution<double> n(0.0, 1.0);
+  for (int i = 200; i < 230; ++i) rec[i].acc_mps2 += Eigen::Vector3d(n(rng), n(rng), n(rng));
+  StaticDetectorParams params;
+  params.acc_noise_mps2 = kAccNoise_mps2;
+  params.window_s = 0.5;
+  params.min_interval_s = 0.5;
+  const auto found = DetectStatic(rec, params);
+  ASSERT_EQ(found.size(), 2u);
+  for (std::size_t k = 0; k < 2; ++k)
+    EXPECT_LE((found[k].acc_mean_mps2 - truth[k]).norm(), kMeanTol_mps2) << k;
+  params.merge_angle_rad = 0.0;
+  EXPECT_EQ(DetectStatic(rec, params).size(), 3u);  // the tapped hold in two pieces
+}
+
+TEST(StaticDetectorTest, InitialRestGivesTheNoiseAndTheQuantum) {
+  constexpr double kSigmaTol = 0.15;  // σ from 300 samples × 3 axes: ±5 % is 1σ; 3σ
+  std::vector<Eigen::Vector3d> truth;
+  std::srand(11);
+  const auto rec = Recording(Poses(4), 7, &truth);
+  const InitialRest rest = MeasureInitialRest(rec, 3.0, 0.5);
+  EXPECT_EQ(rest.samples, 301u);  // t = 0 … 3 s at 100 Hz
+  EXPECT_NEAR(rest.sigma_mps2, kAccNoise_mps2, kSigmaTol * kAccNoise_mps2);
+  EXPECT_LT(rest.quantum_mps2, 0.01 * kAccNoise_mps2);  // not quantised: steps far below σ
+  EXPECT_NEAR(rest.DetectorSigma(), rest.sigma_mps2, 1e-4 * kAccNoise_mps2);
+  EXPECT_LT(rest.quiet_ratio, 2.0);  // at rest: like the recording's quietest tenth
+
+  // quantised to an LSB of 0.04 m/s² (an ADXL345's 3.9 mg): the step is the LSB, and the
+  // detector's σ grows by its q²/4
+  constexpr double kLsb = 0.04;
+  std::vector<ImuSample> q = rec;
+  for (auto& s : q)
+    for (int k = 0; k < 3; ++k) s.acc_mps2[k] = kLsb * std::round(s.acc_mps2[k] / kLsb);
+  const InitialRest qr = MeasureInitialRest(q, 3.0, 0.5);
+  EXPECT_NEAR(qr.quantum_mps2, kLsb, 1e-12);
+  EXPECT_NEAR(qr.DetectorSigma(), std::hypot(qr.sigma_mps2, 0.5 * kLsb), 1e-15);
+
+  // starting in the middle of a turn: far livelier than the quiet stretches
+  const std::vector<ImuSample> moving(rec.begin() + 520, rec.end());  // 5.2 s: in the first turn
+  EXPECT_GT(MeasureInitialRest(moving, 1.0, 0.5).quiet_ratio, 10.0);
+  // too short to say anything
+  const InitialRest none = MeasureInitialRest({rec[0], rec[1]}, 1.0, 0.5);
+  EXPECT_EQ(none.samples, 2u);
+  EXPECT_TRUE(std::isnan(none.sigma_mps2));
 }
 
 // the chain the harness will run: recording of a miscalibrated sensor → static intervals → pose

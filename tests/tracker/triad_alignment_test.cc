@@ -8,10 +8,15 @@
 #include <stdexcept>
 #include <vector>
 
+#include "gyro_synthetic.h"
 #include "tracker/rotation.h"
 
 namespace armsim::tracker {
 namespace {
+
+using gyro_synthetic::Moves;
+using gyro_synthetic::Poses;
+using gyro_synthetic::TrueT;
 
 // the harness's world (NED): up and the field's direction (27.56 µT north, 44.10 µT down)
 const Eigen::Vector3d kUpNed(0.0, 0.0, -1.0);
@@ -19,28 +24,13 @@ const Eigen::Vector3d kFieldNed = Eigen::Vector3d(27.56, 0.0, 44.10).normalized(
 
 constexpr double kExactRotTol_rad = 1e-9;  // noise-free data, LM to rounding
 constexpr double kConingTol_rad = 1e-5;  // 200 Hz, ω turning at 3 rad/s: ω linear between samples
-constexpr double kExactTTol = 1e-7;      // T from noise-free moves at 200 Hz (RK4 and the
-                                         // central-difference Jacobian, h = 1e-6)
+constexpr double kSensitivityRelTol = 2e-3;  // see MatchesCentralDifferences…
+constexpr double kExactTTol = 1e-7;          // T from noise-free moves at 200 Hz (RK4's error)
 
 double AngleOf(const Eigen::Matrix3d& R) { return Eigen::AngleAxisd(R).angle(); }
 
 Eigen::Matrix3d Rot(const Eigen::Vector3d& rotvec) {
   return QuatFromRotationVector(rotvec).toRotationMatrix();
-}
-
-/// n orientations (sensor → world): "up" in the sensor frame on a Fibonacci sphere, each turned
-/// about up by a golden-angle step, so that the field's directions spread as well.
-std::vector<Eigen::Quaterniond> Poses(int n) {
-  std::vector<Eigen::Quaterniond> q;
-  const double golden = kPi * (3.0 - std::sqrt(5.0));
-  for (int i = 0; i < n; ++i) {
-    const double z = 1.0 - (2.0 * i + 1.0) / n, r = std::sqrt(1.0 - z * z);
-    const Eigen::Vector3d up_sensor(r * std::cos(golden * i), r * std::sin(golden * i), z);
-    const Eigen::Quaterniond r0 = Eigen::Quaterniond::FromTwoVectors(up_sensor, kUpNed);
-    q.push_back(
-        (Eigen::Quaterniond(Eigen::AngleAxisd(2.0 * golden * i + 0.3, kUpNed)) * r0).normalized());
-  }
-  return q;
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -83,6 +73,35 @@ TEST(IntegrateRates, ConingMotionMatchesAFineReference) {
   EXPECT_LT(e200, kConingTol_rad);
   EXPECT_NEAR(e100 / e200, 4.0, 0.5);
   EXPECT_LT(e25, 64.0 * kConingTol_rad);
+}
+
+TEST(IntegrateRatesWithSensitivity, MatchesCentralDifferencesOfIntegrateRates) {
+  // a fast coning move (≈ 4 rad/s, 100 Hz: 0.04 rad a step) through a gyro with T ≠ I
+  std::vector<double> t;
+  std::vector<Eigen::Vector3d> g;
+  for (int i = 0; i <= 150; ++i) {
+    const double s = i / 100.0;
+    t.push_back(s);
+    g.push_back(Eigen::Vector3d(3.0 * std::cos(4.0 * s), 2.5 * std::sin(4.0 * s), 1.2 - s));
+  }
+  const Eigen::Matrix3d T = TrueT();
+  const Eigen::Vector3d b(0.05, -0.02, 0.03);
+  Eigen::Matrix<double, 3, 9> M;
+  const Eigen::Quaterniond q = IntegrateRatesWithSensitivity(t, g, T, b, &M);
+  EXPECT_LT(q.angularDistance(IntegrateRates(t, g, T, b)), 1e-15);  // the same integration
+  const double h = 1e-6;
+  double worst = 0.0;
+  for (int k = 0; k < 9; ++k) {
+    Eigen::Matrix3d Tp = T, Tm = T;
+    Tp(k / 3, k % 3) += h, Tm(k / 3, k % 3) -= h;
+    const Eigen::Vector3d col =
+        (RotationVectorFromQuat(IntegrateRates(t, g, Tp, b) * q.inverse()) -
+         RotationVectorFromQuat(IntegrateRates(t, g, Tm, b) * q.inverse())) /
+        (2.0 * h);
+    worst = std::max(worst, (col - M.col(k)).norm() / col.norm());
+  }
+  // the midpoint frame is second order in the step: 0.04² ≈ 2e-3 at most
+  EXPECT_LT(worst, kSensitivityRelTol) << M;
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -182,43 +201,6 @@ TEST(FitMagToAccelRotation, TooFewPosesOrBadDataAreRefused) {
 // Gyroscope → accelerometer
 
 /// Moves between consecutive poses: a minimum-jerk turn about the fixed body axis of
-/// q_i⁻¹q_{i+1} over move_s, sampled at hz, measured as ω_m = T_true⁻¹·ω + b (the gyro whose
-/// correction into the accelerometer frame is T_true), with the accelerometer's up at each end.
-std::vector<GyroMove> Moves(const std::vector<Eigen::Quaterniond>& q, const Eigen::Matrix3d& T_true,
-                            const Eigen::Vector3d& b, double hz, double move_s = 1.0,
-                            double gyro_noise = 0.0, unsigned seed = 1) {
-  std::mt19937_64 rng(seed);
-  std::normal_distribution<double> n(0.0, 1.0);
-  const Eigen::Matrix3d K = T_true.inverse();
-  std::vector<GyroMove> out;
-  for (std::size_t i = 0; i + 1 < q.size(); ++i) {
-    Eigen::Quaterniond d = (q[i].inverse() * q[i + 1]).normalized();
-    if (d.w() < 0.0) d.coeffs() = -d.coeffs();
-    const Eigen::AngleAxisd aa(d);
-    const Eigen::Vector3d phi = aa.angle() * aa.axis();
-    GyroMove mv;
-    mv.acc_begin = 9.81 * (q[i].inverse() * kUpNed);
-    mv.acc_end = 9.81 * (q[i + 1].inverse() * kUpNed);
-    const int steps = static_cast<int>(std::lround(move_s * hz));
-    for (int k = -2; k <= steps + 2; ++k) {  // a little of each hold on either side
-      const double tau = std::clamp(k / (move_s * hz), 0.0, 1.0);
-      const double ds = 30.0 * tau * tau * (1.0 - tau) * (1.0 - tau) / move_s;
-      const Eigen::Vector3d jitter(n(rng), n(rng), n(rng));
-      mv.t_s.push_back(100.0 * static_cast<double>(i) + k / hz);
-      mv.gyr_radps.push_back(K * (ds * phi) + b + gyro_noise * jitter);
-    }
-    out.push_back(std::move(mv));
-  }
-  return out;
-}
-
-Eigen::Matrix3d TrueT() {
-  // 2 % scale errors, ±0.5° cross-axis and a 0.6° rotation gyro → accelerometer
-  Eigen::Matrix3d K;
-  K << 1.02, -0.006, 0.004, 0.008, 0.985, -0.003, -0.005, 0.007, 1.012;
-  return Rot(Eigen::Vector3d(0.006, -0.004, 0.008)) * K.inverse();
-}
-
 TEST(FitGyroToAccel, RecoversAKnownTFromNoiseFreeMoves) {
   const Eigen::Matrix3d T = TrueT();
   const Eigen::Vector3d b(0.12, -0.08, 0.15);  // ≈ 7–9 °/s, the L3G4200D's zero-rate level
@@ -290,7 +272,7 @@ TEST(FitGyroToAccel, TooFewMovesClippedMovesAndBadParams) {
   p.min_moves = 4;
   EXPECT_THROW(p.Validate(), std::invalid_argument);
   p = {};
-  p.jacobian_step = 0.0;
+  p.saturation_radps = -1.0;
   EXPECT_THROW(FitGyroToAccel(all, b, p), std::invalid_argument);
 }
 

@@ -1,7 +1,9 @@
 #include "tracker/static_detector.h"
 
+#include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 
 #include "tracker/param_error.h"
@@ -21,6 +23,9 @@ void StaticDetectorParams::Validate() const {
   }
   if (std::isnan(gyr_noise_radps)) {
     throw ParamError("StaticDetectorParams", "gyr_noise_radps", "must not be NaN");
+  }
+  if (std::isnan(merge_angle_rad)) {
+    throw ParamError("StaticDetectorParams", "merge_angle_rad", "must not be NaN");
   }
 }
 
@@ -47,6 +52,10 @@ struct MovingVariance {
     return ((s2[hi + 1] - s2[lo]) / n - m.cwiseProduct(m)).cwiseMax(0.0).sum();
   }
 };
+
+double AngleBetween(const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
+  return std::atan2(a.cross(b).norm(), a.dot(b));
+}
 
 }  // namespace
 
@@ -117,11 +126,86 @@ std::vector<StaticInterval> DetectStatic(const std::vector<ImuSample>& samples,
       iv.acc_mean_mps2 /= iv.samples;
       iv.gyr_mean_radps /= iv.samples;
       iv.acc_var_sum_mps2sq = acc_var.VarSum(lo, hi);
-      intervals.push_back(iv);
+      if (!intervals.empty() && params.merge_angle_rad > 0.0 &&
+          AngleBetween(intervals.back().acc_mean_mps2, iv.acc_mean_mps2) < params.merge_angle_rad) {
+        StaticInterval& last = intervals.back();  // the same pose, its hold disturbed
+        const double w_last = last.samples, w_new = iv.samples, w = w_last + w_new;
+        last.acc_mean_mps2 = (w_last * last.acc_mean_mps2 + w_new * iv.acc_mean_mps2) / w;
+        last.gyr_mean_radps = (w_last * last.gyr_mean_radps + w_new * iv.gyr_mean_radps) / w;
+        last.acc_var_sum_mps2sq =
+            (w_last * last.acc_var_sum_mps2sq + w_new * iv.acc_var_sum_mps2sq) / w;
+        last.t_end_s = iv.t_end_s;
+        last.samples += iv.samples;
+      } else {
+        intervals.push_back(iv);
+      }
     }
     i = j + 1;
   }
   return intervals;
+}
+
+double InitialRest::DetectorSigma() const {
+  return std::sqrt(sigma_mps2 * sigma_mps2 + 0.25 * quantum_mps2 * quantum_mps2);
+}
+
+InitialRest MeasureInitialRest(const std::vector<ImuSample>& samples, double init_s,
+                               double window_s, std::size_t min_samples) {
+  InitialRest r;
+  r.sigma_mps2 = std::numeric_limits<double>::quiet_NaN();
+  r.quiet_ratio = std::numeric_limits<double>::quiet_NaN();
+  std::vector<Eigen::Vector3d> rest;
+  double t0 = 0.0, t_last = 0.0;
+  for (const ImuSample& s : samples) {
+    if (!s.acc_mps2.allFinite() || !std::isfinite(s.t_s)) continue;
+    if (rest.empty()) t0 = s.t_s;
+    if (s.t_s - t0 > init_s && rest.size() >= min_samples) break;
+    rest.push_back(s.acc_mps2);
+    t_last = s.t_s;
+  }
+  r.samples = rest.size();
+  r.duration_s = rest.empty() ? 0.0 : t_last - t0;
+  if (rest.size() < 3) return r;
+  Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+  for (const auto& a : rest) mean += a;
+  mean /= static_cast<double>(rest.size());
+  Eigen::Vector3d var = Eigen::Vector3d::Zero();
+  for (const auto& a : rest) var += (a - mean).cwiseProduct(a - mean);
+  var /= static_cast<double>(rest.size() - 1);
+  r.sigma_mps2 = std::sqrt(var.mean());
+  double q = std::numeric_limits<double>::infinity();
+  for (std::size_t i = 1; i < rest.size(); ++i) {
+    for (int k = 0; k < 3; ++k) {
+      const double d = std::abs(rest[i][k] - rest[i - 1][k]);
+      if (d > 0.0) q = std::min(q, d);
+    }
+  }
+  r.quantum_mps2 = std::isfinite(q) ? q : 0.0;
+
+  // the rest against the recording's quietest stretches, windows of the detector's length
+  std::vector<Eigen::Vector3d> acc;
+  acc.reserve(samples.size());
+  for (const ImuSample& s : samples)
+    if (s.acc_mps2.allFinite()) acc.push_back(s.acc_mps2);
+  const double dt = r.duration_s / static_cast<double>(rest.size() - 1);
+  if (!(dt > 0.0) || !(window_s > 0.0)) return r;  // no time base: the ratio stays NaN
+  // a rest shorter than the window is compared over its own length
+  const std::size_t w = static_cast<std::size_t>(
+      std::min(static_cast<double>(rest.size()), std::max(3.0, std::round(window_s / dt))));
+  MovingVariance mv;
+  mv.Build(acc);
+  std::vector<double> all;
+  all.reserve(acc.size() - w + 1);
+  for (std::size_t i = 0; i + w <= acc.size(); ++i) all.push_back(mv.VarSum(i, i + w - 1));
+  double rest_sum = 0.0;
+  const std::size_t rest_windows = rest.size() - w + 1;
+  for (std::size_t i = 0; i < rest_windows; ++i) rest_sum += all[i];
+  const std::size_t tenth = all.size() / 10;
+  std::nth_element(all.begin(), all.begin() + static_cast<long>(tenth), all.end());
+  const double quiet = all[tenth];
+  r.quiet_ratio = quiet > 0.0 ? rest_sum / static_cast<double>(rest_windows) / quiet
+                              : (rest_sum > 0.0 ? std::numeric_limits<double>::infinity() : 1.0);
+  return r;
 }
 
 std::vector<Eigen::Vector3d> PoseAveragesG(const std::vector<StaticInterval>& intervals,

@@ -5,6 +5,7 @@
 #include <Eigen/SVD>
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <sstream>
 #include <stdexcept>
 
@@ -46,10 +47,12 @@ struct LoopEnd {
 /// and returns its cost ½‖r‖²; accept() makes the last tried candidate the current point and
 /// refreshes r and J. A candidate is taken when its cost is finite and not higher; λ then drops
 /// tenfold (floor 1e-12), else it rises tenfold until 1e16. Ends on a step below step_tol, a
-/// relative cost decrease below cost_rel_tol, no descent at any damping, or max_iterations.
+/// relative cost decrease below cost_rel_tol, no descent at any damping, max_iterations, or
+/// (after the first iteration) a candidate whose linearised decrease −gᵀΔ − ½ΔᵀJᵀJΔ is below
+/// cost_rounding_rel of the cost: the cost's rounding would hide it, so it is not evaluated.
 template <class Params, class TryStep, class Accept>
 LoopEnd DampedGaussNewton(const Eigen::VectorXd& r, const Eigen::MatrixXd& J, const Params& params,
-                          TryStep&& try_step, Accept&& accept) {
+                          TryStep&& try_step, Accept&& accept, double cost_rounding_rel = 0.0) {
   LoopEnd end;
   end.cost = 0.5 * r.squaredNorm();
   double lambda = params.initial_lambda;
@@ -60,6 +63,16 @@ LoopEnd DampedGaussNewton(const Eigen::VectorXd& r, const Eigen::MatrixXd& J, co
     bool accepted = false;
     while (lambda < 1e16) {
       const Eigen::VectorXd dx = DampedStep(A, g, lambda);
+      // the decrease the linearised model promises: below the cost's own rounding no step can
+      // show a decrease the test would count, so trying it (a pass over the data, rejected on
+      // rounding and retried at more damping) is not needed
+      const double promised = -g.dot(dx) - 0.5 * dx.dot(A * dx);
+      if (iter > 0 && promised <= cost_rounding_rel * end.cost) {
+        end.status = CalibStatus::kConverged;
+        end.why = "a step would lower the cost by less than its rounding";
+        accepted = true;
+        break;
+      }
       const double cost_new = try_step(dx);
       if (std::isfinite(cost_new) && cost_new <= end.cost) {
         const double drop = end.cost > 0.0 ? (end.cost - cost_new) / end.cost : 0.0;
@@ -168,19 +181,27 @@ Eigen::VectorXd ToVec(const Eigen::Matrix3d& T) {
   return x;
 }
 
-/// Central differences on the 9 entries of T (row-major).
+/// The residuals and their Jacobian in one pass: r = q·â_end − â_begin, so
+/// δr = δθ_begin × (q·â_end) = −[q·â_end]× M·vec(δT).
 void GyroJacobian(const std::vector<PreparedMove>& moves, const Eigen::VectorXd& x,
-                  const Eigen::Vector3d& b, double h, Eigen::MatrixXd* J, long* evaluations) {
+                  const Eigen::Vector3d& b, Eigen::VectorXd* r, Eigen::MatrixXd* J,
+                  long* evaluations) {
+  const Eigen::Matrix3d T = FromVec(x);
+  r->resize(3 * static_cast<Eigen::Index>(moves.size()));
   J->resize(3 * static_cast<Eigen::Index>(moves.size()), 9);
-  Eigen::VectorXd rp, rm;
-  for (int j = 0; j < 9; ++j) {
-    Eigen::VectorXd xp = x, xm = x;
-    xp[j] += h, xm[j] -= h;
-    GyroResiduals(moves, FromVec(xp), b, &rp);
-    GyroResiduals(moves, FromVec(xm), b, &rm);
-    J->col(j) = (rp - rm) / (2.0 * h);
+  Eigen::Matrix<double, 3, 9> M;
+  for (std::size_t k = 0; k < moves.size(); ++k) {
+    const PreparedMove& p = moves[k];
+    const Eigen::Quaterniond q =
+        IntegrateRatesWithSensitivity(p.move->t_s, p.move->gyr_radps, T, b, &M);
+    const Eigen::Vector3d v = q * p.up_end;
+    const Eigen::Index row = 3 * static_cast<Eigen::Index>(k);
+    r->segment<3>(row) = v - p.up_begin;
+    Eigen::Matrix3d skew;
+    skew << 0.0, -v.z(), v.y(), v.z(), 0.0, -v.x(), -v.y(), v.x(), 0.0;
+    J->block<3, 9>(row, 0) = -skew * M;
   }
-  *evaluations += 18;
+  *evaluations += 1;
 }
 
 double Rcond(const Eigen::MatrixXd& J) {
@@ -356,6 +377,36 @@ Eigen::Quaterniond IntegrateRates(const std::vector<double>& t_s,
   return Eigen::Quaterniond(q[0], q[1], q[2], q[3]);
 }
 
+Eigen::Quaterniond IntegrateRatesWithSensitivity(const std::vector<double>& t_s,
+                                                 const std::vector<Eigen::Vector3d>& gyr_radps,
+                                                 const Eigen::Matrix3d& T, const Eigen::Vector3d& b,
+                                                 Eigen::Matrix<double, 3, 9>* M) {
+  M->setZero();
+  Eigen::Vector4d q(1.0, 0.0, 0.0, 0.0);  // (w, x, y, z)
+  const std::size_t n = std::min(t_s.size(), gyr_radps.size());
+  Eigen::Vector3d u0 =
+      gyr_radps.empty() ? Eigen::Vector3d::Zero() : Eigen::Vector3d(gyr_radps[0] - b);
+  for (std::size_t i = 0; i + 1 < n; ++i) {
+    const double h = t_s[i + 1] - t_s[i];
+    const Eigen::Vector3d u1 = gyr_radps[i + 1] - b;
+    const Eigen::Vector3d w0 = T * u0, w1 = T * u1, wm = 0.5 * (w0 + w1);
+    const Eigen::Vector4d k1 = QuatRate(q, w0);
+    const Eigen::Vector4d k2 = QuatRate(q + 0.5 * h * k1, wm);
+    const Eigen::Vector4d k3 = QuatRate(q + 0.5 * h * k2, wm);
+    const Eigen::Vector4d k4 = QuatRate(q + h * k3, w1);
+    Eigen::Vector4d q1 = q + (h / 6.0) * (k1 + 2.0 * k2 + 2.0 * k3 + k4);
+    q1.normalize();
+    const Eigen::Vector4d mid = (q + q1).normalized();
+    const Eigen::Matrix3d R = Eigen::Quaterniond(mid[0], mid[1], mid[2], mid[3]).toRotationMatrix();
+    const Eigen::Vector3d hu = (0.5 * h) * (u0 + u1);
+    for (int r = 0; r < 3; ++r)
+      for (int c = 0; c < 3; ++c) M->col(3 * r + c) += hu[c] * R.col(r);
+    q = q1;
+    u0 = u1;
+  }
+  return Eigen::Quaterniond(q[0], q[1], q[2], q[3]);
+}
+
 void GyroAlignmentParams::Validate() const {
   if (max_iterations < 1) throw ParamError("GyroAlignmentParams", "max_iterations", "must be >= 1");
   if (!(initial_lambda > 0.0))
@@ -363,8 +414,6 @@ void GyroAlignmentParams::Validate() const {
   if (!(step_tol >= 0.0)) throw ParamError("GyroAlignmentParams", "step_tol", "must be >= 0");
   if (!(cost_rel_tol >= 0.0))
     throw ParamError("GyroAlignmentParams", "cost_rel_tol", "must be >= 0");
-  if (!(jacobian_step > 0.0) || !(jacobian_step < 0.1))
-    throw ParamError("GyroAlignmentParams", "jacobian_step", "must be in (0, 0.1)");
   if (min_moves < 5)
     throw ParamError("GyroAlignmentParams", "min_moves", "must be >= 5 (9 unknowns, 2 per move)");
   if (!(min_move_angle_rad >= 0.0) || !(min_move_angle_rad < 3.14159265358979323846))
@@ -410,6 +459,8 @@ GyroAlignmentResult FitGyroToAccel(const std::vector<GyroMove>& moves,
     used.push_back(p);
   }
   res.moves_used = static_cast<int>(used.size());
+  std::size_t samples_integrated = 0;
+  for (const PreparedMove& p : used) samples_integrated += p.move->t_s.size();
   if (counted < params.min_moves) {
     res.message = std::to_string(counted) + " usable moves that turn \"up\" by at least " +
                   Num(params.min_move_angle_rad * kDegPerRad) + "°, fewer than min_moves (" +
@@ -423,9 +474,8 @@ GyroAlignmentResult FitGyroToAccel(const std::vector<GyroMove>& moves,
   Eigen::VectorXd x = ToVec(Eigen::Matrix3d::Identity());
   Eigen::VectorXd r, r_new;
   Eigen::MatrixXd J;
-  GyroResiduals(used, FromVec(x), bias_radps, &r);
-  long evaluations = 1;
-  GyroJacobian(used, x, bias_radps, params.jacobian_step, &J, &evaluations);
+  long evaluations = 0;
+  GyroJacobian(used, x, bias_radps, &r, &J, &evaluations);
   res.initial_rms_residual_rad = std::sqrt(r.squaredNorm() / m);
   const double rcond0 = Rcond(J);
   if (!(rcond0 >= params.min_rcond)) {
@@ -444,9 +494,12 @@ GyroAlignmentResult FitGyroToAccel(const std::vector<GyroMove>& moves,
         return 0.5 * r_new.squaredNorm();
       },
       [&] {
-        x = x_new, r = r_new;
-        GyroJacobian(used, x, bias_radps, params.jacobian_step, &J, &evaluations);
-      });
+        x = x_new;
+        GyroJacobian(used, x, bias_radps, &r, &J, &evaluations);  // r as r_new, with J
+      },
+      // each integration step rounds at ε; over every sample of every move that bounds the
+      // cost's relative rounding
+      std::numeric_limits<double>::epsilon() * static_cast<double>(samples_integrated));
   const double cost = end.cost;
   const CalibStatus status = end.status;
   const std::string& why = end.why;

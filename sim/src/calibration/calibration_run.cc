@@ -10,9 +10,11 @@
 #include <random>
 #include <stdexcept>
 
+#include "sim/calibration/gyro_calibration.h"
 #include "sim/io/errors.h"
 #include "sim/io/file_names.h"
 #include "sim/io/imu_csv.h"
+#include "sim/io/one_line.h"
 #include "sim/io/recording_checks.h"
 #include "tracker/calib_solvers.h"
 #include "tracker/param_error.h"
@@ -30,6 +32,8 @@ void CalibrationConfig::Validate() const {
   check.Require(folds >= 2 && folds <= 50, "folds", "must be in [2, 50]", folds);
   check.Require(bootstrap >= 0 && bootstrap <= 10000, "bootstrap", "must be in [0, 10000]",
                 bootstrap);
+  check.Require(noise_from_rest_s >= 0.0 && noise_from_rest_s <= 60.0, "noise_from_rest_s",
+                "must be in [0, 60] s", noise_from_rest_s);
   check.Nested("detector", detector);
 }
 namespace {
@@ -40,6 +44,13 @@ using tracker::CalibrationResult;
 using tracker::CalibStatus;
 
 constexpr double kGravity = kStandardGravity_mps2;  // the model's |g| (models/arm.xml)
+// the initial rest: enough samples for a variance (σ within ≈ ±25 % at 10), and a bound on how
+// much livelier than the recording's quietest tenth it may be. Noise-only windows differ by less
+// than 3× between that tenth and their 99.9th percentile (χ² with ≥ 27 degrees of freedom), and
+// a pose's quantisation adds at most q²/4 per axis; a recording that starts moving is 100× and
+// more above.
+constexpr std::size_t kMinRestSamples = 10;
+constexpr double kMaxRestRatio = 4.0;
 
 CalibObjective EffectiveObjective(const CalibrationConfig& c) {
   if (c.objective) return *c.objective;
@@ -297,8 +308,48 @@ Json CalibrateRecording(const std::string& csv_path, const CalibrationConfig& cf
   } catch (const std::runtime_error& e) {
     throw InputError(e.what());
   }
+  CalibrationConfig used = cfg;
+  Json rest_json;
+  if (cfg.noise_from_rest_s > 0.0) {
+    const tracker::InitialRest rest = tracker::MeasureInitialRest(
+        samples, cfg.noise_from_rest_s, cfg.detector.window_s, kMinRestSamples);
+    const std::string first = "its first " + FormatNumber(rest.duration_s, "%.3g") + " s";
+    if (rest.samples < kMinRestSamples) {
+      throw InputError(csv_path + ": " + std::to_string(rest.samples) +
+                       " finite samples: too few to measure the accelerometer's noise at rest "
+                       "(need " +
+                       std::to_string(kMinRestSamples) + "); give --acc-noise");
+    }
+    if (!(rest.quiet_ratio <= kMaxRestRatio)) {
+      throw InputError(csv_path +
+                       ": the recording does not start at rest: the moving variance of " + first +
+                       " is " + FormatNumber(rest.quiet_ratio, "%.3g") +
+                       " times that of its quietest tenth; the detector takes the noise from an "
+                       "initial rest (hold the sensor still at the start), or give --acc-noise");
+    }
+    used.detector.acc_noise_mps2 = rest.DetectorSigma();
+    rest_json = Json{{"seconds", rest.duration_s},
+                     {"samples", rest.samples},
+                     {"sigma_mps2", rest.sigma_mps2},
+                     {"quantum_mps2", rest.quantum_mps2},
+                     {"quiet_ratio", rest.quiet_ratio}};
+  }
   // a user's recording has no known truth: the harness's floor and parameter error do not apply
-  Json j = RunCalibration(cfg, samples, TriadErrors{}, seed);
+  std::optional<tracker::AccelCalibration> fitted;
+  Json j = RunCalibration(used, samples, TriadErrors{}, seed, &fitted);
+  if (cfg.gyro && fitted) {
+    j["gyro"] = RunGyroCalibration(samples, tracker::DetectStatic(samples, used.detector), *fitted,
+                                   cfg.folds, cfg.gyro_move_bias);
+    j["gyro"]["model"] =
+        "ω = T·(ω_m − b), rad/s, into the corrected accelerometer's frame (T: scale, cross-axis "
+        "coupling and rotation)";
+  }
+  j["detector"] = Json{{"window_s", used.detector.window_s},
+                       {"acc_noise_mps2", used.detector.acc_noise_mps2},
+                       {"acc_noise_from", cfg.noise_from_rest_s > 0.0 ? "initial rest" : "given"},
+                       {"threshold_factor", used.detector.threshold_factor},
+                       {"min_interval_s", used.detector.min_interval_s}};
+  if (!rest_json.is_null()) j["detector"]["initial_rest"] = rest_json;
   for (const char* k : {"true", "floor_g", "parameter_error"}) j.erase(k);
   j["input"] = csv_path;
   j["samples"] = samples.size();

@@ -109,12 +109,23 @@ Eigen::Quaterniond IntegrateRates(const std::vector<double>& t_s,
                                   const Eigen::Matrix3d& T = Eigen::Matrix3d::Identity(),
                                   const Eigen::Vector3d& bias_radps = Eigen::Vector3d::Zero());
 
+/// IntegrateRates, and the sensitivity of its rotation to T in the same pass: M (3×9, over T's
+/// entries row-major) with q(T + δT) ≈ Exp(M·vec(δT))·q(T), the change as a rotation vector in
+/// the begin frame. A change δω̄ of step i's mean rate turns the rest of the move by h·δω̄ about
+/// the step's middle frame (the geodesic midpoint of q_i and q_{i+1}: exact for a constant rate
+/// over the step, second order otherwise), R(q_mid)·h·δω̄ in the begin frame; δω̄ = δT·w̄, w̄ the
+/// mean of the step's ω_m − b. FitGyroToAccel's Jacobian.
+Eigen::Quaterniond IntegrateRatesWithSensitivity(const std::vector<double>& t_s,
+                                                 const std::vector<Eigen::Vector3d>& gyr_radps,
+                                                 const Eigen::Matrix3d& T,
+                                                 const Eigen::Vector3d& bias_radps,
+                                                 Eigen::Matrix<double, 3, 9>* M);
+
 struct GyroAlignmentParams {
   int max_iterations = 50;       ///< LM iterations, default 50
   double initial_lambda = 1e-3;  ///< default 1e-3, relative to diag(JᵀJ)
   double step_tol = 1e-12;       ///< converged when |ΔT|_F ≤ step_tol; default 1e-12
   double cost_rel_tol = 1e-14;   ///< converged when the cost falls by less than this fraction
-  double jacobian_step = 1e-6;   ///< central-difference step on each entry of T; default 1e-6
   /// default 5: each move gives two constraints on T's 9 entries; fewer usable moves →
   /// kIllConditioned
   int min_moves = 5;
@@ -148,12 +159,14 @@ struct GyroAlignmentResult {
   double rms_residual_rad = 0.0;          ///< √(mean over moves of |q(T)·â_end − â_begin|²)
   double initial_rms_residual_rad = 0.0;  ///< the same at T = I
   int iterations = 0;
-  long evaluations = 0;  ///< residual evaluations (each integrates every move)
+  long evaluations = 0;  ///< passes over the moves (residuals, or residuals with the Jacobian)
 };
 
-/// Fits T by LM on the residuals q_begin_end(T)·â_end − â_begin (3 per move), started at T = I,
-/// Jacobian by central differences. bias_radps: the gyro's zero-rate offset during the session
-/// (e.g. the mean rate over the holds).
+/// Fits T by LM on the residuals q_begin_end(T)·â_end − â_begin (3 per move), started at T = I.
+/// The Jacobian comes from the same pass that integrates each move: a change of one step's rate
+/// turns the rest of the move about the step's middle frame, so ∂r/∂T accumulates along the
+/// move (one integration per evaluation instead of 19 for central differences). bias_radps: the
+/// gyro's zero-rate offset during the session (e.g. the mean rate over the holds).
 GyroAlignmentResult FitGyroToAccel(const std::vector<GyroMove>& moves,
                                    const Eigen::Vector3d& bias_radps,
                                    const GyroAlignmentParams& params = {});

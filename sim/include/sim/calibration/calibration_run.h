@@ -5,6 +5,7 @@
 #include <string>
 #include <vector>
 
+#include "sim/calibration/gyro_calibration.h"
 #include "sim/io/imu_csv.h"
 #include "sim/io/json.h"
 #include "sim/sensors/sensor_errors.h"
@@ -36,6 +37,17 @@ struct CalibrationConfig {
   /// resamples of the poses (with replacement) refitted for the parameters' uncertainty, in
   /// [0, 10000]; 0: none (`armsim calibrate --bootstrap`; scenarios do not set it)
   int bootstrap = 0;
+  /// > 0: CalibrateRecording measures detector.acc_noise_mps2 on the recording's first this many
+  /// seconds, or its first 10 samples where those last longer (tracker::MeasureInitialRest: σ
+  /// with the quantisation a pose can add) instead of
+  /// taking it as given (`armsim calibrate --acc-noise rest`, its default); s, ≤ 60
+  double noise_from_rest_s = 0.0;
+  /// CalibrateRecording fits the gyroscope too (sim/calibration/gyro_calibration.h: offset from
+  /// the initial rest, T from the moves between poses) when the accelerometer's fit succeeds
+  /// (`armsim calibrate`'s default, --no-gyro; scenarios do not set it)
+  bool gyro = false;
+  /// the gyro's offset during the moves its fit integrates (`armsim calibrate --gyro-bias`)
+  GyroMoveBias gyro_move_bias = GyroMoveBias::kAdjacentHolds;
   /// The rules that combine keys (lm fits the squared residual only; folds in [2, 50]; the
   /// detector's own checks). Throws tracker::ParamError.
   void Validate() const;
