@@ -56,6 +56,14 @@ check "--no-gyro: exit 0 (got $rc)" test "$rc" -eq 0
 check "--no-gyro: no gyro block" test -z "$(grep '"gyro"' "$tmp/nogyro.json")"
 run "$armsim" calibrate "$tmp/rec/imu_fore.csv" -o "$tmp/x.json" --gyro-bias sometimes
 check "--gyro-bias sometimes refused, exit 2 (got $rc)" test "$rc" -eq 2
+# a part clipped at ±9.5 m/s²: the poses with an axis near g hold its full scale
+awk -F, 'BEGIN { OFS = "," } NR == 1 { print; next } { for (i = 5; i <= 7; i++) { if ($i > 9.5) $i = 9.5; if ($i < -9.5) $i = -9.5 } print }' \
+  "$tmp/rec/imu_fore.csv" >"$tmp/clipped.csv"
+run "$armsim" calibrate "$tmp/clipped.csv" -o "$tmp/clipped.json"
+check "saturated pose: exit 2 (got $rc)" test "$rc" -eq 2
+check "saturated pose: one line" test "$(wc -l <"$tmp/err")" -eq 1
+check "saturated pose: says so (got: $(cat "$tmp/err"))" grep -q "static pose [0-9]* (t .* s): acc_[xyz] holds the recording's extreme .* the part is saturated there" "$tmp/err"
+check "saturated pose: nothing written" test ! -e "$tmp/clipped.json"
 run "$armsim" calibrate "$tmp/rec/imu_fore.csv" -o "$tmp/x.json" --acc-noise loud
 check "--acc-noise loud refused, exit 2 (got $rc)" test "$rc" -eq 2
 run "$armsim" calibrate --help

@@ -2,6 +2,7 @@
 
 #include <Eigen/LU>
 #include <algorithm>
+#include <array>
 #include <cerrno>
 #include <chrono>
 #include <cmath>
@@ -51,6 +52,47 @@ constexpr double kGravity = kStandardGravity_mps2;  // the model's |g| (models/a
 // more above.
 constexpr std::size_t kMinRestSamples = 10;
 constexpr double kMaxRestRatio = 4.0;
+
+/// A pose in which an accelerometer axis reads the recording's extreme on that axis for at least
+/// half of its samples is clipped: noise at rest spreads the readings over several values, a
+/// part at full scale holds one, and the extreme is where a clipped axis sits (motion between
+/// the poses reaches it too). Its average would enter the fit as a wrong magnitude, so the
+/// recording is refused (InputError naming the pose, axis and value).
+void CheckPosesNotSaturated(const std::string& path, const std::vector<tracker::ImuSample>& samples,
+                            const std::vector<tracker::StaticInterval>& intervals) {
+  Eigen::Vector3d lo = Eigen::Vector3d::Constant(INFINITY), hi = -lo;
+  for (const auto& s : samples) {
+    if (!s.acc_mps2.allFinite()) continue;
+    lo = lo.cwiseMin(s.acc_mps2);
+    hi = hi.cwiseMax(s.acc_mps2);
+  }
+  std::size_t i = 0;
+  for (std::size_t k = 0; k < intervals.size(); ++k) {
+    const auto& iv = intervals[k];
+    while (i < samples.size() && samples[i].t_s < iv.t_begin_s) ++i;
+    std::size_t n = 0;
+    std::array<std::size_t, 3> at_lo{}, at_hi{};
+    for (std::size_t m = i; m < samples.size() && samples[m].t_s <= iv.t_end_s; ++m, ++n) {
+      for (int a = 0; a < 3; ++a) {
+        at_lo[a] += samples[m].acc_mps2[a] == lo[a];
+        at_hi[a] += samples[m].acc_mps2[a] == hi[a];
+      }
+    }
+    for (int a = 0; a < 3; ++a) {
+      for (const auto& [count, value] : {std::pair{at_lo[a], lo[a]}, std::pair{at_hi[a], hi[a]}}) {
+        if (n >= 2 && 2 * count >= n) {
+          throw InputError(path + ": static pose " + std::to_string(k + 1) + " (t " +
+                           FormatNumber(iv.t_begin_s, "%.3f") + "-" +
+                           FormatNumber(iv.t_end_s, "%.3f") + " s): acc_" + "xyz"[a] +
+                           " holds the recording's extreme " + FormatNumber(value, "%.6g") +
+                           " m/s² on " + std::to_string(count) + " of " + std::to_string(n) +
+                           " samples: the part is saturated there; record with a wider range "
+                           "or leave that orientation out");
+        }
+      }
+    }
+  }
+}
 
 CalibObjective EffectiveObjective(const CalibrationConfig& c) {
   if (c.objective) return *c.objective;
@@ -335,6 +377,7 @@ Json CalibrateRecording(const std::string& csv_path, const CalibrationConfig& cf
                      {"quiet_ratio", rest.quiet_ratio}};
   }
   // a user's recording has no known truth: the harness's floor and parameter error do not apply
+  CheckPosesNotSaturated(csv_path, samples, tracker::DetectStatic(samples, used.detector));
   std::optional<tracker::AccelCalibration> fitted;
   Json j = RunCalibration(used, samples, TriadErrors{}, seed, &fitted);
   if (cfg.gyro && fitted) {
