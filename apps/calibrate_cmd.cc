@@ -1,5 +1,6 @@
 #include "calibrate_cmd.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -71,9 +72,13 @@ void AddCalibrateCommand(CLI::App& app, CalibrateCliState& st) {
       ->capture_default_str();
   c->add_option("--min-interval-s", st.min_interval_s, "Static detector: shortest pose, s")
       ->capture_default_str();
-  c->add_flag("--no-gyro", st.no_gyro,
-              "Fit the accelerometer only (default: the gyroscope too, its offset from the initial "
-              "rest and its scale and misalignment from the moves between the poses)");
+  c->add_option("--sensor", st.sensors,
+                "Sensors to calibrate, comma-separated: accel (always: the others are expressed "
+                "in its frame), gyro (offset from the initial rest, scale and misalignment from "
+                "the moves between the poses), mag (hard and soft iron, and the rotation into the "
+                "accelerometer's frame); default: all the recording has")
+      ->delimiter(',')
+      ->check(CLI::IsMember({"accel", "gyro", "mag"}));
   c->add_option("--gyro-bias", st.gyro_bias,
                 "The gyro's offset during each move of its fit: adjacent_holds (the mean rate of "
                 "the two poses the move joins, which follows a drifting offset) or initial_rest "
@@ -105,7 +110,12 @@ int RunCalibrate(const CalibrateCliState& st) {
     cfg.solver = st.solver;
     cfg.folds = st.folds;
     cfg.bootstrap = st.bootstrap;
-    cfg.gyro = !st.no_gyro;
+    const auto named = [&](const char* s) {
+      return std::find(st.sensors.begin(), st.sensors.end(), s) != st.sensors.end();
+    };
+    cfg.gyro = st.sensors.empty() || named("gyro");
+    cfg.mag = st.sensors.empty() || named("mag");
+    cfg.mag_required = named("mag");
     sim::FromString(st.gyro_bias, cfg.gyro_move_bias);  // checked above
     // the option values were checked by CLI11 against the names FromString knows
     tracker::CalibObjective o{};
@@ -211,6 +221,27 @@ int RunCalibrate(const CalibrateCliState& st) {
     } else {
       std::printf("  gyro: not calibrated (%s): %s\n", g.value("status", "").c_str(),
                   g.value("message", "").c_str());
+    }
+  }
+  if (j.contains("mag")) {
+    const sim::Json& m = j["mag"];
+    if (m.contains("K")) {
+      std::printf("  mag: |m|/%.4g raw std %.4f -> corrected std %.4f", m["norm"].get<double>(),
+                  m["raw"]["std"].get<double>(), m["corrected"]["std"].get<double>());
+      if (m["heldout"].contains("std"))
+        std::printf(" (held-out %.4f)", m["heldout"]["std"].get<double>());
+      const sim::Json& a = m["alignment"];
+      if (a.contains("R_A_M"))
+        std::printf("; into the accelerometer's frame %.3f° (dip %.2f°, %d poses)",
+                    a["angle_deg"].get<double>(), a["dip_deg"].get<double>(),
+                    a["poses"].get<int>());
+      else
+        std::printf("; not aligned to the accelerometer (%s): %s", a.value("status", "").c_str(),
+                    a.value("message", "").c_str());
+      std::printf("\n");
+    } else {
+      std::printf("  mag: not calibrated (%s): %s\n", m.value("status", "").c_str(),
+                  m.value("message", "").c_str());
     }
   }
   if (!fitted) {  // diverged: the solver's failure, not the input's

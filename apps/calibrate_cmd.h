@@ -2,6 +2,7 @@
 
 #include <CLI/CLI.hpp>
 #include <string>
+#include <vector>
 
 /// `armsim calibrate IMU.csv [--solver …] -o cal.json`: fits the accelerometer error model (the
 /// paper's eqs. 3–6) to the static intervals of a recording — ours or a user's — with the same
@@ -16,7 +17,7 @@ struct CalibrateCliState {
   std::string objective;         ///< empty: the solver's default
   std::string parameterisation;  ///< empty: the solver's default
   int folds = 5;
-  bool no_gyro = false;                      ///< --no-gyro: the accelerometer only
+  std::vector<std::string> sensors;          ///< --sensor; empty: all the recording has
   std::string gyro_bias = "adjacent_holds";  ///< --gyro-bias
   int bootstrap = 200;  ///< --bootstrap: resamples for the parameters' σ (0: none)
   /// the detector: a window and shortest pose that suit holds of 2 s and more; the noise measured

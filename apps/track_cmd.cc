@@ -13,7 +13,7 @@
 
 #include "cli_checks.h"
 #include "exit_codes.h"
-#include "sim/calibration/calibration_run.h"
+#include "sim/calibration/calibration_file.h"
 #include "sim/io/atomic_file.h"
 #include "sim/io/errors.h"
 #include "sim/io/json.h"
@@ -73,10 +73,10 @@ std::string DefaultScorePath(const std::string& out_path) {
 int RunSingle(const TrackCliState& st) {
   std::optional<sim::OrientationReference> ref;
   if (!st.reference_path.empty()) ref = sim::LoadOrientationReference(st.reference_path);
-  std::optional<tracker::AccelCalibration> cal;
+  std::optional<sim::CalibrationFile> cal;
   if (!st.calibration_path.empty()) {
     try {
-      cal = sim::LoadAccelCalibrationJson(st.calibration_path);
+      cal = sim::LoadCalibrationFile(st.calibration_path);
     } catch (const std::runtime_error& e) {
       throw InputError(e.what());
     }
@@ -201,8 +201,10 @@ void AddTrackCommand(CLI::App& app, TrackCliState& st) {
                       ->check(CLI::IsMember(sim::SingleImuFilterNames()))
                       ->group(one);
   st.opt_calibration =
-      c->add_option("--calibration", st.calibration_path,
-                    "Accelerometer calibration JSON (armsim calibrate) applied before fusion")
+      c->add_option(
+           "--calibration", st.calibration_path,
+           "Calibration JSON (armsim calibrate): its accelerometer, gyroscope and magnetometer "
+           "corrections, those it holds, applied before fusion")
           ->group(one);
   st.opt_reference =
       c->add_option("--reference", st.reference_path,

@@ -3,8 +3,10 @@ add_library(armsim_sim
   src/analysis/allan.cc
   src/analysis/allan_report.cc
   src/calibration/bench_calibration.cc
+  src/calibration/calibration_file.cc
   src/calibration/calibration_run.cc
   src/calibration/gyro_calibration.cc
+  src/calibration/mag_calibration.cc
   src/external/child_process.cc
   src/external/estimate_csv.cc
   src/external/external_tracker.cc

@@ -38,6 +38,8 @@ check "defaults: noise from the initial rest" grep -q '"acc_noise_from": "initia
 check "defaults: a converged fit says converged" grep -q "solver lm: converged" "$tmp/out"
 check "defaults: nothing reads like a failure" test -z "$(grep -i -E "fail|no descent|error" "$tmp/out")"
 check "defaults: the gyro fitted" grep -q "gyro: offset from the rest at 0.0-.* s; T from 25 moves (offset during each: adjacent_holds)" "$tmp/out"
+check "defaults: the magnetometer aligned" grep -q "mag: |m|/52 .*into the accelerometer's frame 5.5[0-9]*° (dip 58.00°, 26 poses)" "$tmp/out"
+check "defaults: a versioned file" grep -q '"format": "armsim-calibration"' "$tmp/defaults.json"
 awk -F, 'NR == 1 || $1 >= 3.2' "$tmp/rec/imu_fore.csv" >"$tmp/moving_start.csv"
 run "$armsim" calibrate "$tmp/moving_start.csv" -o "$tmp/ms.json"
 check "no initial rest: exit 2 (got $rc)" test "$rc" -eq 2
@@ -51,9 +53,23 @@ run "$armsim" calibrate "$tmp/one_pose.csv" -o "$tmp/one.json"
 check "one pose: exit 2 (got $rc)" test "$rc" -eq 2
 check "one pose: says how many it needs (got: $(cat "$tmp/err"))" grep -q "1 static poses: .*at least 9 are needed" "$tmp/err"
 check "one pose: nothing written" test ! -e "$tmp/one.json"
-run "$armsim" calibrate "$tmp/rec/imu_fore.csv" -o "$tmp/nogyro.json" --no-gyro
-check "--no-gyro: exit 0 (got $rc)" test "$rc" -eq 0
-check "--no-gyro: no gyro block" test -z "$(grep '"gyro"' "$tmp/nogyro.json")"
+run "$armsim" calibrate "$tmp/rec/imu_fore.csv" -o "$tmp/nogyro.json" --sensor accel
+check "--sensor accel: exit 0 (got $rc)" test "$rc" -eq 0
+check "--sensor accel: no gyro block" test -z "$(grep '"gyro"' "$tmp/nogyro.json")"
+check "--sensor accel: no mag block" test -z "$(grep '"mag"' "$tmp/nogyro.json")"
+cut -d, -f1-7 "$tmp/rec/imu_fore.csv" >"$tmp/nomag.csv"
+run "$armsim" calibrate "$tmp/nomag.csv" -o "$tmp/nomag.json" --sensor accel,mag
+check "--sensor mag without a magnetometer: exit 2 (got $rc)" test "$rc" -eq 2
+check "--sensor mag without a magnetometer: says so" grep -q "no magnetometer samples" "$tmp/err"
+check "--sensor mag without a magnetometer: nothing written" test ! -e "$tmp/nomag.json"
+run "$armsim" calibrate "$tmp/nomag.csv" -o "$tmp/nomag.json"
+check "no magnetometer, default sensors: exit 0 (got $rc)" test "$rc" -eq 0
+check "no magnetometer, default sensors: no mag block" test -z "$(grep '"mag"' "$tmp/nomag.json")"
+run "$armsim" calibrate "$tmp/rec/imu_fore.csv" -o "$tmp/x.json" --sensor baro
+check "--sensor baro refused, exit 2 (got $rc)" test "$rc" -eq 2
+# the file drives track: all three corrections applied (the filter runs on the corrected samples)
+run "$armsim" track --imu "$tmp/rec/imu_fore.csv" -o "$tmp/track.csv" --calibration "$tmp/defaults.json"
+check "track --calibration with a three-sensor file: exit 0 (got $rc: $err)" test "$rc" -eq 0
 run "$armsim" calibrate "$tmp/rec/imu_fore.csv" -o "$tmp/x.json" --gyro-bias sometimes
 check "--gyro-bias sometimes refused, exit 2 (got $rc)" test "$rc" -eq 2
 # a part clipped at ±9.5 m/s²: the poses with an axis near g hold its full scale

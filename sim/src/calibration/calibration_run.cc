@@ -11,7 +11,10 @@
 #include <random>
 #include <stdexcept>
 
+#include "calibration_json.h"
+#include "sim/calibration/calibration_file.h"
 #include "sim/calibration/gyro_calibration.h"
+#include "sim/calibration/mag_calibration.h"
 #include "sim/io/errors.h"
 #include "sim/io/file_names.h"
 #include "sim/io/imu_csv.h"
@@ -123,21 +126,13 @@ CalibrationResult Fit(const CalibrationConfig& c, const std::vector<Eigen::Vecto
 }
 
 /// A status whose K, b are a calibration (possibly not an optimal one).
-bool IsResult(CalibStatus s) {
-  return s == CalibStatus::kConverged || s == CalibStatus::kIterationCap ||
-         s == CalibStatus::kStalled;
-}
-
 Json StatsJson(const tracker::MagnitudeStats& s) {
   return Json{{"mean_g", s.mean}, {"std_g", s.std}};
 }
 
-Json MatrixJson(const Eigen::Matrix3d& m) {
-  Json rows = Json::array();
-  for (int i = 0; i < 3; ++i) rows.push_back(Json{m(i, 0), m(i, 1), m(i, 2)});
-  return rows;
-}
-Json VectorJson(const Eigen::Vector3d& v) { return Json{v.x(), v.y(), v.z()}; }
+using calibration_json::IsResult;
+using calibration_json::MatrixJson;
+using calibration_json::VectorJson;
 
 // The parameters' spread over fits to resampled pose sets (Efron's bootstrap: the poses drawn
 // with replacement, as many as there are): σ of each entry of the upper-triangular correction Ĉ
@@ -283,32 +278,6 @@ void CorrectAccelSample(const tracker::AccelCalibration& cal, tracker::ImuSample
   s.acc_mps2 = gravity_mps2 * cal.Correct(s.acc_mps2 / gravity_mps2);
 }
 
-tracker::AccelCalibration LoadAccelCalibrationJson(const std::string& path) {
-  if (const std::string why = NotARegularFile(path); !why.empty() && why.rfind("not found", 0) != 0)
-    throw std::runtime_error(path + ": " + why + " (expected a calibration JSON file)");
-  std::ifstream in(path);
-  if (!in) throw std::runtime_error(path + ": cannot open: " + std::strerror(errno));
-  try {
-    const Json j = Json::parse(in);
-    if (j.is_object() && !j.contains("K") && j.contains("status"))
-      throw std::invalid_argument(
-          "its fit ended " +
-          (j["status"].is_string() ? j["status"].get<std::string>() : j["status"].dump()) +
-          " and gave no K, b_g");
-    Eigen::Matrix3d K;
-    Eigen::Vector3d b;
-    for (int i = 0; i < 3; ++i) {
-      b[i] = j.at("b_g").at(i).get<double>();
-      for (int k = 0; k < 3; ++k) K(i, k) = j.at("K").at(i).at(k).get<double>();
-    }
-    if (!K.allFinite() || !b.allFinite() || std::abs(K.determinant()) < 1e-6)
-      throw std::invalid_argument("K must be finite and invertible, b_g finite");
-    return tracker::AccelCalibration::FromK(K, b);
-  } catch (const std::exception& e) {
-    throw std::runtime_error(path + ": not a calibration (need K [3][3] and b_g [3]): " + e.what());
-  }
-}
-
 const std::vector<std::string>& CalibrationMetricPaths() {
   static const std::vector<std::string> paths = {"calibration.poses",
                                                  "calibration.iterations",
@@ -377,16 +346,23 @@ Json CalibrateRecording(const std::string& csv_path, const CalibrationConfig& cf
                      {"quiet_ratio", rest.quiet_ratio}};
   }
   // a user's recording has no known truth: the harness's floor and parameter error do not apply
-  CheckPosesNotSaturated(csv_path, samples, tracker::DetectStatic(samples, used.detector));
+  const std::vector<tracker::StaticInterval> intervals =
+      tracker::DetectStatic(samples, used.detector);
+  CheckPosesNotSaturated(csv_path, samples, intervals);
+  const bool has_mag =  // a recording without mag columns reads (0, 0, 0): no field
+      std::any_of(samples.begin(), samples.end(), [](const tracker::ImuSample& s) {
+        return s.mag_uT.allFinite() && s.mag_uT.squaredNorm() > 0.0;
+      });
+  if (cfg.mag_required && !has_mag)
+    throw InputError(csv_path +
+                     ": no magnetometer samples (columns mag_*), but the magnetometer "
+                     "was asked for (--sensor mag)");
   std::optional<tracker::AccelCalibration> fitted;
   Json j = RunCalibration(used, samples, TriadErrors{}, seed, &fitted);
-  if (cfg.gyro && fitted) {
-    j["gyro"] = RunGyroCalibration(samples, tracker::DetectStatic(samples, used.detector), *fitted,
-                                   cfg.folds, cfg.gyro_move_bias);
-    j["gyro"]["model"] =
-        "ω = T·(ω_m − b), rad/s, into the corrected accelerometer's frame (T: scale, cross-axis "
-        "coupling and rotation)";
-  }
+  if (cfg.gyro && fitted)
+    j["gyro"] = RunGyroCalibration(samples, intervals, *fitted, cfg.folds, cfg.gyro_move_bias);
+  if (cfg.mag && has_mag && fitted)
+    j["mag"] = RunMagCalibration(samples, intervals, *fitted, cfg.folds);
   j["detector"] = Json{{"window_s", used.detector.window_s},
                        {"acc_noise_mps2", used.detector.acc_noise_mps2},
                        {"acc_noise_from", cfg.noise_from_rest_s > 0.0 ? "initial rest" : "given"},
@@ -397,7 +373,7 @@ Json CalibrateRecording(const std::string& csv_path, const CalibrationConfig& cf
   j["input"] = csv_path;
   j["samples"] = samples.size();
   j["warnings"] = warnings;
-  j["model"] = "a_m = K·a + b (the paper's eq. 3), a in g; correction a = C·(a_m − b), C = K⁻¹";
+  AddCalibrationFileHeader(j);
   return j;
 }
 

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <string>
 
+#include "calibration_json.h"
 #include "sim/calibration/calibration_run.h"
 #include "tracker/triad_alignment.h"
 
@@ -15,17 +16,7 @@ using tracker::CalibStatus;
 
 constexpr double kDegPerRad = 57.29577951308232;
 
-bool IsResult(CalibStatus s) {
-  return s == CalibStatus::kConverged || s == CalibStatus::kIterationCap ||
-         s == CalibStatus::kStalled;
-}
-
-Json Vec(const Eigen::Vector3d& v) { return Json{v.x(), v.y(), v.z()}; }
-Json Mat(const Eigen::Matrix3d& m) {
-  Json rows = Json::array();
-  for (int i = 0; i < 3; ++i) rows.push_back(Json{m(i, 0), m(i, 1), m(i, 2)});
-  return rows;
-}
+using calibration_json::IsResult;
 
 struct AngleSummary {
   double rms_deg = 0.0, max_deg = 0.0;
@@ -90,10 +81,10 @@ Json RunGyroCalibration(const std::vector<tracker::ImuSample>& samples,
     n += static_cast<double>(iv.samples);
   }
   hold_mean /= n;
-  j["bias_radps"] = Vec(bias);
+  j["bias_radps"] = calibration_json::VectorJson(bias);
   j["bias_from"] =
       Json{{"t_begin_s", rest.t_begin_s}, {"t_end_s", rest.t_end_s}, {"samples", rest.samples}};
-  j["hold_mean_radps"] = Vec(hold_mean);
+  j["hold_mean_radps"] = calibration_json::VectorJson(hold_mean);
 
   // each pose's gravity direction in the corrected accelerometer's frame
   std::vector<Eigen::Vector3d> up;
@@ -126,9 +117,9 @@ Json RunGyroCalibration(const std::vector<tracker::ImuSample>& samples,
   j["rcond"] = fit.rcond;
   if (!IsResult(fit.status)) return j;
 
-  j["T"] = Mat(fit.T);
-  j["T_sigma"] = Mat(fit.T_sigma);
-  j["scale"] = Vec(fit.T.colwise().norm().transpose());
+  j["T"] = calibration_json::MatrixJson(fit.T);
+  j["T_sigma"] = calibration_json::MatrixJson(fit.T_sigma);
+  j["scale"] = calibration_json::VectorJson(fit.T.colwise().norm().transpose());
   std::vector<double> raw, fitted;
   for (const auto& m : moves) {
     if (!Usable(m)) continue;

@@ -343,7 +343,7 @@ class ScenarioRun {
         if (csv_imu_[unit]) AppendImuRow(csv_imu_[unit]->text(), raw), csv_imu_[unit]->RowDone();
         if (keep_raw_) (unit == 0 ? run_.upper : run_.fore).push_back(raw);
         tracker::ImuSample x = raw;
-        if (imu.accel_calibration) CorrectAccelSample(*imu.accel_calibration, x, kGravity_mps2);
+        if (imu.file_calibration) imu.file_calibration->Correct(x, kGravity_mps2);
         if (bench_cal_[unit]) CorrectBenchSample(*bench_cal_[unit], x);
         if (any_calibrate_) corrected_[unit].push_back(x);
         if (unit == 1) {

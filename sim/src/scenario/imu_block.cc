@@ -234,8 +234,8 @@ void ReadImu(MapReader& r, ImuConfig& imu) {
     if (!in) r.Check(false, "calibration_file", "cannot open " + path);
     try {
       // "PATH: not a calibration (need K [3][3] and b_g [3]): what"
-      // (sim/calibration/calibration_run.h)
-      imu.accel_calibration = LoadAccelCalibrationJson(path);
+      // (sim/calibration/calibration_file.h)
+      imu.file_calibration = LoadCalibrationFile(path);
       imu.calibration_file = path;
     } catch (const std::exception& e) {
       r.Check(false, "calibration_file", e.what());
@@ -243,11 +243,17 @@ void ReadImu(MapReader& r, ImuConfig& imu) {
   }
   if (r.Has("bench_calibration")) {
     ReadBenchCalibration(r, imu.bench_calibration);
-    r.Check(
-        !(imu.bench_calibration.enabled && imu.bench_calibration.accel && imu.accel_calibration),
-        "bench_calibration",
-        "corrects the accelerometer, and calibration_file already does: it would be corrected "
-        "twice (set bench_calibration: {accel: false} to leave the accelerometer to the file)");
+    const BenchCalibrationConfig& b = imu.bench_calibration;
+    const auto& f = imu.file_calibration;
+    r.Check(!(b.enabled && b.accel && f), "bench_calibration",
+            "corrects the accelerometer, and calibration_file already does: it would be corrected "
+            "twice (set bench_calibration: {accel: false} to leave the accelerometer to the file)");
+    r.Check(!(b.enabled && (b.gyro || b.gyro_misalignment) && f && f->gyro), "bench_calibration",
+            "corrects the gyroscope, and calibration_file already does: it would be corrected "
+            "twice (set bench_calibration: {gyro: false, gyro_misalignment: false})");
+    r.Check(!(b.enabled && b.mag && f && f->mag), "bench_calibration",
+            "corrects the magnetometer, and calibration_file already does: it would be corrected "
+            "twice (set bench_calibration: {mag: false})");
   }
   if (r.Has("soft_tissue")) {
     const YAML::Node n = r.At("soft_tissue");

@@ -307,7 +307,7 @@ Scenario LoadScenarioText(const std::string& path, const std::string& text,
   }
   if (sc.tracker.calibrate) {
     const ImuConfig& imu = sc.calibration.imu == "fore" ? sc.fore : sc.upper;
-    if (imu.accel_calibration) {
+    if (imu.file_calibration) {
       const YAML::Node& croot = root;
       ctx.Fail(croot["tracker"], "tracker.calibrate",
                "imu." + sc.calibration.imu +

@@ -5,6 +5,7 @@
 #include <system_error>
 #include <utility>
 
+#include "sim/calibration/calibration_file.h"
 #include "sim/calibration/calibration_run.h"
 #include "sim/io/atomic_file.h"
 #include "sim/io/csv_format.h"
@@ -72,13 +73,13 @@ ImuRecording LoadImuRecording(const std::string& path, const std::string& calibr
   for (std::size_t i = 0; i < n; ++i) faults.Add(health.Check(r.samples[i]), r.report.lines[i]);
   for (std::string& w : FaultWarnings(path, faults)) r.warnings.push_back(std::move(w));
   if (!calibration_path.empty()) {
-    tracker::AccelCalibration cal;
+    CalibrationFile cal;
     try {
-      cal = LoadAccelCalibrationJson(calibration_path);
+      cal = LoadCalibrationFile(calibration_path);
     } catch (const std::runtime_error& e) {
       throw InputError(e.what());
     }
-    r.samples = ApplyAccelCalibration(cal, std::move(r.samples), kGravity_mps2);
+    for (tracker::ImuSample& s : r.samples) cal.Correct(s, kGravity_mps2);
   }
   return r;
 }

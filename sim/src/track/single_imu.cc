@@ -127,8 +127,7 @@ Pass TrackPass(Filter& filter, const SingleImuOptions& o, double known_median_s)
       res.gaps.Add(s.t_s - prev_t, line);
     }
     prev_t = s.t_s;
-    if (o.calibration != nullptr)
-      s.acc_mps2 = kGravity_mps2 * o.calibration->Correct(s.acc_mps2 / kGravity_mps2);
+    if (o.calibration != nullptr) o.calibration->Correct(s, kGravity_mps2);
     const std::uint64_t accepted0 = state.samples, acc0 = AccUpdates(state),
                         head0 = state.heading_updates;
     const bool was_initialised = state.initialised;

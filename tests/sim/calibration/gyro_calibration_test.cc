@@ -8,12 +8,14 @@
 #include <vector>
 
 #include "../tracker/gyro_synthetic.h"
+#include "calibration/json_matrix.h"
 #include "tracker/rotation.h"
 #include "tracker/static_detector.h"
 
 namespace armsim::sim {
 namespace {
 
+using testing::MatrixOf;
 using tracker::ImuSample;
 
 constexpr double kG = 9.80665;
@@ -67,13 +69,6 @@ std::vector<tracker::StaticInterval> Detect(const std::vector<ImuSample>& s) {
   p.acc_noise_mps2 = kAccSigma;
   p.min_interval_s = 0.5;
   return tracker::DetectStatic(s, p);
-}
-
-Eigen::Matrix3d MatrixOf(const Json& j) {
-  Eigen::Matrix3d m;
-  for (int r = 0; r < 3; ++r)
-    for (int c = 0; c < 3; ++c) m(r, c) = j.at(r).at(c).get<double>();
-  return m;
 }
 
 TEST(RunGyroCalibration, ASessionIsFittedAndItsMovesScored) {

@@ -46,6 +46,10 @@ struct CalibrationConfig {
   /// the initial rest, T from the moves between poses) when the accelerometer's fit succeeds
   /// (`armsim calibrate`'s default, --no-gyro; scenarios do not set it)
   bool gyro = false;
+  /// CalibrateRecording fits the magnetometer too (sim/calibration/mag_calibration.h) when the
+  /// accelerometer's fit succeeds and the recording has one; mag_required: a recording without
+  /// one is refused (`armsim calibrate --sensor mag`)
+  bool mag = false, mag_required = false;
   /// the gyro's offset during the moves its fit integrates (`armsim calibrate --gyro-bias`)
   GyroMoveBias gyro_move_bias = GyroMoveBias::kAdjacentHolds;
   /// The rules that combine keys (lm fits the squared residual only; folds in [2, 50]; the
@@ -74,12 +78,6 @@ std::vector<tracker::ImuSample> ApplyAccelCalibration(const tracker::AccelCalibr
 /// ApplyAccelCalibration of one sample, in place.
 void CorrectAccelSample(const tracker::AccelCalibration& cal, tracker::ImuSample& sample,
                         double gravity_mps2 = kStandardGravity_mps2);
-
-/// Reads an `armsim calibrate` result (or any JSON with "K": [[3]×3] and "b_g": [3], the paper's
-/// eq. 3 in g). Throws std::runtime_error with one line: "PATH: cannot open: REASON", or
-/// "PATH: not a calibration (need K [3][3] and b_g [3]): WHAT" for a file that does not parse,
-/// lacks a key, or whose K is not finite and invertible (|det K| < 1e-6).
-tracker::AccelCalibration LoadAccelCalibrationJson(const std::string& path);
 
 /// A user's recording fitted with `cfg` (`armsim calibrate`): reads the IMU CSV at `csv_path`
 /// (magnetometer optional; a recording in g or deg/s is refused), runs RunCalibration without a

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "sim/calibration/bench_calibration.h"
+#include "sim/calibration/calibration_file.h"
 #include "sim/calibration/calibration_run.h"
 #include "sim/external/external_tracker.h"
 #include "sim/io/errors.h"
@@ -34,10 +35,11 @@ struct ImuConfig {
   double mounting_random_rad = 0.0;
   ImuErrors errors;              ///< accel / gyro / mag / timing blocks
   SoftTissueParams soft_tissue;  ///< soft_tissue: the sensor moving on the skin
-  /// calibration_file: an accelerometer calibration (`armsim calibrate` JSON: K, b_g) applied to
-  /// this IMU's samples before the tracker sees them
+  /// calibration_file: a calibration file (`armsim calibrate`: the accelerometer's K, b_g and,
+  /// where fitted, the gyroscope's and magnetometer's corrections) applied to this IMU's samples
+  /// before the tracker sees them
   std::string calibration_file;
-  std::optional<tracker::AccelCalibration> accel_calibration;
+  std::optional<CalibrationFile> file_calibration;  ///< that file, read
   /// bench_calibration: before the run this very unit (same drawn tolerances) is turned through
   /// static poses on a bench and its accelerometer and magnetometer are fitted; the corrections
   /// are applied to its samples before the tracker sees them (sim/calibration/bench_calibration.h)

@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "sim/calibration/calibration_file.h"
 #include "sim/io/imu_csv.h"
 #include "sim/io/recording_checks.h"
 #include "tracker/accel_calibration.h"
@@ -49,9 +50,9 @@ struct SingleImuOptions {
   std::string out_path;         ///< OUT.csv, written atomically
   std::string filter = "quat";  ///< one of SingleImuFilterNames()
   bool enu = true;              ///< output world frame ENU (else NED)
-  const OrientationReference* reference = nullptr;         ///< scored against when given
-  const tracker::AccelCalibration* calibration = nullptr;  ///< applied before the filter
-  RecordingFormat format;                                  ///< --time-unit, --columns
+  const OrientationReference* reference = nullptr;  ///< scored against when given
+  const CalibrationFile* calibration = nullptr;     ///< applied before the filter
+  RecordingFormat format;                           ///< --time-unit, --columns
   /// filter "quat": its parameters (armsim track sets gyro_samples from --gyro-samples)
   tracker::QuatFilterParams quat;
   /// filter "quat": smooth the whole recording (tracker/quat_smoother.h) before writing: every
