@@ -40,7 +40,9 @@ bool Fitted(const Json& block) {
 void CalibrationFile::Correct(tracker::ImuSample& s, double gravity_mps2) const {
   s.acc_mps2 = gravity_mps2 * accel.Correct(s.acc_mps2 / gravity_mps2);
   if (gyro) s.gyr_radps = gyro->T * (s.gyr_radps - gyro->bias_radps);
-  if (mag) s.mag_uT = mag->norm * (mag->R_A_M * mag->fit.Correct(s.mag_uT / mag->norm));
+  // a recording without a magnetometer reads (0, 0, 0): no field, and nothing to correct
+  if (mag && s.mag_uT.squaredNorm() > 0.0)
+    s.mag_uT = mag->norm * (mag->R_A_M * mag->fit.Correct(s.mag_uT / mag->norm));
 }
 
 std::string CalibrationFile::Describe() const {

@@ -3,11 +3,8 @@
 #include <Eigen/LU>
 #include <algorithm>
 #include <array>
-#include <cerrno>
 #include <chrono>
 #include <cmath>
-#include <cstring>
-#include <fstream>
 #include <random>
 #include <stdexcept>
 
@@ -57,10 +54,12 @@ constexpr std::size_t kMinRestSamples = 10;
 constexpr double kMaxRestRatio = 4.0;
 
 /// A pose in which an accelerometer axis reads the recording's extreme on that axis for at least
-/// half of its samples is clipped: noise at rest spreads the readings over several values, a
-/// part at full scale holds one, and the extreme is where a clipped axis sits (motion between
-/// the poses reaches it too). Its average would enter the fit as a wrong magnitude, so the
-/// recording is refused (InputError naming the pose, axis and value).
+/// half of its samples while another axis of the same pose varies is clipped: noise at rest
+/// spreads every axis's readings over several values, a part at full scale holds one on the
+/// clipped axis, and the extreme is where a clipped axis sits (motion between the poses reaches
+/// it too). A pose in which no axis varies (a noise-free recording, a part quiet enough to sit on
+/// one code) cannot tell and is not refused. A clipped pose's average would enter the fit as a
+/// wrong magnitude, so the recording is refused (InputError naming the pose, axis and value).
 void CheckPosesNotSaturated(const std::string& path, const std::vector<tracker::ImuSample>& samples,
                             const std::vector<tracker::StaticInterval>& intervals) {
   Eigen::Vector3d lo = Eigen::Vector3d::Constant(INFINITY), hi = -lo;
@@ -75,13 +74,18 @@ void CheckPosesNotSaturated(const std::string& path, const std::vector<tracker::
     while (i < samples.size() && samples[i].t_s < iv.t_begin_s) ++i;
     std::size_t n = 0;
     std::array<std::size_t, 3> at_lo{}, at_hi{};
+    Eigen::Vector3d pose_lo = Eigen::Vector3d::Constant(INFINITY), pose_hi = -pose_lo;
     for (std::size_t m = i; m < samples.size() && samples[m].t_s <= iv.t_end_s; ++m, ++n) {
+      const Eigen::Vector3d& acc = samples[m].acc_mps2;
       for (int a = 0; a < 3; ++a) {
-        at_lo[a] += samples[m].acc_mps2[a] == lo[a];
-        at_hi[a] += samples[m].acc_mps2[a] == hi[a];
+        at_lo[a] += acc[a] == lo[a];
+        at_hi[a] += acc[a] == hi[a];
       }
+      if (acc.allFinite()) pose_lo = pose_lo.cwiseMin(acc), pose_hi = pose_hi.cwiseMax(acc);
     }
+    const Eigen::Vector3d spread = pose_hi - pose_lo;
     for (int a = 0; a < 3; ++a) {
+      if (!(spread[(a + 1) % 3] > 0.0 || spread[(a + 2) % 3] > 0.0)) continue;  // cannot tell
       for (const auto& [count, value] : {std::pair{at_lo[a], lo[a]}, std::pair{at_hi[a], hi[a]}}) {
         if (n >= 2 && 2 * count >= n) {
           throw InputError(path + ": static pose " + std::to_string(k + 1) + " (t " +
@@ -125,7 +129,6 @@ CalibrationResult Fit(const CalibrationConfig& c, const std::vector<Eigen::Vecto
   return tracker::FitAcoPaper(poses, p, seed);
 }
 
-/// A status whose K, b are a calibration (possibly not an optimal one).
 Json StatsJson(const tracker::MagnitudeStats& s) {
   return Json{{"mean_g", s.mean}, {"std_g", s.std}};
 }

@@ -78,6 +78,9 @@ TEST(CalibrationFile, AVersion2FileCorrectsAllThreeSensors) {
   EXPECT_NEAR(s.mag_uT.x(), 0.0, 1e-12);
   EXPECT_NEAR(s.mag_uT.y(), 50.0, 1e-12);
   EXPECT_NEAR(s.mag_uT.z(), 100.0, 1e-12);
+  tracker::ImuSample no_mag;  // a recording without a magnetometer: (0, 0, 0) stays
+  f.Correct(no_mag);
+  EXPECT_EQ(no_mag.mag_uT, Eigen::Vector3d::Zero());
 }
 
 TEST(CalibrationFile, AFailedBlockIsKeptInTheFileButNotApplied) {

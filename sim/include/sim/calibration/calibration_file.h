@@ -38,7 +38,8 @@ struct CalibrationFile {
   std::optional<GyroCorrection> gyro;
   std::optional<MagCorrection> mag;
   /// Every correction the file holds, in place: accelerometer, then gyro and magnetometer where
-  /// present. g: the gravity the accelerometer's fit is in units of.
+  /// present (a field of (0, 0, 0), a recording without a magnetometer, is left as it is; NaN
+  /// stays NaN). g: the gravity the accelerometer's fit is in units of.
   void Correct(tracker::ImuSample& s, double gravity_mps2 = 9.80665) const;
   std::string Describe() const;  ///< "accelerometer, gyroscope and magnetometer" etc.
 };
