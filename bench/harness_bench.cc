@@ -1,12 +1,14 @@
 // Speed of the harness on scenarios/paper_square.yaml (docs/performance.md, "The harness").
-// Targets: the whole run ≤ 0.1 s on one core, and harness time ≤ 1.5 × the bare mj_inverse time
-// for the same number of steps. Run: build/bin/armsim_bench --benchmark_min_time=2
+// Targets: the whole run ≤ 0.1 s on one core, and harness time ≤ 1.3 × the lean kinematic floor
+// (BM_KinematicOnly) for the same number of steps (mj_inverse, BM_MjInverseOnly, for reference).
+// Run: build/bin/armsim_bench --benchmark_min_time=2
 #include <benchmark/benchmark.h>
 
 #include <string>
 
 #include "sim/model/arm_model.h"
 #include "sim/model/mujoco_model.h"
+#include "sim/model/sensor_step.h"
 #include "sim/motion/motion_builder.h"
 #include "sim/motion/playback.h"
 #include "sim/run/run.h"
@@ -67,6 +69,28 @@ void BM_MjInverseOnly(benchmark::State& state) {
   state.counters["steps"] = static_cast<double>(n);
 }
 BENCHMARK(BM_MjInverseOnly)->Unit(benchmark::kMillisecond);
+
+// The lean floor the playback runs on (sim/model/sensor_step.h): the kinematic stages alone.
+void BM_KinematicOnly(benchmark::State& state) {
+  const sim::Scenario& sc = Square();
+  sim::ModelPtr m = sim::LoadModel(sc.model);
+  const auto motion = sim::BuildMotion(m.get(), sc.motion);
+  const auto n = static_cast<std::size_t>(motion->duration_s() * sc.internal_rate_hz) + 1;
+  std::vector<double> q(n * 6), qd(n * 6), qdd(n * 6);
+  for (std::size_t i = 0; i < n; ++i)
+    motion->Evaluate(i / sc.internal_rate_hz, &q[6 * i], &qd[6 * i], &qdd[6 * i]);
+  sim::DataPtr d = sim::MakeData(m.get());
+  for (auto _ : state) {
+    for (std::size_t i = 0; i < n; ++i) {
+      for (int j = 0; j < 6; ++j)
+        d->qpos[j] = q[6 * i + j], d->qvel[j] = qd[6 * i + j], d->qacc[j] = qdd[6 * i + j];
+      sim::SensorStep(m.get(), d.get(), sim::SensorPipeline::kKinematic);
+    }
+    benchmark::DoNotOptimize(d->sensordata[0]);
+  }
+  state.counters["steps"] = static_cast<double>(n);
+}
+BENCHMARK(BM_KinematicOnly)->Unit(benchmark::kMillisecond);
 
 // The parts of a run, to see where the time goes.
 void BM_ModelLoad(benchmark::State& state) {

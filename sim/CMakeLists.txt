@@ -23,6 +23,7 @@ add_library(armsim_sim
   src/model/arm_model.cc
   src/model/frames.cc
   src/model/mujoco_model.cc
+  src/model/sensor_step.cc
   src/motion/joint_angle_file.cc
   src/motion/motion.cc
   src/motion/motion_builder.cc

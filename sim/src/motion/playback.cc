@@ -5,6 +5,7 @@
 
 #include "sim/model/arm_model.h"
 #include "sim/model/frames.h"
+#include "sim/model/sensor_step.h"
 #include "tracker/rotation.h"
 
 namespace armsim::sim {
@@ -84,6 +85,7 @@ PlaybackResult Play(const mjModel* m, const Motion& motion, double internal_rate
       {!tissue_upper.IsOff(), SoftTissue(tissue_upper), arm.site_imu_upper, &point[0], {}},
       {!tissue_fore.IsOff(), SoftTissue(tissue_fore), arm.site_imu_fore, &point[1], {}}};
   const double dt_s = 1.0 / internal_rate_hz;
+  const SensorPipeline pipeline = PipelineFor(m);
   for (std::size_t i = 0; i < n; ++i) {
     const double t = static_cast<double>(i) / internal_rate_hz;
     motion.Evaluate(t, q, qd, qdd);
@@ -92,8 +94,9 @@ PlaybackResult Play(const mjModel* m, const Motion& motion, double internal_rate
       d->qvel[arm.dof_adr[j]] = qd[j];
       d->qacc[arm.dof_adr[j]] = qdd[j];
     }
-    // mj_inverse, not mj_forward: forward would overwrite qacc with the dynamics' own
-    mj_inverse(m, d);
+    // the prescribed qacc's kinematics (not mj_forward: it would overwrite qacc with the
+    // dynamics' own)
+    SensorStep(m, d, pipeline);
     const mjtNum* sd = d->sensordata;
     point[0].acc_mps2 = Vec(sd + arm.upper_acc);
     point[0].gyr_radps = Vec(sd + arm.upper_gyr);

@@ -14,9 +14,10 @@
 #include "sim/sensors/soft_tissue.h"
 
 /// Kinematic playback: at every internal step the motion's q, q̇, q̈ are written into mjData and
-/// mj_inverse computes the kinematics and the sensors (exact specific force, rate and field at the
-/// IMU sites). Ground truth is taken at the truth rate, in the tracker's world (NED, origin at the
-/// shoulder, sim/model/frames.h).
+/// MuJoCo computes the kinematics and the sensors (exact specific force, rate and field at the
+/// IMU sites; sim/model/sensor_step.h: the kinematic stages, or mj_inverse for other sensors).
+/// Ground truth is taken at the truth rate, in the tracker's world (NED, origin at the shoulder,
+/// sim/model/frames.h).
 namespace armsim::sim {
 
 struct TruthSample {
@@ -32,7 +33,7 @@ struct PlaybackResult {
   IdealImuSignal upper, fore;      ///< internal-rate exact signals (empty when streamed to a sink)
   std::vector<TruthSample> truth;  ///< at t = k / truth_rate_hz
   double simulated_s = 0.0;
-  std::size_t steps = 0;  ///< mj_inverse calls
+  std::size_t steps = 0;  ///< internal steps (SensorStep calls)
 };
 
 /// Plays `motion` from t = 0 to its end at `internal_rate_hz` (an integer multiple of
