@@ -7,6 +7,7 @@
 
 #include "run/run_csv.h"
 #include "sim/io/atomic_file.h"
+#include "sim/io/csv_format.h"
 #include "sim/io/errors.h"
 #include "sim/io/json.h"
 #include "sim/model/arm_model.h"
@@ -96,11 +97,13 @@ void AppendTimeseriesValues(const TruthSample& t, const tracker::ArmEstimate& e,
 namespace run_csv {
 namespace {
 
-// Appends `values` as one CSV row, shortest round-trip numbers; `values` is cleared for reuse.
+// Appends `values` as one CSV row, shortest round-trip numbers (WriteShortest into a stack
+// buffer: no string per value); `values` is cleared for reuse.
 void AppendRow(std::string& s, std::vector<double>& values) {
+  char buf[kMaxCsvField];
   for (std::size_t i = 0; i < values.size(); ++i) {
     if (i > 0) s += ',';
-    s += FormatDouble(values[i]);
+    s.append(buf, WriteShortest(buf, values[i]));
   }
   s += '\n';
   values.clear();
