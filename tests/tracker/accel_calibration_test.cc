@@ -4,6 +4,7 @@
 
 #include <Eigen/SVD>
 #include <cmath>
+#include <cstdio>
 #include <stdexcept>
 #include <vector>
 
@@ -204,6 +205,19 @@ TEST(AccelCalibrationTest, DegeneratePoseSetsAreIllConditioned) {
   EXPECT_NE(CheckPoseSet(PackPoses(one), params).message.find("distinct"), std::string::npos);
   EXPECT_NE(CheckPoseSet(PackPoses(eight), params).message.find("distinct"), std::string::npos);
   EXPECT_NE(CheckPoseSet(PackPoses(planar), params).message.find("plane"), std::string::npos);
+  // and each says which orientation it misses most: opposite the one pose, off the ring's plane
+  auto hint = [&](const std::vector<Eigen::Vector3d>& set) {
+    const std::string m = CheckPoseSet(PackPoses(set), params).message;
+    const std::size_t at = m.find("misses most: the accelerometer reading +1 g along (");
+    EXPECT_NE(at, std::string::npos) << m;
+    Eigen::Vector3d d = Eigen::Vector3d::Zero();
+    if (at != std::string::npos)
+      std::sscanf(m.c_str() + m.find('(', at) + 1, "%lf, %lf, %lf", &d.x(), &d.y(), &d.z());
+    return d;
+  };
+  EXPECT_LT(hint(one).z(), -0.95);
+  EXPECT_GT(std::abs(hint(planar).y()), 0.95);
+  EXPECT_GT(hint(eight).norm(), 0.99);
   EXPECT_EQ(FitEllipsoidLinear({}).status, CalibStatus::kIllConditioned);
   // a good set passes
   const auto good = Measure(truth, FibonacciSphere(30), 0.01, 18);

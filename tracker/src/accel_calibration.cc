@@ -3,10 +3,13 @@
 #include <Eigen/Cholesky>
 #include <Eigen/LU>
 #include <Eigen/SVD>
+#include <algorithm>
 #include <cmath>
+#include <iomanip>
 #include <limits>
 #include <sstream>
 #include <stdexcept>
+#include <string>
 
 #include "calib_common.h"
 #include "tracker/param_error.h"
@@ -239,6 +242,38 @@ Eigen::MatrixXd EllipsoidDesign(const Eigen::Matrix3Xd& p) {
   return D;
 }
 
+/// The direction on the sphere farthest (in angle) from every one of `dirs` (unit vectors): the
+/// pose a set of poses misses most. Searched over a Fibonacci sphere of 2 000 directions (spacing
+/// ≈ 4.5°, finer than any hint needs).
+Eigen::Vector3d FarthestDirection(const std::vector<Eigen::Vector3d>& dirs) {
+  constexpr int kCandidates = 2000;
+  const double golden = 3.14159265358979323846 * (3.0 - std::sqrt(5.0));
+  Eigen::Vector3d best = Eigen::Vector3d::UnitZ();
+  double best_cos = 2.0;  // the smallest "largest cosine to a pose" wins
+  for (int i = 0; i < kCandidates; ++i) {
+    const double z = 1.0 - (2.0 * i + 1.0) / kCandidates, r = std::sqrt(1.0 - z * z);
+    const Eigen::Vector3d c(r * std::cos(golden * i), r * std::sin(golden * i), z);
+    double nearest = -1.0;
+    for (const Eigen::Vector3d& d : dirs) nearest = std::max(nearest, c.dot(d));
+    if (nearest < best_cos) best_cos = nearest, best = c;
+  }
+  return best;
+}
+
+/// "; the orientation it misses most: the accelerometer reading +1 g along (x, y, z) ...".
+std::string MissingPoseHint(const std::vector<Eigen::Vector3d>& distinct) {
+  const Eigen::Vector3d d = FarthestDirection(distinct);
+  double nearest = -1.0;
+  for (const Eigen::Vector3d& e : distinct) nearest = std::max(nearest, d.dot(e));
+  std::ostringstream msg;
+  msg << std::fixed << std::setprecision(2) << "; the orientation it misses most: the "
+      << "accelerometer reading +1 g along (" << d.x() << ", " << d.y() << ", " << d.z()
+      << ") of its own axes, "
+      << std::acos(std::clamp(nearest, -1.0, 1.0)) * 180.0 / 3.14159265358979323846
+      << " deg from every pose so far";
+  return msg.str();
+}
+
 }  // namespace
 
 CalibDataCheck CheckPoseSet(const Eigen::Matrix3Xd& poses_g, const CalibDataCheckParams& params) {
@@ -272,7 +307,7 @@ CalibDataCheck CheckPoseSet(const Eigen::Matrix3Xd& poses_g, const CalibDataChec
         << " poses, closer than " << params.distinct_angle_rad * 180.0 / 3.14159265358979323846
         << " deg merged); at least " << params.min_distinct_poses
         << " are needed for the 9 identifiable parameters";
-    check.message = msg.str();
+    check.message = msg.str() + (distinct.empty() ? std::string() : MissingPoseHint(distinct));
     return check;
   }
   const Eigen::Matrix3Xd centred = poses_g.colwise() - poses_g.rowwise().mean();
@@ -283,7 +318,7 @@ CalibDataCheck CheckPoseSet(const Eigen::Matrix3Xd& poses_g, const CalibDataChec
     msg << "the poses lie in a plane (smallest/largest spread " << check.spread_ratio << " < "
         << params.min_spread_ratio
         << "): the sensor was turned about one axis only; the ellipsoid is not determined";
-    check.message = msg.str();
+    check.message = msg.str() + MissingPoseHint(distinct);
     return check;
   }
   Eigen::MatrixXd D = EllipsoidDesign(poses_g);
