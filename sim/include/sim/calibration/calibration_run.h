@@ -44,7 +44,7 @@ struct CalibrationConfig {
   double noise_from_rest_s = 0.0;
   /// CalibrateRecording fits the gyroscope too (sim/calibration/gyro_calibration.h: offset from
   /// the initial rest, T from the moves between poses) when the accelerometer's fit succeeds
-  /// (`armsim calibrate`'s default, --no-gyro; scenarios do not set it)
+  /// (`armsim calibrate`'s default; --sensor accel leaves it out; scenarios do not set it)
   bool gyro = false;
   /// CalibrateRecording fits the magnetometer too (sim/calibration/mag_calibration.h) when the
   /// accelerometer's fit succeeds and the recording has one; mag_required: a recording without
