@@ -28,7 +28,7 @@ constexpr double kAlignTol = 1e-3;  // ‖R·C·K·|B|/norm − I‖: noise 3e-4
 // the harness's world field (NED, µT) in counts of a part with 19.2 counts per µT
 const Eigen::Vector3d kField = 19.2 * Eigen::Vector3d(27.56, 0.0, 44.10);
 
-Eigen::Matrix3d TrueK() {  // soft iron and the part's gains, with a 1.4° rotation against the
+Eigen::Matrix3d TrueK() {  // soft iron and the part's gains, with a 1.5° rotation against the
                            // accelerometer
   Eigen::Matrix3d S;
   S << 1.06, 0.03, -0.01, 0.03, 0.95, 0.02, -0.01, 0.02, 1.01;
