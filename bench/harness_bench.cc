@@ -48,8 +48,9 @@ void BM_PaperSquarePartsRun(benchmark::State& state) {
 }
 BENCHMARK(BM_PaperSquarePartsRun)->Unit(benchmark::kMillisecond);
 
-// The floor: mj_inverse alone, as many steps as the run plays, on pre-computed joint states.
-void BM_MjInverseOnly(benchmark::State& state) {
+// A floor: one MuJoCo step per playback step, as many as the run plays, on pre-computed joint
+// states (set qpos/qvel/qacc, then the pipeline).
+void StepFloor(benchmark::State& state, sim::SensorPipeline pipeline) {
   const sim::Scenario& sc = Square();
   sim::ModelPtr m = sim::LoadModel(sc.model);
   const auto motion = sim::BuildMotion(m.get(), sc.motion);
@@ -62,33 +63,20 @@ void BM_MjInverseOnly(benchmark::State& state) {
     for (std::size_t i = 0; i < n; ++i) {
       for (int j = 0; j < 6; ++j)
         d->qpos[j] = q[6 * i + j], d->qvel[j] = qd[6 * i + j], d->qacc[j] = qdd[6 * i + j];
-      mj_inverse(m.get(), d.get());
+      sim::SensorStep(m.get(), d.get(), pipeline);
     }
     benchmark::DoNotOptimize(d->sensordata[0]);
   }
   state.counters["steps"] = static_cast<double>(n);
 }
+
+// mj_inverse alone (what the playback ran before the lean pipeline), for reference.
+void BM_MjInverseOnly(benchmark::State& state) { StepFloor(state, sim::SensorPipeline::kInverse); }
 BENCHMARK(BM_MjInverseOnly)->Unit(benchmark::kMillisecond);
 
 // The lean floor the playback runs on (sim/model/sensor_step.h): the kinematic stages alone.
 void BM_KinematicOnly(benchmark::State& state) {
-  const sim::Scenario& sc = Square();
-  sim::ModelPtr m = sim::LoadModel(sc.model);
-  const auto motion = sim::BuildMotion(m.get(), sc.motion);
-  const auto n = static_cast<std::size_t>(motion->duration_s() * sc.internal_rate_hz) + 1;
-  std::vector<double> q(n * 6), qd(n * 6), qdd(n * 6);
-  for (std::size_t i = 0; i < n; ++i)
-    motion->Evaluate(i / sc.internal_rate_hz, &q[6 * i], &qd[6 * i], &qdd[6 * i]);
-  sim::DataPtr d = sim::MakeData(m.get());
-  for (auto _ : state) {
-    for (std::size_t i = 0; i < n; ++i) {
-      for (int j = 0; j < 6; ++j)
-        d->qpos[j] = q[6 * i + j], d->qvel[j] = qd[6 * i + j], d->qacc[j] = qdd[6 * i + j];
-      sim::SensorStep(m.get(), d.get(), sim::SensorPipeline::kKinematic);
-    }
-    benchmark::DoNotOptimize(d->sensordata[0]);
-  }
-  state.counters["steps"] = static_cast<double>(n);
+  StepFloor(state, sim::SensorPipeline::kKinematic);
 }
 BENCHMARK(BM_KinematicOnly)->Unit(benchmark::kMillisecond);
 

@@ -7,6 +7,7 @@
 #include <fstream>
 #include <stdexcept>
 
+#include "sim/calibration/calibration_run.h"
 #include "sim/io/file_names.h"
 
 namespace armsim::sim {
@@ -38,7 +39,7 @@ bool Fitted(const Json& block) {
 }  // namespace
 
 void CalibrationFile::Correct(tracker::ImuSample& s, double gravity_mps2) const {
-  s.acc_mps2 = gravity_mps2 * accel.Correct(s.acc_mps2 / gravity_mps2);
+  CorrectAccelSample(accel, s, gravity_mps2);
   if (gyro) s.gyr_radps = gyro->T * (s.gyr_radps - gyro->bias_radps);
   // a recording without a magnetometer reads (0, 0, 0): no field, and nothing to correct
   if (mag && s.mag_uT.squaredNorm() > 0.0)

@@ -7,14 +7,14 @@
 #include "calibration_json.h"
 #include "sim/calibration/calibration_run.h"
 #include "tracker/calib_solvers.h"
+#include "tracker/rotation.h"
 #include "tracker/triad_alignment.h"
 
 namespace armsim::sim {
 namespace {
 
 using tracker::CalibStatus;
-
-constexpr double kDegPerRad = 57.29577951308232;
+using tracker::kDegPerRad;
 
 using calibration_json::IsResult;
 Json Stats(const tracker::MagnitudeStats& s) { return Json{{"mean", s.mean}, {"std", s.std}}; }
